@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(manylight LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(Vulkan REQUIRED)
+find_package(glm REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+
+include(cmake/EmbedShaders.cmake)
+
+# Every compute shader is one pass; each becomes an embedded SPIR-V blob.
+file(GLOB SHADER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/*.comp)
+manylight_embed_shaders(manylight_shaders ${SHADER_SOURCES})
+
+file(GLOB CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
+list(REMOVE_ITEM CORE_SOURCES ${CMAKE_SOURCE_DIR}/src/main.cpp)
+add_library(manylight_core STATIC ${CORE_SOURCES})
+target_include_directories(manylight_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/shaders)
+target_compile_options(manylight_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers -Wno-restrict)
+target_compile_definitions(manylight_core PUBLIC GLM_FORCE_XYZW_ONLY
+  MANYLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(manylight_core PUBLIC manylight_shaders Vulkan::Vulkan glm::glm
+  tinygltf nlohmann_json::nlohmann_json OpenEXR::OpenEXR PkgConfig::STB)
+
+add_executable(manylight src/main.cpp)
+target_link_libraries(manylight PRIVATE manylight_core)
+target_compile_options(manylight PRIVATE -Wall -Wextra -Wno-missing-field-initializers -Wno-restrict)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

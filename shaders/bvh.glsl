@@ -1,0 +1,121 @@
+// BVH traversal for closest hits and any-hit shadow rays. No ray queries on lavapipe, so this is ours.
+// Near child first, a short fixed stack (the builder bounds the tree depth), slab tests against a
+// precomputed inverse direction so there is no division in the loop.
+#ifndef BVH_GLSL
+#define BVH_GLSL
+#include "common.glsl"
+
+// Must be >= the depth the host builder allows (bvh.h: kMaxBvhDepth).
+#define BVH_STACK_SIZE 64
+
+struct Hit {
+  float t;
+  uint triangle;
+  vec2 barycentric;  // (u, v) of Möller–Trumbore: p = v0 + u * edge1 + v * edge2
+};
+
+// Wächter & Binder, "A Fast and Robust Method for Avoiding Self-Intersection" (Ray Tracing Gems, ch. 6):
+// move p off the surface along the geometric normal n (on the side the ray leaves) by a few ulps, scaled
+// to p's magnitude, with a fixed epsilon near the origin where ulps are too small.
+vec3 offsetRayOrigin(vec3 p, vec3 n) {
+  const float originEpsilon = 1.0 / 32.0;
+  const float floatScale = 1.0 / 65536.0;
+  const float intScale = 256.0;
+  ivec3 offsetInt = ivec3(intScale * n);
+  vec3 pInt = vec3(intBitsToFloat(floatBitsToInt(p.x) + (p.x < 0.0 ? -offsetInt.x : offsetInt.x)),
+                   intBitsToFloat(floatBitsToInt(p.y) + (p.y < 0.0 ? -offsetInt.y : offsetInt.y)),
+                   intBitsToFloat(floatBitsToInt(p.z) + (p.z < 0.0 ? -offsetInt.z : offsetInt.z)));
+  return vec3(abs(p.x) < originEpsilon ? p.x + floatScale * n.x : pInt.x,
+              abs(p.y) < originEpsilon ? p.y + floatScale * n.y : pInt.y,
+              abs(p.z) < originEpsilon ? p.z + floatScale * n.z : pInt.z);
+}
+
+// Entry distance into the box, or INF when the ray misses it within [0, tMax].
+float intersectBox(vec3 boundsMin, vec3 boundsMax, vec3 invDir, vec3 originTimesInvDir, float tMax) {
+  vec3 t0 = fma(boundsMin, invDir, -originTimesInvDir);
+  vec3 t1 = fma(boundsMax, invDir, -originTimesInvDir);
+  vec3 tNear = min(t0, t1);
+  vec3 tFar = max(t0, t1);
+  float enter = max(max(tNear.x, tNear.y), max(tNear.z, 0.0));
+  float leave = min(min(tFar.x, tFar.y), min(tFar.z, tMax));
+  return enter <= leave ? enter : INF;
+}
+
+bool intersectTriangle(TriangleGeometry tri, vec3 origin, vec3 dir, float tMax, out float t, out vec2 uv) {
+  vec3 p = cross(dir, tri.edge2);
+  float det = dot(tri.edge1, p);
+  float invDet = 1.0 / det;  // det == 0 gives inf/NaN below, which every comparison rejects
+  vec3 s = origin - tri.v0;
+  float u = dot(s, p) * invDet;
+  if (!(u >= 0.0 && u <= 1.0)) return false;
+  vec3 q = cross(s, tri.edge1);
+  float v = dot(dir, q) * invDet;
+  if (!(v >= 0.0 && u + v <= 1.0)) return false;
+  t = dot(tri.edge2, q) * invDet;
+  uv = vec2(u, v);
+  return t > 0.0 && t < tMax;
+}
+
+// Closest hit in (0, tMax) or, with anyHit, the first hit found. Returns whether anything was hit.
+bool traceRay(SceneData scene, vec3 origin, vec3 dir, float tMax, bool anyHit, out Hit hit) {
+  BvhNodes nodes = BvhNodes(scene.nodes);
+  TriangleGeometries triangles = TriangleGeometries(scene.triangles);
+  // A zero component would give 0 * inf = NaN in the slab test; a tiny one gives huge but finite slabs.
+  vec3 safeDir = mix(dir, vec3(1e-30), lessThan(abs(dir), vec3(1e-30)));
+  vec3 invDir = 1.0 / safeDir;
+  vec3 originTimesInvDir = origin * invDir;
+
+  hit.t = tMax;
+  hit.triangle = NO_LIGHT;
+  hit.barycentric = vec2(0.0);
+  BvhNode root = nodes.v[0];
+  if (intersectBox(root.boundsMin, root.boundsMax, invDir, originTimesInvDir, tMax) == INF) return false;
+
+  uint stack[BVH_STACK_SIZE];
+  uint stackSize = 0u;
+  uint nodeIndex = 0u;
+  while (true) {
+    BvhNode node = nodes.v[nodeIndex];
+    if (node.triangleCount > 0u) {
+      for (uint i = node.leftOrFirst; i < node.leftOrFirst + node.triangleCount; ++i) {
+        float t;
+        vec2 uv;
+        if (intersectTriangle(triangles.v[i], origin, dir, hit.t, t, uv)) {
+          hit.t = t;
+          hit.triangle = i;
+          hit.barycentric = uv;
+          if (anyHit) return true;
+        }
+      }
+    } else {
+      uint near = node.leftOrFirst;
+      uint far = near + 1u;
+      BvhNode a = nodes.v[near];
+      BvhNode b = nodes.v[far];
+      float tNear = intersectBox(a.boundsMin, a.boundsMax, invDir, originTimesInvDir, hit.t);
+      float tFar = intersectBox(b.boundsMin, b.boundsMax, invDir, originTimesInvDir, hit.t);
+      if (tFar < tNear) {
+        float ts = tNear; tNear = tFar; tFar = ts;
+        uint ns = near; near = far; far = ns;
+      }
+      if (tNear != INF) {
+        if (tFar != INF) stack[stackSize++] = far;
+        nodeIndex = near;
+        continue;
+      }
+    }
+    if (stackSize == 0u) break;
+    nodeIndex = stack[--stackSize];
+  }
+  return hit.triangle != NO_LIGHT;
+}
+
+bool closestHit(SceneData scene, vec3 origin, vec3 dir, float tMax, out Hit hit) {
+  return traceRay(scene, origin, dir, tMax, false, hit);
+}
+
+bool occluded(SceneData scene, vec3 origin, vec3 dir, float tMax) {
+  Hit hit;
+  return traceRay(scene, origin, dir, tMax, true, hit);
+}
+#endif

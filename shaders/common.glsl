@@ -1,0 +1,40 @@
+// Extensions, buffer-reference views of the shared structs, and constants used by every pass.
+#ifndef COMMON_GLSL
+#define COMMON_GLSL
+#extension GL_EXT_scalar_block_layout : require
+#extension GL_EXT_buffer_reference2 : require
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+
+#include "shared_types.h"
+
+layout(buffer_reference, scalar) readonly buffer SceneRef { SceneData data; };
+layout(buffer_reference, scalar) readonly buffer BvhNodes { BvhNode v[]; };
+layout(buffer_reference, scalar) readonly buffer TriangleGeometries { TriangleGeometry v[]; };
+layout(buffer_reference, scalar) readonly buffer TriangleShadings { TriangleShading v[]; };
+layout(buffer_reference, scalar) readonly buffer Vertices { Vertex v[]; };
+layout(buffer_reference, scalar) readonly buffer Materials { Material v[]; };
+layout(buffer_reference, scalar) readonly buffer TextureInfos { TextureInfo v[]; };
+layout(buffer_reference, scalar) readonly buffer Texels { uint v[]; };
+layout(buffer_reference, scalar) readonly buffer Lights { Light v[]; };
+layout(buffer_reference, scalar) buffer Vec4s { vec4 v[]; };
+layout(buffer_reference, scalar) buffer Uints { uint v[]; };
+layout(buffer_reference, scalar) buffer Floats { float v[]; };
+layout(buffer_reference, scalar) buffer Counters { RenderCounters c; };
+
+const float PI = 3.14159265358979323846;
+const float INV_PI = 0.31830988618379067154;
+const float INF = 1.0 / 0.0;
+
+float maxComponent(vec3 v) { return max(v.x, max(v.y, v.z)); }
+float luminance(vec3 c) { return dot(c, vec3(0.2126, 0.7152, 0.0722)); }
+bool isFinite(vec3 v) { return !any(isnan(v)) && !any(isinf(v)); }
+
+// Orthonormal basis around n (Duff et al. 2017, "Building an Orthonormal Basis, Revisited").
+void basisFromNormal(vec3 n, out vec3 t, out vec3 b) {
+  float s = n.z >= 0.0 ? 1.0 : -1.0;
+  float a = -1.0 / (s + n.z);
+  float c = n.x * n.y * a;
+  t = vec3(1.0 + s * n.x * n.x * a, s * c, -s * n.x);
+  b = vec3(c, s + n.y * n.y * a, -n.y);
+}
+#endif

@@ -1,0 +1,90 @@
+// Next-event estimation: pick a light in proportion to its power, then a point on it.
+#ifndef LIGHTS_GLSL
+#define LIGHTS_GLSL
+#include "scene.glsl"
+
+uint selectLight(SceneData scene, float u) {
+  Lights lights = Lights(scene.lights);
+  uint lo = 0u, hi = scene.lightCount - 1u;
+  while (lo < hi) {  // first light whose inclusive cdf exceeds u
+    uint mid = (lo + hi) / 2u;
+    if (lights.v[mid].cdf > u) hi = mid; else lo = mid + 1u;
+  }
+  return lo;
+}
+
+struct LightSample {
+  vec3 direction;    // unit, from the shading point toward the light
+  float distance;    // INF for directional lights
+  vec3 radiance;     // incident radiance (area) or intensity / d^2 (punctual), not yet divided by pdf
+  float pdf;         // solid-angle pdf including the light selection; 0 = no contribution
+  bool isDelta;      // punctual light: no MIS partner
+};
+
+// KHR_lights_punctual spot falloff, as the extension's reference implementation writes it.
+float spotAttenuation(Light light, vec3 towardLight) {
+  float scale = 1.0 / max(0.001, light.cosInner - light.cosOuter);
+  float cd = dot(light.direction, -towardLight);
+  float a = clamp(cd * scale - light.cosOuter * scale, 0.0, 1.0);
+  return a * a;
+}
+
+// Solid-angle pdf with which NEE would have produced the point y on an emissive triangle from p.
+float triangleLightPdf(Light light, vec3 p, vec3 y, vec3 lightNormal) {
+  vec3 d = y - p;
+  float dist2 = dot(d, d);
+  float cosLight = abs(dot(lightNormal, d)) * inversesqrt(dist2);
+  return cosLight > 0.0 ? light.probability * dist2 / (light.area * cosLight) : 0.0;
+}
+
+LightSample sampleTriangleLight(SceneData scene, Light light, vec3 p, vec2 u) {
+  LightSample ls;
+  ls.isDelta = false;
+  ls.pdf = 0.0;
+  TriangleGeometry tri = TriangleGeometries(scene.triangles).v[light.triangle];
+  TriangleShading shading = TriangleShadings(scene.shading).v[light.triangle];
+  float su = sqrt(u.x);
+  vec2 bary = vec2(1.0 - su, u.y * su);  // uniform over the triangle
+  vec3 y = tri.v0 + bary.x * tri.edge1 + bary.y * tri.edge2;
+  vec3 ny = normalize(cross(tri.edge1, tri.edge2));
+  vec3 d = y - p;
+  ls.distance = length(d);
+  if (!(ls.distance > 0.0)) return ls;
+  ls.direction = d / ls.distance;
+  Material material = Materials(scene.materials).v[shading.materialIndex];
+  ls.radiance = emittedRadiance(scene, material, interpolateUv(scene, shading.vertexIndex, bary),
+                                dot(ny, ls.direction) < 0.0);
+  ls.pdf = triangleLightPdf(light, p, y, ny);
+  return ls;
+}
+
+LightSample samplePunctualLight(Light light, vec3 p) {
+  LightSample ls;
+  ls.isDelta = true;
+  ls.pdf = light.probability;
+  if (light.type == LIGHT_DIRECTIONAL) {
+    ls.direction = -light.direction;
+    ls.distance = INF;
+    ls.radiance = light.intensity;  // irradiance on a surface facing the light
+    return ls;
+  }
+  vec3 d = light.position - p;
+  float dist2 = dot(d, d);
+  ls.distance = sqrt(dist2);
+  ls.direction = d / ls.distance;
+  ls.radiance = light.intensity / dist2;
+  if (light.type == LIGHT_SPOT) ls.radiance *= spotAttenuation(light, ls.direction);
+  if (!(dist2 > 0.0)) ls.pdf = 0.0;
+  return ls;
+}
+
+LightSample sampleLight(SceneData scene, vec3 p, vec3 u) {
+  Light light = Lights(scene.lights).v[selectLight(scene, u.x)];
+  return light.type == LIGHT_TRIANGLE ? sampleTriangleLight(scene, light, p, u.yz) : samplePunctualLight(light, p);
+}
+
+float powerHeuristic(float a, float b) {
+  float a2 = a * a;
+  return a2 / (a2 + b * b);
+}
+#endif

@@ -1,0 +1,120 @@
+// Surface attributes at a ray hit: position, frames, textured material, emission.
+#ifndef SCENE_GLSL
+#define SCENE_GLSL
+#include "common.glsl"
+#include "bvh.glsl"
+#include "brdf.glsl"
+
+vec3 srgbToLinear(vec3 c) {
+  return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), greaterThan(c, vec3(0.04045)));
+}
+
+vec4 fetchTexel(Texels texels, TextureInfo info, ivec2 p, bool srgb) {
+  ivec2 size = ivec2(info.width, info.height);
+  ivec2 wrapped = ((p % size) + size) % size;  // glTF default sampler wrap: REPEAT
+  vec4 c = unpackUnorm4x8(texels.v[info.texelOffset + uint(wrapped.y * size.x + wrapped.x)]);
+  return srgb ? vec4(srgbToLinear(c.rgb), c.a) : c;
+}
+
+// Bilinear, decoding sRGB per texel before filtering (filtering happens in linear space).
+vec4 sampleTexture(SceneData scene, uint texture, vec2 uv, bool srgb) {
+  TextureInfo info = TextureInfos(scene.textures).v[texture];
+  Texels texels = Texels(scene.texels);
+  vec2 p = uv * vec2(info.width, info.height) - 0.5;
+  vec2 cell = floor(p);
+  vec2 f = p - cell;
+  ivec2 i = ivec2(cell);
+  vec4 c00 = fetchTexel(texels, info, i, srgb);
+  vec4 c10 = fetchTexel(texels, info, i + ivec2(1, 0), srgb);
+  vec4 c01 = fetchTexel(texels, info, i + ivec2(0, 1), srgb);
+  vec4 c11 = fetchTexel(texels, info, i + ivec2(1, 1), srgb);
+  return mix(mix(c00, c10, f.x), mix(c01, c11, f.x), f.y);
+}
+
+vec4 textureOr(SceneData scene, uint texture, vec2 uv, bool srgb, vec4 fallback) {
+  return texture == NO_TEXTURE ? fallback : sampleTexture(scene, texture, uv, srgb);
+}
+
+vec2 interpolateUv(SceneData scene, uvec3 vi, vec2 bary) {
+  Vertices vertices = Vertices(scene.vertices);
+  return vertices.v[vi.x].uv * (1.0 - bary.x - bary.y) + vertices.v[vi.y].uv * bary.x + vertices.v[vi.z].uv * bary.y;
+}
+
+// Radiance leaving a point of an emissive triangle toward its front (or either side when double-sided).
+vec3 emittedRadiance(SceneData scene, Material material, vec2 uv, bool frontFacing) {
+  if (!frontFacing && (material.flags & MATERIAL_DOUBLE_SIDED) == 0u) return vec3(0.0);
+  return material.emission * textureOr(scene, material.emissiveTexture, uv, true, vec4(1.0)).rgb;
+}
+
+struct Surface {
+  vec3 position;
+  vec3 geometricNormal;  // unit, on the side the ray came from
+  vec3 normal;           // shading frame: normal, anisotropy direction, and their cross product
+  vec3 tangent;
+  vec3 bitangent;
+  vec3 emission;         // radiance emitted back along the ray
+  uint lightIndex;
+  BrdfParams brdf;
+};
+
+vec3 toLocal(Surface s, vec3 w) { return vec3(dot(w, s.tangent), dot(w, s.bitangent), dot(w, s.normal)); }
+vec3 toWorld(Surface s, vec3 w) { return w.x * s.tangent + w.y * s.bitangent + w.z * s.normal; }
+
+// Builds the shading frame. Vertex normals of length zero mean "flat" (the loader writes them when a
+// primitive has no NORMAL); zero tangents mean "any tangent".
+void buildShadingFrame(inout Surface s, vec3 interpolatedNormal, vec4 interpolatedTangent, vec2 anisotropyDirection) {
+  float len = length(interpolatedNormal);
+  s.normal = len > 1e-8 ? interpolatedNormal / len : s.geometricNormal;
+  if (dot(s.normal, s.geometricNormal) < 0.0) s.normal = -s.normal;  // shade the side that is seen
+  vec3 t = interpolatedTangent.xyz - s.normal * dot(interpolatedTangent.xyz, s.normal);
+  vec3 b;
+  if (dot(t, t) > 1e-12) {
+    t = normalize(t);
+    b = cross(s.normal, t) * (interpolatedTangent.w < 0.0 ? -1.0 : 1.0);
+  } else {
+    basisFromNormal(s.normal, t, b);
+  }
+  // KHR_materials_anisotropy: the direction is given in the (t, b) plane.
+  s.tangent = normalize(anisotropyDirection.x * t + anisotropyDirection.y * b);
+  s.bitangent = cross(s.normal, s.tangent);
+}
+
+Surface loadSurface(SceneData scene, Hit hit, vec3 origin, vec3 rayDir) {
+  TriangleGeometry tri = TriangleGeometries(scene.triangles).v[hit.triangle];
+  TriangleShading shading = TriangleShadings(scene.shading).v[hit.triangle];
+  Vertices vertices = Vertices(scene.vertices);
+  Vertex a = vertices.v[shading.vertexIndex.x];
+  Vertex b = vertices.v[shading.vertexIndex.y];
+  Vertex c = vertices.v[shading.vertexIndex.z];
+  vec3 w = vec3(1.0 - hit.barycentric.x - hit.barycentric.y, hit.barycentric);
+  vec2 uv = a.uv * w.x + b.uv * w.y + c.uv * w.z;
+  Material material = Materials(scene.materials).v[shading.materialIndex];
+
+  Surface s;
+  s.position = origin + rayDir * hit.t;
+  vec3 ng = normalize(cross(tri.edge1, tri.edge2));
+  bool frontFacing = dot(ng, rayDir) < 0.0;
+  s.geometricNormal = frontFacing ? ng : -ng;
+  s.lightIndex = shading.lightIndex;
+  s.emission = shading.lightIndex == NO_LIGHT ? vec3(0.0) : emittedRadiance(scene, material, uv, frontFacing);
+
+  vec4 baseColor = material.baseColorFactor * textureOr(scene, material.baseColorTexture, uv, true, vec4(1.0));
+  vec4 mr = textureOr(scene, material.metallicRoughnessTexture, uv, false, vec4(1.0));
+  float specular = material.specularFactor * textureOr(scene, material.specularTexture, uv, false, vec4(1.0)).a;
+  vec3 specularColor = material.specularColor * textureOr(scene, material.specularColorTexture, uv, true, vec4(1.0)).rgb;
+  vec3 aniso = textureOr(scene, material.anisotropyTexture, uv, false, vec4(1.0, 0.5, 1.0, 1.0)).rgb;
+  vec2 anisoDir = normalize(aniso.rg * 2.0 - 1.0 + vec2(1e-9, 0.0));
+  float cr = cos(material.anisotropyRotation), sr = sin(material.anisotropyRotation);
+  anisoDir = vec2(cr * anisoDir.x - sr * anisoDir.y, sr * anisoDir.x + cr * anisoDir.y);
+  float anisotropy = clamp(material.anisotropyStrength * aniso.b, 0.0, 1.0);
+
+  buildShadingFrame(s, a.normal * w.x + b.normal * w.y + c.normal * w.z,
+                    a.tangent * w.x + b.tangent * w.y + c.tangent * w.z, anisoDir);
+  s.brdf.baseColor = baseColor.rgb;
+  s.brdf.metallic = clamp(material.metallic * mr.b, 0.0, 1.0);
+  s.brdf.alpha = alphaFromRoughness(clamp(material.roughness * mr.g, 0.0, 1.0), anisotropy);
+  s.brdf.specular = specular;
+  s.brdf.specularColor = specularColor;
+  return s;
+}
+#endif

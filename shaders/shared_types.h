@@ -1,0 +1,268 @@
+// The one definition of every struct that crosses the host/shader boundary.
+// Included by C++ (namespace gpu, glm types) and by GLSL (scalar block layout), so a layout is never written
+// twice. Rules: only 4- and 8-byte scalars, vec2/3/4 of floats, uvec of uints; 8-byte members first or at
+// 8-byte offsets. Every struct's size is asserted on the C++ side.
+#ifndef MANYLIGHT_SHARED_TYPES_H
+#define MANYLIGHT_SHARED_TYPES_H
+
+#ifdef __cplusplus
+#include <cstdint>
+#include <glm/glm.hpp>
+namespace gpu {
+using vec2 = glm::vec2;
+using vec3 = glm::vec3;
+using vec4 = glm::vec4;
+using uvec2 = glm::uvec2;
+using uvec3 = glm::uvec3;
+using uint = uint32_t;
+using DeviceAddress = uint64_t;
+#define GPU_CONST static constexpr uint32_t
+#define GPU_CONST_F static constexpr float
+#define GPU_SIZE(type, bytes) static_assert(sizeof(type) == (bytes), #type " layout changed: update shaders");
+#else
+#define DeviceAddress uint64_t
+#define GPU_CONST const uint
+#define GPU_CONST_F const float
+#define GPU_SIZE(type, bytes)
+#endif
+
+// ---- scene ---------------------------------------------------------------------------------------
+
+// Flattened BVH node. Interior: children at leftOrFirst and leftOrFirst + 1. Leaf: triangleCount > 0
+// triangles starting at leftOrFirst (in BVH order).
+struct BvhNode {
+  vec3 boundsMin;
+  uint leftOrFirst;
+  vec3 boundsMax;
+  uint triangleCount;
+};
+GPU_SIZE(BvhNode, 32)
+
+// Möller–Trumbore wants v0 and two edges; stored in BVH order so a leaf reads contiguous memory.
+struct TriangleGeometry {
+  vec3 v0;
+  vec3 edge1;
+  vec3 edge2;
+};
+GPU_SIZE(TriangleGeometry, 36)
+
+GPU_CONST NO_LIGHT = 0xffffffffu;
+
+// Per-triangle shading data, in BVH order like TriangleGeometry.
+struct TriangleShading {
+  uvec3 vertexIndex;
+  uint materialIndex;
+  uint lightIndex;  // index into the light list when the triangle emits, else NO_LIGHT
+};
+GPU_SIZE(TriangleShading, 20)
+
+// World-space vertex (node transforms are baked in on load). tangent.w is the bitangent sign.
+struct Vertex {
+  vec3 position;
+  vec3 normal;
+  vec4 tangent;
+  vec2 uv;
+};
+GPU_SIZE(Vertex, 48)
+
+GPU_CONST NO_TEXTURE = 0xffffffffu;
+GPU_CONST MATERIAL_DOUBLE_SIDED = 1u;
+
+// glTF pbrMetallicRoughness + KHR_materials_emissive_strength/specular/anisotropy. Texture fields index
+// the TextureInfo list or are NO_TEXTURE.
+struct Material {
+  vec4 baseColorFactor;
+  vec3 emission;  // emissiveFactor * emissiveStrength: radiance
+  float metallic;
+  vec3 specularColor;
+  float roughness;
+  float specularFactor;
+  float anisotropyStrength;
+  float anisotropyRotation;  // radians, counter-clockwise from the tangent
+  uint flags;
+  uint baseColorTexture;          // sRGB, RGBA
+  uint metallicRoughnessTexture;  // linear, G = roughness, B = metallic
+  uint emissiveTexture;           // sRGB
+  uint specularTexture;           // linear, A = specular
+  uint specularColorTexture;      // sRGB
+  uint anisotropyTexture;         // linear, RG = direction, B = strength
+  uint pad0;
+  uint pad1;
+};
+GPU_SIZE(Material, 96)
+
+// An RGBA8 image inside the shared texel buffer (one uint per texel), sampled bilinearly with repeat.
+struct TextureInfo {
+  uint texelOffset;
+  uint width;
+  uint height;
+  uint pad;
+};
+GPU_SIZE(TextureInfo, 16)
+
+GPU_CONST LIGHT_TRIANGLE = 0u;
+GPU_CONST LIGHT_POINT = 1u;
+GPU_CONST LIGHT_SPOT = 2u;
+GPU_CONST LIGHT_DIRECTIONAL = 3u;
+
+// Every light of the scene: emissive triangles and KHR_lights_punctual lights, in one list that is
+// sampled in proportion to (estimated) power through the cumulative distribution `cdf`.
+struct Light {
+  vec3 position;    // point/spot position
+  uint type;
+  vec3 direction;   // spot/directional: the direction light travels
+  uint triangle;    // LIGHT_TRIANGLE: triangle index (BVH order)
+  vec3 intensity;   // point/spot: radiant intensity; directional: irradiance
+  float probability;  // selection probability
+  float cdf;          // inclusive cumulative probability
+  float area;         // LIGHT_TRIANGLE: world-space area
+  float cosOuter;     // spot cone: cos(outerConeAngle)
+  float cosInner;     // spot cone: cos(innerConeAngle)
+};
+GPU_SIZE(Light, 64)
+
+struct Camera {
+  vec3 position;
+  float tanHalfFovY;
+  vec3 forward;
+  float aspect;
+  vec3 right;
+  float pad0;
+  vec3 up;
+  float pad1;
+};
+GPU_SIZE(Camera, 64)
+
+// The scene as the shaders see it: device addresses of every array, read through buffer references.
+struct SceneData {
+  DeviceAddress nodes;       // BvhNode[]
+  DeviceAddress triangles;   // TriangleGeometry[]
+  DeviceAddress shading;     // TriangleShading[]
+  DeviceAddress vertices;    // Vertex[]
+  DeviceAddress materials;   // Material[]
+  DeviceAddress textures;    // TextureInfo[]
+  DeviceAddress texels;      // uint[] (RGBA8)
+  DeviceAddress lights;      // Light[]
+  Camera camera;
+  vec3 boundsMin;
+  uint lightCount;
+  vec3 boundsMax;
+  uint triangleCount;
+};
+GPU_SIZE(SceneData, 64 + 64 + 32)
+
+// ---- passes --------------------------------------------------------------------------------------
+
+// Render-wide counters, written with atomics.
+struct RenderCounters {
+  uint nonFiniteSamples;
+  uint negativeSamples;
+  uint raysLow;   // rays traced, low 32 bits (the host reads after every chunk, so it never wraps)
+  uint pad;
+};
+GPU_SIZE(RenderCounters, 16)
+
+// trace_paths.comp: one path per pixel of [pixelOffset, pixelOffset + pixelCount) for sample `sampleIndex`.
+struct PathTracePush {
+  DeviceAddress scene;         // SceneData
+  DeviceAddress accumulation;  // vec4[] per pixel: rgb sum of finite samples, w = their count
+  DeviceAddress counters;      // RenderCounters
+  uvec2 imageSize;
+  uint pixelOffset;
+  uint pixelCount;
+  uint sampleIndex;
+  uint seed;
+  uint maxDepth;       // 0 = unlimited (Russian roulette ends paths)
+  uint rouletteDepth;  // bounces before Russian roulette starts
+};
+GPU_SIZE(PathTracePush, 56)
+
+// resolve_image.comp: accumulation / count -> linear RGBA float image.
+struct ResolvePush {
+  DeviceAddress accumulation;
+  DeviceAddress image;  // vec4[]
+  uint pixelCount;
+  uint pad;
+};
+GPU_SIZE(ResolvePush, 24)
+
+// trace_rays.comp: closest-hit and any-hit queries for tests and the ray benchmark.
+struct RayQuery {
+  vec3 origin;
+  float tMax;
+  vec3 direction;
+  float pad;
+};
+GPU_SIZE(RayQuery, 32)
+
+struct RayResult {
+  float t;          // closest hit distance, or -1 for a miss
+  uint triangle;    // closest triangle (BVH order), or NO_LIGHT for a miss
+  uint occluded;    // any-hit answer for (0, tMax)
+  uint pad;
+};
+GPU_SIZE(RayResult, 16)
+
+GPU_CONST RAY_MODE_CLOSEST = 1u;
+GPU_CONST RAY_MODE_ANY = 2u;
+
+struct TraceRaysPush {
+  DeviceAddress scene;
+  DeviceAddress rays;     // RayQuery[]
+  DeviceAddress results;  // RayResult[]
+  uint rayCount;
+  uint mode;              // RAY_MODE_* bits
+  uint repeat;            // trace each ray this many times (benchmark)
+  uint pad;
+};
+GPU_SIZE(TraceRaysPush, 40)
+
+// brdf_probe.comp: Monte Carlo moments of the BRDF for one (material, outgoing direction) per thread.
+struct BrdfProbeInput {
+  vec3 wo;            // outgoing direction in the shading frame (z = normal)
+  float roughness;
+  vec3 baseColor;
+  float metallic;
+  float specularFactor;
+  float anisotropyStrength;
+  uint sampleCount;
+  uint seed;
+};
+GPU_SIZE(BrdfProbeInput, 48)
+
+struct BrdfProbeOutput {
+  vec3 albedoSampled;    // E[f cos / pdf] over BRDF samples (a lost sample counts as 0)
+  float pdfIntegral;     // ∫ pdf dω, by uniform sphere sampling
+  vec3 albedoUniform;    // ∫ f cos dω, by uniform hemisphere sampling (independent of the sampler)
+  float lostFraction;    // share of BRDF samples that left the hemisphere (pdf 0): ∫ pdf = 1 - this
+  uint nonFinite;        // samples with a non-finite or negative value
+  uint pad0;
+  uint pad1;
+  uint pad2;
+};
+GPU_SIZE(BrdfProbeOutput, 48)
+
+// Histogram of sampled directions against the pdf (chi-square test).
+GPU_CONST BRDF_HIST_THETA = 16u;
+GPU_CONST BRDF_HIST_PHI = 32u;
+
+GPU_CONST BRDF_PROBE_MOMENTS = 0u;    // one thread per probe: fills BrdfProbeOutput
+GPU_CONST BRDF_PROBE_HISTOGRAM = 1u;  // threadsPerProbe threads per probe: count sampled directions per bin
+GPU_CONST BRDF_PROBE_EXPECTED = 2u;   // one thread per (probe, bin): integrate the pdf over the bin
+
+struct BrdfProbePush {
+  DeviceAddress inputs;     // BrdfProbeInput[]
+  DeviceAddress outputs;    // BrdfProbeOutput[]
+  DeviceAddress histogram;  // uint[probeCount][THETA*PHI], counts of sampled directions
+  DeviceAddress expected;   // float[probeCount][THETA*PHI], probability of each bin by the pdf
+  uint probeCount;
+  uint mode;                // BRDF_PROBE_*
+  uint threadsPerProbe;     // histogram mode: each thread draws sampleCount / threadsPerProbe samples
+  uint pad;
+};
+GPU_SIZE(BrdfProbePush, 48)
+
+#ifdef __cplusplus
+}  // namespace gpu
+#endif
+#endif

@@ -1,0 +1,30 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Closest-hit and any-hit queries for a list of rays: the device side of the BVH tests and of
+// `manylight raybench`.
+#include "bvh.glsl"
+layout(local_size_x = 64) in;
+layout(push_constant, scalar) uniform Push { TraceRaysPush pc; };
+layout(buffer_reference, scalar) readonly buffer RayQueries { RayQuery v[]; };
+layout(buffer_reference, scalar) writeonly buffer RayResults { RayResult v[]; };
+
+void main() {
+  uint i = gl_GlobalInvocationID.x;
+  if (i >= pc.rayCount) return;
+  SceneData scene = SceneRef(pc.scene).data;
+  RayQuery ray = RayQueries(pc.rays).v[i];
+  RayResult result = RayResult(-1.0, NO_LIGHT, 0u, 0u);
+  for (uint r = 0u; r < pc.repeat; ++r) {
+    // The tiny per-repeat nudge keeps the compiler from hoisting the traversal out of the loop.
+    float tMax = ray.tMax * (1.0 + float(r) * 1e-7);
+    if ((pc.mode & RAY_MODE_CLOSEST) != 0u) {
+      Hit hit;
+      if (closestHit(scene, ray.origin, ray.direction, tMax, hit)) {
+        result.t = hit.t;
+        result.triangle = hit.triangle;
+      }
+    }
+    if ((pc.mode & RAY_MODE_ANY) != 0u) result.occluded = occluded(scene, ray.origin, ray.direction, tMax) ? 1u : 0u;
+  }
+  RayResults(pc.results).v[i] = result;
+}

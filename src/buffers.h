@@ -1,0 +1,48 @@
+// Storage buffers read by shaders through device addresses, and the copies in and out of them.
+#pragma once
+#include <vulkan/vulkan.h>
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "vulkan_context.h"
+
+namespace manylight {
+
+struct Buffer {
+  VkBuffer buffer = VK_NULL_HANDLE;
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  VkDeviceSize size = 0;
+  VkDeviceAddress address = 0;
+  std::string name;
+};
+
+// A device-local storage buffer with a device address. Throws a clear error when `bytes` exceeds the
+// device's storage-buffer range or memory (scene too big for the device), naming the buffer.
+Buffer createBuffer(VulkanContext& ctx, VkDeviceSize bytes, const std::string& name);
+void destroyBuffer(VulkanContext& ctx, Buffer& buffer);
+
+void uploadBytes(VulkanContext& ctx, Buffer& dst, const void* data, VkDeviceSize bytes);
+void downloadBytes(VulkanContext& ctx, const Buffer& src, void* data, VkDeviceSize bytes);
+void clearBuffer(VulkanContext& ctx, Buffer& buffer);
+
+template <class T>
+Buffer createBufferWith(VulkanContext& ctx, std::span<const T> items, const std::string& name) {
+  // Shaders index arrays that may be empty (no textures, no lights): keep one element's room.
+  Buffer b = createBuffer(ctx, std::max<VkDeviceSize>(items.size_bytes(), sizeof(T)), name);
+  if (!items.empty()) uploadBytes(ctx, b, items.data(), items.size_bytes());
+  return b;
+}
+
+template <class T>
+std::vector<T> downloadAll(VulkanContext& ctx, const Buffer& src, size_t count) {
+  std::vector<T> items(count);
+  downloadBytes(ctx, src, items.data(), count * sizeof(T));
+  return items;
+}
+
+// Makes earlier compute and transfer writes visible to later compute and transfer work.
+void computeBarrier(VkCommandBuffer cmd);
+
+}  // namespace manylight

@@ -1,0 +1,41 @@
+// Order-independent command-line options: every option is declared once with its default and help,
+// values are range-checked (never silently clamped), and any mistake is a UsageError (exit code 2).
+#pragma once
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace manylight {
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct OptionSpec {
+  std::string name;          // "--spp"
+  std::string valueName;     // "N"; empty for a flag
+  std::string defaultValue;  // shown in --help; "" = none
+  std::string help;
+  std::string shortName = {};  // "-o"
+};
+
+class ParsedOptions {
+ public:
+  bool has(const std::string& name) const { return values_.count(name) > 0; }
+  std::string text(const std::string& name) const;  // the value or the declared default
+  uint32_t integer(const std::string& name, uint32_t lo, uint32_t hi) const;
+  std::vector<std::string> positional;
+
+ private:
+  friend ParsedOptions parseOptions(const std::vector<OptionSpec>&, int, char**, int);
+  std::map<std::string, std::string> values_;
+  std::map<std::string, std::string> defaults_;
+};
+
+// Parses argv[first..argc). "--name value" and "--name=value" both work.
+ParsedOptions parseOptions(const std::vector<OptionSpec>& specs, int argc, char** argv, int first);
+std::string formatHelp(const std::vector<OptionSpec>& specs);
+
+}  // namespace manylight

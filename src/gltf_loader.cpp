@@ -1,0 +1,587 @@
+#include "gltf_loader.h"
+
+#include <tiny_gltf.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+
+namespace manylight {
+namespace {
+
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+const std::set<std::string> kSupportedExtensions = {"KHR_lights_punctual", "KHR_materials_emissive_strength",
+                                                    "KHR_materials_specular", "KHR_materials_anisotropy"};
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+uint32_t packRgba8(const uint8_t* c) { return c[0] | (c[1] << 8) | (c[2] << 16) | (uint32_t(c[3]) << 24); }
+
+class GltfLoader {
+ public:
+  GltfLoader(const std::string& path, const SceneLoadOptions& options) : path_(path), options_(options) {}
+
+  Scene load() {
+    if (!fs::is_regular_file(path_)) throw SceneError(path_.string() + ": file not found");
+    scene_.path = path_.string();
+    scene_.name = path_.filename().string();
+    readDocument();
+    checkDocument();
+    loadModel();
+    convertMaterials();
+    convertNodes();
+    finish();
+    return std::move(scene_);
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& pointer, const std::string& message) const {
+    throw SceneError(path_.string() + ": " + pointer + ": " + message);
+  }
+
+  bool isBinary() const {
+    std::string ext = path_.extension().string();
+    for (char& c : ext) c = char(tolower(c));
+    return ext == ".glb";
+  }
+
+  // The JSON document, from the text file or the first chunk of a .glb.
+  void readDocument() {
+    std::string bytes = readFile(path_);
+    std::string text = bytes;
+    if (isBinary()) {
+      uint32_t header[5] = {};
+      if (bytes.size() < sizeof(header)) fail("", "truncated .glb header");
+      memcpy(header, bytes.data(), sizeof(header));
+      if (header[0] != 0x46546C67u) fail("", "not a .glb file (bad magic)");
+      if (header[1] != 2) fail("", "unsupported .glb version " + std::to_string(header[1]));
+      if (header[4] != 0x4E4F534Au || sizeof(header) + header[3] > bytes.size()) fail("", "bad .glb JSON chunk");
+      text = bytes.substr(sizeof(header), header[3]);
+    }
+    try {
+      doc_ = json::parse(text);
+    } catch (const json::parse_error& e) {
+      fail("", std::string("not valid JSON: ") + e.what());
+    }
+    if (!doc_.is_object()) fail("", "the document is not a JSON object");
+  }
+
+  const json& array(const char* name) const {
+    static const json empty = json::array();
+    auto it = doc_.find(name);
+    return it != doc_.end() && it->is_array() ? *it : empty;
+  }
+
+  // What tinygltf reports without saying where: required extensions, files behind URIs, the node graph.
+  void checkDocument() {
+    const json& asset = doc_.value("asset", json::object());
+    std::string version = asset.is_object() ? asset.value("version", "") : "";
+    if (version.rfind("2.", 0) != 0) fail("/asset/version", "glTF version '" + version + "' is not 2.x");
+    const json& required = array("extensionsRequired");
+    for (size_t i = 0; i < required.size(); ++i) {
+      std::string name = required[i].is_string() ? required[i].get<std::string>() : "";
+      if (!kSupportedExtensions.count(name))
+        fail("/extensionsRequired/" + std::to_string(i), "required extension '" + name + "' is not supported");
+    }
+    checkUris("buffers");
+    checkUris("images");
+    checkNodeGraph();
+  }
+
+  void checkUris(const char* kind) {
+    const json& items = array(kind);
+    for (size_t i = 0; i < items.size(); ++i) {
+      if (!items[i].is_object() || !items[i].contains("uri") || !items[i]["uri"].is_string()) continue;
+      std::string uri = items[i]["uri"];
+      if (uri.rfind("data:", 0) == 0) continue;
+      fs::path file = path_.parent_path() / uri;
+      if (!fs::is_regular_file(file))
+        fail(std::string("/") + kind + "/" + std::to_string(i) + "/uri", "file not found: " + file.string());
+    }
+  }
+
+  void checkNodeGraph() {
+    const json& nodes = array("nodes");
+    std::vector<int> state(nodes.size(), 0);  // 0 unvisited, 1 on the current path, 2 done
+    std::function<void(size_t)> visit = [&](size_t n) {
+      state[n] = 1;
+      const json& children = nodes[n].value("children", json::array());
+      for (size_t c = 0; c < children.size(); ++c) {
+        std::string where = "/nodes/" + std::to_string(n) + "/children/" + std::to_string(c);
+        if (!children[c].is_number_integer() || children[c].get<int64_t>() < 0 ||
+            children[c].get<size_t>() >= nodes.size())
+          fail(where, "node index out of range (" + std::to_string(nodes.size()) + " nodes)");
+        size_t child = children[c];
+        if (state[child] == 1) fail(where, "node " + std::to_string(child) + " is its own ancestor (cycle)");
+        if (state[child] == 0) visit(child);
+      }
+      state[n] = 2;
+    };
+    for (size_t n = 0; n < nodes.size(); ++n)
+      if (state[n] == 0) visit(n);
+  }
+
+  void loadModel() {
+    tinygltf::TinyGLTF reader;
+    std::string err, warn;
+    bool ok = isBinary() ? reader.LoadBinaryFromFile(&model_, &err, &warn, path_.string())
+                         : reader.LoadASCIIFromFile(&model_, &err, &warn, path_.string());
+    if (!warn.empty()) scene_.warnings.push_back(warn);
+    if (!ok) fail("", "glTF parse failed: " + (err.empty() ? std::string("unknown error") : err));
+  }
+
+  // ---- accessors -------------------------------------------------------------------------------
+
+  struct AccessorView {
+    const uint8_t* data = nullptr;  // null: no bufferView, all zeros (glTF 3.6.2.1)
+    size_t count = 0, stride = 0;
+    int components = 0, componentType = 0;
+    bool normalized = false;
+  };
+
+  AccessorView viewAccessor(int index, const std::string& usedAt) {
+    if (index < 0 || size_t(index) >= model_.accessors.size())
+      fail(usedAt, "accessor " + std::to_string(index) + " out of range (" + std::to_string(model_.accessors.size()) +
+                       " accessors)");
+    const tinygltf::Accessor& acc = model_.accessors[index];
+    std::string at = "/accessors/" + std::to_string(index);
+    if (acc.sparse.isSparse) fail(at + "/sparse", "sparse accessors are not supported");
+    AccessorView view;
+    view.count = acc.count;
+    view.components = tinygltf::GetNumComponentsInType(acc.type);
+    view.componentType = acc.componentType;
+    view.normalized = acc.normalized;
+    int componentBytes = tinygltf::GetComponentSizeInBytes(acc.componentType);
+    if (view.components <= 0 || componentBytes <= 0) fail(at, "bad type or componentType");
+    size_t elementBytes = size_t(view.components) * componentBytes;
+    if (acc.bufferView < 0) return view;
+    if (size_t(acc.bufferView) >= model_.bufferViews.size())
+      fail(at + "/bufferView", "bufferView " + std::to_string(acc.bufferView) + " out of range");
+    const tinygltf::BufferView& bv = model_.bufferViews[acc.bufferView];
+    std::string bvAt = "/bufferViews/" + std::to_string(acc.bufferView);
+    if (bv.buffer < 0 || size_t(bv.buffer) >= model_.buffers.size()) fail(bvAt + "/buffer", "buffer out of range");
+    const tinygltf::Buffer& buffer = model_.buffers[bv.buffer];
+    if (bv.byteOffset + bv.byteLength > buffer.data.size())
+      fail(bvAt, "byteOffset + byteLength = " + std::to_string(bv.byteOffset + bv.byteLength) + " exceeds buffer " +
+                     std::to_string(bv.buffer) + " of " + std::to_string(buffer.data.size()) + " bytes");
+    view.stride = bv.byteStride ? bv.byteStride : elementBytes;
+    if (view.stride < elementBytes)
+      fail(bvAt + "/byteStride", "byteStride " + std::to_string(view.stride) + " is smaller than the element (" +
+                                     std::to_string(elementBytes) + " bytes)");
+    if (acc.count > 0 && acc.byteOffset + view.stride * (acc.count - 1) + elementBytes > bv.byteLength)
+      fail(at, "count " + std::to_string(acc.count) + " with stride " + std::to_string(view.stride) + " overruns " +
+                   bvAt + " (" + std::to_string(bv.byteLength) + " bytes)");
+    view.data = buffer.data.data() + bv.byteOffset + acc.byteOffset;
+    return view;
+  }
+
+  static float readComponent(const uint8_t* p, int type, bool normalized) {
+    switch (type) {
+      case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; memcpy(&f, p, 4); return f; }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? *p / 255.0f : *p;
+      case TINYGLTF_COMPONENT_TYPE_BYTE: { float v = float(int8_t(*p)); return normalized ? std::max(v / 127.0f, -1.0f) : v; }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t v; memcpy(&v, p, 2); return normalized ? v / 65535.0f : v; }
+      case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t v; memcpy(&v, p, 2); return normalized ? std::max(v / 32767.0f, -1.0f) : v; }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: { uint32_t v; memcpy(&v, p, 4); return float(v); }
+    }
+    return 0;
+  }
+
+  // Reads an attribute as vec4s (missing components 0), checking the count and that values are finite.
+  std::vector<glm::vec4> readAttribute(int index, const std::string& usedAt, size_t expectedCount, int minComponents) {
+    AccessorView v = viewAccessor(index, usedAt);
+    if (expectedCount != SIZE_MAX && v.count != expectedCount)
+      fail(usedAt, "accessor " + std::to_string(index) + " has " + std::to_string(v.count) + " elements, POSITION has " +
+                       std::to_string(expectedCount));
+    if (v.components < minComponents) fail(usedAt, "accessor " + std::to_string(index) + " has too few components");
+    int componentBytes = tinygltf::GetComponentSizeInBytes(v.componentType);
+    std::vector<glm::vec4> out(v.count, glm::vec4(0));
+    for (size_t i = 0; v.data && i < v.count; ++i)
+      for (int c = 0; c < std::min(v.components, 4); ++c) {
+        float x = readComponent(v.data + i * v.stride + c * componentBytes, v.componentType, v.normalized);
+        if (!std::isfinite(x)) fail("/accessors/" + std::to_string(index), "non-finite value at element " + std::to_string(i));
+        out[i][c] = x;
+      }
+    return out;
+  }
+
+  static uint32_t readIndex(const uint8_t* p, int type) {
+    uint32_t v = 0;
+    memcpy(&v, p, type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT ? 4 : type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2 : 1);
+    return v;  // little-endian, as glTF buffers are
+  }
+
+  std::vector<uint32_t> readIndices(int index, const std::string& usedAt, size_t vertexCount) {
+    AccessorView v = viewAccessor(index, usedAt);
+    if (v.components != 1 || (v.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+                              v.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+                              v.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
+      fail(usedAt, "indices must be scalar unsigned integers");
+    std::vector<uint32_t> out(v.count, 0);
+    for (size_t i = 0; v.data && i < v.count; ++i) {
+      out[i] = readIndex(v.data + i * v.stride, v.componentType);
+      if (out[i] >= vertexCount)
+        fail(usedAt, "index " + std::to_string(out[i]) + " at position " + std::to_string(i) + " is out of range (" +
+                         std::to_string(vertexCount) + " vertices)");
+    }
+    return out;
+  }
+
+  // ---- materials -------------------------------------------------------------------------------
+
+  float factor(const json& object, const char* key, float fallback, float lo, float hi, const std::string& at) {
+    if (!object.is_object() || !object.contains(key)) return fallback;
+    const json& v = object[key];
+    if (!v.is_number()) fail(at + "/" + key, "must be a number");
+    double x = v.get<double>();
+    if (!std::isfinite(x)) fail(at + "/" + key, "non-finite value");
+    if (x < lo || x > hi)
+      fail(at + "/" + key, std::to_string(x) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return float(x);
+  }
+
+  template <int N>
+  glm::vec<N, float> factors(const json& object, const char* key, glm::vec<N, float> fallback, float lo, float hi,
+                             const std::string& at) {
+    if (!object.is_object() || !object.contains(key)) return fallback;
+    const json& v = object[key];
+    if (!v.is_array() || v.size() != N) fail(at + "/" + key, "must be an array of " + std::to_string(N) + " numbers");
+    glm::vec<N, float> out;
+    for (int i = 0; i < N; ++i) {
+      std::string elementAt = at + "/" + key + "/" + std::to_string(i);
+      if (!v[i].is_number()) fail(elementAt, "must be a number");
+      double x = v[i].get<double>();
+      if (!std::isfinite(x)) fail(elementAt, "non-finite value");
+      if (x < lo || x > hi) fail(elementAt, std::to_string(x) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      out[i] = float(x);
+    }
+    return out;
+  }
+
+  // Our texture index for a glTF textureInfo object, converting its image to RGBA8 once.
+  uint32_t texture(const json& owner, const char* key, const std::string& at) {
+    if (!owner.is_object() || !owner.contains(key)) return gpu::NO_TEXTURE;
+    const json& info = owner[key];
+    std::string infoAt = at + "/" + key;
+    if (!info.is_object() || !info.contains("index") || !info["index"].is_number_integer())
+      fail(infoAt + "/index", "missing texture index");
+    if (info.value("texCoord", 0) != 0) scene_.warnings.push_back(infoAt + ": only TEXCOORD_0 is supported; using it");
+    int64_t t = info["index"];
+    if (t < 0 || size_t(t) >= model_.textures.size()) fail(infoAt + "/index", "texture " + std::to_string(t) + " out of range");
+    int source = model_.textures[t].source;
+    if (source < 0 || size_t(source) >= model_.images.size())
+      fail("/textures/" + std::to_string(t) + "/source", "image out of range");
+    if (auto it = imageTextures_.find(source); it != imageTextures_.end()) return it->second;
+    const tinygltf::Image& image = model_.images[source];
+    if (image.width <= 0 || image.height <= 0 || image.image.empty())
+      fail("/images/" + std::to_string(source), "image could not be decoded");
+    SceneTexture tex;
+    tex.width = uint32_t(image.width);
+    tex.height = uint32_t(image.height);
+    int bytesPerComponent = image.bits == 16 ? 2 : 1;
+    for (size_t p = 0; p < size_t(image.width) * image.height; ++p) {
+      uint8_t rgba[4] = {0, 0, 0, 255};
+      for (int c = 0; c < image.component; ++c)  // 16-bit: keep the high byte (little-endian)
+        rgba[c] = image.image[(p * image.component + c) * bytesPerComponent + bytesPerComponent - 1];
+      if (image.component <= 2) rgba[1] = rgba[2] = rgba[0];  // grey (+ alpha)
+      if (image.component == 2) rgba[3] = image.image[(p * 2 + 1) * bytesPerComponent + bytesPerComponent - 1];
+      tex.texels.push_back(packRgba8(rgba));
+    }
+    scene_.textures.push_back(std::move(tex));
+    return imageTextures_[source] = uint32_t(scene_.textures.size() - 1);
+  }
+
+  void convertMaterials() {
+    const json& materials = array("materials");
+    for (size_t i = 0; i < materials.size(); ++i) {
+      const json& m = materials[i];
+      std::string at = "/materials/" + std::to_string(i);
+      gpu::Material out = defaultMaterial();
+      const json& pbr = m.value("pbrMetallicRoughness", json::object());
+      std::string pbrAt = at + "/pbrMetallicRoughness";
+      out.baseColorFactor = factors<4>(pbr, "baseColorFactor", glm::vec4(1), 0, 1, pbrAt);
+      out.metallic = factor(pbr, "metallicFactor", 1, 0, 1, pbrAt);
+      out.roughness = factor(pbr, "roughnessFactor", 1, 0, 1, pbrAt);
+      out.baseColorTexture = texture(pbr, "baseColorTexture", pbrAt);
+      out.metallicRoughnessTexture = texture(pbr, "metallicRoughnessTexture", pbrAt);
+      out.emission = factors<3>(m, "emissiveFactor", glm::vec3(0), 0, 1, at);
+      out.emissiveTexture = texture(m, "emissiveTexture", at);
+      if (m.value("doubleSided", false)) out.flags |= gpu::MATERIAL_DOUBLE_SIDED;
+      if (m.contains("normalTexture")) scene_.warnings.push_back(at + "/normalTexture: normal maps are not supported; ignored");
+
+      const json& ext = m.value("extensions", json::object());
+      std::string extAt = at + "/extensions/";
+      if (ext.contains("KHR_materials_emissive_strength"))
+        out.emission *= factor(ext["KHR_materials_emissive_strength"], "emissiveStrength", 1, 0, INFINITY,
+                               extAt + "KHR_materials_emissive_strength");
+      if (ext.contains("KHR_materials_specular")) {
+        const json& s = ext["KHR_materials_specular"];
+        std::string sAt = extAt + "KHR_materials_specular";
+        out.specularFactor = factor(s, "specularFactor", 1, 0, 1, sAt);
+        out.specularColor = factors<3>(s, "specularColorFactor", glm::vec3(1), 0, INFINITY, sAt);
+        out.specularTexture = texture(s, "specularTexture", sAt);
+        out.specularColorTexture = texture(s, "specularColorTexture", sAt);
+      }
+      if (ext.contains("KHR_materials_anisotropy")) {
+        const json& a = ext["KHR_materials_anisotropy"];
+        std::string aAt = extAt + "KHR_materials_anisotropy";
+        out.anisotropyStrength = factor(a, "anisotropyStrength", 0, 0, 1, aAt);
+        out.anisotropyRotation = factor(a, "anisotropyRotation", 0, -INFINITY, INFINITY, aAt);
+        out.anisotropyTexture = texture(a, "anisotropyTexture", aAt);
+      }
+      scene_.materials.push_back(out);
+    }
+    defaultMaterialIndex_ = uint32_t(scene_.materials.size());
+    scene_.materials.push_back(defaultMaterial());  // for primitives without a material
+  }
+
+  // ---- nodes -----------------------------------------------------------------------------------
+
+  static glm::mat4 localTransform(const tinygltf::Node& node) {
+    if (node.matrix.size() == 16) return glm::make_mat4(std::vector<float>(node.matrix.begin(), node.matrix.end()).data());
+    glm::mat4 m(1);
+    if (node.translation.size() == 3) m = glm::translate(m, glm::vec3(node.translation[0], node.translation[1], node.translation[2]));
+    if (node.rotation.size() == 4)
+      m *= glm::mat4_cast(glm::quat(float(node.rotation[3]), float(node.rotation[0]), float(node.rotation[1]), float(node.rotation[2])));
+    if (node.scale.size() == 3) m = glm::scale(m, glm::vec3(node.scale[0], node.scale[1], node.scale[2]));
+    return m;
+  }
+
+  void convertNodes() {
+    std::vector<int> roots;
+    if (!model_.scenes.empty()) {
+      int s = model_.defaultScene >= 0 ? model_.defaultScene : 0;
+      if (size_t(s) >= model_.scenes.size()) fail("/scene", "scene " + std::to_string(s) + " out of range");
+      for (size_t i = 0; i < model_.scenes[s].nodes.size(); ++i) {
+        int n = model_.scenes[s].nodes[i];
+        if (n < 0 || size_t(n) >= model_.nodes.size())
+          fail("/scenes/" + std::to_string(s) + "/nodes/" + std::to_string(i), "node out of range");
+        roots.push_back(n);
+      }
+    } else {  // no scene: every node that is nobody's child
+      std::vector<bool> isChild(model_.nodes.size());
+      for (auto& n : model_.nodes)
+        for (int c : n.children) isChild[c] = true;
+      for (size_t n = 0; n < model_.nodes.size(); ++n)
+        if (!isChild[n]) roots.push_back(int(n));
+    }
+    for (int root : roots) visitNode(root, glm::mat4(1));
+    if (options_.camera >= 0 && !scene_.camera.fromFile)
+      throw SceneError(path_.string() + ": camera " + std::to_string(options_.camera) + " is not used by any node of the scene (" +
+                       std::to_string(model_.cameras.size()) + " cameras)");
+  }
+
+  void visitNode(int index, const glm::mat4& parent) {
+    const tinygltf::Node& node = model_.nodes[index];
+    glm::mat4 world = parent * localTransform(node);
+    std::string at = "/nodes/" + std::to_string(index);
+    if (node.mesh >= 0) {
+      if (size_t(node.mesh) >= model_.meshes.size()) fail(at + "/mesh", "mesh out of range");
+      const tinygltf::Mesh& mesh = model_.meshes[node.mesh];
+      for (size_t p = 0; p < mesh.primitives.size(); ++p)
+        addPrimitive(mesh.primitives[p], "/meshes/" + std::to_string(node.mesh) + "/primitives/" + std::to_string(p), world);
+    }
+    if (node.camera >= 0) addCamera(node.camera, at + "/camera", world);
+    if (auto ext = node.extensions.find("KHR_lights_punctual"); ext != node.extensions.end())
+      addLight(ext->second.Get("light"), at + "/extensions/KHR_lights_punctual/light", world);
+    for (int child : node.children) visitNode(child, world);
+  }
+
+  // Triangle corner indices for a primitive's mode; empty for points and lines.
+  std::vector<uint32_t> triangleList(const tinygltf::Primitive& prim, const std::string& at, size_t vertexCount) {
+    std::vector<uint32_t> idx;
+    if (prim.indices >= 0) {
+      idx = readIndices(prim.indices, at + "/indices", vertexCount);
+    } else {
+      idx.resize(vertexCount);
+      for (size_t i = 0; i < vertexCount; ++i) idx[i] = uint32_t(i);
+    }
+    std::vector<uint32_t> tris;
+    switch (prim.mode) {
+      case TINYGLTF_MODE_TRIANGLES:
+        if (idx.size() % 3) fail(at, "triangle list with " + std::to_string(idx.size()) + " indices (not a multiple of 3)");
+        return idx;
+      case TINYGLTF_MODE_TRIANGLE_STRIP:
+        for (size_t i = 2; i < idx.size(); ++i) {
+          bool even = (i % 2) == 0;  // keep the winding of every other triangle
+          tris.insert(tris.end(), {idx[even ? i - 2 : i - 1], idx[even ? i - 1 : i - 2], idx[i]});
+        }
+        return tris;
+      case TINYGLTF_MODE_TRIANGLE_FAN:
+        for (size_t i = 2; i < idx.size(); ++i) tris.insert(tris.end(), {idx[0], idx[i - 1], idx[i]});
+        return tris;
+      default:
+        scene_.warnings.push_back(at + ": points and lines are not rendered; skipped");
+        return {};
+    }
+  }
+
+  int attribute(const tinygltf::Primitive& prim, const char* name) const {
+    auto it = prim.attributes.find(name);
+    return it == prim.attributes.end() ? -1 : it->second;
+  }
+
+  void addPrimitive(const tinygltf::Primitive& prim, const std::string& at, const glm::mat4& world) {
+    int positionAccessor = attribute(prim, "POSITION");
+    if (positionAccessor < 0) fail(at + "/attributes", "no POSITION attribute");
+    auto positions = readAttribute(positionAccessor, at + "/attributes/POSITION", SIZE_MAX, 3);
+    size_t n = positions.size();
+    std::vector<glm::vec4> normals, uvs, tangents;
+    if (int a = attribute(prim, "NORMAL"); a >= 0) normals = readAttribute(a, at + "/attributes/NORMAL", n, 3);
+    if (int a = attribute(prim, "TEXCOORD_0"); a >= 0) uvs = readAttribute(a, at + "/attributes/TEXCOORD_0", n, 2);
+    if (int a = attribute(prim, "TANGENT"); a >= 0) tangents = readAttribute(a, at + "/attributes/TANGENT", n, 4);
+    uint32_t material = defaultMaterialIndex_;
+    if (prim.material >= 0) {
+      if (size_t(prim.material) >= defaultMaterialIndex_) fail(at + "/material", "material " + std::to_string(prim.material) + " out of range");
+      material = uint32_t(prim.material);
+    }
+    std::vector<uint32_t> corners = triangleList(prim, at, n);
+    if (corners.empty()) return;
+
+    glm::mat3 linear(world);
+    glm::mat3 normalMatrix = glm::transpose(glm::inverse(linear));
+    bool mirrored = glm::determinant(linear) < 0;  // a mirroring transform flips the winding
+    uint32_t base = uint32_t(scene_.vertices.size());
+    for (size_t i = 0; i < n; ++i) {
+      gpu::Vertex v{};
+      v.position = glm::vec3(world * glm::vec4(glm::vec3(positions[i]), 1));
+      v.normal = normals.empty() ? glm::vec3(0) : glm::normalize(normalMatrix * glm::vec3(normals[i]));
+      if (!tangents.empty()) v.tangent = glm::vec4(glm::normalize(linear * glm::vec3(tangents[i])), tangents[i].w < 0 ? -1.f : 1.f);
+      v.uv = uvs.empty() ? glm::vec2(0) : glm::vec2(uvs[i]);
+      if (!std::isfinite(v.normal.x)) v.normal = glm::vec3(0);  // a zero NORMAL: fall back to flat
+      scene_.vertices.push_back(v);
+    }
+    size_t firstTriangle = scene_.triangles.size();
+    for (size_t t = 0; t < corners.size(); t += 3) {
+      glm::uvec3 tri(base + corners[t], base + corners[t + 1], base + corners[t + 2]);
+      if (mirrored) std::swap(tri.y, tri.z);
+      glm::vec3 a = scene_.vertices[tri.x].position, b = scene_.vertices[tri.y].position, c = scene_.vertices[tri.z].position;
+      if (glm::length(glm::cross(b - a, c - a)) == 0) {
+        degenerateTriangles_++;
+        continue;
+      }
+      scene_.triangles.push_back(tri);
+      scene_.triangleMaterials.push_back(material);
+    }
+    if (tangents.empty() && !uvs.empty()) addUvTangents(firstTriangle);
+  }
+
+  // Per-vertex tangents from UV derivatives for primitives without TANGENT (anisotropy needs a
+  // direction); an approximation of MikkTSpace that agrees with it for well-behaved UVs.
+  void addUvTangents(size_t firstTriangle) {
+    for (size_t t = firstTriangle; t < scene_.triangles.size(); ++t) {
+      glm::uvec3 tri = scene_.triangles[t];
+      gpu::Vertex &a = scene_.vertices[tri.x], &b = scene_.vertices[tri.y], &c = scene_.vertices[tri.z];
+      glm::vec3 e1 = b.position - a.position, e2 = c.position - a.position;
+      glm::vec2 d1 = b.uv - a.uv, d2 = c.uv - a.uv;
+      float det = d1.x * d2.y - d2.x * d1.y;
+      if (std::abs(det) < 1e-12f) continue;
+      glm::vec3 tangent = (e1 * d2.y - e2 * d1.y) / det;
+      for (gpu::Vertex* v : {&a, &b, &c}) v->tangent += glm::vec4(tangent, 0);
+    }
+    for (size_t t = firstTriangle; t < scene_.triangles.size(); ++t)
+      for (uint32_t i : {scene_.triangles[t].x, scene_.triangles[t].y, scene_.triangles[t].z}) {
+        glm::vec3 tangent(scene_.vertices[i].tangent);
+        if (glm::length(tangent) > 0) scene_.vertices[i].tangent = glm::vec4(glm::normalize(tangent), 1);
+      }
+  }
+
+  void addCamera(int index, const std::string& at, const glm::mat4& world) {
+    if (size_t(index) >= model_.cameras.size()) fail(at, "camera " + std::to_string(index) + " out of range");
+    if (scene_.camera.fromFile || (options_.camera >= 0 && options_.camera != index)) return;
+    const tinygltf::Camera& cam = model_.cameras[index];
+    if (cam.type != "perspective") {
+      std::string message = "/cameras/" + std::to_string(index) + ": only perspective cameras are supported";
+      if (options_.camera == index) throw SceneError(path_.string() + ": " + message);
+      scene_.warnings.push_back(message + "; skipped");
+      return;
+    }
+    float yfov = float(cam.perspective.yfov);
+    if (!(yfov > 0 && yfov < 3.14159f)) fail("/cameras/" + std::to_string(index) + "/perspective/yfov", "must be in (0, pi)");
+    scene_.camera.position = glm::vec3(world * glm::vec4(0, 0, 0, 1));
+    scene_.camera.forward = glm::normalize(glm::vec3(world * glm::vec4(0, 0, -1, 0)));
+    scene_.camera.up = glm::normalize(glm::vec3(world * glm::vec4(0, 1, 0, 0)));
+    scene_.camera.yfov = yfov;
+    scene_.camera.fromFile = true;
+  }
+
+  void addLight(const tinygltf::Value& lightIndex, const std::string& at, const glm::mat4& world) {
+    if (!lightIndex.IsInt() || lightIndex.Get<int>() < 0 || size_t(lightIndex.Get<int>()) >= model_.lights.size())
+      fail(at, "light index missing or out of range (" + std::to_string(model_.lights.size()) + " lights)");
+    int index = lightIndex.Get<int>();
+    const tinygltf::Light& light = model_.lights[index];
+    std::string lightAt = "/extensions/KHR_lights_punctual/lights/" + std::to_string(index);
+    PunctualLight out;
+    glm::vec3 color(1);
+    if (light.color.size() == 3) color = glm::vec3(light.color[0], light.color[1], light.color[2]);
+    if (!std::isfinite(light.intensity) || light.intensity < 0) fail(lightAt + "/intensity", "must be finite and >= 0");
+    if (!std::isfinite(color.x + color.y + color.z) || glm::any(glm::lessThan(color, glm::vec3(0))))
+      fail(lightAt + "/color", "must be finite and >= 0");
+    out.intensity = color * float(light.intensity);
+    out.position = glm::vec3(world * glm::vec4(0, 0, 0, 1));
+    out.direction = glm::normalize(glm::vec3(world * glm::vec4(0, 0, -1, 0)));
+    if (light.type == "point") {
+      out.type = gpu::LIGHT_POINT;
+    } else if (light.type == "spot") {
+      out.type = gpu::LIGHT_SPOT;
+      double inner = light.spot.innerConeAngle, outer = light.spot.outerConeAngle;
+      if (!(inner >= 0 && inner < outer && outer <= M_PI / 2))
+        fail(lightAt + "/spot", "cone angles must satisfy 0 <= inner < outer <= pi/2");
+      out.cosInner = float(std::cos(inner));
+      out.cosOuter = float(std::cos(outer));
+    } else if (light.type == "directional") {
+      out.type = gpu::LIGHT_DIRECTIONAL;
+    } else {
+      fail(lightAt + "/type", "unknown light type '" + light.type + "'");
+    }
+    if (light.range > 0) scene_.warnings.push_back(lightAt + "/range: ignored (lights fall off physically, 1/r^2)");
+    scene_.punctualLights.push_back(out);
+  }
+
+  void finish() {
+    if (degenerateTriangles_)
+      scene_.warnings.push_back(std::to_string(degenerateTriangles_) + " zero-area triangles skipped");
+    if (scene_.triangles.empty()) throw SceneError(path_.string() + ": the scene has no triangles to render");
+    scene_.boundsMin = glm::vec3(INFINITY);
+    scene_.boundsMax = glm::vec3(-INFINITY);
+    for (const auto& v : scene_.vertices) {
+      scene_.boundsMin = glm::min(scene_.boundsMin, v.position);
+      scene_.boundsMax = glm::max(scene_.boundsMax, v.position);
+    }
+    if (!scene_.camera.fromFile) {  // frame the bounds from +z
+      glm::vec3 center = (scene_.boundsMin + scene_.boundsMax) * 0.5f;
+      float radius = glm::length(scene_.boundsMax - scene_.boundsMin) * 0.5f;
+      scene_.camera.position = center + glm::vec3(0, 0, radius / std::tan(scene_.camera.yfov * 0.5f) + radius);
+      scene_.camera.forward = glm::vec3(0, 0, -1);
+      scene_.warnings.push_back("no camera in the scene; framing it from +z");
+    }
+  }
+
+  fs::path path_;
+  SceneLoadOptions options_;
+  json doc_;
+  tinygltf::Model model_;
+  Scene scene_;
+  std::map<int, uint32_t> imageTextures_;
+  uint32_t defaultMaterialIndex_ = 0;
+  size_t degenerateTriangles_ = 0;
+};
+
+}  // namespace
+
+Scene loadGltf(const std::string& path, const SceneLoadOptions& options) { return GltfLoader(path, options).load(); }
+
+}  // namespace manylight

@@ -1,0 +1,37 @@
+// The scene on the device: BVH, triangles, vertices, materials, textures and lights in storage buffers,
+// and a SceneData block holding their addresses (the one pointer every pass receives).
+#pragma once
+#include "buffers.h"
+#include "bvh.h"
+#include "scene.h"
+
+namespace manylight {
+
+struct SceneSummary {
+  size_t triangles = 0;
+  size_t vertices = 0;
+  size_t materials = 0;
+  size_t textures = 0;
+  size_t emissiveTriangles = 0;
+  size_t punctualLights = 0;
+  size_t bvhNodes = 0;
+  uint32_t bvhDepth = 0;
+  double bvhBuildMs = 0;
+};
+
+struct GpuScene {
+  Buffer nodes, triangles, shading, vertices, materials, textures, texels, lights, sceneData;
+  gpu::SceneData data{};
+  SceneSummary summary;
+  SceneCamera camera;                           // the scene's camera; the aspect comes with each render
+  Bvh bvh;                                      // kept for host-side queries (tests)
+  std::vector<gpu::TriangleGeometry> ordered;   // triangles in BVH order
+};
+
+GpuScene uploadScene(VulkanContext& ctx, const Scene& scene);
+void setCamera(VulkanContext& ctx, GpuScene& gpuScene, const gpu::Camera& camera);
+// The scene's own camera with the aspect of a width x height image.
+void setImageSize(VulkanContext& ctx, GpuScene& gpuScene, uint32_t width, uint32_t height);
+void destroyGpuScene(VulkanContext& ctx, GpuScene& gpuScene);
+
+}  // namespace manylight

@@ -1,0 +1,81 @@
+#include "image.h"
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+#include <ImfStringAttribute.h>
+#include <stb_image_write.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace manylight {
+
+void writeExr(const std::string& path, const Image& image, const std::map<std::string, std::string>& attributes) {
+  try {
+    Imf::Header header(int(image.width), int(image.height));
+    for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
+    for (const auto& [key, value] : attributes) header.insert(key, Imf::StringAttribute(value));
+    Imf::OutputFile file(path.c_str(), header);
+    Imf::FrameBuffer fb;
+    char* base = reinterpret_cast<char*>(const_cast<glm::vec4*>(image.pixels.data()));
+    const size_t xStride = sizeof(glm::vec4), yStride = xStride * image.width;
+    fb.insert("R", Imf::Slice(Imf::FLOAT, base + 0, xStride, yStride));
+    fb.insert("G", Imf::Slice(Imf::FLOAT, base + 4, xStride, yStride));
+    fb.insert("B", Imf::Slice(Imf::FLOAT, base + 8, xStride, yStride));
+    file.setFrameBuffer(fb);
+    file.writePixels(int(image.height));
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": cannot write EXR: " + e.what());
+  }
+}
+
+Image readExr(const std::string& path, std::map<std::string, std::string>* attributes) {
+  try {
+    Imf::InputFile file(path.c_str());
+    Imath::Box2i window = file.header().dataWindow();
+    Image image;
+    image.width = uint32_t(window.max.x - window.min.x + 1);
+    image.height = uint32_t(window.max.y - window.min.y + 1);
+    image.pixels.assign(size_t(image.width) * image.height, glm::vec4(0, 0, 0, 1));
+    Imf::FrameBuffer fb;
+    const size_t xStride = sizeof(glm::vec4), yStride = xStride * image.width;
+    char* base = reinterpret_cast<char*>(image.pixels.data()) -
+                 (ptrdiff_t(window.min.x) * xStride + ptrdiff_t(window.min.y) * yStride);
+    fb.insert("R", Imf::Slice(Imf::FLOAT, base + 0, xStride, yStride));
+    fb.insert("G", Imf::Slice(Imf::FLOAT, base + 4, xStride, yStride));
+    fb.insert("B", Imf::Slice(Imf::FLOAT, base + 8, xStride, yStride));
+    file.setFrameBuffer(fb);
+    file.readPixels(window.min.y, window.max.y);
+    if (attributes)
+      for (auto it = file.header().begin(); it != file.header().end(); ++it)
+        if (auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute())) (*attributes)[it.name()] = s->value();
+    return image;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": cannot read EXR: " + e.what());
+  }
+}
+
+namespace {
+float toneMap(float x) {
+  constexpr float white = 4.0f;
+  x = std::max(x, 0.0f);
+  return std::min(1.0f, x * (1 + x / (white * white)) / (1 + x));
+}
+float srgbEncode(float x) { return x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1 / 2.4f) - 0.055f; }
+}  // namespace
+
+void writePng(const std::string& path, const Image& image) {
+  std::vector<uint8_t> rgb(size_t(image.width) * image.height * 3);
+  for (size_t i = 0; i < image.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      float v = image.pixels[i][c];
+      rgb[i * 3 + c] = uint8_t(std::lround(255 * srgbEncode(toneMap(std::isfinite(v) ? v : 0))));
+    }
+  if (!stbi_write_png(path.c_str(), int(image.width), int(image.height), 3, rgb.data(), int(image.width * 3)))
+    throw std::runtime_error(path + ": cannot write PNG");
+}
+
+}  // namespace manylight

@@ -1,0 +1,25 @@
+// Linear RGBA float images and their files: OpenEXR (float32, with metadata) and an sRGB PNG preview.
+#pragma once
+#include <glm/glm.hpp>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace manylight {
+
+struct Image {
+  uint32_t width = 0;
+  uint32_t height = 0;
+  std::vector<glm::vec4> pixels;  // row-major, top row first, linear radiometric RGB
+};
+
+// Header attributes are written as EXR string attributes (e.g. "manylight.method").
+void writeExr(const std::string& path, const Image& image, const std::map<std::string, std::string>& attributes);
+Image readExr(const std::string& path, std::map<std::string, std::string>* attributes = nullptr);
+
+// Tone map for the preview: extended Reinhard per channel with white point 4 (values >= 4 map to 1),
+// then the sRGB transfer function. The EXR holds the real values.
+void writePng(const std::string& path, const Image& image);
+
+}  // namespace manylight

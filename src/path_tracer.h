@@ -1,0 +1,21 @@
+// --method pt: the reference path tracer (shaders/trace_paths.comp), the ground truth of this project.
+#pragma once
+#include "gpu_scene.h"
+#include "programs.h"
+#include "render_output.h"
+
+namespace manylight {
+
+struct PathTracerSettings {
+  uint32_t samplesPerPixel = 64;
+  uint32_t seed = 1;
+  uint32_t maxDepth = 0;       // path segments from the camera; 0 = unlimited (Russian roulette decides)
+  uint32_t rouletteDepth = 3;  // bounces traced before Russian roulette may end a path
+};
+
+// Passes: "trace_paths" (one submission per bounded chunk of samples), "resolve_image".
+RenderOutput renderPathTraced(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
+                              const PathTracerSettings& settings, uint32_t width, uint32_t height,
+                              const ProgressFn& progress = {});
+
+}  // namespace manylight

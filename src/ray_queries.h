@@ -1,0 +1,32 @@
+// Batch ray queries on the device (shaders/trace_rays.comp): the BVH tests' device side and the
+// `manylight raybench` measurement of rays per second.
+#pragma once
+#include <vector>
+
+#include "gpu_scene.h"
+#include "programs.h"
+
+namespace manylight {
+
+struct RayBatchResult {
+  std::vector<gpu::RayResult> results;
+  double gpuMs = 0;
+};
+
+// mode: gpu::RAY_MODE_CLOSEST and/or gpu::RAY_MODE_ANY. Each ray is traced `repeat` times (benchmark).
+RayBatchResult traceRayBatch(VulkanContext& ctx, PipelineLibrary& pipelines, const GpuScene& scene,
+                             const std::vector<gpu::RayQuery>& rays, uint32_t mode, uint32_t repeat = 1);
+
+struct RayBenchLine {
+  std::string kind;  // "primary (closest hit)", ...
+  size_t rays = 0;
+  double gpuMs = 0;
+  double raysPerSecond = 0;
+};
+
+// Coherent camera rays, incoherent rays between random points inside the scene bounds (closest hit), and
+// the same as shadow rays (any hit).
+std::vector<RayBenchLine> runRayBench(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
+                                      uint32_t width, uint32_t height, uint32_t repeat);
+
+}  // namespace manylight

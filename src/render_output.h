@@ -1,0 +1,25 @@
+// What every method's render returns: the image and the measurements that go into --stats.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "image.h"
+#include "pass_runner.h"
+
+namespace manylight {
+
+struct RenderOutput {
+  Image image;
+  std::vector<PassTiming> passes;
+  uint64_t samplesPerPixel = 0;
+  uint64_t nonFiniteSamples = 0;  // dropped from the image, never written into it
+  uint64_t negativeSamples = 0;
+  uint64_t raysTraced = 0;
+  double wallMs = 0;
+};
+
+// Called between submissions with the finished fraction in [0, 1].
+using ProgressFn = std::function<void(double)>;
+
+}  // namespace manylight

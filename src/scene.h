@@ -1,0 +1,63 @@
+// The scene on the host, after loading and before upload: world-space triangles, materials, textures,
+// punctual lights and the camera. Everything the device sees is derived from this.
+#pragma once
+#include <glm/glm.hpp>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "shared_types.h"
+
+namespace manylight {
+
+// A problem with the scene file: the message names the file and the glTF element (a JSON pointer).
+struct SceneError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct SceneTexture {
+  uint32_t width = 0;
+  uint32_t height = 0;
+  std::vector<uint32_t> texels;  // RGBA8, R in the lowest byte (GLSL unpackUnorm4x8)
+};
+
+struct PunctualLight {
+  uint32_t type = gpu::LIGHT_POINT;
+  glm::vec3 position{0};
+  glm::vec3 direction{0, 0, -1};  // the direction light travels
+  glm::vec3 intensity{0};         // color * intensity: W/sr (point, spot) or W/m^2 (directional), linear RGB
+  float cosInner = 1;
+  float cosOuter = 0;
+};
+
+struct SceneCamera {
+  glm::vec3 position{0};
+  glm::vec3 forward{0, 0, -1};
+  glm::vec3 up{0, 1, 0};
+  float yfov = 0.8f;      // radians
+  bool fromFile = false;  // false: framed automatically from the scene bounds
+};
+
+struct Scene {
+  std::string name;  // file name
+  std::string path;
+  std::vector<gpu::Vertex> vertices;
+  std::vector<glm::uvec3> triangles;       // counter-clockwise = front face
+  std::vector<uint32_t> triangleMaterials;
+  std::vector<gpu::Material> materials;
+  std::vector<SceneTexture> textures;
+  std::vector<PunctualLight> punctualLights;
+  SceneCamera camera;
+  glm::vec3 boundsMin{0};
+  glm::vec3 boundsMax{0};
+  std::vector<std::string> warnings;
+};
+
+// The pinhole camera for an image of width x height (aspect from the output size, as glTF asks).
+gpu::Camera makeCamera(const SceneCamera& camera, uint32_t width, uint32_t height);
+
+// A material with the glTF defaults (white, metallic 1, roughness 1, specular 1), as the spec fixes them.
+gpu::Material defaultMaterial();
+
+}  // namespace manylight

@@ -1,0 +1,69 @@
+#include "scene_lights.h"
+
+#include <cmath>
+
+namespace manylight {
+namespace {
+
+float luminance(glm::vec3 c) { return glm::dot(c, glm::vec3(0.2126f, 0.7152f, 0.0722f)); }
+
+// Emitted power (luminance-weighted) of each light, the basis of its selection probability.
+// Area: pi * L * A per emitting side (Lambertian emitter). Point: 4 pi I. Spot: 2 pi I (1 - cos(mid-cone)),
+// the power inside the cone halfway between inner and outer. Directional: E * pi R^2 with R the radius of
+// the scene's bounding sphere, the cross-section it lights.
+float estimatedPower(const gpu::Light& light, glm::vec3 emission, bool doubleSided, float sceneRadius) {
+  switch (light.type) {
+    case gpu::LIGHT_TRIANGLE: return float(M_PI) * luminance(emission) * light.area * (doubleSided ? 2.f : 1.f);
+    case gpu::LIGHT_POINT: return 4 * float(M_PI) * luminance(light.intensity);
+    case gpu::LIGHT_SPOT: return 2 * float(M_PI) * luminance(light.intensity) * (1 - 0.5f * (light.cosInner + light.cosOuter));
+    default: return float(M_PI) * sceneRadius * sceneRadius * luminance(light.intensity);
+  }
+}
+
+}  // namespace
+
+std::vector<gpu::Light> buildLightList(const Scene& scene, std::span<const gpu::TriangleGeometry> orderedTriangles,
+                                       std::span<gpu::TriangleShading> shading) {
+  std::vector<gpu::Light> lights;
+  std::vector<float> power;
+  float sceneRadius = 0.5f * glm::length(scene.boundsMax - scene.boundsMin);
+  for (uint32_t t = 0; t < shading.size(); ++t) {
+    shading[t].lightIndex = gpu::NO_LIGHT;
+    const gpu::Material& m = scene.materials[shading[t].materialIndex];
+    if (glm::all(glm::equal(m.emission, glm::vec3(0)))) continue;
+    gpu::Light light{};
+    light.type = gpu::LIGHT_TRIANGLE;
+    light.triangle = t;
+    light.area = 0.5f * glm::length(glm::cross(orderedTriangles[t].edge1, orderedTriangles[t].edge2));
+    float p = estimatedPower(light, m.emission, m.flags & gpu::MATERIAL_DOUBLE_SIDED, sceneRadius);
+    if (!(p > 0)) continue;
+    shading[t].lightIndex = uint32_t(lights.size());
+    lights.push_back(light);
+    power.push_back(p);
+  }
+  for (const PunctualLight& pl : scene.punctualLights) {
+    gpu::Light light{};
+    light.type = pl.type;
+    light.position = pl.position;
+    light.direction = pl.direction;
+    light.intensity = pl.intensity;
+    light.cosInner = pl.cosInner;
+    light.cosOuter = pl.cosOuter;
+    float p = estimatedPower(light, glm::vec3(0), false, sceneRadius);
+    if (!(p > 0)) continue;
+    lights.push_back(light);
+    power.push_back(p);
+  }
+  double total = 0;
+  for (float p : power) total += p;
+  double running = 0;
+  for (size_t i = 0; i < lights.size(); ++i) {
+    lights[i].probability = float(power[i] / total);
+    running += power[i];
+    lights[i].cdf = float(running / total);
+  }
+  if (!lights.empty()) lights.back().cdf = 1.0f;  // selectLight's search must always land on a light
+  return lights;
+}
+
+}  // namespace manylight

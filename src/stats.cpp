@@ -1,0 +1,66 @@
+#include "stats.h"
+
+#include <fstream>
+
+namespace manylight {
+
+namespace {
+std::string versionString(uint32_t v) {
+  return std::to_string(VK_API_VERSION_MAJOR(v)) + "." + std::to_string(VK_API_VERSION_MINOR(v)) + "." +
+         std::to_string(VK_API_VERSION_PATCH(v));
+}
+}  // namespace
+
+nlohmann::json deviceJson(const DeviceInfo& d) {
+  return {{"index", d.index},           {"name", d.name},
+          {"type", d.type},             {"vendor_id", d.vendorId},
+          {"device_id", d.deviceId},    {"api_version", versionString(d.apiVersion)},
+          {"driver_version", d.driverVersion}, {"driver_id", d.driverId},
+          {"driver_name", d.driverName}, {"driver_info", d.driverInfo},
+          {"device_uuid", d.deviceUuid}, {"driver_uuid", d.driverUuid}};
+}
+
+nlohmann::json sceneJson(const std::string& name, const SceneSummary& s) {
+  return {{"name", name},
+          {"triangles", s.triangles},
+          {"vertices", s.vertices},
+          {"materials", s.materials},
+          {"textures", s.textures},
+          {"lights", {{"emissive_triangles", s.emissiveTriangles}, {"punctual", s.punctualLights}}},
+          {"bvh", {{"nodes", s.bvhNodes}, {"depth", s.bvhDepth}, {"build_ms", s.bvhBuildMs}}}};
+}
+
+nlohmann::json renderStatsJson(const VulkanContext& ctx, const nlohmann::json& scene, const nlohmann::json& settings,
+                               const RenderOutput& out, const PipelineLibrary& pipelines) {
+  nlohmann::json passes = nlohmann::json::array();
+  double gpuTotal = 0;
+  for (const PassTiming& p : out.passes) {
+    passes.push_back({{"name", p.name}, {"gpu_ms", p.gpuMs}, {"submissions", p.submissions}});
+    gpuTotal += p.gpuMs;
+  }
+  nlohmann::json compiles = nlohmann::json::array();
+  for (const auto& r : pipelines.compileRecords()) compiles.push_back({{"pipeline", r.name}, {"ms", r.compileMs}});
+  return {{"device", deviceJson(ctx.info)},
+          {"scene", scene},
+          {"settings", settings},
+          {"image", {{"width", out.image.width}, {"height", out.image.height}}},
+          {"passes", passes},
+          {"gpu_ms_total", gpuTotal},
+          {"wall_ms", out.wallMs},
+          {"samples_per_pixel", out.samplesPerPixel},
+          {"samples", out.samplesPerPixel * out.image.width * out.image.height},
+          {"rays_traced", out.raysTraced},
+          {"rays_per_second", gpuTotal > 0 ? out.raysTraced / (gpuTotal * 1e-3) : 0.0},  // over all passes' GPU time
+          {"non_finite_samples", out.nonFiniteSamples},
+          {"negative_samples", out.negativeSamples},
+          {"peak_device_memory_bytes", ctx.memory.peak},
+          {"pipeline_compiles", compiles}};
+}
+
+void writeJsonFile(const std::string& path, const nlohmann::json& value) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot write");
+  out << value.dump(2) << "\n";
+}
+
+}  // namespace manylight

@@ -1,0 +1,26 @@
+// Vulkan error tier: every call is checked; a failure throws VulkanError naming the call, file:line and
+// the VkResult, which the CLI turns into a message and a non-zero exit (never a crash).
+#pragma once
+#include <vulkan/vulkan.h>
+
+#include <stdexcept>
+#include <string>
+
+namespace manylight {
+
+struct VulkanError : std::runtime_error {
+  VkResult result;
+  VulkanError(const std::string& what, VkResult r) : std::runtime_error(what), result(r) {}
+};
+
+const char* vkResultName(VkResult result);
+[[noreturn]] void throwVulkanError(VkResult result, const char* expression, const char* file, int line);
+
+#define VK_CHECK(expression)                                                               \
+  do {                                                                                     \
+    VkResult vkCheckResult_ = (expression);                                                \
+    if (vkCheckResult_ != VK_SUCCESS)                                                      \
+      ::manylight::throwVulkanError(vkCheckResult_, #expression, __FILE__, __LINE__);      \
+  } while (0)
+
+}  // namespace manylight

@@ -1,0 +1,83 @@
+// Instance, device selection, the compute queue, validation messages and the on-disk pipeline cache.
+#pragma once
+#include <vulkan/vulkan.h>
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace manylight {
+
+// Everything a benchmark needs to name the device it ran on, and why a device was passed over.
+struct DeviceInfo {
+  uint32_t index = 0;
+  std::string name;
+  std::string type;  // "discrete", "integrated", "virtual", "cpu", "other"
+  uint32_t vendorId = 0;
+  uint32_t deviceId = 0;
+  uint32_t apiVersion = 0;
+  uint32_t driverVersion = 0;
+  uint32_t driverId = 0;
+  std::string driverName;
+  std::string driverInfo;
+  std::string deviceUuid;
+  std::string driverUuid;
+  bool usable = false;
+  std::string unusableReason;  // empty when usable
+};
+
+struct ContextOptions {
+  bool validation = false;
+  std::string device;             // "" = best (discrete, integrated, then CPU), an index, or a name substring
+  std::string pipelineCacheDir;   // "" = $MANYLIGHT_CACHE_DIR, else $XDG_CACHE_HOME/manylight, else ~/.cache/manylight
+};
+
+struct DeviceMemoryCounter {
+  uint64_t current = 0;
+  uint64_t peak = 0;
+  void allocated(uint64_t bytes);
+  void freed(uint64_t bytes);
+};
+
+struct VulkanContext {
+  VkInstance instance = VK_NULL_HANDLE;
+  VkDebugUtilsMessengerEXT messenger = VK_NULL_HANDLE;
+  VkPhysicalDevice physicalDevice = VK_NULL_HANDLE;
+  VkDevice device = VK_NULL_HANDLE;
+  VkQueue queue = VK_NULL_HANDLE;
+  uint32_t queueFamily = 0;
+  VkCommandPool commandPool = VK_NULL_HANDLE;
+  VkPipelineCache pipelineCache = VK_NULL_HANDLE;
+  std::string pipelineCachePath;
+  DeviceInfo info;
+  VkPhysicalDeviceLimits limits{};
+  VkPhysicalDeviceMemoryProperties memoryProperties{};
+  bool validation = false;
+  bool debugLabels = false;
+  PFN_vkCmdBeginDebugUtilsLabelEXT cmdBeginLabel = nullptr;
+  PFN_vkCmdEndDebugUtilsLabelEXT cmdEndLabel = nullptr;
+  DeviceMemoryCounter memory;
+
+  std::atomic<uint32_t> validationErrors{0};
+  std::mutex messagesMutex;
+  std::vector<std::string> validationMessages;  // errors and warnings, for tests to print
+
+  ~VulkanContext();
+};
+
+// Throws std::runtime_error naming every device and why it was not taken when none fits.
+std::unique_ptr<VulkanContext> createContext(const ContextOptions& options);
+
+// All physical devices with their identity and whether this renderer can use them.
+std::vector<DeviceInfo> listDevices(bool validation);
+
+// Runs `record` in a one-off command buffer and waits for it (uploads, readbacks, clears).
+void submitAndWait(VulkanContext& ctx, const std::function<void(VkCommandBuffer)>& record);
+
+// Saves the pipeline cache now (also done on destruction).
+void savePipelineCache(VulkanContext& ctx);
+
+}  // namespace manylight
