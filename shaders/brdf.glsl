@@ -2,9 +2,15 @@
 // KHR_materials_specular and KHR_materials_anisotropy. Everything here works in the shading frame:
 // z = shading normal, x = anisotropy direction (the tangent when there is no anisotropy).
 //   f = mix(dielectric, metal, metallic)
-//   dielectric = (1 - F_d) * baseColor / pi + F_d * D * V,  F_d = Schlick(f0 = min(0.04 * specularColor, 1) * specular, f90 = specular)
+//   dielectric = (1 - F_d(n.v)) (1 - F_d(n.l)) * baseColor / pi + F_d(v.h) * D * V
+//   F_d = Schlick(f0 = min(0.04 * specularColor, 1) * specular, f90 = specular)
 //   metal = Schlick(f0 = baseColor, f90 = 1) * D * V
 // D: anisotropic GGX; V: height-correlated Smith, including the 1 / (4 |n.l| |n.v|).
+// One deliberate departure from appendix B: the spec weights the diffuse base by 1 - F_d(v.h) of the
+// diffuse direction's half vector, which gains energy at grazing angles (brdf_probe measured a white
+// dielectric reflecting 1.24 at 89.5 degrees). Weighting by the macro-surface Fresnel of both directions
+// keeps the albedo <= 1 at every roughness and angle, stays reciprocal (VPLs trace light the other way),
+// and is still pure Lambert for specularFactor 0.
 #ifndef BRDF_GLSL
 #define BRDF_GLSL
 #include "common.glsl"
@@ -56,8 +62,9 @@ vec3 evalBrdf(BrdfParams m, vec3 wo, vec3 wi) {
   float vDotH = max(dot(wo, h), 0.0);
   float visibility = 1.0 / (4.0 * wo.z * wi.z * (1.0 + smithLambda(wo, m.alpha) + smithLambda(wi, m.alpha)));
   float specular = ggxD(h, m.alpha) * visibility;
-  vec3 fDielectric = schlick(dielectricF0(m), vec3(m.specular), vDotH);
-  vec3 dielectric = (1.0 - fDielectric) * m.baseColor * INV_PI + fDielectric * specular;
+  vec3 f0 = dielectricF0(m), f90 = vec3(m.specular);
+  vec3 diffuseWeight = (1.0 - schlick(f0, f90, wo.z)) * (1.0 - schlick(f0, f90, wi.z));
+  vec3 dielectric = diffuseWeight * m.baseColor * INV_PI + schlick(f0, f90, vDotH) * specular;
   vec3 metal = schlick(m.baseColor, vec3(1.0), vDotH) * specular;
   return mix(dielectric, metal, m.metallic);
 }

@@ -35,14 +35,18 @@ uint directionBin(vec3 w) {
   return t * BRDF_HIST_PHI + p;
 }
 
-void moments(uint probeIndex) {
+// Each of threadsPerProbe threads draws sampleCount / threadsPerProbe samples; the host sums the parts.
+// Keep per-thread loops short: llvmpipe ends a shader invocation's loops after 65535 iterations in
+// total, silently (LP_MAX_TGSI_LOOP_ITERATIONS, shared by every loop of the invocation).
+void moments(uint probeIndex, uint part) {
   BrdfProbeInput probe = ProbeInputs(pc.inputs).v[probeIndex];
   BrdfParams m = probeMaterial(probe);
-  Rng rng = rngCreate(probeIndex, 0u, probe.seed);
+  Rng rng = rngCreate(probeIndex * pc.threadsPerProbe + part, 0u, probe.seed);
   vec3 sampled = vec3(0.0), uniform_ = vec3(0.0);
   float pdfSum = 0.0;
   uint lost = 0u, bad = 0u;
-  for (uint i = 0u; i < probe.sampleCount; ++i) {
+  uint count = probe.sampleCount / pc.threadsPerProbe;
+  for (uint i = 0u; i < count; ++i) {
     BrdfSample s = sampleBrdf(m, probe.wo, vec3(rngNext(rng), rngNext2(rng)));
     if (s.pdf == 0.0) lost++;
     if (!isFinite(s.weight) || any(lessThan(s.weight, vec3(0.0)))) bad++; else sampled += s.weight;
@@ -52,8 +56,8 @@ void moments(uint probeIndex) {
     vec3 f = evalBrdf(m, probe.wo, w);  // zero for the lower half: 4 pi |cos| over the sphere
     if (!isFinite(f) || any(lessThan(f, vec3(0.0)))) bad++; else uniform_ += f * max(w.z, 0.0) * 4.0 * PI;
   }
-  float n = float(probe.sampleCount);
-  ProbeOutputs(pc.outputs).v[probeIndex] =
+  float n = float(count);
+  ProbeOutputs(pc.outputs).v[probeIndex * pc.threadsPerProbe + part] =
       BrdfProbeOutput(sampled / n, pdfSum / n, uniform_ / n, float(lost) / n, bad, 0u, 0u, 0u);
 }
 
@@ -92,7 +96,7 @@ void expected(uint probeIndex, uint bin) {
 void main() {
   uint i = gl_GlobalInvocationID.x;
   if (pc.mode == BRDF_PROBE_MOMENTS) {
-    if (i < pc.probeCount) moments(i);
+    if (i < pc.probeCount * pc.threadsPerProbe) moments(i / pc.threadsPerProbe, i % pc.threadsPerProbe);
   } else if (pc.mode == BRDF_PROBE_HISTOGRAM) {
     if (i < pc.probeCount * pc.threadsPerProbe) histogram(i / pc.threadsPerProbe, i % pc.threadsPerProbe);
   } else {

@@ -198,13 +198,16 @@ GPU_SIZE(RayQuery, 32)
 struct RayResult {
   float t;          // closest hit distance, or -1 for a miss
   uint triangle;    // closest triangle (BVH order), or NO_LIGHT for a miss
-  uint occluded;    // any-hit answer for (0, tMax)
+  uint occluded;    // any-hit answer for (0, tMax); with RAY_MODE_REFLECT, the secondary ray's hit
   uint pad;
 };
 GPU_SIZE(RayResult, 16)
 
 GPU_CONST RAY_MODE_CLOSEST = 1u;
 GPU_CONST RAY_MODE_ANY = 2u;
+// After the closest hit, leave the surface by the robust offset along the reflected direction; `occluded`
+// then says whether that secondary ray hit anything (on a lone plane: self-intersection, i.e. acne).
+GPU_CONST RAY_MODE_REFLECT = 4u;
 
 struct TraceRaysPush {
   DeviceAddress scene;
@@ -246,18 +249,18 @@ GPU_SIZE(BrdfProbeOutput, 48)
 GPU_CONST BRDF_HIST_THETA = 16u;
 GPU_CONST BRDF_HIST_PHI = 32u;
 
-GPU_CONST BRDF_PROBE_MOMENTS = 0u;    // one thread per probe: fills BrdfProbeOutput
+GPU_CONST BRDF_PROBE_MOMENTS = 0u;    // threadsPerProbe threads per probe: one BrdfProbeOutput each
 GPU_CONST BRDF_PROBE_HISTOGRAM = 1u;  // threadsPerProbe threads per probe: count sampled directions per bin
 GPU_CONST BRDF_PROBE_EXPECTED = 2u;   // one thread per (probe, bin): integrate the pdf over the bin
 
 struct BrdfProbePush {
   DeviceAddress inputs;     // BrdfProbeInput[]
-  DeviceAddress outputs;    // BrdfProbeOutput[]
+  DeviceAddress outputs;    // BrdfProbeOutput[probeCount][threadsPerProbe]
   DeviceAddress histogram;  // uint[probeCount][THETA*PHI], counts of sampled directions
   DeviceAddress expected;   // float[probeCount][THETA*PHI], probability of each bin by the pdf
   uint probeCount;
   uint mode;                // BRDF_PROBE_*
-  uint threadsPerProbe;     // histogram mode: each thread draws sampleCount / threadsPerProbe samples
+  uint threadsPerProbe;     // moments, histogram: each thread draws sampleCount / threadsPerProbe samples
   uint pad;
 };
 GPU_SIZE(BrdfProbePush, 48)

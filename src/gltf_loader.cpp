@@ -28,6 +28,58 @@ std::string readFile(const fs::path& path) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
+// Finds where a JSON document stops parsing, as a JSON pointer: nlohmann's exception only gives a byte
+// offset, and a number that overflows to infinity (a non-finite factor) should name its element.
+class ErrorLocator : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  std::string pointer;  // set when the parse failed
+
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool string(string_t&) override { return value(); }
+  bool binary(binary_t&) override { return value(); }
+  bool start_object(std::size_t) override { return open(false); }
+  bool key(string_t& k) override {
+    frames_.back().key = k;
+    return true;
+  }
+  bool end_object() override { return close(); }
+  bool start_array(std::size_t) override { return open(true); }
+  bool end_array() override { return close(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
+    for (size_t i = 0; i < frames_.size(); ++i) {
+      const Frame& f = frames_[i];
+      // The innermost array's failing element has not been counted yet; outer ones hold the open child.
+      pointer += "/" + (f.array ? std::to_string(i + 1 == frames_.size() ? f.count : f.count - 1) : f.key);
+    }
+    return false;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    size_t count = 0;
+    std::string key;
+  };
+  bool value() {
+    if (!frames_.empty() && frames_.back().array) frames_.back().count++;
+    return true;
+  }
+  bool open(bool array) {
+    value();
+    frames_.push_back({array});
+    return true;
+  }
+  bool close() {
+    frames_.pop_back();
+    return true;
+  }
+  std::vector<Frame> frames_;
+};
+
 uint32_t packRgba8(const uint8_t* c) { return c[0] | (c[1] << 8) | (c[2] << 16) | (uint32_t(c[3]) << 24); }
 
 class GltfLoader {
@@ -73,8 +125,10 @@ class GltfLoader {
     }
     try {
       doc_ = json::parse(text);
-    } catch (const json::parse_error& e) {
-      fail("", std::string("not valid JSON: ") + e.what());
+    } catch (const json::exception& e) {
+      ErrorLocator locator;
+      json::sax_parse(text, &locator);
+      fail(locator.pointer, std::string("not valid JSON (a non-finite number cannot be a factor): ") + e.what());
     }
     if (!doc_.is_object()) fail("", "the document is not a JSON object");
   }

@@ -1,0 +1,109 @@
+// The manylight binary as a user runs it: exit codes, messages, and the files it writes.
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "image.h"
+#include "scene_builder.h"
+#include "test_support.h"
+
+namespace manylight::test {
+namespace {
+
+struct CliRun {
+  int exitCode;
+  std::string output;  // stdout and stderr together
+};
+
+CliRun manylight(const std::string& args) {
+  std::string log = tempDir("cli-log") + "/out.txt";
+  int status = std::system((std::string(MANYLIGHT_BINARY) + " " + args + " > " + log + " 2>&1").c_str());
+  std::ifstream in(log);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, std::string(std::istreambuf_iterator<char>(in), {})};
+}
+
+const std::string kCornell = std::string(MANYLIGHT_SOURCE_DIR) + "/scenes/cornell-box.gltf";
+
+TEST(Cli, UsageErrorsExitTwoWithOneLine) {
+  for (const char* args : {"", "bogus", "render", "render scene.gltf", "render --frobnicate x.gltf -o x.exr"}) {
+    CliRun r = manylight(args);
+    EXPECT_EQ(r.exitCode, 2) << args << ": " << r.output;
+    EXPECT_FALSE(r.output.empty()) << args;
+  }
+  CliRun spp = manylight("render " + kCornell + " -o x.exr --spp lots");
+  EXPECT_EQ(spp.exitCode, 2);
+  EXPECT_NE(spp.output.find("--spp: expected an integer"), std::string::npos) << spp.output;
+  CliRun zero = manylight("render " + kCornell + " -o x.exr --width 0");
+  EXPECT_EQ(zero.exitCode, 2);
+  EXPECT_NE(zero.output.find("--width: 0 is outside [1, 16384]"), std::string::npos) << zero.output;
+}
+
+TEST(Cli, HelpListsEveryOptionWithItsDefault) {
+  CliRun r = manylight("render --help");
+  EXPECT_EQ(r.exitCode, 0);
+  for (const char* option : {"--output", "--method", "--spp", "--width", "--height", "--seed", "--max-depth", "--camera",
+                             "--device", "--png", "--stats", "--validate"})
+    EXPECT_NE(r.output.find(option), std::string::npos) << option;
+  EXPECT_NE(r.output.find("(default: 64)"), std::string::npos);
+}
+
+TEST(Cli, SceneErrorsNameTheFileAndExitTwo) {
+  CliRun missing = manylight("render /no/such/scene.gltf -o x.exr");
+  EXPECT_EQ(missing.exitCode, 2);
+  EXPECT_NE(missing.output.find("/no/such/scene.gltf: file not found"), std::string::npos) << missing.output;
+
+  GltfBuilder b;
+  b.addMesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {0, 1, 9}, -1);
+  std::string path = b.write(tempDir("cli-bad") + "/bad.gltf");
+  CliRun bad = manylight("render " + path + " -o x.exr");
+  EXPECT_EQ(bad.exitCode, 2);
+  EXPECT_NE(bad.output.find("/meshes/0/primitives/0/indices"), std::string::npos) << bad.output;
+}
+
+TEST(Cli, RenderWritesExrPngAndStats) {
+  std::string dir = tempDir("cli-render");
+  CliRun r = manylight("render " + kCornell + " --spp 4 --width 40 --height 30 --validate -o " + dir +
+                    "/out.exr --png " + dir + "/out.png --stats " + dir + "/stats.json");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  std::map<std::string, std::string> attributes;
+  Image image = readExr(dir + "/out.exr", &attributes);
+  EXPECT_EQ(image.width, 40u);
+  EXPECT_EQ(image.height, 30u);
+  EXPECT_EQ(attributes["manylight.method"], "pt");
+  EXPECT_EQ(attributes["manylight.spp"], "4");
+  EXPECT_EQ(attributes["manylight.scene"], "cornell-box.gltf");
+  EXPECT_FALSE(attributes["manylight.renderTimeMs"].empty());
+  EXPECT_GT(imageMean(image), 0.05);
+  EXPECT_GT(std::filesystem::file_size(dir + "/out.png"), 100u);
+
+  nlohmann::json stats = nlohmann::json::parse(std::ifstream(dir + "/stats.json"));
+  EXPECT_FALSE(stats["device"]["name"].get<std::string>().empty());
+  EXPECT_FALSE(stats["device"]["driver_name"].get<std::string>().empty());
+  EXPECT_EQ(stats["scene"]["triangles"], 36);
+  EXPECT_EQ(stats["scene"]["lights"]["emissive_triangles"], 2);
+  EXPECT_EQ(stats["settings"]["method"], "pt");
+  EXPECT_EQ(stats["samples"], 4 * 40 * 30);
+  EXPECT_EQ(stats["non_finite_samples"], 0);
+  EXPECT_GT(stats["peak_device_memory_bytes"].get<double>(), 40 * 30 * 16);
+  EXPECT_GT(stats["wall_ms"].get<double>(), 0);
+  std::set<std::string> passNames;
+  for (const auto& pass : stats["passes"]) {
+    passNames.insert(pass["name"].get<std::string>());
+    EXPECT_GT(pass["gpu_ms"].get<double>(), 0) << pass["name"];
+  }
+  EXPECT_EQ(passNames, (std::set<std::string>{"trace_paths", "resolve_image"}));
+}
+
+TEST(Cli, DevicesListsLavapipe) {
+  CliRun r = manylight("devices");
+  EXPECT_EQ(r.exitCode, 0);
+  EXPECT_NE(r.output.find("llvmpipe"), std::string::npos) << r.output;
+  CliRun wrong = manylight("render " + kCornell + " -o x.exr --device no-such-gpu");
+  EXPECT_NE(wrong.exitCode, 0);
+  EXPECT_NE(wrong.output.find("does not match --device no-such-gpu"), std::string::npos) << wrong.output;
+}
+
+}  // namespace
+}  // namespace manylight::test

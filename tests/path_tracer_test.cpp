@@ -1,0 +1,138 @@
+// The reference path tracer against closed-form answers, and its convergence on the Cornell box.
+#include <cmath>
+
+#include "gltf_loader.h"
+#include "gpu_scene.h"
+#include "path_tracer.h"
+#include "scene_builder.h"
+#include "test_support.h"
+
+namespace manylight::test {
+namespace {
+
+class PathTracer : public GpuTest {
+ protected:
+  RenderOutput render(const std::string& path, uint32_t spp, uint32_t size, uint32_t seed = 1, uint32_t maxDepth = 0) {
+    Scene scene = loadGltf(path);
+    GpuScene gpuScene = uploadScene(context(), scene);
+    PathTracerSettings settings;
+    settings.samplesPerPixel = spp;
+    settings.seed = seed;
+    settings.maxDepth = maxDepth;
+    RenderOutput out = renderPathTraced(context(), pipelines(), gpuScene, settings, size, size);
+    destroyGpuScene(context(), gpuScene);
+    EXPECT_EQ(out.nonFiniteSamples, 0u);
+    EXPECT_EQ(out.negativeSamples, 0u);
+    EXPECT_TRUE(allFinite(out.image));
+    return out;
+  }
+
+  std::string cornellBox() const { return std::string(MANYLIGHT_SOURCE_DIR) + "/scenes/cornell-box.gltf"; }
+};
+
+// Inside a closed Lambertian sphere of albedo a that emits Le everywhere (front faces, facing inward),
+// radiance is Le / (1 - a) in every direction: the path tracer's white furnace. It holds for any closed
+// enclosure, so the facets do not matter, and it needs every bounce (no depth cap) to come out right.
+TEST_F(PathTracer, EmissiveFurnaceSphere) {
+  for (float albedo : {0.5f, 0.8f}) {
+    GltfBuilder b;
+    std::vector<glm::vec3> positions;
+    std::vector<uint32_t> indices;
+    icosphere(2, 1.0f, true, positions, indices);
+    b.addMesh(positions, indices, b.addMaterial(lambertMaterial(glm::vec3(albedo), glm::vec3(1.0f))));
+    b.setCamera({0.1f, -0.2f, 0.05f}, 1.2f);
+    RenderOutput out = render(b.write(tempDir("furnace") + "/furnace.gltf"), 64, 32);
+    double expected = 1.0 / (1.0 - albedo);
+    SCOPED_TRACE("albedo " + std::to_string(albedo));
+    EXPECT_NEAR(imageMean(out.image), expected, 0.01 * expected);
+    // No dark seams between facets and no acne: every pixel within its noise (64 spp) of the answer.
+    for (const auto& p : out.image.pixels) ASSERT_GT(p.x, 0.5 * expected);
+  }
+}
+
+// A point light of intensity I at the centre of a closed Lambertian sphere of radius R and albedo a:
+// first-bounce radiance a I / (pi R^2), and the enclosure multiplies it by 1 / (1 - a). A fine
+// icosphere (5120 facets) stays within 0.3% of the round sphere.
+TEST_F(PathTracer, PointLightInsideSphere) {
+  const float albedo = 0.5f, intensity = float(M_PI), radius = 1.0f;
+  GltfBuilder b;
+  std::vector<glm::vec3> positions;
+  std::vector<uint32_t> indices;
+  icosphere(4, radius, true, positions, indices);
+  b.addMesh(positions, indices, b.addMaterial(lambertMaterial(glm::vec3(albedo))));
+  b.addPointLight({0, 0, 0}, {1, 1, 1}, intensity);
+  b.setCamera({0, 0, 0}, 1.0f);
+  RenderOutput out = render(b.write(tempDir("point-sphere") + "/sphere.gltf"), 64, 24);
+  double expected = albedo * intensity / (M_PI * radius * radius) / (1 - albedo);
+  EXPECT_NEAR(imageMean(out.image), expected, 0.02 * expected);
+}
+
+// Open scenes (no interreflection): a Lambertian floor lit straight from above has L = a E / pi under a
+// directional light of irradiance E, and L = a I / (pi h^2) on a spot light's axis at height h.
+TEST_F(PathTracer, DirectionalAndSpotLightsMatchClosedForm) {
+  const float albedo = 0.5f;
+  auto floorScene = [&](const nlohmann::json& light, glm::vec3 lightPosition) {
+    GltfBuilder b;
+    b.addMesh({{-50, 0, -50}, {-50, 0, 50}, {50, 0, 50}, {50, 0, -50}}, {0, 1, 2, 0, 2, 3},
+              b.addMaterial(lambertMaterial(glm::vec3(albedo))));
+    b.addLight(light, lightPosition, kLookDown);
+    b.setCamera({0, 0.5f, 0}, 0.1f, kLookDown);
+    return b;
+  };
+  GltfBuilder sun = floorScene({{"type", "directional"}, {"intensity", 2.0}}, {0, 5, 0});
+  RenderOutput lit = render(sun.write(tempDir("sun") + "/sun.gltf"), 4, 16);
+  EXPECT_NEAR(imageMean(lit.image), albedo * 2.0 / M_PI, 1e-3);
+
+  const double height = 1.0, spotIntensity = 10.0;
+  GltfBuilder spot = floorScene({{"type", "spot"}, {"intensity", spotIntensity},
+                                 {"spot", {{"innerConeAngle", 0.3}, {"outerConeAngle", 0.5}}}}, {0, float(height), 0});
+  RenderOutput spotLit = render(spot.write(tempDir("spot") + "/spot.gltf"), 4, 16);
+  EXPECT_NEAR(imageMean(spotLit.image), albedo * spotIntensity / (M_PI * height * height), 0.005);
+}
+
+TEST_F(PathTracer, SameSeedSameImageOtherSeedOtherNoise) {
+  RenderOutput a = render(cornellBox(), 2, 24, 7), b = render(cornellBox(), 2, 24, 7), c = render(cornellBox(), 2, 24, 8);
+  EXPECT_EQ(rmse(a.image, b.image), 0.0);
+  EXPECT_GT(rmse(a.image, c.image), 0.0);
+}
+
+TEST_F(PathTracer, MaxDepthOneShowsOnlyEmitters) {
+  RenderOutput out = render(cornellBox(), 2, 32, 1, 1);
+  size_t lit = 0;
+  for (const auto& p : out.image.pixels) {
+    if (p.x == 0 && p.y == 0 && p.z == 0) continue;
+    lit++;  // light seen directly (edge pixels partly): the emission's colour 17 : 12 : 4, no wall colour
+    EXPECT_LE(p.x, 17.0f + 1e-3f);
+    EXPECT_NEAR(p.y / p.x, 12.0f / 17.0f, 1e-4f);
+    EXPECT_NEAR(p.z / p.x, 4.0f / 17.0f, 1e-4f);
+  }
+  EXPECT_GT(lit, 0u);
+  EXPECT_LT(lit, out.image.pixels.size() / 10);
+}
+
+// Monte Carlo error falls as 1/sqrt(spp): against a high-sample reference, quadrupling the samples
+// twice (4 -> 16 -> 64) should divide the RMSE by about 2 each time. The fitted log-log slope must be
+// within [-0.62, -0.38] of the ideal -0.5 (the reference's own noise flattens it slightly).
+TEST_F(PathTracer, CornellBoxErrorFallsAsInverseSqrtSpp) {
+  const uint32_t size = 48;
+  RenderOutput reference = render(cornellBox(), 1024, size, 1000);
+  std::vector<double> logSpp, logError;
+  for (uint32_t spp : {4u, 16u, 64u}) {
+    RenderOutput out = render(cornellBox(), spp, size, spp);
+    double error = rmse(out.image, reference.image);
+    logSpp.push_back(std::log(double(spp)));
+    logError.push_back(std::log(error));
+    RecordProperty("rmse_spp_" + std::to_string(spp), std::to_string(error));
+  }
+  double slope = (logError.back() - logError.front()) / (logSpp.back() - logSpp.front());
+  EXPECT_GT(slope, -0.62);
+  EXPECT_LT(slope, -0.38);
+  EXPECT_LT(logError[1], logError[0]);
+  EXPECT_LT(logError[2], logError[1]);
+  // The reference is not black and not blown out: the box is lit as intended.
+  EXPECT_GT(imageMean(reference.image), 0.1);
+  EXPECT_LT(imageMean(reference.image), 10.0);
+}
+
+}  // namespace
+}  // namespace manylight::test

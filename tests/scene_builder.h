@@ -1,0 +1,52 @@
+// Writes small glTF files for tests: meshes (data-URI buffers), materials, punctual lights, a camera.
+// Tests mutate document() to make malformed files.
+#pragma once
+#include <glm/glm.hpp>
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace manylight::test {
+
+// A pure-Lambert glTF material (metallic 0, specularFactor 0) with optional emission.
+nlohmann::json lambertMaterial(glm::vec3 albedo, glm::vec3 emission = glm::vec3(0), bool doubleSided = false);
+
+class GltfBuilder {
+ public:
+  int addMaterial(const nlohmann::json& material);
+  // Indexed triangles (uint32 indices). Empty normals: no NORMAL attribute.
+  void addMesh(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& indices, int material,
+               const std::vector<glm::vec3>& normals = {});
+  void addPointLight(glm::vec3 position, glm::vec3 color, float intensity);
+  // Any KHR_lights_punctual light object, at `position`, turned by the quaternion (x, y, z, w).
+  void addLight(const nlohmann::json& light, glm::vec3 position, glm::vec4 rotation = {0, 0, 0, 1});
+  // A camera at `position` looking along -z (the glTF camera convention), turned by `yawRadians` about y.
+  void setCamera(glm::vec3 position, float yfov, float yawRadians = 0);
+  void setCamera(glm::vec3 position, float yfov, glm::vec4 rotation);
+
+  nlohmann::json document() const;
+  static std::string write(const nlohmann::json& document, const std::string& path);
+  std::string write(const std::string& path) const { return write(document(), path); }
+  // The same scene as a .glb: JSON chunk plus the buffer as the BIN chunk.
+  std::string writeGlb(const std::string& path) const;
+
+ private:
+  int addAccessor(const void* data, size_t bytes, size_t count, int componentType, const char* type);
+  std::vector<uint8_t> blob_;
+  nlohmann::json accessors_ = nlohmann::json::array(), views_ = nlohmann::json::array();
+  nlohmann::json meshes_ = nlohmann::json::array(), nodes_ = nlohmann::json::array();
+  nlohmann::json materials_ = nlohmann::json::array(), lights_ = nlohmann::json::array();
+  nlohmann::json cameras_ = nlohmann::json::array();
+};
+
+// Quaternion (x, y, z, w) that turns -z (where glTF lights and cameras point) straight down to -y.
+inline const glm::vec4 kLookDown = {-0.70710678f, 0, 0, 0.70710678f};
+
+// A closed icosphere (subdivided icosahedron, shared vertices). `inward` winds it to face its centre.
+void icosphere(int subdivisions, float radius, bool inward, std::vector<glm::vec3>& positions,
+               std::vector<uint32_t>& indices);
+
+std::string base64(const std::vector<uint8_t>& bytes);
+
+}  // namespace manylight::test

@@ -1,0 +1,68 @@
+#include "test_support.h"
+
+#include <cmath>
+#include <filesystem>
+
+namespace manylight::test {
+
+namespace {
+struct Shared {
+  std::unique_ptr<VulkanContext> ctx;
+  std::unique_ptr<PipelineLibrary> pipelines;
+  ~Shared() {
+    pipelines.reset();  // pipelines before the device they belong to
+    ctx.reset();
+  }
+};
+Shared& shared() {
+  static Shared s;
+  if (!s.ctx) {
+    ContextOptions options;
+    options.validation = true;
+    s.ctx = createContext(options);
+    s.pipelines = std::make_unique<PipelineLibrary>(*s.ctx);
+  }
+  return s;
+}
+}  // namespace
+
+VulkanContext& context() { return *shared().ctx; }
+PipelineLibrary& pipelines() { return *shared().pipelines; }
+
+void GpuTest::SetUp() { errorsBefore_ = context().validationErrors; }
+
+void GpuTest::TearDown() {
+  uint32_t errors = context().validationErrors - errorsBefore_;
+  EXPECT_EQ(errors, 0u) << "the validation layer reported errors (printed above)";
+}
+
+std::string tempDir(const std::string& name) {
+  std::filesystem::path dir = std::filesystem::path(MANYLIGHT_TEST_TMP) / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+double imageMean(const Image& image, int channel) {
+  double sum = 0;
+  for (const auto& p : image.pixels) sum += channel < 0 ? (p.x + p.y + p.z) / 3.0 : p[channel];
+  return sum / image.pixels.size();
+}
+
+double rmse(const Image& a, const Image& b) {
+  double sum = 0;
+  for (size_t i = 0; i < a.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      double d = a.pixels[i][c] - b.pixels[i][c];
+      sum += d * d;
+    }
+  return std::sqrt(sum / (3.0 * a.pixels.size()));
+}
+
+bool allFinite(const Image& image) {
+  for (const auto& p : image.pixels)
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return false;
+  return true;
+}
+
+}  // namespace manylight::test
