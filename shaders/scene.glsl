@@ -31,8 +31,12 @@ vec4 sampleTexture(SceneData scene, uint texture, vec2 uv, bool srgb) {
   return mix(mix(c00, c10, f.x), mix(c01, c11, f.x), f.y);
 }
 
+// False for scenes without textures: the texture code is then compiled out of the pipeline.
+layout(constant_id = SPEC_SCENE_HAS_TEXTURES) const bool SCENE_HAS_TEXTURES = true;
+
 vec4 textureOr(SceneData scene, uint texture, vec2 uv, bool srgb, vec4 fallback) {
-  return texture == NO_TEXTURE ? fallback : sampleTexture(scene, texture, uv, srgb);
+  if (!SCENE_HAS_TEXTURES || texture == NO_TEXTURE) return fallback;
+  return sampleTexture(scene, texture, uv, srgb);
 }
 
 vec2 interpolateUv(SceneData scene, uvec3 vi, vec2 bary) {

@@ -151,6 +151,10 @@ struct SceneData {
 };
 GPU_SIZE(SceneData, 64 + 64 + 32)
 
+// Specialization constant ids: feature variants a scene may not call for, so the pipeline is compiled
+// without them (less JIT time on lavapipe, no dead branches).
+GPU_CONST SPEC_SCENE_HAS_TEXTURES = 0u;
+
 // ---- passes --------------------------------------------------------------------------------------
 
 // Render-wide counters, written with atomics.

@@ -66,6 +66,10 @@ GpuScene uploadScene(VulkanContext& ctx, const Scene& scene) {
   return g;
 }
 
+std::vector<SpecConstant> sceneFeatureConstants(const GpuScene& g) {
+  return {{gpu::SPEC_SCENE_HAS_TEXTURES, g.summary.textures > 0 ? 1u : 0u}};
+}
+
 void setCamera(VulkanContext& ctx, GpuScene& g, const gpu::Camera& camera) {
   g.data.camera = camera;
   uploadBytes(ctx, g.sceneData, &g.data, sizeof(g.data));

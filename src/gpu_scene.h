@@ -3,6 +3,7 @@
 #pragma once
 #include "buffers.h"
 #include "bvh.h"
+#include "programs.h"
 #include "scene.h"
 
 namespace manylight {
@@ -27,6 +28,9 @@ struct GpuScene {
   Bvh bvh;                                      // kept for host-side queries (tests)
   std::vector<gpu::TriangleGeometry> ordered;   // triangles in BVH order
 };
+
+// Specialization constants that compile out the features this scene does not use.
+std::vector<SpecConstant> sceneFeatureConstants(const GpuScene& gpuScene);
 
 GpuScene uploadScene(VulkanContext& ctx, const Scene& scene);
 void setCamera(VulkanContext& ctx, GpuScene& gpuScene, const gpu::Camera& camera);

@@ -41,7 +41,7 @@ RenderOutput renderPathTraced(VulkanContext& ctx, PipelineLibrary& pipelines, Gp
   auto start = std::chrono::steady_clock::now();
   const uint32_t pixelCount = width * height;
   setImageSize(ctx, scene, width, height);
-  const Pipeline& trace = pipelines.get("trace_paths");
+  const Pipeline& trace = pipelines.get("trace_paths", sceneFeatureConstants(scene));
   const Pipeline& resolve = pipelines.get("resolve_image");
 
   Buffer accumulation = createBuffer(ctx, sizeof(glm::vec4) * pixelCount, "accumulation");

@@ -90,6 +90,26 @@ TEST_F(PathTracer, DirectionalAndSpotLightsMatchClosedForm) {
   EXPECT_NEAR(imageMean(spotLit.image), albedo * spotIntensity / (M_PI * height * height), 0.005);
 }
 
+// A base-colour texture is decoded from sRGB and multiplies the factor: under a directional light the
+// floor's radiance is baseColor * E / pi per channel.
+TEST_F(PathTracer, BaseColorTextureIsSrgbDecoded) {
+  GltfBuilder b;
+  std::vector<uint8_t> texels;
+  for (int i = 0; i < 4; ++i) texels.insert(texels.end(), {128, 64, 255, 255});
+  nlohmann::json material = lambertMaterial(glm::vec3(1.0f));
+  material["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", b.addTexture(2, 2, texels)}};
+  material["pbrMetallicRoughness"]["baseColorFactor"] = {0.5, 1.0, 1.0, 1.0};
+  b.addMesh({{-50, 0, -50}, {-50, 0, 50}, {50, 0, 50}, {50, 0, -50}}, {0, 1, 2, 0, 2, 3}, b.addMaterial(material));
+  b.addLight({{"type", "directional"}, {"intensity", 2.0}}, {0, 5, 0}, kLookDown);
+  b.setCamera({0, 0.5f, 0}, 0.1f, kLookDown);
+  RenderOutput out = render(b.write(tempDir("texture") + "/texture.gltf"), 2, 8);
+  auto srgb = [](double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); };
+  const double scale = 2.0 / M_PI;
+  EXPECT_NEAR(imageMean(out.image, 0), 0.5 * srgb(128 / 255.0) * scale, 1e-3);
+  EXPECT_NEAR(imageMean(out.image, 1), srgb(64 / 255.0) * scale, 1e-3);
+  EXPECT_NEAR(imageMean(out.image, 2), 1.0 * scale, 1e-3);
+}
+
 TEST_F(PathTracer, SameSeedSameImageOtherSeedOtherNoise) {
   RenderOutput a = render(cornellBox(), 2, 24, 7), b = render(cornellBox(), 2, 24, 7), c = render(cornellBox(), 2, 24, 8);
   EXPECT_EQ(rmse(a.image, b.image), 0.0);

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <map>
 
+#include <stb_image_write.h>
+
 namespace manylight::test {
 
 using json = nlohmann::json;
@@ -25,6 +27,18 @@ json lambertMaterial(glm::vec3 albedo, glm::vec3 emission, bool doubleSided) {
 int GltfBuilder::addMaterial(const json& material) {
   materials_.push_back(material);
   return int(materials_.size()) - 1;
+}
+
+int GltfBuilder::addTexture(uint32_t width, uint32_t height, const std::vector<uint8_t>& rgba) {
+  std::vector<uint8_t> png;
+  auto append = [](void* context, void* data, int size) {
+    auto* out = static_cast<std::vector<uint8_t>*>(context);
+    out->insert(out->end(), static_cast<uint8_t*>(data), static_cast<uint8_t*>(data) + size);
+  };
+  stbi_write_png_to_func(append, &png, int(width), int(height), 4, rgba.data(), int(width * 4));
+  images_.push_back({{"uri", "data:image/png;base64," + base64(png)}});
+  textures_.push_back({{"source", images_.size() - 1}});
+  return int(textures_.size()) - 1;
 }
 
 int GltfBuilder::addAccessor(const void* data, size_t bytes, size_t count, int componentType, const char* type) {
@@ -90,6 +104,10 @@ json GltfBuilder::document() const {
               {"buffers", {{{"byteLength", blob_.size()}, {"uri", "data:application/octet-stream;base64," + base64(blob_)}}}},
               {"extensionsUsed", {"KHR_materials_specular", "KHR_materials_emissive_strength"}}};
   if (!cameras_.empty()) doc["cameras"] = cameras_;
+  if (!textures_.empty()) {
+    doc["images"] = images_;
+    doc["textures"] = textures_;
+  }
   if (!lights_.empty()) {
     doc["extensions"] = {{"KHR_lights_punctual", {{"lights", lights_}}}};
     doc["extensionsUsed"].push_back("KHR_lights_punctual");

@@ -15,6 +15,8 @@ nlohmann::json lambertMaterial(glm::vec3 albedo, glm::vec3 emission = glm::vec3(
 class GltfBuilder {
  public:
   int addMaterial(const nlohmann::json& material);
+  // An RGBA8 image embedded as a data-URI PNG; returns its glTF texture index.
+  int addTexture(uint32_t width, uint32_t height, const std::vector<uint8_t>& rgba);
   // Indexed triangles (uint32 indices). Empty normals: no NORMAL attribute.
   void addMesh(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& indices, int material,
                const std::vector<glm::vec3>& normals = {});
@@ -38,6 +40,7 @@ class GltfBuilder {
   nlohmann::json meshes_ = nlohmann::json::array(), nodes_ = nlohmann::json::array();
   nlohmann::json materials_ = nlohmann::json::array(), lights_ = nlohmann::json::array();
   nlohmann::json cameras_ = nlohmann::json::array();
+  nlohmann::json images_ = nlohmann::json::array(), textures_ = nlohmann::json::array();
 };
 
 // Quaternion (x, y, z, w) that turns -z (where glTF lights and cameras point) straight down to -y.
