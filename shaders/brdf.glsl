@@ -55,6 +55,14 @@ vec3 schlick(vec3 f0, vec3 f90, float cosTheta) {
 
 vec3 dielectricF0(BrdfParams m) { return min(DIELECTRIC_F0 * m.specularColor, vec3(1.0)) * m.specular; }
 
+// The Lambertian base of f_r alone: what a "diffuse-only" VPL keeps of its BRDF.
+vec3 evalDiffuseLobe(BrdfParams m, vec3 wo, vec3 wi) {
+  if (wo.z <= 0.0 || wi.z <= 0.0) return vec3(0.0);
+  vec3 f0 = dielectricF0(m), f90 = vec3(m.specular);
+  vec3 diffuseWeight = (1.0 - schlick(f0, f90, wo.z)) * (1.0 - schlick(f0, f90, wi.z));
+  return (1.0 - m.metallic) * diffuseWeight * m.baseColor * INV_PI;
+}
+
 // f_r(wo, wi), without the cosine. Zero unless both directions are above the surface.
 vec3 evalBrdf(BrdfParams m, vec3 wo, vec3 wi) {
   if (wo.z <= 0.0 || wi.z <= 0.0) return vec3(0.0);
@@ -62,11 +70,9 @@ vec3 evalBrdf(BrdfParams m, vec3 wo, vec3 wi) {
   float vDotH = max(dot(wo, h), 0.0);
   float visibility = 1.0 / (4.0 * wo.z * wi.z * (1.0 + smithLambda(wo, m.alpha) + smithLambda(wi, m.alpha)));
   float specular = ggxD(h, m.alpha) * visibility;
-  vec3 f0 = dielectricF0(m), f90 = vec3(m.specular);
-  vec3 diffuseWeight = (1.0 - schlick(f0, f90, wo.z)) * (1.0 - schlick(f0, f90, wi.z));
-  vec3 dielectric = diffuseWeight * m.baseColor * INV_PI + schlick(f0, f90, vDotH) * specular;
+  vec3 dielectricSpecular = schlick(dielectricF0(m), vec3(m.specular), vDotH) * specular;
   vec3 metal = schlick(m.baseColor, vec3(1.0), vDotH) * specular;
-  return mix(dielectric, metal, m.metallic);
+  return evalDiffuseLobe(m, wo, wi) + mix(dielectricSpecular, metal, m.metallic);
 }
 
 // Probability of choosing the specular lobe: its expected share of the reflected energy at wo.

@@ -121,4 +121,22 @@ Surface loadSurface(SceneData scene, Hit hit, vec3 origin, vec3 rayDir) {
   s.brdf.specularColor = specularColor;
   return s;
 }
+// Surfaces stored between passes (VPLs, primary hits) keep the frame and the evaluated material.
+SurfaceRecord toRecord(Surface s) {
+  return SurfaceRecord(s.position, s.geometricNormal, s.normal, s.tangent, s.brdf.baseColor, s.brdf.metallic,
+                       s.brdf.alpha, s.brdf.specular, s.brdf.specularColor);
+}
+
+Surface fromRecord(SurfaceRecord r) {
+  Surface s;
+  s.position = r.position;
+  s.geometricNormal = r.geometricNormal;
+  s.normal = r.normal;
+  s.tangent = r.tangent;
+  s.bitangent = cross(r.normal, r.tangent);
+  s.emission = vec3(0.0);
+  s.lightIndex = NO_LIGHT;
+  s.brdf = BrdfParams(r.baseColor, r.metallic, r.alpha, r.specular, r.specularColor);
+  return s;
+}
 #endif

@@ -154,17 +154,28 @@ GPU_SIZE(SceneData, 64 + 64 + 32)
 // Specialization constant ids: feature variants a scene may not call for, so the pipeline is compiled
 // without them (less JIT time on lavapipe, no dead branches).
 GPU_CONST SPEC_SCENE_HAS_TEXTURES = 0u;
+GPU_CONST SPEC_VISIBILITY_MODE = 1u;       // gather_vpls: VISIBILITY_*
+GPU_CONST SPEC_VPL_EMISSION_DIFFUSE = 2u;  // gather_vpls: VPLs emit through their diffuse lobe only
+
+GPU_CONST VISIBILITY_SHADOW_MAP = 0u;
+GPU_CONST VISIBILITY_RAY = 1u;
+GPU_CONST VISIBILITY_COMPARE = 2u;  // shadow maps for the image, shadow rays to count disagreements
 
 // ---- passes --------------------------------------------------------------------------------------
 
-// Render-wide counters, written with atomics.
+// Render-wide counters, written with atomics. The host reads and zeroes them after every submission and
+// sums them in 64 bits, so they never wrap.
 struct RenderCounters {
   uint nonFiniteSamples;
   uint negativeSamples;
-  uint raysLow;   // rays traced, low 32 bits (the host reads after every chunk, so it never wraps)
-  uint pad;
+  uint rays;
+  uint vplCount;             // generate_vpls: VPLs written into this batch (the slot allocator)
+  uint pairsContributing;    // gather_vpls: (pixel, VPL) pairs with a non-zero unclamped contribution
+  uint pairsClamped;         // ... of which clamping reduced
+  uint visibilityCompared;   // gather_vpls with VISIBILITY_COMPARE: pairs checked both ways
+  uint visibilityMismatches; // ... where the shadow map and the shadow ray disagree
 };
-GPU_SIZE(RenderCounters, 16)
+GPU_SIZE(RenderCounters, 32)
 
 // trace_paths.comp: one path per pixel of [pixelOffset, pixelOffset + pixelCount) for sample `sampleIndex`.
 struct PathTracePush {
@@ -181,14 +192,108 @@ struct PathTracePush {
 };
 GPU_SIZE(PathTracePush, 56)
 
-// resolve_image.comp: accumulation / count -> linear RGBA float image.
+// resolve_image.comp: (accumulation + secondary * secondaryScale) / count -> linear RGBA float image.
 struct ResolvePush {
-  DeviceAddress accumulation;
-  DeviceAddress image;  // vec4[]
+  DeviceAddress accumulation;  // vec4[]: rgb sum, w = sample count
+  DeviceAddress secondary;     // vec4[] added after scaling (VPL light, unnormalised), or 0 for none
+  DeviceAddress image;         // vec4[]
   uint pixelCount;
+  float secondaryScale;
+};
+GPU_SIZE(ResolvePush, 32)
+
+// A surface point with its evaluated material: what a VPL and a primary hit both carry.
+struct SurfaceRecord {
+  vec3 position;
+  vec3 geometricNormal;  // unit, on the side that is lit (VPL) or seen (primary hit)
+  vec3 normal;           // shading frame
+  vec3 tangent;
+  vec3 baseColor;
+  float metallic;
+  vec2 alpha;
+  float specular;
+  vec3 specularColor;
+};
+GPU_SIZE(SurfaceRecord, 88)
+
+// A virtual point light: a light-path vertex that re-emits the flux arriving at it through its BRDF.
+struct Vpl {
+  SurfaceRecord surface;
+  vec3 incident;  // unit, from the VPL toward where its light came from
+  vec3 flux;      // unnormalised: the resolve divides by the number of light paths traced
+};
+GPU_SIZE(Vpl, 112)
+
+// The first camera-ray hit of one pixel sample: where VPL light is gathered.
+struct PrimaryHit {
+  SurfaceRecord surface;
+  vec3 wo;      // unit, toward the camera
+  uint valid;   // 0: the camera ray left the scene
+};
+GPU_SIZE(PrimaryHit, 104)
+
+// trace_primary.comp: camera rays for one pixel sample; direct light by next-event estimation.
+struct TracePrimaryPush {
+  DeviceAddress scene;
+  DeviceAddress hits;      // PrimaryHit[pixelCount] for this sample
+  DeviceAddress direct;    // vec4[] per pixel: emission + direct light, w = sample count
+  DeviceAddress counters;
+  uvec2 imageSize;
+  uint pixelOffset;
+  uint pixelCount;
+  uint sampleIndex;
+  uint seed;
+  uint directSamples;      // light samples per hit
   uint pad;
 };
-GPU_SIZE(ResolvePush, 24)
+GPU_SIZE(TracePrimaryPush, 64)
+
+// generate_vpls.comp: light paths [pathOffset, pathOffset + pathCount), a VPL at every surface hit.
+struct GenerateVplsPush {
+  DeviceAddress scene;
+  DeviceAddress vpls;      // Vpl[capacity]
+  DeviceAddress counters;  // vplCount allocates slots
+  uint pathOffset;
+  uint pathCount;
+  uint capacity;
+  uint seed;
+  uint maxBounces;         // VPLs per path at most (capacity = pathCount * maxBounces)
+  uint rouletteDepth;
+};
+GPU_SIZE(GenerateVplsPush, 48)
+
+// render_shadow_maps.comp: a mapSize^2 hemi-octahedral depth map per VPL, one ray per texel.
+struct ShadowMapPush {
+  DeviceAddress scene;
+  DeviceAddress vpls;
+  DeviceAddress depths;    // float[vplCount][mapSize^2], distance to the first hit (3.4e38: none)
+  DeviceAddress counters;
+  uint vplOffset;          // first VPL of the batch; depths[0] is its map
+  uint vplCount;
+  uint mapSize;
+  uint pad;
+};
+GPU_SIZE(ShadowMapPush, 48)
+
+// gather_vpls.comp: every pixel sums the clamped contributions of VPLs [vplOffset, vplOffset + vplCount).
+struct GatherPush {
+  DeviceAddress scene;
+  DeviceAddress vpls;
+  DeviceAddress depths;     // maps of the VPLs from depthBaseVpl on
+  DeviceAddress hits;       // PrimaryHit[pixelCount]
+  DeviceAddress indirect;   // vec4[] per pixel: sum of clamped contributions (unnormalised flux)
+  DeviceAddress removed;    // vec4[] per pixel: what clamping took away (same units)
+  DeviceAddress counters;
+  uint pixelOffset;         // hits, indirect and removed are indexed by pixel
+  uint pixelCount;
+  uint vplOffset;
+  uint vplCount;
+  uint depthBaseVpl;
+  uint mapSize;
+  float clampValue;         // c of min{c, f_r G}; +inf disables clamping
+  uint pad;
+};
+GPU_SIZE(GatherPush, 88)
 
 // trace_rays.comp: closest-hit and any-hit queries for tests and the ray benchmark.
 struct RayQuery {

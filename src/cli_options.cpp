@@ -1,5 +1,6 @@
 #include "cli_options.h"
 
+#include <cmath>
 #include <sstream>
 
 namespace manylight {
@@ -25,6 +26,31 @@ uint32_t ParsedOptions::integer(const std::string& name, uint32_t lo, uint32_t h
     throw UsageError(name + ": expected an integer in " + range + ", got '" + value + "'");
   if (parsed < lo || parsed > hi) throw UsageError(name + ": " + value + " is outside " + range);
   return uint32_t(parsed);
+}
+
+double ParsedOptions::number(const std::string& name, double lo, double hi) const {
+  std::string value = text(name);
+  std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  size_t used = 0;
+  double parsed = 0;
+  try {
+    parsed = std::stod(value, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != value.size() || !std::isfinite(parsed))
+    throw UsageError(name + ": expected a number in " + range + ", got '" + value + "'");
+  if (parsed < lo || parsed > hi) throw UsageError(name + ": " + value + " is outside " + range);
+  return parsed;
+}
+
+std::string ParsedOptions::choice(const std::string& name, const std::vector<std::string>& choices) const {
+  std::string value = text(name), list;
+  for (const auto& c : choices) {
+    if (c == value) return value;
+    list += (list.empty() ? "" : ", ") + c;
+  }
+  throw UsageError(name + ": unknown value '" + value + "' (choose from: " + list + ")");
 }
 
 ParsedOptions parseOptions(const std::vector<OptionSpec>& specs, int argc, char** argv, int first) {

@@ -26,6 +26,9 @@ class ParsedOptions {
   bool has(const std::string& name) const { return values_.count(name) > 0; }
   std::string text(const std::string& name) const;  // the value or the declared default
   uint32_t integer(const std::string& name, uint32_t lo, uint32_t hi) const;
+  double number(const std::string& name, double lo, double hi) const;
+  // The value, which must be one of `choices`.
+  std::string choice(const std::string& name, const std::vector<std::string>& choices) const;
   std::vector<std::string> positional;
 
  private:

@@ -61,6 +61,7 @@ GpuScene uploadScene(VulkanContext& ctx, const Scene& scene) {
   g.summary.textures = scene.textures.size();
   g.summary.punctualLights = scene.punctualLights.size();
   for (auto& l : lights) g.summary.emissiveTriangles += l.type == gpu::LIGHT_TRIANGLE;
+  for (const auto& t : g.ordered) g.summary.surfaceArea += 0.5 * glm::length(glm::cross(t.edge1, t.edge2));
   g.summary.bvhNodes = g.bvh.nodes.size();
   g.summary.bvhDepth = g.bvh.depth;
   return g;

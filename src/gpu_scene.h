@@ -18,6 +18,7 @@ struct SceneSummary {
   size_t bvhNodes = 0;
   uint32_t bvhDepth = 0;
   double bvhBuildMs = 0;
+  double surfaceArea = 0;  // one side of every triangle, world units^2
 };
 
 struct GpuScene {

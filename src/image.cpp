@@ -8,6 +8,7 @@
 #include <ImfStringAttribute.h>
 #include <stb_image_write.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -67,12 +68,14 @@ float toneMap(float x) {
 float srgbEncode(float x) { return x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1 / 2.4f) - 0.055f; }
 }  // namespace
 
-void writePng(const std::string& path, const Image& image) {
+void writePng(const std::string& path, const Image& image, bool applyToneMap) {
   std::vector<uint8_t> rgb(size_t(image.width) * image.height * 3);
   for (size_t i = 0; i < image.pixels.size(); ++i)
     for (int c = 0; c < 3; ++c) {
       float v = image.pixels[i][c];
-      rgb[i * 3 + c] = uint8_t(std::lround(255 * srgbEncode(toneMap(std::isfinite(v) ? v : 0))));
+      v = std::isfinite(v) ? v : 0;
+      v = applyToneMap ? srgbEncode(toneMap(v)) : std::clamp(v, 0.0f, 1.0f);
+      rgb[i * 3 + c] = uint8_t(std::lround(255 * v));
     }
   if (!stbi_write_png(path.c_str(), int(image.width), int(image.height), 3, rgb.data(), int(image.width * 3)))
     throw std::runtime_error(path + ": cannot write PNG");

@@ -19,7 +19,8 @@ void writeExr(const std::string& path, const Image& image, const std::map<std::s
 Image readExr(const std::string& path, std::map<std::string, std::string>* attributes = nullptr);
 
 // Tone map for the preview: extended Reinhard per channel with white point 4 (values >= 4 map to 1),
-// then the sRGB transfer function. The EXR holds the real values.
-void writePng(const std::string& path, const Image& image);
+// then the sRGB transfer function. The EXR holds the real values. toneMap = false writes [0, 1] values
+// as they are (false-colour images).
+void writePng(const std::string& path, const Image& image, bool toneMap = true);
 
 }  // namespace manylight

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -10,6 +11,8 @@
 #include "gltf_loader.h"
 #include "gpu_scene.h"
 #include "image.h"
+#include "image_compare.h"
+#include "instant_radiosity.h"
 #include "path_tracer.h"
 #include "ray_queries.h"
 #include "stats.h"
@@ -25,13 +28,19 @@ const OptionSpec kHelpOption{"--help", "", "", "show this help", "-h"};
 
 const std::vector<OptionSpec> kRenderOptions = {
     {"--output", "OUT.exr", "", "output image (linear RGB float32 OpenEXR)", "-o"},
-    {"--method", "NAME", "pt", "rendering method: pt (reference path tracer)"},
-    {"--spp", "N", "64", "samples per pixel"},
+    {"--method", "NAME", "pt", "pt (reference path tracer) or vpl (instant radiosity with clamping)"},
+    {"--spp", "N", "", "samples per pixel (default: 64 for pt; primary hits per pixel, 1, for vpl)"},
     {"--width", "W", "512", "image width in pixels"},
     {"--height", "H", "512", "image height in pixels"},
     {"--seed", "S", "1", "seed of the per-pixel random sequences"},
     {"--max-depth", "N", "0", "maximum path segments from the camera; 0 = unlimited (Russian roulette)"},
     {"--camera", "N", "", "index of the glTF camera to render through (default: the first in the scene)"},
+    {"--lights", "N", "4096", "vpl: number of VPLs to aim for"},
+    {"--clamp", "C|off|auto", "auto", "vpl: c of min{c, f_r G}; auto = N / (pi * scene area), see README"},
+    {"--vpl-emission", "brdf|diffuse", "brdf", "vpl: VPLs emit through their whole BRDF lobe or its diffuse part"},
+    {"--visibility", "shadow-map|ray|compare", "shadow-map", "vpl: VPL visibility; compare = shadow maps, counting disagreements with rays"},
+    {"--shadow-map-size", "S", "32", "vpl: texels per side of each VPL's depth map"},
+    {"--direct-samples", "N", "16", "vpl: light samples per primary hit for direct light"},
     {"--png", "PREVIEW.png", "", "also write an sRGB tone-mapped preview"},
     {"--stats", "STATS.json", "", "write timings, device and scene details as JSON"},
     kDeviceOption, kValidateOption, kHelpOption};
@@ -44,10 +53,17 @@ const std::vector<OptionSpec> kRayBenchOptions = {
 
 const std::vector<OptionSpec> kDevicesOptions = {kValidateOption, kHelpOption};
 
+const std::vector<OptionSpec> kCompareOptions = {
+    {"--json", "", "", "print the metrics as JSON"},
+    {"--heatmap", "OUT.png", "", "write a false-colour image of |A - B| (max over channels)"},
+    {"--heatmap-scale", "X", "", "difference that maps to white (default: the largest)"},
+    kHelpOption};
+
 void printUsage(FILE* out) {
   fprintf(out,
           "usage: manylight render SCENE.gltf -o OUT.exr [options]   render an image\n"
           "       manylight raybench SCENE.gltf [options]             measure BVH rays per second\n"
+          "       manylight compare A.exr B.exr [--json] [--heatmap OUT.png]  error of A against reference B\n"
           "       manylight devices                                   list Vulkan devices\n"
           "       manylight COMMAND --help                            options of a command\n");
 }
@@ -95,6 +111,61 @@ void printRenderSummary(const RenderOutput& out, const VulkanContext& ctx) {
     fprintf(stderr, "warning: %llu samples had a negative channel\n", (unsigned long long)out.negativeSamples);
 }
 
+struct MethodRun {
+  RenderOutput output;
+  nlohmann::json settings;
+};
+
+PathTracerSettings pathTracerSettings(const ParsedOptions& options) {
+  PathTracerSettings settings;
+  settings.samplesPerPixel = options.has("--spp") ? options.integer("--spp", 1, 1u << 20) : 64;
+  settings.seed = options.integer("--seed", 0, UINT32_MAX);
+  settings.maxDepth = options.integer("--max-depth", 0, 1024);
+  return settings;
+}
+
+InstantRadiositySettings instantRadiositySettings(const ParsedOptions& options) {
+  InstantRadiositySettings settings;
+  settings.samplesPerPixel = options.has("--spp") ? options.integer("--spp", 1, 1024) : 1;
+  settings.seed = options.integer("--seed", 0, UINT32_MAX);
+  settings.targetVpls = options.integer("--lights", 1, 1u << 24);
+  std::string clamp = options.text("--clamp");
+  if (clamp == "off") {
+    settings.clampMode = ClampMode::Off;
+  } else if (clamp != "auto") {
+    settings.clampMode = ClampMode::Fixed;
+    settings.clampValue = float(options.number("--clamp", 1e-6, 1e30));
+  }
+  settings.diffuseEmission = options.choice("--vpl-emission", {"brdf", "diffuse"}) == "diffuse";
+  std::string visibility = options.choice("--visibility", {"shadow-map", "ray", "compare"});
+  settings.visibility = visibility == "ray" ? VplVisibility::Ray
+                        : visibility == "compare" ? VplVisibility::Compare : VplVisibility::ShadowMap;
+  settings.shadowMapSize = options.integer("--shadow-map-size", 2, 1024);
+  settings.directSamples = options.integer("--direct-samples", 1, 4096);
+  return settings;
+}
+
+MethodRun runMethod(const std::string& method, const ParsedOptions& options, VulkanContext& ctx,
+                    PipelineLibrary& pipelines, GpuScene& scene, uint32_t width, uint32_t height) {
+  if (method == "pt") {
+    PathTracerSettings s = pathTracerSettings(options);
+    return {renderPathTraced(ctx, pipelines, scene, s, width, height, progressBar()),
+            {{"method", "pt"}, {"spp", s.samplesPerPixel}, {"seed", s.seed}, {"max_depth", s.maxDepth},
+             {"roulette_depth", s.rouletteDepth}}};
+  }
+  InstantRadiositySettings s = instantRadiositySettings(options);
+  float clamp = effectiveClampValue(s, scene.summary);
+  return {renderInstantRadiosity(ctx, pipelines, scene, s, width, height, progressBar()),
+          {{"method", "vpl"}, {"spp", s.samplesPerPixel}, {"seed", s.seed}, {"lights", s.targetVpls},
+           {"clamp", options.text("--clamp")}, {"clamp_value", std::isinf(clamp) ? nlohmann::json("off") : nlohmann::json(clamp)},
+           {"vpl_emission", s.diffuseEmission ? "diffuse" : "brdf"}, {"visibility", options.text("--visibility")},
+           {"shadow_map_size", s.shadowMapSize}, {"direct_samples", s.directSamples}}};
+}
+
+void printMethodStats(const nlohmann::json& stats) {
+  for (auto it = stats.begin(); it != stats.end(); ++it) fprintf(stderr, "  %-28s %s\n", it.key().c_str(), it.value().dump().c_str());
+}
+
 int renderCommand(int argc, char** argv) {
   ParsedOptions options = parseOptions(kRenderOptions, argc, argv, 2);
   if (options.has("--help")) {
@@ -103,12 +174,10 @@ int renderCommand(int argc, char** argv) {
   }
   if (options.positional.size() != 1) throw UsageError("render takes exactly one scene file");
   if (!options.has("--output")) throw UsageError("render needs -o OUT.exr");
-  if (options.text("--method") != "pt") throw UsageError("--method: unknown method '" + options.text("--method") + "' (available: pt)");
-  PathTracerSettings settings;
-  settings.samplesPerPixel = options.integer("--spp", 1, 1u << 20);
-  settings.seed = options.integer("--seed", 0, UINT32_MAX);
-  settings.maxDepth = options.integer("--max-depth", 0, 1024);
+  std::string method = options.choice("--method", {"pt", "vpl"});
   uint32_t width = options.integer("--width", 1, 16384), height = options.integer("--height", 1, 16384);
+  // Validate every method option before the (slow) scene load and device start.
+  if (method == "pt") pathTracerSettings(options); else instantRadiositySettings(options);
   SceneLoadOptions loadOptions;
   if (options.has("--camera")) loadOptions.camera = int(options.integer("--camera", 0, 1u << 20));
 
@@ -117,23 +186,22 @@ int renderCommand(int argc, char** argv) {
   auto ctx = openDevice(options);
   PipelineLibrary pipelines(*ctx);
   GpuScene gpuScene = uploadScene(*ctx, scene);
-  RenderOutput out = renderPathTraced(*ctx, pipelines, gpuScene, settings, width, height, progressBar());
+  MethodRun run = runMethod(method, options, *ctx, pipelines, gpuScene, width, height);
   destroyGpuScene(*ctx, gpuScene);
 
-  writeExr(options.text("--output"), out.image,
-           {{"manylight.method", "pt"},
-            {"manylight.spp", std::to_string(settings.samplesPerPixel)},
-            {"manylight.renderTimeMs", std::to_string(out.wallMs)},
+  writeExr(options.text("--output"), run.output.image,
+           {{"manylight.method", method},
+            {"manylight.spp", std::to_string(run.output.samplesPerPixel)},
+            {"manylight.renderTimeMs", std::to_string(run.output.wallMs)},
             {"manylight.scene", scene.name},
-            {"manylight.device", ctx->info.name}});
-  if (options.has("--png")) writePng(options.text("--png"), out.image);
-  if (options.has("--stats")) {
-    nlohmann::json settingsJson = {{"method", "pt"}, {"spp", settings.samplesPerPixel}, {"seed", settings.seed},
-                                   {"max_depth", settings.maxDepth}, {"roulette_depth", settings.rouletteDepth}};
+            {"manylight.device", ctx->info.name},
+            {"manylight.settings", run.settings.dump()}});
+  if (options.has("--png")) writePng(options.text("--png"), run.output.image);
+  if (options.has("--stats"))
     writeJsonFile(options.text("--stats"),
-                  renderStatsJson(*ctx, sceneJson(scene.name, gpuScene.summary), settingsJson, out, pipelines));
-  }
-  printRenderSummary(out, *ctx);
+                  renderStatsJson(*ctx, sceneJson(scene.name, gpuScene.summary), run.settings, run.output, pipelines));
+  printRenderSummary(run.output, *ctx);
+  printMethodStats(run.output.methodStats);
   return validationExit(*ctx, 0);
 }
 
@@ -157,6 +225,37 @@ int rayBenchCommand(int argc, char** argv) {
   for (const auto& r : pipelines.compileRecords()) printf("  pipeline %-20s compiled in %.0f ms\n", r.name.c_str(), r.compileMs);
   destroyGpuScene(*ctx, gpuScene);
   return validationExit(*ctx, 0);
+}
+
+int compareCommand(int argc, char** argv) {
+  ParsedOptions options = parseOptions(kCompareOptions, argc, argv, 2);
+  if (options.has("--help")) {
+    printf("usage: manylight compare A.exr B.exr [options]   (B is the reference)\n%s", formatHelp(kCompareOptions).c_str());
+    return 0;
+  }
+  if (options.positional.size() != 2) throw UsageError("compare takes two EXR files: A and the reference B");
+  Image a = readExr(options.positional[0]), b = readExr(options.positional[1]);
+  ImageDifference d = compareImages(a, b);
+  if (options.has("--heatmap"))
+    writeDifferenceHeatmap(options.text("--heatmap"), a, b,
+                           options.has("--heatmap-scale") ? options.number("--heatmap-scale", 1e-30, 1e30) : 0.0);
+  auto ratio = [](double r) { return std::isfinite(r) ? nlohmann::json(r) : nlohmann::json(nullptr); };
+  nlohmann::json j = {{"rmse", d.rmse},
+                      {"rel_mse", d.relMse},
+                      {"rel_mse_epsilon", kRelMseEpsilon},
+                      {"mean_ratio", {ratio(d.meanRatio[0]), ratio(d.meanRatio[1]), ratio(d.meanRatio[2])}},
+                      {"max_abs_difference", d.maxAbsDifference},
+                      {"max_abs_difference_pixel", {d.maxAbsDifferencePixel % a.width, d.maxAbsDifferencePixel / a.width}},
+                      {"non_finite_pixels", d.nonFinitePixels}};
+  if (options.has("--json")) {
+    printf("%s\n", j.dump(2).c_str());
+  } else {
+    printf("rmse %.6g  relMSE %.6g (epsilon %g)  mean ratio r %.4f g %.4f b %.4f  max |A-B| %.6g at (%zu, %zu)\n", d.rmse,
+           d.relMse, kRelMseEpsilon, d.meanRatio[0], d.meanRatio[1], d.meanRatio[2], d.maxAbsDifference,
+           d.maxAbsDifferencePixel % a.width, d.maxAbsDifferencePixel / a.width);
+    if (d.nonFinitePixels) printf("warning: %zu non-finite pixels left out\n", d.nonFinitePixels);
+  }
+  return 0;
 }
 
 int devicesCommand(int argc, char** argv) {
@@ -184,6 +283,7 @@ int main(int argc, char** argv) {
     if (command == "render") return renderCommand(argc, argv);
     if (command == "raybench") return rayBenchCommand(argc, argv);
     if (command == "devices") return devicesCommand(argc, argv);
+    if (command == "compare") return compareCommand(argc, argv);
     if (command == "--help" || command == "-h" || command == "help") {
       printUsage(stdout);
       return 0;

@@ -2,6 +2,7 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "image.h"
@@ -17,6 +18,7 @@ struct RenderOutput {
   uint64_t negativeSamples = 0;
   uint64_t raysTraced = 0;
   double wallMs = 0;
+  nlohmann::json methodStats = nlohmann::json::object();  // what only this method measures
 };
 
 // Called between submissions with the finished fraction in [0, 1].

@@ -27,6 +27,7 @@ nlohmann::json sceneJson(const std::string& name, const SceneSummary& s) {
           {"materials", s.materials},
           {"textures", s.textures},
           {"lights", {{"emissive_triangles", s.emissiveTriangles}, {"punctual", s.punctualLights}}},
+          {"surface_area", s.surfaceArea},
           {"bvh", {{"nodes", s.bvhNodes}, {"depth", s.bvhDepth}, {"build_ms", s.bvhBuildMs}}}};
 }
 
@@ -54,6 +55,7 @@ nlohmann::json renderStatsJson(const VulkanContext& ctx, const nlohmann::json& s
           {"non_finite_samples", out.nonFiniteSamples},
           {"negative_samples", out.negativeSamples},
           {"peak_device_memory_bytes", ctx.memory.peak},
+          {"method_stats", out.methodStats},
           {"pipeline_compiles", compiles}};
 }
 

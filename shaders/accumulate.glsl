@@ -1,0 +1,39 @@
+// Writing samples and counters: every pass that produces radiance goes through these two functions, so
+// a non-finite sample is never written into an image and is always counted.
+#ifndef ACCUMULATE_GLSL
+#define ACCUMULATE_GLSL
+#extension GL_KHR_shader_subgroup_arithmetic : require
+#include "common.glsl"
+
+struct SampleCounts {
+  uint rays;
+  uint nonFinite;
+  uint negative;
+};
+
+SampleCounts noCounts() { return SampleCounts(0u, 0u, 0u); }
+
+// Adds L (and one to the sample count in w) to a pixel, or counts it and drops it when not finite.
+void accumulateSample(Vec4s accumulation, uint pixel, vec3 L, inout SampleCounts counts) {
+  if (!isFinite(L)) {
+    counts.nonFinite++;
+    return;
+  }
+  if (any(lessThan(L, vec3(0.0)))) counts.negative++;
+  accumulation.v[pixel] += vec4(L, 1.0);
+}
+
+// One atomic per subgroup instead of one per invocation. Call from uniform control flow (every
+// invocation of the dispatch reaches it, in range or not).
+void flushCounts(uint64_t countersAddress, SampleCounts counts) {
+  uint rays = subgroupAdd(counts.rays);
+  uint nonFinite = subgroupAdd(counts.nonFinite);
+  uint negative = subgroupAdd(counts.negative);
+  if (subgroupElect()) {
+    Counters counters = Counters(countersAddress);
+    if (rays > 0u) atomicAdd(counters.c.rays, rays);
+    if (nonFinite > 0u) atomicAdd(counters.c.nonFiniteSamples, nonFinite);
+    if (negative > 0u) atomicAdd(counters.c.negativeSamples, negative);
+  }
+}
+#endif

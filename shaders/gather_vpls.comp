@@ -1,0 +1,117 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Instant radiosity, step 2, with clamping (Křivánek, "Clamping"): every pixel's primary hit x sums, over
+// a range of VPLs p,
+//     Phi * f_r(incident -> p -> x) * min{c, f_r(p -> x -> wo) G(p <-> x)} * V(p <-> x),
+// where the min is taken as w1 * f_r G with w1 = min{1, c / max_rgb(f_r G)}, so clamping scales a
+// contribution without changing its colour, and what it removes, (1 - w1) * Phi f_r f_r G V, is summed
+// too (the energy loss the stats report, and what compensation must add back).
+#include "accumulate.glsl"
+#include "vpl.glsl"
+
+layout(local_size_x = 64) in;
+layout(push_constant, scalar) uniform Push { GatherPush pc; };
+layout(constant_id = SPEC_VISIBILITY_MODE) const uint VISIBILITY_MODE = VISIBILITY_SHADOW_MAP;
+layout(constant_id = SPEC_VPL_EMISSION_DIFFUSE) const bool VPL_EMISSION_DIFFUSE = false;
+
+struct PairCounts {
+  uint contributing;
+  uint clamped;
+  uint compared;
+  uint mismatches;
+};
+
+float rayVisibility(SceneData scene, SurfaceRecord p, SurfaceRecord x) {
+  vec3 from = vplRayOrigin(p), to = offsetRayOrigin(x.position, x.geometricNormal);
+  vec3 d = to - from;
+  float len = length(d);
+  return occluded(scene, from, d / len, len) ? 0.0 : 1.0;
+}
+
+float visibility(SceneData scene, Vpl vpl, uint vplIndex, PrimaryHit x, inout PairCounts pairs, inout uint rays) {
+  if (VISIBILITY_MODE == VISIBILITY_RAY) {
+    rays++;
+    return rayVisibility(scene, vpl.surface, x.surface);
+  }
+  vec3 origin = vplRayOrigin(vpl.surface);
+  vec3 lookup = shadowLookupPoint(x.surface.position, x.surface.geometricNormal,
+                                  length(x.surface.position - origin), pc.mapSize);
+  vec3 d = lookup - origin;
+  float dist = length(d);
+  vec3 t, b;
+  shadowFrame(vpl.surface.normal, t, b);
+  vec3 dLocal = vec3(dot(d, t), dot(d, b), dot(d, vpl.surface.normal)) / dist;
+  float v = 0.0;
+  if (dLocal.z > 0.0) {
+    uint texels = pc.mapSize * pc.mapSize;
+    v = shadowMapVisibility(Floats(pc.depths), (vplIndex - pc.depthBaseVpl) * texels, pc.mapSize, dLocal, dist);
+  }
+  if (VISIBILITY_MODE == VISIBILITY_COMPARE) {
+    rays++;
+    pairs.compared++;
+    if ((v >= 0.5) != (rayVisibility(scene, vpl.surface, x.surface) > 0.5)) pairs.mismatches++;
+  }
+  return v;
+}
+
+// The VPL's emission toward x: its BRDF from the incident direction (diffuse lobe only on request).
+vec3 vplEmission(Vpl vpl, vec3 toX) {
+  Surface p = fromRecord(vpl.surface);
+  vec3 wi = toLocal(p, vpl.incident), wo = toLocal(p, toX);
+  // The "common solution" of the seed keeps only the Lambertian part, and loses the glossy light.
+  return VPL_EMISSION_DIFFUSE ? evalDiffuseLobe(p.brdf, wi, wo) : evalBrdf(p.brdf, wi, wo);
+}
+
+void main() {
+  uint local = gl_GlobalInvocationID.x;
+  uint pixel = pc.pixelOffset + local;
+  SceneData scene = SceneRef(pc.scene).data;
+  SampleCounts counts = noCounts();
+  PairCounts pairs = PairCounts(0u, 0u, 0u, 0u);
+  if (local < pc.pixelCount) {
+    PrimaryHit x = PrimaryHits(pc.hits).v[pixel];
+    vec3 sum = vec3(0.0), removed = vec3(0.0);
+    Surface sx = fromRecord(x.surface);
+    vec3 woLocal = toLocal(sx, x.wo);
+    for (uint i = pc.vplOffset; x.valid != 0u && i < pc.vplOffset + pc.vplCount; ++i) {
+      Vpl vpl = Vpls(pc.vpls).v[i];
+      vec3 d = x.surface.position - vpl.surface.position;
+      float dist2 = dot(d, d);
+      if (!(dist2 > 1e-12)) continue;  // coincident: a measure-zero event, and G would be infinite
+      float dist = sqrt(dist2);
+      vec3 toX = d / dist;
+      float cosP = dot(vpl.surface.normal, toX), cosX = -dot(x.surface.normal, toX);
+      if (cosP <= 0.0 || cosX <= 0.0 || dot(vpl.surface.geometricNormal, toX) <= 0.0 ||
+          dot(x.surface.geometricNormal, toX) >= 0.0)
+        continue;
+      vec3 fxG = evalBrdf(sx.brdf, woLocal, toLocal(sx, -toX)) * (cosP * cosX / dist2);
+      vec3 emitted = vpl.flux * vplEmission(vpl, toX);
+      float peak = maxComponent(fxG);
+      if (!(peak > 0.0) || maxComponent(emitted) <= 0.0) continue;
+      float v = visibility(scene, vpl, i, x, pairs, counts.rays);
+      if (v <= 0.0) continue;
+      float w1 = min(1.0, pc.clampValue / peak);  // clampValue = +inf: w1 = 1
+      vec3 full = emitted * fxG * v;
+      if (!isFinite(full)) {
+        counts.nonFinite++;
+        continue;
+      }
+      pairs.contributing++;
+      if (w1 < 1.0) pairs.clamped++;
+      sum += full * w1;
+      removed += full * (1.0 - w1);
+    }
+    Vec4s(pc.indirect).v[pixel] += vec4(sum, 0.0);
+    Vec4s(pc.removed).v[pixel] += vec4(removed, 0.0);
+  }
+  flushCounts(pc.counters, counts);
+  uint contributing = subgroupAdd(pairs.contributing), clamped = subgroupAdd(pairs.clamped);
+  uint compared = subgroupAdd(pairs.compared), mismatches = subgroupAdd(pairs.mismatches);
+  if (subgroupElect()) {
+    Counters counters = Counters(pc.counters);
+    atomicAdd(counters.c.pairsContributing, contributing);
+    atomicAdd(counters.c.pairsClamped, clamped);
+    if (compared > 0u) atomicAdd(counters.c.visibilityCompared, compared);
+    if (mismatches > 0u) atomicAdd(counters.c.visibilityMismatches, mismatches);
+  }
+}

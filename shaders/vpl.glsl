@@ -1,0 +1,148 @@
+// Virtual point lights: where light paths start, how a VPL's hemisphere maps onto its shadow map, and
+// the shadow-map lookup.
+#ifndef VPL_GLSL
+#define VPL_GLSL
+#include "lights.glsl"
+#include "random.glsl"
+
+layout(buffer_reference, scalar) buffer Vpls { Vpl v[]; };
+layout(buffer_reference, scalar) buffer PrimaryHits { PrimaryHit v[]; };
+
+// ---- light emission: the first segment of a light path ------------------------------------------
+
+struct EmittedRay {
+  vec3 origin;
+  vec3 direction;
+  vec3 flux;   // Le cos / (pdf_position pdf_direction) / p_select: the power this path carries
+  bool valid;
+};
+
+vec3 sampleUniformCone(float cosMax, vec2 u) {
+  float cosTheta = 1.0 - u.x * (1.0 - cosMax);
+  float sinTheta = sqrt(max(0.0, 1.0 - cosTheta * cosTheta));
+  float phi = 2.0 * PI * u.y;
+  return vec3(sinTheta * cos(phi), sinTheta * sin(phi), cosTheta);
+}
+
+vec3 frameToWorld(vec3 n, vec3 local) {
+  vec3 t, b;
+  basisFromNormal(n, t, b);
+  return local.x * t + local.y * b + local.z * n;
+}
+
+EmittedRay emitFromTriangle(SceneData scene, Light light, vec4 u) {
+  TriangleGeometry tri = TriangleGeometries(scene.triangles).v[light.triangle];
+  TriangleShading shading = TriangleShadings(scene.shading).v[light.triangle];
+  Material material = Materials(scene.materials).v[shading.materialIndex];
+  float su = sqrt(u.x);
+  vec2 bary = vec2(1.0 - su, u.y * su);
+  vec3 n = normalize(cross(tri.edge1, tri.edge2));
+  bool doubleSided = (material.flags & MATERIAL_DOUBLE_SIDED) != 0u;
+  float sidePdf = 1.0;
+  if (doubleSided) {  // either face, with probability 1/2 each
+    sidePdf = 0.5;
+    if (u.z < 0.5) n = -n;
+    u.z = fract(u.z * 2.0);  // reuse the choice's random number, rescaled
+  }
+  vec3 local = sampleCosineHemisphere(vec2(u.z, u.w));
+  EmittedRay ray;
+  ray.direction = frameToWorld(n, local);
+  ray.origin = offsetRayOrigin(tri.v0 + bary.x * tri.edge1 + bary.y * tri.edge2, n);
+  vec3 Le = emittedRadiance(scene, material, interpolateUv(scene, shading.vertexIndex, bary), true);
+  // Le cos / ((1 / A) (cos / pi) sidePdf p_select)
+  ray.flux = Le * (PI * light.area / (sidePdf * light.probability));
+  ray.valid = local.z > 0.0;
+  return ray;
+}
+
+EmittedRay emitFromPunctual(SceneData scene, Light light, vec4 u) {
+  EmittedRay ray;
+  ray.valid = true;
+  if (light.type == LIGHT_DIRECTIONAL) {
+    // A disk as wide as the scene's bounding sphere, facing the light, behind the scene.
+    vec3 center = 0.5 * (scene.boundsMin + scene.boundsMax);
+    float radius = 0.5 * length(scene.boundsMax - scene.boundsMin) + 1e-3;
+    vec2 disk = sqrt(u.x) * vec2(cos(2.0 * PI * u.y), sin(2.0 * PI * u.y)) * radius;
+    ray.direction = light.direction;
+    ray.origin = center - light.direction * (2.0 * radius) + frameToWorld(light.direction, vec3(disk, 0.0));
+    ray.flux = light.intensity * (PI * radius * radius / light.probability);
+    return ray;
+  }
+  ray.origin = light.position;
+  if (light.type == LIGHT_SPOT) {  // uniform inside the outer cone
+    ray.direction = frameToWorld(light.direction, sampleUniformCone(light.cosOuter, u.xy));
+    float pdf = 1.0 / (2.0 * PI * (1.0 - light.cosOuter));
+    ray.flux = light.intensity * (spotAttenuation(light, -ray.direction) / (pdf * light.probability));
+  } else {
+    float z = 1.0 - 2.0 * u.x;
+    float r = sqrt(max(0.0, 1.0 - z * z));
+    ray.direction = vec3(r * cos(2.0 * PI * u.y), r * sin(2.0 * PI * u.y), z);
+    ray.flux = light.intensity * (4.0 * PI / light.probability);
+  }
+  return ray;
+}
+
+EmittedRay emitFromLight(SceneData scene, inout Rng rng) {
+  Light light = Lights(scene.lights).v[selectLight(scene, rngNext(rng))];
+  vec4 u = vec4(rngNext2(rng), rngNext2(rng));
+  return light.type == LIGHT_TRIANGLE ? emitFromTriangle(scene, light, u) : emitFromPunctual(scene, light, u);
+}
+
+// ---- shadow maps ---------------------------------------------------------------------------------
+// Each VPL's depth map covers the hemisphere around its shading normal, in the hemi-octahedral
+// parametrisation: the hemisphere projected onto the octahedron |x| + |y| + z = 1, whose upper half is a
+// diamond, turned 45 degrees to fill the square [-1, 1]^2. Texels are close to equal solid angle (within
+// a factor ~2), with no seam and no wasted texel, unlike a paraboloid map's corners.
+
+vec2 hemiOctEncode(vec3 d) {  // d.z >= 0
+  vec2 p = d.xy / (abs(d.x) + abs(d.y) + d.z);
+  return vec2(p.x + p.y, p.x - p.y);
+}
+
+vec3 hemiOctDecode(vec2 e) {
+  vec2 p = 0.5 * vec2(e.x + e.y, e.x - e.y);
+  return normalize(vec3(p, 1.0 - abs(p.x) - abs(p.y)));
+}
+
+// The frame of a VPL's shadow map (tangents need only be consistent between render and lookup).
+void shadowFrame(vec3 n, out vec3 t, out vec3 b) { basisFromNormal(n, t, b); }
+
+// Where shadow rays of a VPL start: off its surface on the lit side.
+vec3 vplRayOrigin(SurfaceRecord s) { return offsetRayOrigin(s.position, s.geometricNormal); }
+
+const float NO_OCCLUDER = 3.4e38;
+
+// Shadow-map lookups move the receiver off its surface along its geometric normal by half a texel's
+// footprint at its distance (normal-offset shadows), then allow a small depth bias. A texel's depth is
+// the distance along its centre direction, and a receiver seen at a grazing angle changes depth fast
+// across a texel: without the offset it shadows itself (measured: 3.7% of pairs in an empty box disagreed
+// with shadow rays), and a slope-scaled depth bias instead lets light through real occluders near the
+// receiver. The texel's angle is about sqrt(2 pi) / mapSize on the hemi-octahedral map.
+float shadowTexelAngle(uint mapSize) { return 2.5 / float(mapSize); }
+
+vec3 shadowLookupPoint(vec3 receiver, vec3 receiverNormal, float dist, uint mapSize) {
+  return receiver + receiverNormal * (dist * 0.5 * shadowTexelAngle(mapSize));
+}
+
+float shadowBias(float dist, uint mapSize) { return dist * (0.005 + 0.5 * shadowTexelAngle(mapSize)); }
+
+float texelVisibility(Floats depths, uint base, uint mapSize, ivec2 texel, float dist, float bias) {
+  ivec2 t = clamp(texel, ivec2(0), ivec2(mapSize - 1u));
+  return dist <= depths.v[base + uint(t.y) * mapSize + uint(t.x)] + bias ? 1.0 : 0.0;
+}
+
+// Fraction of the 2x2 neighbourhood (bilinear weights) that sees `dist` along local direction dLocal.
+// Written out, not looped: see the loop budget note in README.md.
+float shadowMapVisibility(Floats depths, uint base, uint mapSize, vec3 dLocal, float dist) {
+  vec2 p = (hemiOctEncode(dLocal) * 0.5 + 0.5) * float(mapSize) - 0.5;
+  vec2 cell = floor(p);
+  vec2 f = p - cell;
+  ivec2 i = ivec2(cell);
+  float bias = shadowBias(dist, mapSize);
+  float v00 = texelVisibility(depths, base, mapSize, i, dist, bias);
+  float v10 = texelVisibility(depths, base, mapSize, i + ivec2(1, 0), dist, bias);
+  float v01 = texelVisibility(depths, base, mapSize, i + ivec2(0, 1), dist, bias);
+  float v11 = texelVisibility(depths, base, mapSize, i + ivec2(1, 1), dist, bias);
+  return mix(mix(v00, v10, f.x), mix(v01, v11, f.x), f.y);
+}
+#endif

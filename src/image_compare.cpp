@@ -1,0 +1,67 @@
+#include "image_compare.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace manylight {
+
+ImageDifference compareImages(const Image& a, const Image& b) {
+  if (a.width != b.width || a.height != b.height)
+    throw std::runtime_error("images differ in size: " + std::to_string(a.width) + "x" + std::to_string(a.height) +
+                             " and " + std::to_string(b.width) + "x" + std::to_string(b.height));
+  ImageDifference d;
+  double squared = 0, relative = 0;
+  std::array<double, 3> sumA{}, sumB{};
+  size_t used = 0;
+  for (size_t i = 0; i < a.pixels.size(); ++i) {
+    const glm::vec4 &pa = a.pixels[i], &pb = b.pixels[i];
+    if (!std::isfinite(pa.x + pa.y + pa.z) || !std::isfinite(pb.x + pb.y + pb.z)) {
+      d.nonFinitePixels++;
+      continue;
+    }
+    used++;
+    for (int c = 0; c < 3; ++c) {
+      double diff = double(pa[c]) - pb[c];
+      squared += diff * diff;
+      relative += diff * diff / (double(pb[c]) * pb[c] + kRelMseEpsilon);
+      sumA[c] += pa[c];
+      sumB[c] += pb[c];
+      if (std::abs(diff) > d.maxAbsDifference) {
+        d.maxAbsDifference = std::abs(diff);
+        d.maxAbsDifferencePixel = i;
+      }
+    }
+  }
+  if (used) {
+    d.rmse = std::sqrt(squared / (3.0 * used));
+    d.relMse = relative / (3.0 * used);
+  }
+  for (int c = 0; c < 3; ++c) d.meanRatio[c] = sumB[c] != 0 ? sumA[c] / sumB[c] : NAN;
+  return d;
+}
+
+namespace {
+glm::vec3 falseColour(double t) {  // black -> blue -> green -> yellow -> red -> white
+  static const glm::vec3 stops[] = {{0, 0, 0}, {0, 0, 1}, {0, 1, 0}, {1, 1, 0}, {1, 0, 0}, {1, 1, 1}};
+  t = std::clamp(t, 0.0, 1.0) * 5;
+  int i = std::min(int(t), 4);
+  return glm::mix(stops[i], stops[i + 1], float(t - i));
+}
+}  // namespace
+
+void writeDifferenceHeatmap(const std::string& path, const Image& a, const Image& b, double scale) {
+  if (scale <= 0) scale = std::max(compareImages(a, b).maxAbsDifference, 1e-30);
+  Image heat;
+  heat.width = a.width;
+  heat.height = a.height;
+  for (size_t i = 0; i < a.pixels.size(); ++i) {
+    glm::vec4 d = glm::abs(a.pixels[i] - b.pixels[i]);
+    double m = std::max({d.x, d.y, d.z});
+    glm::vec3 c = std::isfinite(m) ? falseColour(m / scale) : glm::vec3(1, 0, 1);  // magenta: not finite
+    heat.pixels.push_back(glm::vec4(c, 1));
+  }
+  writePng(path, heat, /*toneMap=*/false);
+}
+
+}  // namespace manylight

@@ -1,0 +1,30 @@
+// Error metrics between two images: what `manylight compare`, the sweep and the tests report.
+#pragma once
+#include <array>
+#include <string>
+
+#include "image.h"
+
+namespace manylight {
+
+// relMSE = mean over pixels and channels of (a - b)^2 / (b^2 + epsilon): the error relative to the
+// reference b, with epsilon keeping dark pixels from dominating.
+constexpr double kRelMseEpsilon = 1e-2;
+
+struct ImageDifference {
+  double rmse = 0;
+  double relMse = 0;
+  std::array<double, 3> meanRatio{};  // mean(a) / mean(b) per channel (1 = same energy); NaN for a black b
+  double maxAbsDifference = 0;
+  size_t maxAbsDifferencePixel = 0;
+  size_t nonFinitePixels = 0;  // pixels of either image that are not finite (excluded from the metrics)
+};
+
+// Throws std::runtime_error when the sizes differ.
+ImageDifference compareImages(const Image& a, const Image& b);
+
+// False-colour |a - b| (luminance-free: max over channels), black = 0, white = scale, through blue,
+// green, yellow, red. scale <= 0: the largest difference.
+void writeDifferenceHeatmap(const std::string& path, const Image& a, const Image& b, double scale = 0);
+
+}  // namespace manylight

@@ -1,0 +1,227 @@
+#include "instant_radiosity.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "render_common.h"
+
+namespace manylight {
+namespace {
+
+// Light paths per generate_vpls dispatch: small enough that the last batch overshoots the VPL target by
+// little, large enough to fill the device.
+constexpr uint32_t kMaxPathsPerBatch = 256;
+// VPLs per light path at most (the slot budget of a batch). Russian roulette ends paths long before;
+// a path still alive after 32 bounces carries less than albedo^32 of its flux.
+constexpr uint32_t kMaxVplBounces = 32;
+constexpr uint32_t kVplRouletteDepth = 3;
+// VPLs whose shadow maps exist at once: this, not the VPL count, bounds device memory.
+constexpr uint32_t kShadowMapBatch = 256;
+// VPLs per gather dispatch: each invocation loops over them (plus, with shadow rays, the traversal
+// loops), and llvmpipe allows 65535 loop iterations per invocation in total.
+constexpr uint32_t kVplsPerGatherDispatch = 64;
+
+uint32_t visibilityMode(VplVisibility v) {
+  switch (v) {
+    case VplVisibility::Ray: return gpu::VISIBILITY_RAY;
+    case VplVisibility::Compare: return gpu::VISIBILITY_COMPARE;
+    default: return gpu::VISIBILITY_SHADOW_MAP;
+  }
+}
+
+double sumRgb(const std::vector<glm::vec4>& pixels) {
+  double sum = 0;
+  for (const auto& p : pixels) sum += double(p.x) + p.y + p.z;
+  return sum;
+}
+
+class InstantRadiosityRenderer {
+ public:
+  InstantRadiosityRenderer(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
+                           const InstantRadiositySettings& settings, uint32_t width, uint32_t height)
+      : ctx_(ctx), pipelines_(pipelines), scene_(scene), settings_(settings), width_(width), height_(height),
+        pixels_(width * height), runner_(ctx), clamp_(effectiveClampValue(settings, scene.summary)) {
+    const uint32_t vplCapacity = kMaxPathsPerBatch * kMaxVplBounces;
+    const uint32_t texels = settings.shadowMapSize * settings.shadowMapSize;
+    hits_ = createBuffer(ctx, sizeof(gpu::PrimaryHit) * pixels_ * settings.samplesPerPixel, "primary hits");
+    direct_ = createBuffer(ctx, sizeof(glm::vec4) * pixels_, "direct light");
+    indirect_ = createBuffer(ctx, sizeof(glm::vec4) * pixels_, "VPL light");
+    removed_ = createBuffer(ctx, sizeof(glm::vec4) * pixels_, "clamped-away light");
+    vpls_ = createBuffer(ctx, sizeof(gpu::Vpl) * vplCapacity, "VPL batch");
+    if (settings.visibility != VplVisibility::Ray)
+      depths_ = createBuffer(ctx, sizeof(float) * kShadowMapBatch * texels, "shadow maps");
+    counters_ = createBuffer(ctx, sizeof(gpu::RenderCounters), "render counters");
+    for (Buffer* b : {&direct_, &indirect_, &removed_, &counters_}) clearBuffer(ctx, *b);
+  }
+
+  ~InstantRadiosityRenderer() {
+    for (Buffer* b : {&hits_, &direct_, &indirect_, &removed_, &vpls_, &depths_, &counters_}) destroyBuffer(ctx_, *b);
+  }
+
+  RenderOutput render(const ProgressFn& progress) {
+    auto start = std::chrono::steady_clock::now();
+    setImageSize(ctx_, scene_, width_, height_);
+    for (uint32_t s = 0; s < settings_.samplesPerPixel; ++s) tracePrimaryHits(s);
+    uint64_t vplsDone = 0;
+    while (vplsDone < settings_.targetVpls && scene_.data.lightCount > 0) {
+      uint32_t batch = generateVplBatch(nextBatchPaths(vplsDone));
+      for (uint32_t first = 0; first < batch; first += kShadowMapBatch) {
+        uint32_t count = std::min(kShadowMapBatch, batch - first);
+        if (settings_.visibility != VplVisibility::Ray) renderShadowMaps(first, count);
+        gather(first, count);
+      }
+      vplsDone += batch;
+      if (batch == 0 && lightPaths_ > 64ull * settings_.targetVpls) break;  // light escapes the scene
+      if (progress) progress(std::min(1.0, double(vplsDone) / settings_.targetVpls));
+    }
+    return finish(start);
+  }
+
+ private:
+  // Aim the next batch at the VPLs still missing, using the VPLs-per-path seen so far.
+  uint32_t nextBatchPaths(uint64_t vplsDone) const {
+    double perPath = lightPaths_ ? double(vplsDone) / lightPaths_ : 2.0;
+    double wanted = (settings_.targetVpls - vplsDone) / std::max(perPath, 0.05);
+    return std::clamp(uint32_t(std::ceil(wanted)), 1u, kMaxPathsPerBatch);
+  }
+
+  void tracePrimaryHits(uint32_t sample) {
+    const Pipeline& pipeline = pipelines_.get("trace_primary", sceneFeatureConstants(scene_));
+    runner_.run("trace_primary", [&](VkCommandBuffer cmd) {
+      forEachPixelRange(pixels_, [&](uint32_t first, uint32_t count) {
+        gpu::TracePrimaryPush push{};
+        push.scene = scene_.sceneData.address;
+        push.hits = hitsOf(sample);
+        push.direct = direct_.address;
+        push.counters = counters_.address;
+        push.imageSize = {width_, height_};
+        push.pixelOffset = first;
+        push.pixelCount = count;
+        push.sampleIndex = sample;
+        push.seed = settings_.seed;
+        push.directSamples = settings_.directSamples;
+        dispatch(cmd, pipeline, count, push);
+      });
+    });
+    drainCounters(ctx_, counters_, totals_);
+  }
+
+  uint32_t generateVplBatch(uint32_t paths) {
+    const Pipeline& pipeline = pipelines_.get("generate_vpls", sceneFeatureConstants(scene_));
+    runner_.run("generate_vpls", [&](VkCommandBuffer cmd) {
+      gpu::GenerateVplsPush push{scene_.sceneData.address, vpls_.address, counters_.address, uint32_t(lightPaths_),
+                                 paths, kMaxPathsPerBatch * kMaxVplBounces, settings_.seed, kMaxVplBounces,
+                                 kVplRouletteDepth};
+      dispatch(cmd, pipeline, paths, push);
+    });
+    lightPaths_ += paths;
+    // Never more than the slots: each path writes at most kMaxVplBounces VPLs, so this cannot clip.
+    return std::min(drainCounters(ctx_, counters_, totals_).vplCount, kMaxPathsPerBatch * kMaxVplBounces);
+  }
+
+  void renderShadowMaps(uint32_t first, uint32_t count) {
+    const Pipeline& pipeline = pipelines_.get("render_shadow_maps", sceneFeatureConstants(scene_));
+    const uint32_t texels = settings_.shadowMapSize * settings_.shadowMapSize;
+    runner_.run("render_shadow_maps", [&](VkCommandBuffer cmd) {
+      gpu::ShadowMapPush push{scene_.sceneData.address, vpls_.address, depths_.address, counters_.address, first, count,
+                              settings_.shadowMapSize, 0};
+      dispatch(cmd, pipeline, count * texels, push);
+    });
+    drainCounters(ctx_, counters_, totals_);
+  }
+
+  void gather(uint32_t first, uint32_t count) {
+    std::vector<SpecConstant> constants = sceneFeatureConstants(scene_);
+    constants.push_back({gpu::SPEC_VISIBILITY_MODE, visibilityMode(settings_.visibility)});
+    constants.push_back({gpu::SPEC_VPL_EMISSION_DIFFUSE, settings_.diffuseEmission ? 1u : 0u});
+    const Pipeline& pipeline = pipelines_.get("gather_vpls", constants);
+    runner_.run("gather_vpls", [&](VkCommandBuffer cmd) {
+      for (uint32_t sample = 0; sample < settings_.samplesPerPixel; ++sample)
+        for (uint32_t v = first; v < first + count; v += kVplsPerGatherDispatch)
+          forEachPixelRange(pixels_, [&](uint32_t pixelFirst, uint32_t pixelCount) {
+            gpu::GatherPush push{};
+            push.scene = scene_.sceneData.address;
+            push.vpls = vpls_.address;
+            push.depths = depths_.address;
+            push.hits = hitsOf(sample);
+            push.indirect = indirect_.address;
+            push.removed = removed_.address;
+            push.counters = counters_.address;
+            push.pixelOffset = pixelFirst;
+            push.pixelCount = pixelCount;
+            push.vplOffset = v;
+            push.vplCount = std::min(kVplsPerGatherDispatch, first + count - v);
+            push.depthBaseVpl = first;
+            push.mapSize = settings_.shadowMapSize;
+            push.clampValue = clamp_;
+            dispatch(cmd, pipeline, pixelCount, push);
+            computeBarrier(cmd);  // the next dispatch adds to the same pixels
+          });
+    });
+    drainCounters(ctx_, counters_, totals_);
+  }
+
+  VkDeviceAddress hitsOf(uint32_t sample) const { return hits_.address + VkDeviceAddress(sample) * pixels_ * sizeof(gpu::PrimaryHit); }
+
+  RenderOutput finish(std::chrono::steady_clock::time_point start) {
+    // VPL flux is a sum over light paths: normalise by their number now that it is known.
+    float fluxScale = lightPaths_ ? float(1.0 / double(lightPaths_)) : 0.0f;
+    RenderOutput out;
+    out.image = resolveImage(ctx_, pipelines_, runner_, direct_, &indirect_, fluxScale, width_, height_);
+    double removed = sumRgb(downloadAll<glm::vec4>(ctx_, removed_, pixels_)) * fluxScale / settings_.samplesPerPixel;
+    double imageEnergy = sumRgb(out.image.pixels);
+    out.passes = runner_.timings();
+    out.samplesPerPixel = settings_.samplesPerPixel;
+    out.nonFiniteSamples = totals_.nonFinite;
+    out.negativeSamples = totals_.negative;
+    out.raysTraced = totals_.rays;
+    out.methodStats = {
+        {"vpl_count", totals_.vpls},
+        {"light_paths", lightPaths_},
+        {"clamp", std::isinf(clamp_) ? nlohmann::json("off") : nlohmann::json(clamp_)},
+        {"pairs_contributing", totals_.pairsContributing},
+        {"pairs_clamped_fraction", totals_.pairsContributing ? double(totals_.pairsClamped) / totals_.pairsContributing : 0.0},
+        {"energy_removed_relative", imageEnergy > 0 ? removed / imageEnergy : 0.0},
+    };
+    if (settings_.visibility == VplVisibility::Compare)
+      out.methodStats["visibility_mismatch_fraction"] =
+          totals_.visibilityCompared ? double(totals_.visibilityMismatches) / totals_.visibilityCompared : 0.0;
+    out.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return out;
+  }
+
+  VulkanContext& ctx_;
+  PipelineLibrary& pipelines_;
+  GpuScene& scene_;
+  const InstantRadiositySettings settings_;
+  const uint32_t width_, height_, pixels_;
+  PassRunner runner_;
+  const float clamp_;
+  Buffer hits_, direct_, indirect_, removed_, vpls_, depths_, counters_;
+  CounterTotals totals_;
+  uint64_t lightPaths_ = 0;
+};
+
+}  // namespace
+
+float automaticClampValue(uint32_t targetVpls, double surfaceArea) {
+  return float(targetVpls / (M_PI * std::max(surfaceArea, 1e-12)));
+}
+
+float effectiveClampValue(const InstantRadiositySettings& settings, const SceneSummary& summary) {
+  switch (settings.clampMode) {
+    case ClampMode::Off: return std::numeric_limits<float>::infinity();
+    case ClampMode::Fixed: return settings.clampValue;
+    default: return automaticClampValue(settings.targetVpls, summary.surfaceArea);
+  }
+}
+
+RenderOutput renderInstantRadiosity(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
+                                    const InstantRadiositySettings& settings, uint32_t width, uint32_t height,
+                                    const ProgressFn& progress) {
+  return InstantRadiosityRenderer(ctx, pipelines, scene, settings, width, height).render(progress);
+}
+
+}  // namespace manylight

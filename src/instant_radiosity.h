@@ -1,0 +1,41 @@
+// --method vpl: instant radiosity with clamping. Direct light by next-event estimation as in the path
+// tracer; indirect light from virtual point lights deposited along light paths, seen through
+// compute-rendered shadow maps (or exact shadow rays), each contribution clamped as the seed writes it.
+#pragma once
+#include "gpu_scene.h"
+#include "programs.h"
+#include "render_output.h"
+
+namespace manylight {
+
+enum class ClampMode { Automatic, Off, Fixed };
+enum class VplVisibility { ShadowMap, Ray, Compare };
+
+struct InstantRadiositySettings {
+  uint32_t targetVpls = 4096;     // light paths are traced until at least this many VPLs exist
+  ClampMode clampMode = ClampMode::Automatic;
+  float clampValue = 0;           // ClampMode::Fixed: c of min{c, f_r G}
+  bool diffuseEmission = false;   // VPLs emit through their Lambertian lobe only
+  VplVisibility visibility = VplVisibility::ShadowMap;
+  uint32_t shadowMapSize = 32;    // texels per side of each VPL's hemi-octahedral depth map
+  uint32_t samplesPerPixel = 1;   // primary hits per pixel, each gathering every VPL
+  uint32_t directSamples = 16;    // light samples per primary hit for the direct light
+  uint32_t seed = 1;
+};
+
+// Automatic c: the f_r G that a Lambertian point (f_r = 1/pi) sees from a VPL at normal incidence at the
+// mean VPL spacing s = sqrt(A / N), A the scene's surface area: c = 1 / (pi s^2) = N / (pi A). Closer VPLs
+// than one spacing are where a single VPL stands for much more than its share of the light, so they are
+// the spikes; as N grows, s shrinks and the clamp fades away, so the estimate converges.
+float automaticClampValue(uint32_t targetVpls, double surfaceArea);
+
+// The c a render will use (+inf when clamping is off).
+float effectiveClampValue(const InstantRadiositySettings& settings, const SceneSummary& summary);
+
+// Passes: trace_primary, then per batch of light paths generate_vpls, render_shadow_maps, gather_vpls;
+// finally resolve_image. Device memory is bounded by the batch sizes, not by targetVpls.
+RenderOutput renderInstantRadiosity(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
+                                    const InstantRadiositySettings& settings, uint32_t width, uint32_t height,
+                                    const ProgressFn& progress = {});
+
+}  // namespace manylight

@@ -1,0 +1,38 @@
+#include "render_common.h"
+
+namespace manylight {
+
+gpu::RenderCounters drainCounters(VulkanContext& ctx, Buffer& counters, CounterTotals& totals) {
+  gpu::RenderCounters c;
+  downloadBytes(ctx, counters, &c, sizeof(c));
+  totals.nonFinite += c.nonFiniteSamples;
+  totals.negative += c.negativeSamples;
+  totals.rays += c.rays;
+  totals.vpls += c.vplCount;
+  totals.pairsContributing += c.pairsContributing;
+  totals.pairsClamped += c.pairsClamped;
+  totals.visibilityCompared += c.visibilityCompared;
+  totals.visibilityMismatches += c.visibilityMismatches;
+  clearBuffer(ctx, counters);
+  return c;
+}
+
+Image resolveImage(VulkanContext& ctx, PipelineLibrary& pipelines, PassRunner& runner, const Buffer& accumulation,
+                   const Buffer* secondary, float secondaryScale, uint32_t width, uint32_t height) {
+  const uint32_t pixelCount = width * height;
+  Buffer image = createBuffer(ctx, sizeof(glm::vec4) * pixelCount, "image");
+  const Pipeline& resolve = pipelines.get("resolve_image");
+  runner.run("resolve_image", [&](VkCommandBuffer cmd) {
+    dispatch(cmd, resolve, pixelCount,
+             gpu::ResolvePush{accumulation.address, secondary ? secondary->address : 0, image.address, pixelCount,
+                              secondaryScale});
+  });
+  Image out;
+  out.width = width;
+  out.height = height;
+  out.pixels = downloadAll<glm::vec4>(ctx, image, pixelCount);
+  destroyBuffer(ctx, image);
+  return out;
+}
+
+}  // namespace manylight
