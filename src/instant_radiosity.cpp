@@ -124,10 +124,16 @@ class InstantRadiosityRenderer {
   void renderShadowMaps(uint32_t first, uint32_t count) {
     const Pipeline& pipeline = pipelines_.get("render_shadow_maps", sceneFeatureConstants(scene_));
     const uint32_t texels = settings_.shadowMapSize * settings_.shadowMapSize;
+    // VPLs per dispatch so that one dispatch stays within kMaxPixelsPerDispatch threads.
+    const uint32_t vplsPerDispatch = std::max(1u, kMaxPixelsPerDispatch / texels);
     runner_.run("render_shadow_maps", [&](VkCommandBuffer cmd) {
-      gpu::ShadowMapPush push{scene_.sceneData.address, vpls_.address, depths_.address, counters_.address, first, count,
-                              settings_.shadowMapSize, 0};
-      dispatch(cmd, pipeline, count * texels, push);
+      for (uint32_t v = first; v < first + count; v += vplsPerDispatch) {
+        uint32_t n = std::min(vplsPerDispatch, first + count - v);
+        gpu::ShadowMapPush push{scene_.sceneData.address, vpls_.address,
+                                depths_.address + VkDeviceAddress(v - first) * texels * sizeof(float),
+                                counters_.address, v, n, settings_.shadowMapSize, 0};
+        dispatch(cmd, pipeline, n * texels, push);
+      }
     });
     drainCounters(ctx_, counters_, totals_);
   }

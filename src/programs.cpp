@@ -59,6 +59,7 @@ const Pipeline& PipelineLibrary::get(const std::string& name, const std::vector<
 
   Pipeline pipeline;
   pipeline.program = &prog;
+  pipeline.maxGroupCount = ctx_.limits.maxComputeWorkGroupCount[0];
   auto start = std::chrono::steady_clock::now();
   VK_CHECK(vkCreateComputePipelines(ctx_.device, ctx_.pipelineCache, 1, &info, nullptr, &pipeline.pipeline));
   pipeline.compileMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -74,6 +75,9 @@ void dispatchRaw(VkCommandBuffer cmd, const Pipeline& pipeline, uint32_t threadC
   uint32_t local = prog.reflection.localSize[0];
   uint32_t groups = (threadCount + local - 1) / local;
   if (groups == 0) return;
+  if (groups > pipeline.maxGroupCount)  // a caller that forgot to split its work: a bug, not bad input
+    throw std::logic_error("dispatch of '" + prog.name + "' needs " + std::to_string(groups) + " groups, more than the " +
+                           std::to_string(pipeline.maxGroupCount) + " the device allows: split it");
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
   if (pushBytes) vkCmdPushConstants(cmd, prog.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, pushBytes, push);
   vkCmdDispatch(cmd, groups, 1, 1);

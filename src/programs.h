@@ -30,6 +30,7 @@ struct Pipeline {
   VkPipeline pipeline = VK_NULL_HANDLE;
   const Program* program = nullptr;
   double compileMs = 0;  // vkCreateComputePipelines wall time (the LLVM JIT on lavapipe)
+  uint32_t maxGroupCount = 65535;  // the device's maxComputeWorkGroupCount[0]
 };
 
 struct PipelineCompileRecord {

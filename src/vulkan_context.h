@@ -40,6 +40,7 @@ struct DeviceMemoryCounter {
   uint64_t peak = 0;
   void allocated(uint64_t bytes);
   void freed(uint64_t bytes);
+  void resetPeak() { peak = current; }  // start measuring a new peak from what is allocated now
 };
 
 struct VulkanContext {

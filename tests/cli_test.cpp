@@ -44,9 +44,11 @@ TEST(Cli, HelpListsEveryOptionWithItsDefault) {
   CliRun r = manylight("render --help");
   EXPECT_EQ(r.exitCode, 0);
   for (const char* option : {"--output", "--method", "--spp", "--width", "--height", "--seed", "--max-depth", "--camera",
-                             "--device", "--png", "--stats", "--validate"})
+                             "--lights", "--clamp", "--vpl-emission", "--visibility", "--shadow-map-size",
+                             "--direct-samples", "--device", "--png", "--stats", "--validate"})
     EXPECT_NE(r.output.find(option), std::string::npos) << option;
-  EXPECT_NE(r.output.find("(default: 64)"), std::string::npos);
+  EXPECT_NE(r.output.find("default: 64 for pt"), std::string::npos);
+  EXPECT_NE(r.output.find("(default: 4096)"), std::string::npos);
 }
 
 TEST(Cli, SceneErrorsNameTheFileAndExitTwo) {
@@ -94,6 +96,40 @@ TEST(Cli, RenderWritesExrPngAndStats) {
     EXPECT_GT(pass["gpu_ms"].get<double>(), 0) << pass["name"];
   }
   EXPECT_EQ(passNames, (std::set<std::string>{"trace_paths", "resolve_image"}));
+}
+
+TEST(Cli, VplRenderReportsItsMethodStats) {
+  std::string dir = tempDir("cli-vpl");
+  CliRun r = manylight("render " + kCornell + " --method vpl --lights 64 --width 16 --height 16 --validate -o " + dir +
+                       "/vpl.exr --stats " + dir + "/stats.json");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  nlohmann::json stats = nlohmann::json::parse(std::ifstream(dir + "/stats.json"));
+  EXPECT_EQ(stats["settings"]["method"], "vpl");
+  EXPECT_GE(stats["method_stats"]["vpl_count"].get<int>(), 64);
+  EXPECT_GT(stats["method_stats"]["light_paths"].get<int>(), 0);
+  EXPECT_TRUE(stats["method_stats"].contains("energy_removed_relative"));
+  std::set<std::string> passNames;
+  for (const auto& pass : stats["passes"]) passNames.insert(pass["name"].get<std::string>());
+  EXPECT_EQ(passNames, (std::set<std::string>{"trace_primary", "generate_vpls", "render_shadow_maps", "gather_vpls",
+                                              "resolve_image"}));
+  CliRun badClamp = manylight("render " + kCornell + " --method vpl --clamp -3 -o x.exr");
+  EXPECT_EQ(badClamp.exitCode, 2);
+  EXPECT_NE(badClamp.output.find("--clamp"), std::string::npos) << badClamp.output;
+}
+
+TEST(Cli, CompareReportsKnownDifferences) {
+  std::string dir = tempDir("cli-compare");
+  Image a{2, 1, {glm::vec4(1, 1, 1, 1), glm::vec4(1, 1, 1, 1)}}, b{2, 1, {glm::vec4(1, 1, 1, 1), glm::vec4(3, 1, 1, 1)}};
+  writeExr(dir + "/a.exr", a, {});
+  writeExr(dir + "/b.exr", b, {});
+  CliRun r = manylight("compare " + dir + "/a.exr " + dir + "/b.exr --json --heatmap " + dir + "/heat.png");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  nlohmann::json j = nlohmann::json::parse(r.output);
+  EXPECT_NEAR(j["rmse"].get<double>(), std::sqrt(4.0 / 6.0), 1e-6);
+  EXPECT_NEAR(j["max_abs_difference"].get<double>(), 2.0, 1e-6);
+  EXPECT_EQ(j["max_abs_difference_pixel"][0], 1);
+  EXPECT_NEAR(j["mean_ratio"][0].get<double>(), 0.5, 1e-6);
+  EXPECT_GT(std::filesystem::file_size(dir + "/heat.png"), 50u);
 }
 
 TEST(Cli, DevicesListsLavapipe) {

@@ -1,0 +1,170 @@
+// Instant radiosity with clamping (--method vpl) against the path tracer, and its hard cases.
+#include <cmath>
+
+#include "gltf_loader.h"
+#include "gpu_scene.h"
+#include "image_compare.h"
+#include "instant_radiosity.h"
+#include "path_tracer.h"
+#include "test_support.h"
+
+namespace manylight::test {
+namespace {
+
+const std::string kCornell = std::string(MANYLIGHT_SOURCE_DIR) + "/scenes/cornell-box.gltf";
+const std::string kCornerLight = std::string(MANYLIGHT_SOURCE_DIR) + "/scenes/corner-light.gltf";
+
+class InstantRadiosity : public GpuTest {
+ protected:
+  RenderOutput render(const std::string& path, const InstantRadiositySettings& settings, uint32_t size) {
+    GpuScene scene = upload(path);
+    RenderOutput out = renderInstantRadiosity(context(), pipelines(), scene, settings, size, size);
+    destroyGpuScene(context(), scene);
+    EXPECT_EQ(out.nonFiniteSamples, 0u);
+    EXPECT_EQ(out.negativeSamples, 0u);
+    EXPECT_TRUE(allFinite(out.image));
+    return out;
+  }
+
+  RenderOutput reference(const std::string& path, uint32_t spp, uint32_t size) {
+    GpuScene scene = upload(path);
+    PathTracerSettings settings;
+    settings.samplesPerPixel = spp;
+    settings.seed = 4242;
+    RenderOutput out = renderPathTraced(context(), pipelines(), scene, settings, size, size);
+    destroyGpuScene(context(), scene);
+    return out;
+  }
+
+  GpuScene upload(const std::string& path) {
+    SceneLoadOptions options;
+    options.camera = camera;
+    return uploadScene(context(), loadGltf(path, options));
+  }
+  int camera = -1;
+};
+
+// Means of block x block tiles: VPL error is low-frequency (splotches), while the per-pixel noise of the
+// primary hits and the direct light averages away, so errors between tiles measure the VPL part.
+Image tileMeans(const Image& image, uint32_t block) {
+  Image out;
+  out.width = image.width / block;
+  out.height = image.height / block;
+  out.pixels.assign(size_t(out.width) * out.height, glm::vec4(0));
+  for (uint32_t y = 0; y < out.height * block; ++y)
+    for (uint32_t x = 0; x < out.width * block; ++x)
+      out.pixels[(y / block) * out.width + x / block] += image.pixels[y * image.width + x] / float(block * block);
+  return out;
+}
+
+InstantRadiositySettings unclamped(uint32_t vpls) {
+  InstantRadiositySettings s;
+  s.targetVpls = vpls;
+  s.clampMode = ClampMode::Off;
+  return s;
+}
+
+// Without clamping instant radiosity is consistent: the error against the path tracer falls as the VPL
+// count grows. Shadow rays (exact visibility) keep shadow-map resolution out of it; the primary hits and
+// direct light use the same seed in all three, so they add the same floor to each error; comparing 4x4
+// tile means keeps that floor low. Camera 1 keeps the light out of view: its edge pixels (17 against 0)
+// would otherwise be all the error there is.
+TEST_F(InstantRadiosity, UnclampedConvergesToThePathTracer) {
+  const uint32_t size = 16;
+  camera = 1;
+  RenderOutput ref = reference(kCornell, 4096, size);
+  std::vector<double> errors;
+  for (uint32_t vpls : {256u, 1024u, 16384u}) {
+    InstantRadiositySettings s = unclamped(vpls);
+    s.visibility = VplVisibility::Ray;
+    s.samplesPerPixel = 2;
+    s.directSamples = 64;
+    RenderOutput out = render(kCornell, s, size);
+    errors.push_back(compareImages(tileMeans(out.image, 4), tileMeans(ref.image, 4)).rmse);
+    RecordProperty("rmse_vpl_" + std::to_string(vpls), std::to_string(errors.back()));
+  }
+  EXPECT_LT(errors[1], 0.9 * errors[0]) << "256: " << errors[0] << ", 1k: " << errors[1];
+  EXPECT_LT(errors[2], 0.9 * errors[1]) << "1k: " << errors[1] << ", 16k: " << errors[2];
+}
+
+// Clamping only ever scales contributions down: with the same seed (the same VPLs and hits), the clamped
+// image is nowhere brighter, the removed energy is positive and grows as c shrinks.
+TEST_F(InstantRadiosity, ClampingRemovesEnergyThatGrowsAsCShrinks) {
+  const uint32_t size = 16;
+  InstantRadiositySettings s = unclamped(1024);
+  RenderOutput full = render(kCornell, s, size);
+  EXPECT_EQ(full.methodStats["energy_removed_relative"].get<double>(), 0.0);
+  double previousRemoved = 0;
+  for (float c : {10.0f, 1.0f, 0.1f}) {
+    s.clampMode = ClampMode::Fixed;
+    s.clampValue = c;
+    RenderOutput clamped = render(kCornell, s, size);
+    double removed = clamped.methodStats["energy_removed_relative"].get<double>();
+    SCOPED_TRACE("c = " + std::to_string(c));
+    EXPECT_GT(removed, previousRemoved);
+    EXPECT_GT(clamped.methodStats["pairs_clamped_fraction"].get<double>(), 0.0);
+    for (size_t i = 0; i < full.image.pixels.size(); ++i)
+      for (int ch = 0; ch < 3; ++ch) ASSERT_LE(clamped.image.pixels[i][ch], full.image.pixels[i][ch] * (1 + 1e-5f) + 1e-7f);
+    // The removed share is what the images lose (removed is relative to the clamped image).
+    double lost = 1.0 - imageMean(clamped.image) / imageMean(full.image);
+    EXPECT_NEAR(lost, removed / (1 + removed), 0.02);
+    previousRemoved = removed;
+  }
+}
+
+TEST_F(InstantRadiosity, AutomaticClampFollowsTheDocumentedFormula) {
+  GpuScene scene = upload(kCornell);
+  InstantRadiositySettings s;
+  s.targetVpls = 4096;
+  EXPECT_NEAR(effectiveClampValue(s, scene.summary), 4096.0 / (M_PI * scene.summary.surfaceArea), 1e-3);
+  EXPECT_NEAR(scene.summary.surfaceArea, 5 * 4.0 + 4 * 0.6 * 0.6 + 2 * 0.36 + 4 * 0.6 * 1.2 + 2 * 0.36 + 0.25, 1e-3);
+  destroyGpuScene(context(), scene);
+}
+
+// Shadow maps against exact shadow rays, pair by pair, on the Cornell box (two box occluders). At 128^2
+// texels, at least 99% of (pixel, VPL) pairs must agree; lower resolutions blur shadow edges more
+// (measured in README.md).
+TEST_F(InstantRadiosity, ShadowMapsAgreeWithShadowRays) {
+  InstantRadiositySettings s = unclamped(256);
+  s.visibility = VplVisibility::Compare;
+  s.shadowMapSize = 128;
+  s.directSamples = 1;
+  RenderOutput out = render(kCornell, s, 32);
+  double mismatch = out.methodStats["visibility_mismatch_fraction"].get<double>();
+  RecordProperty("visibility_mismatch_fraction", std::to_string(mismatch));
+  EXPECT_GT(out.methodStats["pairs_contributing"].get<double>(), 1e5);
+  EXPECT_LT(mismatch, 0.01);
+}
+
+// The hard cases: VPLs in the corner beside a point light (r -> 0), grazing walls, near-mirror and
+// glossy VPLs, with clamping off and on and both emission models. Everything finite and non-negative.
+TEST_F(InstantRadiosity, HardCasesStayFiniteAndNonNegative) {
+  for (bool diffuse : {false, true})
+    for (ClampMode mode : {ClampMode::Off, ClampMode::Automatic}) {
+      InstantRadiositySettings s = unclamped(1024);
+      s.clampMode = mode;
+      s.diffuseEmission = diffuse;
+      s.directSamples = 4;
+      RenderOutput out = render(kCornerLight, s, 24);
+      for (const auto& p : out.image.pixels) ASSERT_TRUE(p.x >= 0 && p.y >= 0 && p.z >= 0);
+      EXPECT_GT(imageMean(out.image), 0.0);
+    }
+}
+
+// VPLs are made, mapped and gathered in bounded batches: device memory does not grow with their count.
+TEST_F(InstantRadiosity, DeviceMemoryDoesNotGrowWithTheVplCount) {
+  std::vector<uint64_t> peaks;
+  for (uint32_t vpls : {1024u, 16384u}) {
+    context().memory.resetPeak();
+    InstantRadiositySettings s = unclamped(vpls);
+    s.shadowMapSize = 8;
+    s.directSamples = 1;
+    RenderOutput out = render(kCornell, s, 8);
+    EXPECT_GE(out.methodStats["vpl_count"].get<uint64_t>(), vpls);
+    peaks.push_back(context().memory.peak);
+  }
+  EXPECT_EQ(peaks[0], peaks[1]);
+}
+
+}  // namespace
+}  // namespace manylight::test
