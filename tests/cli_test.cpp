@@ -18,7 +18,9 @@ struct CliRun {
 };
 
 CliRun manylight(const std::string& args) {
-  std::string log = tempDir("cli-log") + "/out.txt";
+  // One log per test: ctest runs the tests of this file in parallel processes.
+  std::string log = tempDir(std::string("cli-log-") + ::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+                    "/out.txt";
   int status = std::system((std::string(MANYLIGHT_BINARY) + " " + args + " > " + log + " 2>&1").c_str());
   std::ifstream in(log);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, std::string(std::istreambuf_iterator<char>(in), {})};
