@@ -166,12 +166,17 @@ void printMethodStats(const nlohmann::json& stats) {
   for (auto it = stats.begin(); it != stats.end(); ++it) fprintf(stderr, "  %-28s %s\n", it.key().c_str(), it.value().dump().c_str());
 }
 
+// Parses a command's options; prints the command's help and returns false when --help was given.
+bool parseCommand(const std::vector<OptionSpec>& specs, const char* usage, int argc, char** argv, ParsedOptions& out) {
+  out = parseOptions(specs, argc, argv, 2);
+  if (!out.has("--help")) return true;
+  printf("usage: %s\n%s", usage, formatHelp(specs).c_str());
+  return false;
+}
+
 int renderCommand(int argc, char** argv) {
-  ParsedOptions options = parseOptions(kRenderOptions, argc, argv, 2);
-  if (options.has("--help")) {
-    printf("usage: manylight render SCENE.gltf -o OUT.exr [options]\n%s", formatHelp(kRenderOptions).c_str());
-    return 0;
-  }
+  ParsedOptions options;
+  if (!parseCommand(kRenderOptions, "manylight render SCENE.gltf -o OUT.exr [options]", argc, argv, options)) return 0;
   if (options.positional.size() != 1) throw UsageError("render takes exactly one scene file");
   if (!options.has("--output")) throw UsageError("render needs -o OUT.exr");
   std::string method = options.choice("--method", {"pt", "vpl"});
@@ -206,11 +211,8 @@ int renderCommand(int argc, char** argv) {
 }
 
 int rayBenchCommand(int argc, char** argv) {
-  ParsedOptions options = parseOptions(kRayBenchOptions, argc, argv, 2);
-  if (options.has("--help")) {
-    printf("usage: manylight raybench SCENE.gltf [options]\n%s", formatHelp(kRayBenchOptions).c_str());
-    return 0;
-  }
+  ParsedOptions options;
+  if (!parseCommand(kRayBenchOptions, "manylight raybench SCENE.gltf [options]", argc, argv, options)) return 0;
   if (options.positional.size() != 1) throw UsageError("raybench takes exactly one scene file");
   uint32_t width = options.integer("--width", 1, 4096), height = options.integer("--height", 1, 4096);
   uint32_t repeat = options.integer("--repeat", 1, 1024);
@@ -228,11 +230,8 @@ int rayBenchCommand(int argc, char** argv) {
 }
 
 int compareCommand(int argc, char** argv) {
-  ParsedOptions options = parseOptions(kCompareOptions, argc, argv, 2);
-  if (options.has("--help")) {
-    printf("usage: manylight compare A.exr B.exr [options]   (B is the reference)\n%s", formatHelp(kCompareOptions).c_str());
-    return 0;
-  }
+  ParsedOptions options;
+  if (!parseCommand(kCompareOptions, "manylight compare A.exr B.exr [options]   (B is the reference)", argc, argv, options)) return 0;
   if (options.positional.size() != 2) throw UsageError("compare takes two EXR files: A and the reference B");
   Image a = readExr(options.positional[0]), b = readExr(options.positional[1]);
   ImageDifference d = compareImages(a, b);
@@ -259,11 +258,8 @@ int compareCommand(int argc, char** argv) {
 }
 
 int devicesCommand(int argc, char** argv) {
-  ParsedOptions options = parseOptions(kDevicesOptions, argc, argv, 2);
-  if (options.has("--help")) {
-    printf("usage: manylight devices\n%s", formatHelp(kDevicesOptions).c_str());
-    return 0;
-  }
+  ParsedOptions options;
+  if (!parseCommand(kDevicesOptions, "manylight devices", argc, argv, options)) return 0;
   for (const DeviceInfo& d : listDevices(options.has("--validate")))
     printf("[%u] %s (%s, vendor 0x%04x, device 0x%04x, driver %s %s)%s%s\n", d.index, d.name.c_str(), d.type.c_str(),
            d.vendorId, d.deviceId, d.driverName.c_str(), d.driverInfo.c_str(), d.usable ? "" : ": passed over, ",
