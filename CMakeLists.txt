@@ -23,9 +23,17 @@ include(cmake/EmbedShaders.cmake)
 file(GLOB SHADER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/*.comp)
 manylight_embed_shaders(manylight_shaders ${SHADER_SOURCES})
 
+# The commit a benchmark ran, refreshed at every build.
+set(BUILD_INFO ${CMAKE_BINARY_DIR}/build_info.cpp)
+add_custom_target(manylight_build_info
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${BUILD_INFO} -P ${CMAKE_SOURCE_DIR}/cmake/WriteBuildInfo.cmake
+  BYPRODUCTS ${BUILD_INFO}
+  COMMENT "build info")
+
 file(GLOB CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
 list(REMOVE_ITEM CORE_SOURCES ${CMAKE_SOURCE_DIR}/src/main.cpp)
-add_library(manylight_core STATIC ${CORE_SOURCES})
+add_library(manylight_core STATIC ${CORE_SOURCES} ${BUILD_INFO})
+add_dependencies(manylight_core manylight_build_info)
 target_include_directories(manylight_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/shaders)
 target_compile_options(manylight_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers -Wno-restrict)
 target_compile_definitions(manylight_core PUBLIC GLM_FORCE_XYZW_ONLY

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 
 #include "cli_options.h"
 #include "gltf_loader.h"
@@ -13,6 +14,11 @@
 #include "image.h"
 #include "image_compare.h"
 #include "instant_radiosity.h"
+#include "methods.h"
+#include "bench.h"
+#include "sweep.h"
+#include <filesystem>
+#include <fstream>
 #include "path_tracer.h"
 #include "ray_queries.h"
 #include "stats.h"
@@ -26,24 +32,19 @@ const OptionSpec kDeviceOption{"--device", "D", "", "device index or name substr
 const OptionSpec kValidateOption{"--validate", "", "", "enable the Khronos validation layer; exit 4 on any validation error"};
 const OptionSpec kHelpOption{"--help", "", "", "show this help", "-h"};
 
-const std::vector<OptionSpec> kRenderOptions = {
-    {"--output", "OUT.exr", "", "output image (linear RGB float32 OpenEXR)", "-o"},
-    {"--method", "NAME", "pt", "pt (reference path tracer) or vpl (instant radiosity with clamping)"},
-    {"--spp", "N", "", "samples per pixel (default: 64 for pt; primary hits per pixel, 1, for vpl)"},
-    {"--width", "W", "512", "image width in pixels"},
-    {"--height", "H", "512", "image height in pixels"},
-    {"--seed", "S", "1", "seed of the per-pixel random sequences"},
-    {"--max-depth", "N", "0", "maximum path segments from the camera; 0 = unlimited (Russian roulette)"},
-    {"--camera", "N", "", "index of the glTF camera to render through (default: the first in the scene)"},
-    {"--lights", "N", "4096", "vpl: number of VPLs to aim for"},
-    {"--clamp", "C|off|auto", "auto", "vpl: c of min{c, f_r G}; auto = N / (pi * scene area), see README"},
-    {"--vpl-emission", "brdf|diffuse", "brdf", "vpl: VPLs emit through their whole BRDF lobe or its diffuse part"},
-    {"--visibility", "shadow-map|ray|compare", "shadow-map", "vpl: VPL visibility; compare = shadow maps, counting disagreements with rays"},
-    {"--shadow-map-size", "S", "32", "vpl: texels per side of each VPL's depth map"},
-    {"--direct-samples", "N", "16", "vpl: light samples per primary hit for direct light"},
-    {"--png", "PREVIEW.png", "", "also write an sRGB tone-mapped preview"},
-    {"--stats", "STATS.json", "", "write timings, device and scene details as JSON"},
-    kDeviceOption, kValidateOption, kHelpOption};
+// render: the output options, then every method option (methods.h), then the device options.
+std::vector<OptionSpec> renderOptions() {
+  std::vector<OptionSpec> options = {{"--output", "OUT.exr", "", "output image (linear RGB float32 OpenEXR)", "-o"}};
+  for (const OptionSpec& o : methodOptions()) options.push_back(o);
+  for (const OptionSpec& o : std::vector<OptionSpec>{
+           {"--camera", "N", "", "index of the glTF camera to render through (default: the first in the scene)"},
+           {"--png", "PREVIEW.png", "", "also write an sRGB tone-mapped preview"},
+           {"--stats", "STATS.json", "", "write timings, device and scene details as JSON"},
+           kDeviceOption, kValidateOption, kHelpOption})
+    options.push_back(o);
+  return options;
+}
+const std::vector<OptionSpec> kRenderOptions = renderOptions();
 
 const std::vector<OptionSpec> kRayBenchOptions = {
     {"--width", "W", "256", "camera rays: image width"},
@@ -52,6 +53,25 @@ const std::vector<OptionSpec> kRayBenchOptions = {
     kDeviceOption, kValidateOption, kHelpOption};
 
 const std::vector<OptionSpec> kDevicesOptions = {kValidateOption, kHelpOption};
+
+const std::vector<OptionSpec> kBenchOptions = {
+    {"--suite", "NAME", "standard", "which suite to run (see --list)"},
+    {"--list", "", "", "list the suites and their cases"},
+    {"--repeat", "N", "5", "timed runs of every case"},
+    {"--warmup", "N", "1", "untimed runs first (pipeline compiles, first-touch memory)"},
+    {"--json", "OUT.json", "", "write every measurement as JSON"},
+    kDeviceOption, kValidateOption, kHelpOption};
+
+const std::vector<OptionSpec> kSweepOptions = {
+    {"--out", "DIR", "", "where results.csv, results.json, sweep.png and sweep.svg go"},
+    {"--reference", "REF.exr", "", "the reference image (default: render one with the path tracer)"},
+    {"--reference-spp", "N", "1024", "samples per pixel of that reference"},
+    {"--methods", "LIST", "pt,vpl", "comma-separated methods to sweep"},
+    {"--budget", "SECONDS", "60", "a method's ladder stops after its first render slower than this"},
+    {"--width", "W", "128", "image width"},
+    {"--height", "H", "128", "image height"},
+    {"--camera", "N", "", "glTF camera index"},
+    kDeviceOption, kValidateOption, kHelpOption};
 
 const std::vector<OptionSpec> kCompareOptions = {
     {"--json", "", "", "print the metrics as JSON"},
@@ -64,6 +84,8 @@ void printUsage(FILE* out) {
           "usage: manylight render SCENE.gltf -o OUT.exr [options]   render an image\n"
           "       manylight raybench SCENE.gltf [options]             measure BVH rays per second\n"
           "       manylight compare A.exr B.exr [--json] [--heatmap OUT.png]  error of A against reference B\n"
+          "       manylight sweep SCENE.gltf --out DIR [options]      error against time for every method\n"
+          "       manylight bench [--suite NAME] [--list] [options]   the GPU-vendor benchmark\n"
           "       manylight devices                                   list Vulkan devices\n"
           "       manylight COMMAND --help                            options of a command\n");
 }
@@ -111,57 +133,6 @@ void printRenderSummary(const RenderOutput& out, const VulkanContext& ctx) {
     fprintf(stderr, "warning: %llu samples had a negative channel\n", (unsigned long long)out.negativeSamples);
 }
 
-struct MethodRun {
-  RenderOutput output;
-  nlohmann::json settings;
-};
-
-PathTracerSettings pathTracerSettings(const ParsedOptions& options) {
-  PathTracerSettings settings;
-  settings.samplesPerPixel = options.has("--spp") ? options.integer("--spp", 1, 1u << 20) : 64;
-  settings.seed = options.integer("--seed", 0, UINT32_MAX);
-  settings.maxDepth = options.integer("--max-depth", 0, 1024);
-  return settings;
-}
-
-InstantRadiositySettings instantRadiositySettings(const ParsedOptions& options) {
-  InstantRadiositySettings settings;
-  settings.samplesPerPixel = options.has("--spp") ? options.integer("--spp", 1, 1024) : 1;
-  settings.seed = options.integer("--seed", 0, UINT32_MAX);
-  settings.targetVpls = options.integer("--lights", 1, 1u << 24);
-  std::string clamp = options.text("--clamp");
-  if (clamp == "off") {
-    settings.clampMode = ClampMode::Off;
-  } else if (clamp != "auto") {
-    settings.clampMode = ClampMode::Fixed;
-    settings.clampValue = float(options.number("--clamp", 1e-6, 1e30));
-  }
-  settings.diffuseEmission = options.choice("--vpl-emission", {"brdf", "diffuse"}) == "diffuse";
-  std::string visibility = options.choice("--visibility", {"shadow-map", "ray", "compare"});
-  settings.visibility = visibility == "ray" ? VplVisibility::Ray
-                        : visibility == "compare" ? VplVisibility::Compare : VplVisibility::ShadowMap;
-  settings.shadowMapSize = options.integer("--shadow-map-size", 2, 1024);
-  settings.directSamples = options.integer("--direct-samples", 1, 4096);
-  return settings;
-}
-
-MethodRun runMethod(const std::string& method, const ParsedOptions& options, VulkanContext& ctx,
-                    PipelineLibrary& pipelines, GpuScene& scene, uint32_t width, uint32_t height) {
-  if (method == "pt") {
-    PathTracerSettings s = pathTracerSettings(options);
-    return {renderPathTraced(ctx, pipelines, scene, s, width, height, progressBar()),
-            {{"method", "pt"}, {"spp", s.samplesPerPixel}, {"seed", s.seed}, {"max_depth", s.maxDepth},
-             {"roulette_depth", s.rouletteDepth}}};
-  }
-  InstantRadiositySettings s = instantRadiositySettings(options);
-  float clamp = effectiveClampValue(s, scene.summary);
-  return {renderInstantRadiosity(ctx, pipelines, scene, s, width, height, progressBar()),
-          {{"method", "vpl"}, {"spp", s.samplesPerPixel}, {"seed", s.seed}, {"lights", s.targetVpls},
-           {"clamp", options.text("--clamp")}, {"clamp_value", std::isinf(clamp) ? nlohmann::json("off") : nlohmann::json(clamp)},
-           {"vpl_emission", s.diffuseEmission ? "diffuse" : "brdf"}, {"visibility", options.text("--visibility")},
-           {"shadow_map_size", s.shadowMapSize}, {"direct_samples", s.directSamples}}};
-}
-
 void printMethodStats(const nlohmann::json& stats) {
   for (auto it = stats.begin(); it != stats.end(); ++it) fprintf(stderr, "  %-28s %s\n", it.key().c_str(), it.value().dump().c_str());
 }
@@ -179,10 +150,9 @@ int renderCommand(int argc, char** argv) {
   if (!parseCommand(kRenderOptions, "manylight render SCENE.gltf -o OUT.exr [options]", argc, argv, options)) return 0;
   if (options.positional.size() != 1) throw UsageError("render takes exactly one scene file");
   if (!options.has("--output")) throw UsageError("render needs -o OUT.exr");
-  std::string method = options.choice("--method", {"pt", "vpl"});
+  std::string method = options.choice("--method", kMethods);
   uint32_t width = options.integer("--width", 1, 16384), height = options.integer("--height", 1, 16384);
-  // Validate every method option before the (slow) scene load and device start.
-  if (method == "pt") pathTracerSettings(options); else instantRadiositySettings(options);
+  validateMethodOptions(method, options);  // before the (slow) scene load and device start
   SceneLoadOptions loadOptions;
   if (options.has("--camera")) loadOptions.camera = int(options.integer("--camera", 0, 1u << 20));
 
@@ -191,7 +161,7 @@ int renderCommand(int argc, char** argv) {
   auto ctx = openDevice(options);
   PipelineLibrary pipelines(*ctx);
   GpuScene gpuScene = uploadScene(*ctx, scene);
-  MethodRun run = runMethod(method, options, *ctx, pipelines, gpuScene, width, height);
+  MethodRun run = runMethod(method, options, *ctx, pipelines, gpuScene, width, height, progressBar());
   destroyGpuScene(*ctx, gpuScene);
 
   writeExr(options.text("--output"), run.output.image,
@@ -257,6 +227,100 @@ int compareCommand(int argc, char** argv) {
   return 0;
 }
 
+int benchCommand(int argc, char** argv) {
+  ParsedOptions options;
+  if (!parseCommand(kBenchOptions, "manylight bench [options]", argc, argv, options)) return 0;
+  if (options.has("--list")) {
+    for (const BenchSuite& suite : benchSuites()) {
+      printf("%s: %s\n", suite.name.c_str(), suite.description.c_str());
+      for (const BenchCase& c : suite.cases) printf("  %-24s %-18s %s\n", c.name.c_str(), c.scene.c_str(), c.args.c_str());
+    }
+    return 0;
+  }
+  const BenchSuite& suite = findBenchSuite(options.text("--suite"));
+  uint32_t repeat = options.integer("--repeat", 1, 1000), warmup = options.integer("--warmup", 0, 100);
+  auto ctx = openDevice(options);
+  PipelineLibrary pipelines(*ctx);
+  nlohmann::json results = runBench(*ctx, pipelines, suite, repeat, warmup, [](const std::string& name) {
+    fprintf(stderr, "bench: %s\n", name.c_str());
+  });
+  if (options.has("--json")) writeJsonFile(options.text("--json"), results);
+  printf("%s on %s (%s), commit %s, %u runs after %u warm-up\n\n%s", suite.name.c_str(), ctx->info.name.c_str(),
+         ctx->info.driverInfo.c_str(), buildCommit(), repeat, warmup, benchMarkdown(results).c_str());
+  return validationExit(*ctx, 0);
+}
+
+std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) items.push_back(item);
+  return items;
+}
+
+int sweepCommand(int argc, char** argv) {
+  ParsedOptions options;
+  if (!parseCommand(kSweepOptions, "manylight sweep SCENE.gltf --out DIR [options]", argc, argv, options)) return 0;
+  if (options.positional.size() != 1) throw UsageError("sweep takes exactly one scene file");
+  if (!options.has("--out")) throw UsageError("sweep needs --out DIR");
+  SweepOptions sweep;
+  sweep.width = options.integer("--width", 1, 16384);
+  sweep.height = options.integer("--height", 1, 16384);
+  sweep.budgetSeconds = options.number("--budget", 0.001, 1e7);
+  std::vector<SweepSetting> ladder = sweepLadder(splitList(options.text("--methods")));
+  uint32_t referenceSpp = options.integer("--reference-spp", 1, 1u << 20);
+  SceneLoadOptions loadOptions;
+  if (options.has("--camera")) loadOptions.camera = int(options.integer("--camera", 0, 1u << 20));
+  std::string dir = options.text("--out");
+  std::filesystem::create_directories(dir);
+
+  Scene scene = loadGltf(options.positional[0], loadOptions);
+  printWarnings(scene);
+  auto ctx = openDevice(options);
+  PipelineLibrary pipelines(*ctx);
+  GpuScene gpuScene = uploadScene(*ctx, scene);
+  Image reference;
+  std::string referencePath = options.text("--reference");
+  if (referencePath.empty()) {
+    referencePath = dir + "/reference.exr";
+    fprintf(stderr, "sweep: no --reference given: rendering one with the path tracer, %u spp, into %s\n", referenceSpp,
+            referencePath.c_str());
+    PathTracerSettings pt;
+    pt.samplesPerPixel = referenceSpp;
+    pt.seed = 987654321;  // apart from the seeds of the ladder's renders
+    reference = renderPathTraced(*ctx, pipelines, gpuScene, pt, sweep.width, sweep.height, progressBar()).image;
+    writeExr(referencePath, reference, {{"manylight.method", "pt"}, {"manylight.spp", std::to_string(referenceSpp)}});
+  } else {
+    reference = readExr(referencePath);
+    if (reference.width != sweep.width || reference.height != sweep.height)
+      throw UsageError("--reference " + referencePath + " is " + std::to_string(reference.width) + "x" +
+                       std::to_string(reference.height) + ", the sweep renders " + std::to_string(sweep.width) + "x" +
+                       std::to_string(sweep.height) + " (set --width/--height)");
+  }
+  nlohmann::json rows = runSweep(*ctx, pipelines, gpuScene, reference, ladder, sweep, [](const std::string& s) {
+    fprintf(stderr, "sweep: %s\n", s.c_str());
+  });
+  destroyGpuScene(*ctx, gpuScene);
+  nlohmann::json doc = {{"scene", scene.name}, {"width", sweep.width}, {"height", sweep.height},
+                        {"reference", referencePath}, {"rel_mse_epsilon", kRelMseEpsilon},
+                        {"device", deviceJson(ctx->info)}, {"build", {{"commit", buildCommit()}}}, {"results", rows}};
+  writeJsonFile(dir + "/results.json", doc);
+  writeSweepCsv(dir + "/results.csv", rows);
+  // Debian's interpreter, where tools/install-deps.sh installs python3-matplotlib (another python3 earlier
+  // on PATH, a pyenv one say, lacks it); MANYLIGHT_PYTHON overrides.
+  const char* python = getenv("MANYLIGHT_PYTHON") ? getenv("MANYLIGHT_PYTHON") : "/usr/bin/python3";
+  std::string plot = std::string(python) + " " + MANYLIGHT_SOURCE_DIR + "/tools/plot_sweep.py '" + dir +
+                     "/results.json' '" + dir + "/sweep'";
+  if (std::system(plot.c_str()) != 0)
+    throw std::runtime_error("plotting failed (" + plot + "); results.csv and results.json are written");
+  printf("| curve | setting | wall s | GPU s | relMSE | RMSE |\n|---|---|---:|---:|---:|---:|\n");
+  for (const auto& r : rows)
+    printf("| %s | %s | %.2f | %.2f | %.4g | %.4g |\n", r["curve"].get<std::string>().c_str(),
+           r["label"].get<std::string>().c_str(), r["wall_ms"].get<double>() / 1000, r["gpu_ms"].get<double>() / 1000,
+           r["rel_mse"].get<double>(), r["rmse"].get<double>());
+  return validationExit(*ctx, 0);
+}
+
 int devicesCommand(int argc, char** argv) {
   ParsedOptions options;
   if (!parseCommand(kDevicesOptions, "manylight devices", argc, argv, options)) return 0;
@@ -280,6 +344,8 @@ int main(int argc, char** argv) {
     if (command == "raybench") return rayBenchCommand(argc, argv);
     if (command == "devices") return devicesCommand(argc, argv);
     if (command == "compare") return compareCommand(argc, argv);
+    if (command == "bench") return benchCommand(argc, argv);
+    if (command == "sweep") return sweepCommand(argc, argv);
     if (command == "--help" || command == "-h" || command == "help") {
       printUsage(stdout);
       return 0;

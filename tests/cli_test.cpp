@@ -1,7 +1,9 @@
 // The manylight binary as a user runs it: exit codes, messages, and the files it writes.
 #include <sys/wait.h>
 
+#include <cmath>
 #include <filesystem>
+#include <sstream>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -132,6 +134,58 @@ TEST(Cli, CompareReportsKnownDifferences) {
   EXPECT_EQ(j["max_abs_difference_pixel"][0], 1);
   EXPECT_NEAR(j["mean_ratio"][0].get<double>(), 0.5, 1e-6);
   EXPECT_GT(std::filesystem::file_size(dir + "/heat.png"), 50u);
+}
+
+// The sweep on a tiny image: a budget of 1 ms stops every curve after its first setting, so there is one
+// row per curve (pt, vpl clamp=auto, vpl clamp=off), each with finite numbers, and the plots exist.
+TEST(Cli, SweepWritesResultsAndPlots) {
+  std::string dir = tempDir("cli-sweep");
+  CliRun r = manylight("sweep " + kCornell + " --out " + dir + " --width 8 --height 8 --budget 0.001 --reference-spp 8 --validate");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("no --reference given"), std::string::npos) << "it must say it renders a reference";
+  nlohmann::json doc = nlohmann::json::parse(std::ifstream(dir + "/results.json"));
+  ASSERT_EQ(doc["results"].size(), 3u);
+  std::ifstream csv(dir + "/results.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  size_t rows = 0;
+  while (std::getline(csv, line)) {
+    rows++;
+    std::stringstream cells(line);
+    std::string cell;
+    for (int column = 0; std::getline(cells, cell, ','); ++column) {
+      if (column < 3) continue;  // curve, label, args
+      double v = std::stod(cell);
+      EXPECT_TRUE(std::isfinite(v)) << "row " << rows << " column " << column << ": " << cell;
+    }
+  }
+  EXPECT_EQ(rows, 3u);
+  EXPECT_NE(header.find("gpu_ms_gather_vpls"), std::string::npos) << header;
+  for (const char* plot : {"/sweep.png", "/sweep.svg", "/reference.exr"})
+    EXPECT_GT(std::filesystem::file_size(dir + plot), 100u) << plot;
+}
+
+TEST(Cli, BenchTinyNamesTheDeviceAndHasAMedianForEveryPass) {
+  std::string dir = tempDir("cli-bench");
+  CliRun r = manylight("bench --suite tiny --repeat 2 --warmup 1 --validate --json " + dir + "/bench.json");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(dir + "/bench.json"));
+  EXPECT_FALSE(j["device"]["name"].get<std::string>().empty());
+  for (const char* key : {"vendor_id", "device_id", "driver_id", "driver_name", "driver_info", "driver_version",
+                          "api_version", "device_uuid", "driver_uuid"})
+    EXPECT_TRUE(j["device"].contains(key)) << key;
+  EXPECT_FALSE(j["build"]["commit"].get<std::string>().empty());
+  ASSERT_EQ(j["cases"].size(), 2u);
+  for (const auto& c : j["cases"]) {
+    EXPECT_EQ(c["scene_hash"].get<std::string>().size() > 0, true);
+    EXPECT_GT(c["passes"].size(), 1u) << c["name"];
+    for (const auto& p : c["passes"]) {
+      EXPECT_GT(p["median_ms"].get<double>(), 0.0) << c["name"] << " " << p["name"];
+      EXPECT_LE(p["min_ms"].get<double>(), p["median_ms"].get<double>());
+      EXPECT_LE(p["median_ms"].get<double>(), p["max_ms"].get<double>());
+    }
+  }
+  EXPECT_NE(r.output.find("| cornell-vpl | gather_vpls |"), std::string::npos) << r.output;
 }
 
 TEST(Cli, DevicesListsLavapipe) {

@@ -9,6 +9,7 @@ packages=(
   glslang-tools glslang-dev
   libglm-dev libtinygltf-dev nlohmann-json3-dev
   libopenexr-dev libstb-dev libgtest-dev
+  python3 python3-matplotlib
 )
 
 missing=()

@@ -1,0 +1,139 @@
+#include "bench.h"
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "gltf_loader.h"
+#include "methods.h"
+#include "stats.h"
+
+namespace manylight {
+
+const std::vector<BenchSuite>& benchSuites() {
+  static const std::vector<BenchSuite> suites = {
+      {"tiny", "smoke test for CI on lavapipe: every pass once, seconds in all",
+       {{"cornell-pt", "cornell-box.gltf", "--method pt --spp 4 --width 32 --height 32"},
+        {"cornell-vpl", "cornell-box.gltf", "--method vpl --lights 256 --shadow-map-size 16 --width 32 --height 32"}}},
+      {"standard", "256x256: the path tracer and instant radiosity on both bundled scenes (minutes on lavapipe)",
+       {{"cornell-pt-64spp", "cornell-box.gltf", "--method pt --spp 64 --width 256 --height 256"},
+        {"cornell-vpl-4k", "cornell-box.gltf", "--method vpl --lights 4096 --width 256 --height 256"},
+        {"corner-pt-64spp", "corner-light.gltf", "--method pt --spp 64 --width 256 --height 256"},
+        {"corner-vpl-4k", "corner-light.gltf", "--method vpl --lights 4096 --width 256 --height 256"},
+        {"corner-vpl-4k-diffuse", "corner-light.gltf",
+         "--method vpl --lights 4096 --vpl-emission diffuse --width 256 --height 256"}}},
+      {"gpu", "1024x1024 and 64k VPLs: sized for discrete GPUs",
+       {{"cornell-pt-256spp", "cornell-box.gltf", "--method pt --spp 256 --width 1024 --height 1024"},
+        {"cornell-vpl-64k", "cornell-box.gltf", "--method vpl --lights 65536 --shadow-map-size 64 --width 1024 --height 1024"},
+        {"corner-vpl-64k", "corner-light.gltf", "--method vpl --lights 65536 --shadow-map-size 64 --width 1024 --height 1024"}}},
+  };
+  return suites;
+}
+
+const BenchSuite& findBenchSuite(const std::string& name) {
+  std::string names;
+  for (const auto& s : benchSuites()) {
+    if (s.name == name) return s;
+    names += (names.empty() ? "" : ", ") + s.name;
+  }
+  throw UsageError("--suite: unknown suite '" + name + "' (choose from: " + names + ")");
+}
+
+std::string hashFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  uint64_t h = 1469598103934665603ull;
+  for (char c; in.get(c);) h = (h ^ uint8_t(c)) * 1099511628211ull;
+  std::ostringstream out;
+  out << std::hex << h;
+  return out.str();
+}
+
+namespace {
+
+ParsedOptions parseCaseArgs(const BenchCase& c) {
+  std::vector<std::string> words{"manylight", "render"};
+  std::istringstream in(c.args);
+  for (std::string w; in >> w;) words.push_back(w);
+  std::vector<char*> argv;
+  for (auto& w : words) argv.push_back(w.data());
+  return parseOptions(methodOptions(), int(argv.size()), argv.data(), 2);
+}
+
+nlohmann::json summarize(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  size_t n = values.size();
+  double median = n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+  return {{"median_ms", median}, {"min_ms", values.front()}, {"max_ms", values.back()}};
+}
+
+nlohmann::json runCase(VulkanContext& ctx, PipelineLibrary& pipelines, const BenchCase& c, uint32_t repeat,
+                       uint32_t warmup) {
+  ParsedOptions options = parseCaseArgs(c);
+  std::string method = options.choice("--method", kMethods);
+  uint32_t width = options.integer("--width", 1, 16384), height = options.integer("--height", 1, 16384);
+  std::string path = std::string(MANYLIGHT_SOURCE_DIR) + "/scenes/" + c.scene;
+  GpuScene scene = uploadScene(ctx, loadGltf(path));
+  std::map<std::string, std::vector<double>> passMs;
+  std::vector<std::string> passOrder;
+  std::vector<double> wall, gpuTotal;
+  nlohmann::json settings;
+  for (uint32_t run = 0; run < warmup + repeat; ++run) {
+    MethodRun r = runMethod(method, options, ctx, pipelines, scene, width, height);
+    settings = r.settings;
+    if (run < warmup) continue;
+    double total = 0;
+    for (const PassTiming& p : r.output.passes) {
+      if (!passMs.count(p.name)) passOrder.push_back(p.name);
+      passMs[p.name].push_back(p.gpuMs);
+      total += p.gpuMs;
+    }
+    wall.push_back(r.output.wallMs);
+    gpuTotal.push_back(total);
+  }
+  destroyGpuScene(ctx, scene);
+  nlohmann::json passes = nlohmann::json::array();
+  for (const auto& name : passOrder) {
+    nlohmann::json p = summarize(passMs[name]);
+    p["name"] = name;
+    passes.push_back(p);
+  }
+  return {{"name", c.name}, {"scene", c.scene}, {"scene_hash", hashFile(path)}, {"args", c.args},
+          {"width", width}, {"height", height}, {"settings", settings}, {"passes", passes},
+          {"gpu_ms_total", summarize(gpuTotal)}, {"wall_ms", summarize(wall)}};
+}
+
+}  // namespace
+
+nlohmann::json runBench(VulkanContext& ctx, PipelineLibrary& pipelines, const BenchSuite& suite, uint32_t repeat,
+                        uint32_t warmup, const std::function<void(const std::string&)>& log) {
+  nlohmann::json cases = nlohmann::json::array();
+  for (const BenchCase& c : suite.cases) {
+    if (log) log(c.name);
+    cases.push_back(runCase(ctx, pipelines, c, repeat, warmup));
+  }
+  nlohmann::json device = deviceJson(ctx.info);
+  return {{"suite", suite.name}, {"device", device}, {"build", {{"commit", buildCommit()}}},
+          {"repeat", repeat}, {"warmup", warmup}, {"cases", cases}};
+}
+
+std::string benchMarkdown(const nlohmann::json& results) {
+  std::ostringstream out;
+  out << "| case | pass | median ms | min ms | max ms |\n|---|---|---:|---:|---:|\n";
+  char line[256];
+  for (const auto& c : results["cases"]) {
+    for (const auto& p : c["passes"]) {
+      snprintf(line, sizeof(line), "| %s | %s | %.2f | %.2f | %.2f |\n", c["name"].get<std::string>().c_str(),
+               p["name"].get<std::string>().c_str(), p["median_ms"].get<double>(), p["min_ms"].get<double>(),
+               p["max_ms"].get<double>());
+      out << line;
+    }
+    snprintf(line, sizeof(line), "| %s | **wall** | %.2f | %.2f | %.2f |\n", c["name"].get<std::string>().c_str(),
+             c["wall_ms"]["median_ms"].get<double>(), c["wall_ms"]["min_ms"].get<double>(),
+             c["wall_ms"]["max_ms"].get<double>());
+    out << line;
+  }
+  return out.str();
+}
+
+}  // namespace manylight

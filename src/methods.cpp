@@ -1,0 +1,78 @@
+#include "methods.h"
+
+#include <cmath>
+
+namespace manylight {
+
+const std::vector<std::string> kMethods = {"pt", "vpl"};
+
+const std::vector<OptionSpec>& methodOptions() {
+  static const std::vector<OptionSpec> options = {
+    {"--method", "NAME", "pt", "pt (reference path tracer) or vpl (instant radiosity with clamping)"},
+    {"--spp", "N", "", "samples per pixel (default: 64 for pt; primary hits per pixel, 1, for vpl)"},
+    {"--width", "W", "512", "image width in pixels"},
+    {"--height", "H", "512", "image height in pixels"},
+    {"--seed", "S", "1", "seed of the per-pixel random sequences"},
+    {"--max-depth", "N", "0", "maximum path segments from the camera; 0 = unlimited (Russian roulette)"},
+    {"--lights", "N", "4096", "vpl: number of VPLs to aim for"},
+    {"--clamp", "C|off|auto", "auto", "vpl: c of min{c, f_r G}; auto = N / (pi * scene area), see README"},
+    {"--vpl-emission", "brdf|diffuse", "brdf", "vpl: VPLs emit through their whole BRDF lobe or its diffuse part"},
+    {"--visibility", "shadow-map|ray|compare", "shadow-map", "vpl: VPL visibility; compare = shadow maps, counting disagreements with rays"},
+    {"--shadow-map-size", "S", "32", "vpl: texels per side of each VPL's depth map"},
+    {"--direct-samples", "N", "16", "vpl: light samples per primary hit for direct light"},
+  };
+  return options;
+}
+
+PathTracerSettings pathTracerSettings(const ParsedOptions& options) {
+  PathTracerSettings settings;
+  settings.samplesPerPixel = options.has("--spp") ? options.integer("--spp", 1, 1u << 20) : 64;
+  settings.seed = options.integer("--seed", 0, UINT32_MAX);
+  settings.maxDepth = options.integer("--max-depth", 0, 1024);
+  return settings;
+}
+
+InstantRadiositySettings instantRadiositySettings(const ParsedOptions& options) {
+  InstantRadiositySettings settings;
+  settings.samplesPerPixel = options.has("--spp") ? options.integer("--spp", 1, 1024) : 1;
+  settings.seed = options.integer("--seed", 0, UINT32_MAX);
+  settings.targetVpls = options.integer("--lights", 1, 1u << 24);
+  std::string clamp = options.text("--clamp");
+  if (clamp == "off") {
+    settings.clampMode = ClampMode::Off;
+  } else if (clamp != "auto") {
+    settings.clampMode = ClampMode::Fixed;
+    settings.clampValue = float(options.number("--clamp", 1e-6, 1e30));
+  }
+  settings.diffuseEmission = options.choice("--vpl-emission", {"brdf", "diffuse"}) == "diffuse";
+  std::string visibility = options.choice("--visibility", {"shadow-map", "ray", "compare"});
+  settings.visibility = visibility == "ray" ? VplVisibility::Ray
+                        : visibility == "compare" ? VplVisibility::Compare : VplVisibility::ShadowMap;
+  settings.shadowMapSize = options.integer("--shadow-map-size", 2, 1024);
+  settings.directSamples = options.integer("--direct-samples", 1, 4096);
+  return settings;
+}
+
+MethodRun runMethod(const std::string& method, const ParsedOptions& options, VulkanContext& ctx,
+                    PipelineLibrary& pipelines, GpuScene& scene, uint32_t width, uint32_t height,
+                    const ProgressFn& progress) {
+  if (method == "pt") {
+    PathTracerSettings s = pathTracerSettings(options);
+    return {renderPathTraced(ctx, pipelines, scene, s, width, height, progress),
+            {{"method", "pt"}, {"spp", s.samplesPerPixel}, {"seed", s.seed}, {"max_depth", s.maxDepth},
+             {"roulette_depth", s.rouletteDepth}}};
+  }
+  InstantRadiositySettings s = instantRadiositySettings(options);
+  float clamp = effectiveClampValue(s, scene.summary);
+  return {renderInstantRadiosity(ctx, pipelines, scene, s, width, height, progress),
+          {{"method", "vpl"}, {"spp", s.samplesPerPixel}, {"seed", s.seed}, {"lights", s.targetVpls},
+           {"clamp", options.text("--clamp")}, {"clamp_value", std::isinf(clamp) ? nlohmann::json("off") : nlohmann::json(clamp)},
+           {"vpl_emission", s.diffuseEmission ? "diffuse" : "brdf"}, {"visibility", options.text("--visibility")},
+           {"shadow_map_size", s.shadowMapSize}, {"direct_samples", s.directSamples}}};
+}
+
+void validateMethodOptions(const std::string& method, const ParsedOptions& options) {
+  if (method == "pt") pathTracerSettings(options); else instantRadiositySettings(options);
+}
+
+}  // namespace manylight

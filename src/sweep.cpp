@@ -1,0 +1,90 @@
+#include "sweep.h"
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "image_compare.h"
+#include "methods.h"
+
+namespace manylight {
+
+std::vector<SweepSetting> sweepLadder(const std::vector<std::string>& methods) {
+  std::vector<SweepSetting> ladder;
+  for (const std::string& m : methods) {
+    if (m == "pt") {
+      for (uint32_t spp = 1; spp <= 4096; spp *= 2)
+        ladder.push_back({"pt", std::to_string(spp) + " spp", "--method pt --spp " + std::to_string(spp)});
+    } else if (m == "vpl") {
+      for (const char* clamp : {"auto", "off"})
+        for (uint32_t vpls : {256u, 1024u, 4096u, 16384u, 65536u})
+          ladder.push_back({std::string("vpl clamp=") + clamp, std::to_string(vpls) + " VPLs",
+                            "--method vpl --lights " + std::to_string(vpls) + " --clamp " + clamp});
+    } else {
+      throw UsageError("--methods: unknown method '" + m + "'");
+    }
+  }
+  return ladder;
+}
+
+namespace {
+
+ParsedOptions parseArgs(const std::string& args, const SweepOptions& options) {
+  std::vector<std::string> words{"manylight", "render"};
+  std::istringstream in(args + " --width " + std::to_string(options.width) + " --height " + std::to_string(options.height));
+  for (std::string w; in >> w;) words.push_back(w);
+  std::vector<char*> argv;
+  for (auto& w : words) argv.push_back(w.data());
+  return parseOptions(methodOptions(), int(argv.size()), argv.data(), 2);
+}
+
+}  // namespace
+
+nlohmann::json runSweep(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, const Image& reference,
+                        const std::vector<SweepSetting>& ladder, const SweepOptions& options,
+                        const std::function<void(const std::string&)>& log) {
+  nlohmann::json rows = nlohmann::json::array();
+  std::set<std::string> finishedCurves;
+  for (const SweepSetting& s : ladder) {
+    if (finishedCurves.count(s.curve)) continue;
+    if (log) log(s.curve + ": " + s.label);
+    ParsedOptions parsed = parseArgs(s.args, options);
+    std::string method = parsed.choice("--method", kMethods);
+    MethodRun run = runMethod(method, parsed, ctx, pipelines, scene, options.width, options.height);
+    ImageDifference d = compareImages(run.output.image, reference);
+    nlohmann::json passes = nlohmann::json::object();
+    double gpuMs = 0;
+    for (const PassTiming& p : run.output.passes) {
+      passes[p.name] = p.gpuMs;
+      gpuMs += p.gpuMs;
+    }
+    rows.push_back({{"curve", s.curve}, {"label", s.label}, {"args", s.args}, {"wall_ms", run.output.wallMs},
+                    {"gpu_ms", gpuMs}, {"rmse", d.rmse}, {"rel_mse", d.relMse},
+                    {"mean_ratio", {d.meanRatio[0], d.meanRatio[1], d.meanRatio[2]}}, {"passes", passes},
+                    {"settings", run.settings}, {"method_stats", run.output.methodStats},
+                    {"non_finite_samples", run.output.nonFiniteSamples}});
+    if (run.output.wallMs > options.budgetSeconds * 1000) finishedCurves.insert(s.curve);
+  }
+  return rows;
+}
+
+void writeSweepCsv(const std::string& path, const nlohmann::json& results) {
+  std::set<std::string> passNames;
+  for (const auto& row : results)
+    for (auto it = row["passes"].begin(); it != row["passes"].end(); ++it) passNames.insert(it.key());
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot write");
+  out << "curve,label,args,wall_ms,gpu_ms,rmse,rel_mse,mean_ratio_r,mean_ratio_g,mean_ratio_b";
+  for (const auto& p : passNames) out << ",gpu_ms_" << p;
+  out << "\n";
+  for (const auto& row : results) {
+    out << row["curve"].get<std::string>() << "," << row["label"].get<std::string>() << ","
+        << row["args"].get<std::string>() << "," << row["wall_ms"].get<double>() << "," << row["gpu_ms"].get<double>()
+        << "," << row["rmse"].get<double>() << "," << row["rel_mse"].get<double>();
+    for (int c = 0; c < 3; ++c) out << "," << row["mean_ratio"][c].get<double>();
+    for (const auto& p : passNames) out << "," << (row["passes"].contains(p) ? row["passes"][p].get<double>() : 0.0);
+    out << "\n";
+  }
+}
+
+}  // namespace manylight

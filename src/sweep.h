@@ -1,0 +1,39 @@
+// `manylight sweep`: what accuracy costs in time. Renders a ladder of settings for each method, measures
+// per-pass GPU time and wall time, and the error against a reference; writes results.csv, results.json
+// and an error-against-time plot (tools/plot_sweep.py).
+#pragma once
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "gpu_scene.h"
+#include "image.h"
+#include "programs.h"
+
+namespace manylight {
+
+struct SweepSetting {
+  std::string curve;  // one curve per method variant: "pt", "vpl clamp=auto", ...
+  std::string label;  // the setting on that curve: "64 spp", "4096 VPLs"
+  std::string args;   // render options
+};
+
+// The ladders, cheapest first on each curve. `methods`: a subset of kMethods.
+std::vector<SweepSetting> sweepLadder(const std::vector<std::string>& methods);
+
+struct SweepOptions {
+  uint32_t width = 128, height = 128;
+  double budgetSeconds = 60;  // a curve stops after its first render slower than this (wall)
+};
+
+// Renders every setting (respecting the budget) and returns the results (one row per rendered setting).
+nlohmann::json runSweep(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, const Image& reference,
+                        const std::vector<SweepSetting>& ladder, const SweepOptions& options,
+                        const std::function<void(const std::string&)>& log);
+
+// results.csv: one row per setting; the columns: curve, label, args, wall_ms, gpu_ms, rmse, rel_mse,
+// mean_ratio_{r,g,b}, then gpu_ms of every pass (0 where a method has no such pass).
+void writeSweepCsv(const std::string& path, const nlohmann::json& results);
+
+}  // namespace manylight

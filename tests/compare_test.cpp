@@ -1,0 +1,59 @@
+// Image metrics (image_compare.h) on synthetic images whose answers are known.
+#include <cmath>
+
+#include "image_compare.h"
+#include "test_support.h"
+
+namespace manylight::test {
+namespace {
+
+Image constant(uint32_t w, uint32_t h, glm::vec3 c) { return {w, h, std::vector<glm::vec4>(size_t(w) * h, glm::vec4(c, 1))}; }
+
+TEST(Compare, ConstantOffset) {
+  Image ref = constant(4, 3, glm::vec3(1, 2, 4)), a = constant(4, 3, glm::vec3(1.5, 2.5, 4.5));
+  ImageDifference d = compareImages(a, ref);
+  EXPECT_NEAR(d.rmse, 0.5, 1e-9);
+  double expectedRel = (0.25 / (1 + kRelMseEpsilon) + 0.25 / (4 + kRelMseEpsilon) + 0.25 / (16 + kRelMseEpsilon)) / 3;
+  EXPECT_NEAR(d.relMse, expectedRel, 1e-9);
+  EXPECT_NEAR(d.meanRatio[0], 1.5, 1e-9);
+  EXPECT_NEAR(d.meanRatio[1], 1.25, 1e-9);
+  EXPECT_NEAR(d.meanRatio[2], 1.125, 1e-9);
+  EXPECT_NEAR(d.maxAbsDifference, 0.5, 1e-9);
+}
+
+TEST(Compare, SingleBadPixel) {
+  Image ref = constant(10, 10, glm::vec3(1)), a = ref;
+  a.pixels[37].y = 7;  // one channel of one pixel off by 6
+  ImageDifference d = compareImages(a, ref);
+  EXPECT_NEAR(d.rmse, std::sqrt(36.0 / 300.0), 1e-9);
+  EXPECT_NEAR(d.maxAbsDifference, 6.0, 1e-9);
+  EXPECT_EQ(d.maxAbsDifferencePixel, 37u);
+  EXPECT_NEAR(d.meanRatio[1], 106.0 / 100.0, 1e-9);
+  EXPECT_NEAR(d.meanRatio[0], 1.0, 1e-12);
+}
+
+TEST(Compare, ZeroImages) {
+  Image zero = constant(5, 5, glm::vec3(0));
+  ImageDifference same = compareImages(zero, zero);
+  EXPECT_EQ(same.rmse, 0.0);
+  EXPECT_EQ(same.relMse, 0.0);
+  EXPECT_TRUE(std::isnan(same.meanRatio[0])) << "the ratio to a black reference is undefined, not 1";
+  ImageDifference lit = compareImages(constant(5, 5, glm::vec3(0.1f)), zero);
+  EXPECT_NEAR(lit.relMse, 0.01 / kRelMseEpsilon, 1e-6);  // epsilon keeps it finite
+}
+
+TEST(Compare, NonFinitePixelsAreCountedAndLeftOut) {
+  Image ref = constant(2, 2, glm::vec3(1)), a = ref;
+  a.pixels[0].x = NAN;
+  a.pixels[1].z = INFINITY;
+  ImageDifference d = compareImages(a, ref);
+  EXPECT_EQ(d.nonFinitePixels, 2u);
+  EXPECT_EQ(d.rmse, 0.0);
+}
+
+TEST(Compare, SizesMustMatch) {
+  EXPECT_THROW(compareImages(constant(2, 2, glm::vec3(1)), constant(2, 3, glm::vec3(1))), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace manylight::test
