@@ -51,15 +51,6 @@ std::string hashFile(const std::string& path) {
 
 namespace {
 
-ParsedOptions parseCaseArgs(const BenchCase& c) {
-  std::vector<std::string> words{"manylight", "render"};
-  std::istringstream in(c.args);
-  for (std::string w; in >> w;) words.push_back(w);
-  std::vector<char*> argv;
-  for (auto& w : words) argv.push_back(w.data());
-  return parseOptions(methodOptions(), int(argv.size()), argv.data(), 2);
-}
-
 nlohmann::json summarize(std::vector<double> values) {
   std::sort(values.begin(), values.end());
   size_t n = values.size();
@@ -69,7 +60,7 @@ nlohmann::json summarize(std::vector<double> values) {
 
 nlohmann::json runCase(VulkanContext& ctx, PipelineLibrary& pipelines, const BenchCase& c, uint32_t repeat,
                        uint32_t warmup) {
-  ParsedOptions options = parseCaseArgs(c);
+  ParsedOptions options = parseMethodArgs(c.args);
   std::string method = options.choice("--method", kMethods);
   uint32_t width = options.integer("--width", 1, 16384), height = options.integer("--height", 1, 16384);
   std::string path = std::string(MANYLIGHT_SOURCE_DIR) + "/scenes/" + c.scene;

@@ -1,6 +1,7 @@
 #include "methods.h"
 
 #include <cmath>
+#include <sstream>
 
 namespace manylight {
 
@@ -22,6 +23,15 @@ const std::vector<OptionSpec>& methodOptions() {
     {"--direct-samples", "N", "16", "vpl: light samples per primary hit for direct light"},
   };
   return options;
+}
+
+ParsedOptions parseMethodArgs(const std::string& args) {
+  std::vector<std::string> words{"manylight", "render"};
+  std::istringstream in(args);
+  for (std::string w; in >> w;) words.push_back(w);
+  std::vector<char*> argv;
+  for (auto& w : words) argv.push_back(w.data());
+  return parseOptions(methodOptions(), int(argv.size()), argv.data(), 2);
 }
 
 PathTracerSettings pathTracerSettings(const ParsedOptions& options) {

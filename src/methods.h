@@ -21,6 +21,9 @@ struct MethodRun {
   nlohmann::json settings;  // the method and every setting it ran with, for stats and EXR headers
 };
 
+// Method options written as on the command line ("--method vpl --lights 256"), parsed (bench, sweep).
+ParsedOptions parseMethodArgs(const std::string& args);
+
 PathTracerSettings pathTracerSettings(const ParsedOptions& options);
 InstantRadiositySettings instantRadiositySettings(const ParsedOptions& options);
 

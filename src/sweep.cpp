@@ -27,19 +27,6 @@ std::vector<SweepSetting> sweepLadder(const std::vector<std::string>& methods) {
   return ladder;
 }
 
-namespace {
-
-ParsedOptions parseArgs(const std::string& args, const SweepOptions& options) {
-  std::vector<std::string> words{"manylight", "render"};
-  std::istringstream in(args + " --width " + std::to_string(options.width) + " --height " + std::to_string(options.height));
-  for (std::string w; in >> w;) words.push_back(w);
-  std::vector<char*> argv;
-  for (auto& w : words) argv.push_back(w.data());
-  return parseOptions(methodOptions(), int(argv.size()), argv.data(), 2);
-}
-
-}  // namespace
-
 nlohmann::json runSweep(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, const Image& reference,
                         const std::vector<SweepSetting>& ladder, const SweepOptions& options,
                         const std::function<void(const std::string&)>& log) {
@@ -48,7 +35,8 @@ nlohmann::json runSweep(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene
   for (const SweepSetting& s : ladder) {
     if (finishedCurves.count(s.curve)) continue;
     if (log) log(s.curve + ": " + s.label);
-    ParsedOptions parsed = parseArgs(s.args, options);
+    ParsedOptions parsed = parseMethodArgs(s.args + " --width " + std::to_string(options.width) + " --height " +
+                                           std::to_string(options.height));
     std::string method = parsed.choice("--method", kMethods);
     MethodRun run = runMethod(method, parsed, ctx, pipelines, scene, options.width, options.height);
     ImageDifference d = compareImages(run.output.image, reference);

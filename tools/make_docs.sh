@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Regenerates the figures and numbers of README.md under docs/: the clamping side-by-side on the
+# corner-light scene, the VPL error ladder on the Cornell box, and the error-against-time sweeps of both
+# bundled scenes. About 40 minutes on lavapipe (2 cores); run after the build (README command 1).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+m=build/manylight
+d=docs
+mkdir -p $d
+
+# Clamping: no clamping / automatic clamping / path-traced reference (stats carry the energy removed).
+$m render scenes/corner-light.gltf --method vpl --lights 4096 --clamp off --width 192 --height 144 \
+  -o $d/corner-vpl-unclamped.exr --png $d/corner-vpl-unclamped.png --stats $d/corner-vpl-unclamped.json
+$m render scenes/corner-light.gltf --method vpl --lights 4096 --width 192 --height 144 \
+  -o $d/corner-vpl-clamped.exr --png $d/corner-vpl-clamped.png --stats $d/corner-vpl-clamped.json
+$m render scenes/corner-light.gltf --spp 2048 --width 192 --height 144 \
+  -o $d/corner-pt.exr --png $d/corner-pt.png --stats $d/corner-pt.json
+
+# Instant radiosity against the path tracer on the Cornell box, 256x256.
+$m render scenes/cornell-box.gltf --spp 1024 --width 256 --height 256 -o $d/cornell-pt.exr --stats $d/cornell-pt.json
+for n in 1024 4096 16384; do
+  $m render scenes/cornell-box.gltf --method vpl --lights $n --width 256 --height 256 \
+    -o $d/cornell-vpl-$n.exr --stats $d/cornell-vpl-$n.json
+  $m compare $d/cornell-vpl-$n.exr $d/cornell-pt.exr --json > $d/cornell-vpl-$n-error.json
+done
+
+# What accuracy costs in time.
+$m sweep scenes/cornell-box.gltf --out $d/sweep-cornell-box --width 64 --height 64 --budget 20 --reference-spp 4096
+$m sweep scenes/corner-light.gltf --out $d/sweep-corner-light --width 64 --height 48 --budget 20 --reference-spp 4096
