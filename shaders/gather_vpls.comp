@@ -6,6 +6,7 @@
 // where the min is taken as w1 * f_r G with w1 = min{1, c / max_rgb(f_r G)}, so clamping scales a
 // contribution without changing its colour, and what it removes, (1 - w1) * Phi f_r f_r G V, is summed
 // too (the energy loss the stats report, and what compensation must add back).
+#extension GL_EXT_shader_atomic_float : require
 #include "accumulate.glsl"
 #include "vpl.glsl"
 
@@ -13,6 +14,17 @@ layout(local_size_x = 64) in;
 layout(push_constant, scalar) uniform Push { GatherPush pc; };
 layout(constant_id = SPEC_VISIBILITY_MODE) const uint VISIBILITY_MODE = VISIBILITY_SHADOW_MAP;
 layout(constant_id = SPEC_VPL_EMISSION_DIFFUSE) const bool VPL_EMISSION_DIFFUSE = false;
+// Compensation-path vertices instead of primary hits: each adds weight * (its VPL light) to its pixel,
+// and several may share a pixel, hence the atomics.
+layout(constant_id = SPEC_WEIGHTED_RECEIVERS) const bool WEIGHTED_RECEIVERS = false;
+layout(buffer_reference, scalar) readonly buffer ReceiverList { Receiver v[]; };
+
+void atomicAddRgb(uint64_t address, uint pixel, vec3 value) {
+  Floats f = Floats(address);
+  atomicAdd(f.v[pixel * 4u + 0u], value.x);
+  atomicAdd(f.v[pixel * 4u + 1u], value.y);
+  atomicAdd(f.v[pixel * 4u + 2u], value.z);
+}
 
 struct PairCounts {
   uint contributing;
@@ -69,7 +81,17 @@ void main() {
   SampleCounts counts = noCounts();
   PairCounts pairs = PairCounts(0u, 0u, 0u, 0u);
   if (local < pc.pixelCount) {
-    PrimaryHit x = PrimaryHits(pc.hits).v[pixel];
+    PrimaryHit x;
+    uint target = pixel;
+    vec3 weight = vec3(1.0);
+    if (WEIGHTED_RECEIVERS) {
+      Receiver r = ReceiverList(pc.hits).v[pixel];
+      x = r.hit;
+      target = r.pixel;
+      weight = r.weight;
+    } else {
+      x = PrimaryHits(pc.hits).v[pixel];
+    }
     vec3 sum = vec3(0.0), removed = vec3(0.0);
     Surface sx = fromRecord(x.surface);
     vec3 woLocal = toLocal(sx, x.wo);
@@ -101,8 +123,17 @@ void main() {
       sum += full * w1;
       removed += full * (1.0 - w1);
     }
-    Vec4s(pc.indirect).v[pixel] += vec4(sum, 0.0);
-    Vec4s(pc.removed).v[pixel] += vec4(removed, 0.0);
+    if (WEIGHTED_RECEIVERS) {
+      if (isFinite(sum * weight)) {
+        atomicAddRgb(pc.indirect, target, sum * weight);
+        atomicAddRgb(pc.removed, target, sum * weight);
+      } else {
+        counts.nonFinite++;
+      }
+    } else {
+      Vec4s(pc.indirect).v[pixel] += vec4(sum, 0.0);
+      Vec4s(pc.removed).v[pixel] += vec4(removed, 0.0);
+    }
   }
   flushCounts(pc.counters, counts);
   uint contributing = subgroupAdd(pairs.contributing), clamped = subgroupAdd(pairs.clamped);

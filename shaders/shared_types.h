@@ -157,6 +157,8 @@ GPU_CONST SPEC_SCENE_HAS_TEXTURES = 0u;
 GPU_CONST SPEC_VISIBILITY_MODE = 1u;       // gather_vpls: VISIBILITY_*
 GPU_CONST SPEC_VPL_EMISSION_DIFFUSE = 2u;  // gather_vpls: VPLs emit through their diffuse lobe only
 
+GPU_CONST SPEC_WEIGHTED_RECEIVERS = 3u;    // gather_vpls: receivers are compensation-path vertices
+
 GPU_CONST VISIBILITY_SHADOW_MAP = 0u;
 GPU_CONST VISIBILITY_RAY = 1u;
 GPU_CONST VISIBILITY_COMPARE = 2u;  // shadow maps for the image, shadow rays to count disagreements
@@ -174,8 +176,12 @@ struct RenderCounters {
   uint pairsClamped;         // ... of which clamping reduced
   uint visibilityCompared;   // gather_vpls with VISIBILITY_COMPARE: pairs checked both ways
   uint visibilityMismatches; // ... where the shadow map and the shadow ray disagree
+  uint compensationPaths;    // trace_compensation: paths started
+  uint compensationFirstSegmentEnds;  // ... that ended after their first segment
+  uint compensationSegments; // ... segments traced in all
+  uint receiverCount;        // ... receivers written (the slot allocator)
 };
-GPU_SIZE(RenderCounters, 32)
+GPU_SIZE(RenderCounters, 48)
 
 // trace_paths.comp: one path per pixel of [pixelOffset, pixelOffset + pixelCount) for sample `sampleIndex`.
 struct PathTracePush {
@@ -232,6 +238,34 @@ struct PrimaryHit {
 };
 GPU_SIZE(PrimaryHit, 104)
 
+// A vertex of a compensation path: VPL light is gathered there on behalf of `pixel`, times `weight`
+// (the path's throughput, which includes the (1 - w1) factors).
+struct Receiver {
+  PrimaryHit hit;
+  vec3 weight;
+  uint pixel;
+};
+GPU_SIZE(Receiver, 120)
+
+// trace_compensation.comp: Kollig & Keller's compensation paths from the primary hits of one sample.
+struct CompensationPush {
+  DeviceAddress scene;
+  DeviceAddress hits;          // PrimaryHit[pixelCount]
+  DeviceAddress receivers;     // Receiver[capacity]
+  DeviceAddress direct;        // vec4[] per pixel: the image's direct accumulation (rgb only)
+  DeviceAddress compensation;  // vec4[] per pixel: the compensation term alone (its direct part)
+  DeviceAddress counters;
+  uint pixelOffset;
+  uint pixelCount;
+  uint sampleIndex;
+  uint seed;
+  uint pathsPerHit;
+  uint capacity;
+  float clampValue;
+  uint pad;
+};
+GPU_SIZE(CompensationPush, 80)
+
 // trace_primary.comp: camera rays for one pixel sample; direct light by next-event estimation.
 struct TracePrimaryPush {
   DeviceAddress scene;
@@ -280,11 +314,12 @@ struct GatherPush {
   DeviceAddress scene;
   DeviceAddress vpls;
   DeviceAddress depths;     // maps of the VPLs from depthBaseVpl on
-  DeviceAddress hits;       // PrimaryHit[pixelCount]
+  DeviceAddress hits;       // PrimaryHit[pixelCount], or Receiver[] with WEIGHTED_RECEIVERS
   DeviceAddress indirect;   // vec4[] per pixel: sum of clamped contributions (unnormalised flux)
-  DeviceAddress removed;    // vec4[] per pixel: what clamping took away (same units)
+  DeviceAddress removed;    // vec4[] per pixel: what clamping took away (same units); with
+                            // WEIGHTED_RECEIVERS instead the compensation term's own VPL light
   DeviceAddress counters;
-  uint pixelOffset;         // hits, indirect and removed are indexed by pixel
+  uint pixelOffset;         // hits, indirect and removed are indexed by pixel (receivers: by receiver)
   uint pixelCount;
   uint vplOffset;
   uint vplCount;

@@ -14,18 +14,27 @@
 
 namespace manylight {
 
-void writeExr(const std::string& path, const Image& image, const std::map<std::string, std::string>& attributes) {
+void writeExr(const std::string& path, const Image& image, const std::map<std::string, std::string>& attributes,
+              const std::map<std::string, Image>& layers) {
   try {
     Imf::Header header(int(image.width), int(image.height));
-    for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
+    Imf::FrameBuffer fb;
+    auto addChannels = [&](const std::string& prefix, const Image& source) {
+      if (source.width != image.width || source.height != image.height)
+        throw std::runtime_error("layer '" + prefix + "' differs in size from the image");
+      char* base = reinterpret_cast<char*>(const_cast<glm::vec4*>(source.pixels.data()));
+      const size_t xStride = sizeof(glm::vec4), yStride = xStride * image.width;
+      const char* names[] = {"R", "G", "B"};
+      for (int c = 0; c < 3; ++c) {
+        std::string name = prefix + names[c];
+        header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+        fb.insert(name, Imf::Slice(Imf::FLOAT, base + 4 * c, xStride, yStride));
+      }
+    };
+    addChannels("", image);
+    for (const auto& [name, layer] : layers) addChannels(name + ".", layer);
     for (const auto& [key, value] : attributes) header.insert(key, Imf::StringAttribute(value));
     Imf::OutputFile file(path.c_str(), header);
-    Imf::FrameBuffer fb;
-    char* base = reinterpret_cast<char*>(const_cast<glm::vec4*>(image.pixels.data()));
-    const size_t xStride = sizeof(glm::vec4), yStride = xStride * image.width;
-    fb.insert("R", Imf::Slice(Imf::FLOAT, base + 0, xStride, yStride));
-    fb.insert("G", Imf::Slice(Imf::FLOAT, base + 4, xStride, yStride));
-    fb.insert("B", Imf::Slice(Imf::FLOAT, base + 8, xStride, yStride));
     file.setFrameBuffer(fb);
     file.writePixels(int(image.height));
   } catch (const std::exception& e) {

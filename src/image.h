@@ -14,8 +14,10 @@ struct Image {
   std::vector<glm::vec4> pixels;  // row-major, top row first, linear radiometric RGB
 };
 
-// Header attributes are written as EXR string attributes (e.g. "manylight.method").
-void writeExr(const std::string& path, const Image& image, const std::map<std::string, std::string>& attributes);
+// Header attributes are written as EXR string attributes (e.g. "manylight.method"). Each layer of the
+// same size is written as the channels NAME.R, NAME.G, NAME.B beside R, G, B.
+void writeExr(const std::string& path, const Image& image, const std::map<std::string, std::string>& attributes,
+              const std::map<std::string, Image>& layers = {});
 Image readExr(const std::string& path, std::map<std::string, std::string>* attributes = nullptr);
 
 // Tone map for the preview: extended Reinhard per channel with white point 4 (values >= 4 map to 1),

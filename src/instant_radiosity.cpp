@@ -22,6 +22,10 @@ constexpr uint32_t kShadowMapBatch = 256;
 // VPLs per gather dispatch: each invocation loops over them (plus, with shadow rays, the traversal
 // loops), and llvmpipe allows 65535 loop iterations per invocation in total.
 constexpr uint32_t kVplsPerGatherDispatch = 64;
+// Receiver slots per compensation path, on average, and at most in all (one 128 MiB buffer). Most paths
+// end after one segment and leave none; an overflow is counted and reported (it would lose energy).
+constexpr uint32_t kReceiversPerPath = 2;
+constexpr uint32_t kMaxReceivers = (128u << 20) / sizeof(gpu::Receiver);
 
 uint32_t visibilityMode(VplVisibility v) {
   switch (v) {
@@ -54,16 +58,29 @@ class InstantRadiosityRenderer {
       depths_ = createBuffer(ctx, sizeof(float) * kShadowMapBatch * texels, "shadow maps");
     counters_ = createBuffer(ctx, sizeof(gpu::RenderCounters), "render counters");
     for (Buffer* b : {&direct_, &indirect_, &removed_, &counters_}) clearBuffer(ctx, *b);
+    if (settings.compensate) {
+      uint64_t wanted = uint64_t(pixels_) * settings.samplesPerPixel * settings.compensateSpp * kReceiversPerPath;
+      receiverCapacity_ = uint32_t(std::min<uint64_t>(wanted, kMaxReceivers));
+      receivers_ = createBuffer(ctx, sizeof(gpu::Receiver) * receiverCapacity_, "compensation receivers");
+      compensationDirect_ = createBuffer(ctx, sizeof(glm::vec4) * pixels_, "compensation (direct part)");
+      compensationVpl_ = createBuffer(ctx, sizeof(glm::vec4) * pixels_, "compensation (VPL part)");
+      for (Buffer* b : {&compensationDirect_, &compensationVpl_}) clearBuffer(ctx, *b);
+    }
   }
 
   ~InstantRadiosityRenderer() {
-    for (Buffer* b : {&hits_, &direct_, &indirect_, &removed_, &vpls_, &depths_, &counters_}) destroyBuffer(ctx_, *b);
+    for (Buffer* b : {&hits_, &direct_, &indirect_, &removed_, &vpls_, &depths_, &counters_, &receivers_,
+                      &compensationDirect_, &compensationVpl_})
+      destroyBuffer(ctx_, *b);
   }
 
   RenderOutput render(const ProgressFn& progress) {
     auto start = std::chrono::steady_clock::now();
     setImageSize(ctx_, scene_, width_, height_);
-    for (uint32_t s = 0; s < settings_.samplesPerPixel; ++s) tracePrimaryHits(s);
+    for (uint32_t s = 0; s < settings_.samplesPerPixel; ++s) {
+      tracePrimaryHits(s);
+      if (settings_.compensate) traceCompensation(s);
+    }
     uint64_t vplsDone = 0;
     while (vplsDone < settings_.targetVpls && scene_.data.lightCount > 0) {
       uint32_t batch = generateVplBatch(nextBatchPaths(vplsDone));
@@ -71,6 +88,7 @@ class InstantRadiosityRenderer {
         uint32_t count = std::min(kShadowMapBatch, batch - first);
         if (settings_.visibility != VplVisibility::Ray) renderShadowMaps(first, count);
         gather(first, count);
+        if (settings_.compensate) gatherCompensation(first, count);
       }
       vplsDone += batch;
       if (batch == 0 && lightPaths_ > 64ull * settings_.targetVpls) break;  // light escapes the scene
@@ -108,6 +126,80 @@ class InstantRadiosityRenderer {
     drainCounters(ctx_, counters_, totals_);
   }
 
+  // Compensation paths from the primary hits of one sample; their vertices become receivers.
+  void traceCompensation(uint32_t sample) {
+    const Pipeline& pipeline = pipelines_.get("trace_compensation", sceneFeatureConstants(scene_));
+    runner_.run("trace_compensation", [&](VkCommandBuffer cmd) {
+      forEachPixelRange(pixels_, [&](uint32_t first, uint32_t count) {
+        gpu::CompensationPush push{};
+        push.scene = scene_.sceneData.address;
+        push.hits = hitsOf(sample);
+        // Each submission allocates slots from zero (the counters are drained), after the ones in use.
+        push.receivers = receivers_.address + VkDeviceAddress(receiversUsed_) * sizeof(gpu::Receiver);
+        push.direct = direct_.address;
+        push.compensation = compensationDirect_.address;
+        push.counters = counters_.address;
+        push.pixelOffset = first;
+        push.pixelCount = count;
+        push.sampleIndex = sample;
+        push.seed = settings_.seed;
+        push.pathsPerHit = settings_.compensateSpp;
+        push.capacity = receiverCapacity_ - receiversUsed_;
+        push.clampValue = clamp_;
+        dispatch(cmd, pipeline, count, push);
+        computeBarrier(cmd);
+      });
+    });
+    uint32_t written = drainCounters(ctx_, counters_, totals_).receiverCount;
+    uint32_t kept = std::min(written, receiverCapacity_ - receiversUsed_);
+    receiverOverflow_ += written - kept;
+    receiversUsed_ += kept;
+  }
+
+  void gatherCompensation(uint32_t first, uint32_t count) {
+    std::vector<SpecConstant> constants = gatherConstants();
+    constants.push_back({gpu::SPEC_WEIGHTED_RECEIVERS, 1u});
+    const Pipeline& pipeline = pipelines_.get("gather_vpls", constants);
+    runner_.run("gather_compensation", [&](VkCommandBuffer cmd) {
+      for (uint32_t v = first; v < first + count; v += kVplsPerGatherDispatch)
+        forEachPixelRange(receiversUsed_, [&](uint32_t receiverFirst, uint32_t receiverCount) {
+          gpu::GatherPush push = gatherPush(v, std::min(kVplsPerGatherDispatch, first + count - v), first);
+          push.hits = receivers_.address;
+          push.removed = compensationVpl_.address;  // the compensation term's own VPL light
+          push.pixelOffset = receiverFirst;
+          push.pixelCount = receiverCount;
+          dispatch(cmd, pipeline, receiverCount, push);
+          computeBarrier(cmd);
+        });
+    });
+    drainCounters(ctx_, counters_, totals_);
+  }
+
+  std::vector<SpecConstant> gatherConstants() const {
+    std::vector<SpecConstant> constants = sceneFeatureConstants(scene_);
+    constants.push_back({gpu::SPEC_VISIBILITY_MODE, visibilityMode(settings_.visibility)});
+    constants.push_back({gpu::SPEC_VPL_EMISSION_DIFFUSE, settings_.diffuseEmission ? 1u : 0u});
+    return constants;
+  }
+
+  // The push constants of a gather over VPLs [vplOffset, vplOffset + vplCount) of the batch whose maps
+  // start at depthBaseVpl; the receiver fields are the caller's.
+  gpu::GatherPush gatherPush(uint32_t vplOffset, uint32_t vplCount, uint32_t depthBaseVpl) const {
+    gpu::GatherPush push{};
+    push.scene = scene_.sceneData.address;
+    push.vpls = vpls_.address;
+    push.depths = depths_.address;
+    push.indirect = indirect_.address;
+    push.removed = removed_.address;
+    push.counters = counters_.address;
+    push.vplOffset = vplOffset;
+    push.vplCount = vplCount;
+    push.depthBaseVpl = depthBaseVpl;
+    push.mapSize = settings_.shadowMapSize;
+    push.clampValue = clamp_;
+    return push;
+  }
+
   uint32_t generateVplBatch(uint32_t paths) {
     const Pipeline& pipeline = pipelines_.get("generate_vpls", sceneFeatureConstants(scene_));
     runner_.run("generate_vpls", [&](VkCommandBuffer cmd) {
@@ -139,34 +231,43 @@ class InstantRadiosityRenderer {
   }
 
   void gather(uint32_t first, uint32_t count) {
-    std::vector<SpecConstant> constants = sceneFeatureConstants(scene_);
-    constants.push_back({gpu::SPEC_VISIBILITY_MODE, visibilityMode(settings_.visibility)});
-    constants.push_back({gpu::SPEC_VPL_EMISSION_DIFFUSE, settings_.diffuseEmission ? 1u : 0u});
-    const Pipeline& pipeline = pipelines_.get("gather_vpls", constants);
+    const Pipeline& pipeline = pipelines_.get("gather_vpls", gatherConstants());
     runner_.run("gather_vpls", [&](VkCommandBuffer cmd) {
       for (uint32_t sample = 0; sample < settings_.samplesPerPixel; ++sample)
         for (uint32_t v = first; v < first + count; v += kVplsPerGatherDispatch)
           forEachPixelRange(pixels_, [&](uint32_t pixelFirst, uint32_t pixelCount) {
-            gpu::GatherPush push{};
-            push.scene = scene_.sceneData.address;
-            push.vpls = vpls_.address;
-            push.depths = depths_.address;
+            gpu::GatherPush push = gatherPush(v, std::min(kVplsPerGatherDispatch, first + count - v), first);
             push.hits = hitsOf(sample);
-            push.indirect = indirect_.address;
-            push.removed = removed_.address;
-            push.counters = counters_.address;
             push.pixelOffset = pixelFirst;
             push.pixelCount = pixelCount;
-            push.vplOffset = v;
-            push.vplCount = std::min(kVplsPerGatherDispatch, first + count - v);
-            push.depthBaseVpl = first;
-            push.mapSize = settings_.shadowMapSize;
-            push.clampValue = clamp_;
             dispatch(cmd, pipeline, pixelCount, push);
             computeBarrier(cmd);  // the next dispatch adds to the same pixels
           });
     });
     drainCounters(ctx_, counters_, totals_);
+  }
+
+  // The compensation term alone (a layer of the output) and what the compensation paths did.
+  void addCompensationStats(RenderOutput& out, float fluxScale, double imageEnergy) {
+    auto direct = downloadAll<glm::vec4>(ctx_, direct_, pixels_);
+    auto part = downloadAll<glm::vec4>(ctx_, compensationDirect_, pixels_);
+    auto vpl = downloadAll<glm::vec4>(ctx_, compensationVpl_, pixels_);
+    Image layer{width_, height_, std::vector<glm::vec4>(pixels_)};
+    for (uint32_t i = 0; i < pixels_; ++i) {
+      float count = std::max(direct[i].w, 1.0f);
+      layer.pixels[i] = glm::vec4((glm::vec3(part[i]) + glm::vec3(vpl[i]) * fluxScale) / count, 1.0f);
+    }
+    double energy = sumRgb(layer.pixels);
+    out.layers["compensation"] = std::move(layer);
+    uint64_t paths = totals_.compensationPaths;
+    out.methodStats["compensation"] = {
+        {"paths", paths},
+        {"paths_per_hit", settings_.compensateSpp},
+        {"first_segment_end_fraction", paths ? double(totals_.compensationFirstSegmentEnds) / paths : 0.0},
+        {"mean_segments_per_path", paths ? double(totals_.compensationSegments) / paths : 0.0},
+        {"receivers", receiversUsed_},
+        {"receiver_overflow", receiverOverflow_},
+        {"energy_share", imageEnergy > 0 ? energy / imageEnergy : 0.0}};
   }
 
   VkDeviceAddress hitsOf(uint32_t sample) const { return hits_.address + VkDeviceAddress(sample) * pixels_ * sizeof(gpu::PrimaryHit); }
@@ -191,6 +292,7 @@ class InstantRadiosityRenderer {
         {"pairs_clamped_fraction", totals_.pairsContributing ? double(totals_.pairsClamped) / totals_.pairsContributing : 0.0},
         {"energy_removed_relative", imageEnergy > 0 ? removed / imageEnergy : 0.0},
     };
+    if (settings_.compensate) addCompensationStats(out, fluxScale, imageEnergy);
     if (settings_.visibility == VplVisibility::Compare)
       out.methodStats["visibility_mismatch_fraction"] =
           totals_.visibilityCompared ? double(totals_.visibilityMismatches) / totals_.visibilityCompared : 0.0;
@@ -206,6 +308,9 @@ class InstantRadiosityRenderer {
   PassRunner runner_;
   const float clamp_;
   Buffer hits_, direct_, indirect_, removed_, vpls_, depths_, counters_;
+  Buffer receivers_, compensationDirect_, compensationVpl_;
+  uint32_t receiverCapacity_ = 0, receiversUsed_ = 0;
+  uint64_t receiverOverflow_ = 0;
   CounterTotals totals_;
   uint64_t lightPaths_ = 0;
 };

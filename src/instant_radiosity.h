@@ -21,6 +21,8 @@ struct InstantRadiositySettings {
   uint32_t samplesPerPixel = 1;   // primary hits per pixel, each gathering every VPL
   uint32_t directSamples = 16;    // light samples per primary hit for the direct light
   uint32_t seed = 1;
+  bool compensate = false;        // add back what clamping removed (Kollig & Keller 2004): unbiased
+  uint32_t compensateSpp = 4;     // compensation paths per primary hit
 };
 
 // Automatic c: the f_r G that a Lambertian point (f_r = 1/pi) sees from a VPL at normal incidence at the
@@ -32,8 +34,10 @@ float automaticClampValue(uint32_t targetVpls, double surfaceArea);
 // The c a render will use (+inf when clamping is off).
 float effectiveClampValue(const InstantRadiositySettings& settings, const SceneSummary& summary);
 
-// Passes: trace_primary, then per batch of light paths generate_vpls, render_shadow_maps, gather_vpls;
-// finally resolve_image. Device memory is bounded by the batch sizes, not by targetVpls.
+// Passes: trace_primary (and trace_compensation), then per batch of light paths generate_vpls,
+// render_shadow_maps, gather_vpls (and gather_compensation); finally resolve_image. Device memory is
+// bounded by the batch sizes and the image, not by targetVpls. With compensation the output carries the
+// compensation term alone as the layer "compensation".
 RenderOutput renderInstantRadiosity(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
                                     const InstantRadiositySettings& settings, uint32_t width, uint32_t height,
                                     const ProgressFn& progress = {});

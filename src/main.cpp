@@ -170,8 +170,15 @@ int renderCommand(int argc, char** argv) {
             {"manylight.renderTimeMs", std::to_string(run.output.wallMs)},
             {"manylight.scene", scene.name},
             {"manylight.device", ctx->info.name},
-            {"manylight.settings", run.settings.dump()}});
-  if (options.has("--png")) writePng(options.text("--png"), run.output.image);
+            {"manylight.settings", run.settings.dump()}},
+           run.output.layers);
+  if (options.has("--png")) {
+    std::string png = options.text("--png");
+    writePng(png, run.output.image);
+    // Each layer beside the preview: out.png -> out.compensation.png
+    std::string stem = png.size() > 4 && png.substr(png.size() - 4) == ".png" ? png.substr(0, png.size() - 4) : png;
+    for (const auto& [name, layer] : run.output.layers) writePng(stem + "." + name + ".png", layer);
+  }
   if (options.has("--stats"))
     writeJsonFile(options.text("--stats"),
                   renderStatsJson(*ctx, sceneJson(scene.name, gpuScene.summary), run.settings, run.output, pipelines));

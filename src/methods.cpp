@@ -21,6 +21,8 @@ const std::vector<OptionSpec>& methodOptions() {
     {"--visibility", "shadow-map|ray|compare", "shadow-map", "vpl: VPL visibility; compare = shadow maps, counting disagreements with rays"},
     {"--shadow-map-size", "S", "32", "vpl: texels per side of each VPL's depth map"},
     {"--direct-samples", "N", "16", "vpl: light samples per primary hit for direct light"},
+    {"--compensate", "", "", "vpl: path-trace what clamping removed (Kollig & Keller): an unbiased sum"},
+    {"--compensate-spp", "N", "4", "vpl: compensation paths per primary hit"},
   };
   return options;
 }
@@ -60,6 +62,8 @@ InstantRadiositySettings instantRadiositySettings(const ParsedOptions& options) 
                         : visibility == "compare" ? VplVisibility::Compare : VplVisibility::ShadowMap;
   settings.shadowMapSize = options.integer("--shadow-map-size", 2, 1024);
   settings.directSamples = options.integer("--direct-samples", 1, 4096);
+  settings.compensate = options.has("--compensate");
+  settings.compensateSpp = options.integer("--compensate-spp", 1, 1024);
   return settings;
 }
 
@@ -78,7 +82,8 @@ MethodRun runMethod(const std::string& method, const ParsedOptions& options, Vul
           {{"method", "vpl"}, {"spp", s.samplesPerPixel}, {"seed", s.seed}, {"lights", s.targetVpls},
            {"clamp", options.text("--clamp")}, {"clamp_value", std::isinf(clamp) ? nlohmann::json("off") : nlohmann::json(clamp)},
            {"vpl_emission", s.diffuseEmission ? "diffuse" : "brdf"}, {"visibility", options.text("--visibility")},
-           {"shadow_map_size", s.shadowMapSize}, {"direct_samples", s.directSamples}}};
+           {"shadow_map_size", s.shadowMapSize}, {"direct_samples", s.directSamples},
+           {"compensate", s.compensate}, {"compensate_spp", s.compensateSpp}}};
 }
 
 void validateMethodOptions(const std::string& method, const ParsedOptions& options) {

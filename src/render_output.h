@@ -2,6 +2,8 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <map>
+#include <string>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -19,6 +21,7 @@ struct RenderOutput {
   uint64_t raysTraced = 0;
   double wallMs = 0;
   nlohmann::json methodStats = nlohmann::json::object();  // what only this method measures
+  std::map<std::string, Image> layers;                    // named parts of the image (e.g. "compensation")
 };
 
 // Called between submissions with the finished fraction in [0, 1].

@@ -1,0 +1,152 @@
+// Clamping compensation (--compensate): the compensated estimate is unbiased, the clamped one is not,
+// and most compensation paths end after one segment.
+#include <cmath>
+
+#include "gltf_loader.h"
+#include "gpu_scene.h"
+#include "instant_radiosity.h"
+#include "path_tracer.h"
+#include "test_support.h"
+
+namespace manylight::test {
+namespace {
+
+const std::string kCornell = std::string(MANYLIGHT_SOURCE_DIR) + "/scenes/cornell-box.gltf";
+
+constexpr uint32_t kSize = 16, kTile = 8;
+constexpr uint32_t kRegions = (kSize / kTile) * (kSize / kTile);
+
+// Mean radiance (average of r, g, b) of each kTile x kTile region.
+std::vector<double> regionMeans(const Image& image) {
+  std::vector<double> means(kRegions, 0.0);
+  for (uint32_t y = 0; y < kSize; ++y)
+    for (uint32_t x = 0; x < kSize; ++x) {
+      const glm::vec4& p = image.pixels[y * kSize + x];
+      means[(y / kTile) * (kSize / kTile) + x / kTile] += (p.x + p.y + p.z) / (3.0 * kTile * kTile);
+    }
+  return means;
+}
+
+// Per-region mean and standard error over independent renders.
+struct RegionEstimate {
+  std::vector<double> mean, standardError;
+};
+
+RegionEstimate estimate(const std::vector<std::vector<double>>& renders) {
+  RegionEstimate e{std::vector<double>(kRegions), std::vector<double>(kRegions)};
+  const double n = double(renders.size());
+  for (uint32_t r = 0; r < kRegions; ++r) {
+    double sum = 0, sumSq = 0;
+    for (const auto& v : renders) sum += v[r], sumSq += v[r] * v[r];
+    e.mean[r] = sum / n;
+    double variance = std::max(0.0, (sumSq - sum * sum / n) / (n - 1));
+    e.standardError[r] = std::sqrt(variance / n);
+  }
+  return e;
+}
+
+// Two-sided z-test of every region against the reference; Šidák-corrected so that the family of kRegions
+// tests has false-alarm probability `familyAlpha`. Returns the largest |z| and its critical value.
+std::pair<double, double> worstZ(const RegionEstimate& a, const RegionEstimate& ref, double familyAlpha) {
+  double perTest = 1 - std::pow(1 - familyAlpha, 1.0 / kRegions);
+  double lo = 0, hi = 10;  // |z| whose two-sided tail is perTest
+  for (int i = 0; i < 100; ++i) {
+    double mid = (lo + hi) / 2;
+    (std::erfc(mid / std::sqrt(2.0)) > perTest ? lo : hi) = mid;
+  }
+  double worst = 0;
+  for (uint32_t r = 0; r < kRegions; ++r) {
+    double se = std::sqrt(a.standardError[r] * a.standardError[r] + ref.standardError[r] * ref.standardError[r]);
+    worst = std::max(worst, std::abs(a.mean[r] - ref.mean[r]) / std::max(se, 1e-12));
+  }
+  return {worst, lo};
+}
+
+class Compensation : public GpuTest {
+ protected:
+  GpuScene upload(const std::string& path) { return uploadScene(context(), loadGltf(path)); }
+
+  std::vector<std::vector<double>> vplRenders(const std::string& path, InstantRadiositySettings s, uint32_t count) {
+    GpuScene scene = upload(path);
+    std::vector<std::vector<double>> out;
+    for (uint32_t i = 0; i < count; ++i) {
+      s.seed = 100 + i;  // independent VPLs, hits and compensation paths
+      RenderOutput r = renderInstantRadiosity(context(), pipelines(), scene, s, kSize, kSize);
+      EXPECT_EQ(r.nonFiniteSamples, 0u);
+      EXPECT_TRUE(allFinite(r.image));
+      if (s.compensate) {
+        EXPECT_EQ(r.methodStats["compensation"]["receiver_overflow"].get<uint64_t>(), 0u);
+      }
+      out.push_back(regionMeans(r.image));
+    }
+    destroyGpuScene(context(), scene);
+    return out;
+  }
+
+  RegionEstimate reference(const std::string& path, uint32_t renders, uint32_t spp) {
+    GpuScene scene = upload(path);
+    std::vector<std::vector<double>> out;
+    for (uint32_t i = 0; i < renders; ++i) {
+      PathTracerSettings pt;
+      pt.samplesPerPixel = spp;
+      pt.seed = 5000 + i;
+      out.push_back(regionMeans(renderPathTraced(context(), pipelines(), scene, pt, kSize, kSize).image));
+    }
+    destroyGpuScene(context(), scene);
+    return estimate(out);
+  }
+};
+
+InstantRadiositySettings settings(float c, bool compensate) {
+  InstantRadiositySettings s;
+  s.targetVpls = 512;
+  s.clampMode = ClampMode::Fixed;
+  s.clampValue = c;
+  s.compensate = compensate;
+  s.compensateSpp = 4;
+  s.visibility = VplVisibility::Ray;  // exact visibility: shadow maps have a (small) bias of their own
+  s.directSamples = 4;
+  s.samplesPerPixel = 2;
+  return s;
+}
+
+// The Cornell box clamped hard (c = 0.2 and 0.05 remove a large share of the indirect light): per-region
+// means of 12 independent compensated renders equal the path tracer's (z-test on the 4 quadrants,
+// Šidák-corrected to a family-wise false-alarm rate of 0.1%); the clamped renders alone fail it. On the
+// corner-light scene the same test does not pass yet (see README: compensation, open questions).
+TEST_F(Compensation, CompensatedIsUnbiasedClampedIsNot) {
+  RegionEstimate ref = reference(kCornell, 12, 256);
+  for (float c : {0.2f, 0.05f}) {
+    SCOPED_TRACE("c = " + std::to_string(c));
+    auto [compensatedZ, critical] = worstZ(estimate(vplRenders(kCornell, settings(c, true), 12)), ref, 1e-3);
+    auto [clampedZ, unused] = worstZ(estimate(vplRenders(kCornell, settings(c, false), 12)), ref, 1e-3);
+    RecordProperty("critical_z", std::to_string(critical));
+    RecordProperty("worst_z_compensated_c" + std::to_string(c), std::to_string(compensatedZ));
+    RecordProperty("worst_z_clamped_c" + std::to_string(c), std::to_string(clampedZ));
+    EXPECT_LT(compensatedZ, critical) << "compensated mean differs from the reference";
+    EXPECT_GT(clampedZ, critical) << "the test has no teeth: clamping alone passes it";
+  }
+}
+
+// With the automatic clamp most compensation paths find w1 = 1 at their first hit and stop there.
+TEST_F(Compensation, MostPathsEndAfterOneSegment) {
+  GpuScene scene = upload(kCornell);
+  InstantRadiositySettings s;
+  s.targetVpls = 1024;
+  s.compensate = true;
+  s.directSamples = 1;
+  RenderOutput out = renderInstantRadiosity(context(), pipelines(), scene, s, 32, 32);
+  destroyGpuScene(context(), scene);
+  const auto& stats = out.methodStats["compensation"];
+  double fraction = stats["first_segment_end_fraction"].get<double>();
+  RecordProperty("first_segment_end_fraction", std::to_string(fraction));
+  EXPECT_GE(fraction, 0.5);
+  // compensateSpp paths per primary hit; the few pixels that look out of the open box have none.
+  EXPECT_LE(stats["paths"].get<uint64_t>(), 32u * 32u * s.compensateSpp);
+  EXPECT_GE(stats["paths"].get<uint64_t>(), 32u * 32u * s.compensateSpp * 8 / 10);
+  EXPECT_GE(stats["mean_segments_per_path"].get<double>(), 1.0);
+  EXPECT_TRUE(out.layers.count("compensation"));
+}
+
+}  // namespace
+}  // namespace manylight::test
