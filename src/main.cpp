@@ -66,7 +66,7 @@ const std::vector<OptionSpec> kSweepOptions = {
     {"--out", "DIR", "", "where results.csv, results.json, sweep.png and sweep.svg go"},
     {"--reference", "REF.exr", "", "the reference image (default: render one with the path tracer)"},
     {"--reference-spp", "N", "1024", "samples per pixel of that reference"},
-    {"--methods", "LIST", "pt,vpl", "comma-separated methods to sweep"},
+    {"--methods", "LIST", "pt,vpl,vpl-compensated", "comma-separated methods to sweep"},
     {"--budget", "SECONDS", "60", "a method's ladder stops after its first render slower than this"},
     {"--width", "W", "128", "image width"},
     {"--height", "H", "128", "image height"},

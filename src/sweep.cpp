@@ -20,8 +20,12 @@ std::vector<SweepSetting> sweepLadder(const std::vector<std::string>& methods) {
         for (uint32_t vpls : {256u, 1024u, 4096u, 16384u, 65536u})
           ladder.push_back({std::string("vpl clamp=") + clamp, std::to_string(vpls) + " VPLs",
                             "--method vpl --lights " + std::to_string(vpls) + " --clamp " + clamp});
+    } else if (m == "vpl-compensated") {  // automatic clamp plus compensation: unbiased
+      for (uint32_t vpls : {256u, 1024u, 4096u, 16384u, 65536u})
+        ladder.push_back({"vpl compensated", std::to_string(vpls) + " VPLs",
+                          "--method vpl --lights " + std::to_string(vpls) + " --compensate"});
     } else {
-      throw UsageError("--methods: unknown method '" + m + "'");
+      throw UsageError("--methods: unknown method '" + m + "' (pt, vpl, vpl-compensated)");
     }
   }
   return ladder;

@@ -137,14 +137,15 @@ TEST(Cli, CompareReportsKnownDifferences) {
 }
 
 // The sweep on a tiny image: a budget of 1 ms stops every curve after its first setting, so there is one
-// row per curve (pt, vpl clamp=auto, vpl clamp=off), each with finite numbers, and the plots exist.
+// row per curve (pt, vpl clamp=auto, vpl clamp=off, vpl compensated), each with finite numbers, and the
+// plots exist.
 TEST(Cli, SweepWritesResultsAndPlots) {
   std::string dir = tempDir("cli-sweep");
   CliRun r = manylight("sweep " + kCornell + " --out " + dir + " --width 8 --height 8 --budget 0.001 --reference-spp 8 --validate");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("no --reference given"), std::string::npos) << "it must say it renders a reference";
   nlohmann::json doc = nlohmann::json::parse(std::ifstream(dir + "/results.json"));
-  ASSERT_EQ(doc["results"].size(), 3u);
+  ASSERT_EQ(doc["results"].size(), 4u);
   std::ifstream csv(dir + "/results.csv");
   std::string header, line;
   std::getline(csv, header);
@@ -159,7 +160,7 @@ TEST(Cli, SweepWritesResultsAndPlots) {
       EXPECT_TRUE(std::isfinite(v)) << "row " << rows << " column " << column << ": " << cell;
     }
   }
-  EXPECT_EQ(rows, 3u);
+  EXPECT_EQ(rows, 4u);
   EXPECT_NE(header.find("gpu_ms_gather_vpls"), std::string::npos) << header;
   for (const char* plot : {"/sweep.png", "/sweep.svg", "/reference.exr"})
     EXPECT_GT(std::filesystem::file_size(dir + plot), 100u) << plot;
