@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates the figures and numbers of README.md under docs/: the clamping side-by-side on the
 # corner-light scene, the VPL error ladder on the Cornell box, and the error-against-time sweeps of both
-# bundled scenes. About 40 minutes on lavapipe (2 cores); run after the build (README command 1).
+# bundled scenes. About 1.5 hours on lavapipe (2 cores); run after the build (README command 1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 m=build/manylight
@@ -18,6 +18,9 @@ $m render scenes/corner-light.gltf --spp 2048 --width 192 --height 144 \
 
 # Instant radiosity against the path tracer on the Cornell box, 256x256.
 $m render scenes/cornell-box.gltf --spp 1024 --width 256 --height 256 -o $d/cornell-pt.exr --stats $d/cornell-pt.json
+# 256k VPLs on 32x32 use the same device memory as 4k (stats: peak_device_memory_bytes).
+$m render scenes/cornell-box.gltf --method vpl --lights 262144 --width 32 --height 32 -o $d/vpl-256k.exr --stats $d/vpl-256k.json
+$m render scenes/cornell-box.gltf --method vpl --lights 4096 --width 32 --height 32 -o $d/vpl-4k.exr --stats $d/vpl-4k.json
 for n in 1024 4096 16384; do
   $m render scenes/cornell-box.gltf --method vpl --lights $n --width 256 --height 256 \
     -o $d/cornell-vpl-$n.exr --stats $d/cornell-vpl-$n.json
@@ -26,4 +29,5 @@ done
 
 # What accuracy costs in time.
 $m sweep scenes/cornell-box.gltf --out $d/sweep-cornell-box --width 64 --height 64 --budget 20 --reference-spp 4096
+$m sweep scenes/cornell-box.gltf --camera 1 --out $d/sweep-cornell-box-camera1 --width 64 --height 64 --budget 20 --reference-spp 4096
 $m sweep scenes/corner-light.gltf --out $d/sweep-corner-light --width 64 --height 48 --budget 20 --reference-spp 4096
