@@ -12,6 +12,7 @@ namespace manylight::test {
 namespace {
 
 const std::string kCornell = std::string(MANYLIGHT_SOURCE_DIR) + "/scenes/cornell-box.gltf";
+const std::string kCornerLight = std::string(MANYLIGHT_SOURCE_DIR) + "/scenes/corner-light.gltf";
 
 constexpr uint32_t kSize = 16, kTile = 8;
 constexpr uint32_t kRegions = (kSize / kTile) * (kSize / kTile);
@@ -83,6 +84,9 @@ class Compensation : public GpuTest {
     return out;
   }
 
+  void expectUnbiased(const std::string& scene, std::initializer_list<float> clampValues, uint32_t renders,
+                      uint32_t primarySamples);
+
   RegionEstimate reference(const std::string& path, uint32_t renders, uint32_t spp) {
     GpuScene scene = upload(path);
     std::vector<std::vector<double>> out;
@@ -97,7 +101,7 @@ class Compensation : public GpuTest {
   }
 };
 
-InstantRadiositySettings settings(float c, bool compensate) {
+InstantRadiositySettings settings(float c, bool compensate, uint32_t primarySamples) {
   InstantRadiositySettings s;
   s.targetVpls = 512;
   s.clampMode = ClampMode::Fixed;
@@ -105,21 +109,22 @@ InstantRadiositySettings settings(float c, bool compensate) {
   s.compensate = compensate;
   s.compensateSpp = 4;
   s.visibility = VplVisibility::Ray;  // exact visibility: shadow maps have a (small) bias of their own
-  s.directSamples = 4;
-  s.samplesPerPixel = 2;
+  s.directSamples = 1;
+  s.samplesPerPixel = primarySamples;
   return s;
 }
 
-// The Cornell box clamped hard (c = 0.2 and 0.05 remove a large share of the indirect light): per-region
-// means of 12 independent compensated renders equal the path tracer's (z-test on the 4 quadrants,
-// Šidák-corrected to a family-wise false-alarm rate of 0.1%); the clamped renders alone fail it. On the
-// corner-light scene the same test does not pass yet (see README: compensation, open questions).
-TEST_F(Compensation, CompensatedIsUnbiasedClampedIsNot) {
-  RegionEstimate ref = reference(kCornell, 12, 256);
-  for (float c : {0.2f, 0.05f}) {
+// Per-region means of `renders` independent compensated renders against 12 path-traced ones (z-test on
+// the 4 quadrants, Šidák-corrected to a family-wise false-alarm rate of 0.1%): equal for every c; the
+// clamped renders alone must fail the same test, or it has no teeth.
+void Compensation::expectUnbiased(const std::string& scene, std::initializer_list<float> clampValues, uint32_t renders,
+                                  uint32_t primarySamples) {
+  RegionEstimate ref = reference(scene, 12, 256);
+  for (float c : clampValues) {
     SCOPED_TRACE("c = " + std::to_string(c));
-    auto [compensatedZ, critical] = worstZ(estimate(vplRenders(kCornell, settings(c, true), 12)), ref, 1e-3);
-    auto [clampedZ, unused] = worstZ(estimate(vplRenders(kCornell, settings(c, false), 12)), ref, 1e-3);
+    auto [compensatedZ, critical] =
+        worstZ(estimate(vplRenders(scene, settings(c, true, primarySamples), renders)), ref, 1e-3);
+    auto [clampedZ, unused] = worstZ(estimate(vplRenders(scene, settings(c, false, primarySamples), renders)), ref, 1e-3);
     RecordProperty("critical_z", std::to_string(critical));
     RecordProperty("worst_z_compensated_c" + std::to_string(c), std::to_string(compensatedZ));
     RecordProperty("worst_z_clamped_c" + std::to_string(c), std::to_string(clampedZ));
@@ -127,6 +132,14 @@ TEST_F(Compensation, CompensatedIsUnbiasedClampedIsNot) {
     EXPECT_GT(clampedZ, critical) << "the test has no teeth: clamping alone passes it";
   }
 }
+
+// The clamping scene (corner-light: a point light 3 cm from a corner). Every render takes 16 primary
+// samples per pixel: the direct light's hot spot beside the light makes pixel integrals heavy-tailed, and
+// with 2 samples even the path tracer's means fall 50% short in that quadrant.
+TEST_F(Compensation, UnbiasedOnTheCornerLightScene) { expectUnbiased(kCornerLight, {1.0f, 0.2f}, 8, 16); }
+
+// The Cornell box clamped hard: c = 0.2 and 0.05 remove a large share of its indirect light.
+TEST_F(Compensation, UnbiasedOnTheCornellBox) { expectUnbiased(kCornell, {0.2f, 0.05f}, 12, 2); }
 
 // With the automatic clamp most compensation paths find w1 = 1 at their first hit and stop there.
 TEST_F(Compensation, MostPathsEndAfterOneSegment) {

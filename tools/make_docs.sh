@@ -13,6 +13,8 @@ $m render scenes/corner-light.gltf --method vpl --lights 4096 --clamp off --widt
   -o $d/corner-vpl-unclamped.exr --png $d/corner-vpl-unclamped.png --stats $d/corner-vpl-unclamped.json
 $m render scenes/corner-light.gltf --method vpl --lights 4096 --width 192 --height 144 \
   -o $d/corner-vpl-clamped.exr --png $d/corner-vpl-clamped.png --stats $d/corner-vpl-clamped.json
+$m render scenes/corner-light.gltf --method vpl --lights 4096 --compensate --width 192 --height 144 \
+  -o $d/corner-vpl-compensated.exr --png $d/corner-vpl-compensated.png --stats $d/corner-vpl-compensated.json
 $m render scenes/corner-light.gltf --spp 2048 --width 192 --height 144 \
   -o $d/corner-pt.exr --png $d/corner-pt.png --stats $d/corner-pt.json
 
