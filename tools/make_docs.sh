@@ -29,6 +29,16 @@ for n in 1024 4096 16384; do
   $m compare $d/cornell-vpl-$n.exr $d/cornell-pt.exr --json > $d/cornell-vpl-$n-error.json
 done
 
+# Shadow maps against shadow rays: the fraction of (pixel, VPL) pairs that disagree, by map size.
+for size in 32 128; do
+  $m render scenes/cornell-box.gltf --method vpl --lights 256 --width 64 --height 64 --visibility compare --clamp off \
+    --shadow-map-size $size -o $d/visibility-$size.exr --stats $d/visibility-$size.json
+done
+
+# The foundation's figures: path-tracing throughput and BVH rays per second.
+$m render scenes/cornell-box.gltf -o $d/pt-throughput.exr --spp 64 --width 256 --height 256 --stats $d/pt-throughput.json
+$m raybench scenes/cornell-box.gltf --repeat 16 > $d/raybench.txt
+
 # What accuracy costs in time.
 $m sweep scenes/cornell-box.gltf --out $d/sweep-cornell-box --width 64 --height 64 --budget 20 --reference-spp 4096
 $m sweep scenes/cornell-box.gltf --camera 1 --out $d/sweep-cornell-box-camera1 --width 64 --height 64 --budget 20 --reference-spp 4096
