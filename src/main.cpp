@@ -2,12 +2,12 @@
 // 4 the validation layer reported errors (with --validate), 1 anything else.
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <iostream>
+#include <filesystem>
 #include <sstream>
 
+#include "bench.h"
 #include "cli_options.h"
 #include "gltf_loader.h"
 #include "gpu_scene.h"
@@ -15,13 +15,10 @@
 #include "image_compare.h"
 #include "instant_radiosity.h"
 #include "methods.h"
-#include "bench.h"
-#include "sweep.h"
-#include <filesystem>
-#include <fstream>
 #include "path_tracer.h"
 #include "ray_queries.h"
 #include "stats.h"
+#include "sweep.h"
 #include "vk_check.h"
 
 using namespace manylight;

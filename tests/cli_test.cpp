@@ -28,7 +28,6 @@ CliRun manylight(const std::string& args) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, std::string(std::istreambuf_iterator<char>(in), {})};
 }
 
-const std::string kCornell = std::string(MANYLIGHT_SOURCE_DIR) + "/scenes/cornell-box.gltf";
 
 TEST(Cli, UsageErrorsExitTwoWithOneLine) {
   for (const char* args : {"", "bogus", "render", "render scene.gltf", "render --frobnicate x.gltf -o x.exr"}) {

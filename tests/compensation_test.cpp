@@ -11,20 +11,14 @@
 namespace manylight::test {
 namespace {
 
-const std::string kCornell = std::string(MANYLIGHT_SOURCE_DIR) + "/scenes/cornell-box.gltf";
-const std::string kCornerLight = std::string(MANYLIGHT_SOURCE_DIR) + "/scenes/corner-light.gltf";
 
 constexpr uint32_t kSize = 16, kTile = 8;
 constexpr uint32_t kRegions = (kSize / kTile) * (kSize / kTile);
 
 // Mean radiance (average of r, g, b) of each kTile x kTile region.
 std::vector<double> regionMeans(const Image& image) {
-  std::vector<double> means(kRegions, 0.0);
-  for (uint32_t y = 0; y < kSize; ++y)
-    for (uint32_t x = 0; x < kSize; ++x) {
-      const glm::vec4& p = image.pixels[y * kSize + x];
-      means[(y / kTile) * (kSize / kTile) + x / kTile] += (p.x + p.y + p.z) / (3.0 * kTile * kTile);
-    }
+  std::vector<double> means;
+  for (const glm::vec4& tile : tileMeans(image, kTile).pixels) means.push_back((double(tile.x) + tile.y + tile.z) / 3.0);
   return means;
 }
 

@@ -56,7 +56,7 @@ TEST(Gltf, EveryBundledSceneLoads) {
 }
 
 TEST(Gltf, CornellBoxHasItsLightAndLambertWalls) {
-  Scene scene = loadGltf(std::string(MANYLIGHT_SOURCE_DIR) + "/scenes/cornell-box.gltf");
+  Scene scene = loadGltf(kCornell);
   EXPECT_EQ(scene.triangles.size(), 36u);
   size_t emissive = 0;
   for (uint32_t m : scene.triangleMaterials) emissive += scene.materials[m].emission.x > 0;

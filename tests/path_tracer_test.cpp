@@ -21,13 +21,9 @@ class PathTracer : public GpuTest {
     settings.maxDepth = maxDepth;
     RenderOutput out = renderPathTraced(context(), pipelines(), gpuScene, settings, size, size);
     destroyGpuScene(context(), gpuScene);
-    EXPECT_EQ(out.nonFiniteSamples, 0u);
-    EXPECT_EQ(out.negativeSamples, 0u);
-    EXPECT_TRUE(allFinite(out.image));
+    expectCleanRender(out);
     return out;
   }
-
-  std::string cornellBox() const { return std::string(MANYLIGHT_SOURCE_DIR) + "/scenes/cornell-box.gltf"; }
 };
 
 // Inside a closed Lambertian sphere of albedo a that emits Le everywhere (front faces, facing inward),
@@ -111,13 +107,13 @@ TEST_F(PathTracer, BaseColorTextureIsSrgbDecoded) {
 }
 
 TEST_F(PathTracer, SameSeedSameImageOtherSeedOtherNoise) {
-  RenderOutput a = render(cornellBox(), 2, 24, 7), b = render(cornellBox(), 2, 24, 7), c = render(cornellBox(), 2, 24, 8);
+  RenderOutput a = render(kCornell, 2, 24, 7), b = render(kCornell, 2, 24, 7), c = render(kCornell, 2, 24, 8);
   EXPECT_EQ(rmse(a.image, b.image), 0.0);
   EXPECT_GT(rmse(a.image, c.image), 0.0);
 }
 
 TEST_F(PathTracer, MaxDepthOneShowsOnlyEmitters) {
-  RenderOutput out = render(cornellBox(), 2, 32, 1, 1);
+  RenderOutput out = render(kCornell, 2, 32, 1, 1);
   size_t lit = 0;
   for (const auto& p : out.image.pixels) {
     if (p.x == 0 && p.y == 0 && p.z == 0) continue;
@@ -135,10 +131,10 @@ TEST_F(PathTracer, MaxDepthOneShowsOnlyEmitters) {
 // within [-0.62, -0.38] of the ideal -0.5 (the reference's own noise flattens it slightly).
 TEST_F(PathTracer, CornellBoxErrorFallsAsInverseSqrtSpp) {
   const uint32_t size = 48;
-  RenderOutput reference = render(cornellBox(), 1024, size, 1000);
+  RenderOutput reference = render(kCornell, 1024, size, 1000);
   std::vector<double> logSpp, logError;
   for (uint32_t spp : {4u, 16u, 64u}) {
-    RenderOutput out = render(cornellBox(), spp, size, spp);
+    RenderOutput out = render(kCornell, spp, size, spp);
     double error = rmse(out.image, reference.image);
     logSpp.push_back(std::log(double(spp)));
     logError.push_back(std::log(error));

@@ -43,6 +43,25 @@ std::string tempDir(const std::string& name) {
   return dir.string();
 }
 
+std::string scenePath(const std::string& name) { return std::string(MANYLIGHT_SOURCE_DIR) + "/scenes/" + name; }
+
+void expectCleanRender(const RenderOutput& out) {
+  EXPECT_EQ(out.nonFiniteSamples, 0u);
+  EXPECT_EQ(out.negativeSamples, 0u);
+  EXPECT_TRUE(allFinite(out.image));
+}
+
+Image tileMeans(const Image& image, uint32_t block) {
+  Image out;
+  out.width = image.width / block;
+  out.height = image.height / block;
+  out.pixels.assign(size_t(out.width) * out.height, glm::vec4(0));
+  for (uint32_t y = 0; y < out.height * block; ++y)
+    for (uint32_t x = 0; x < out.width * block; ++x)
+      out.pixels[(y / block) * out.width + x / block] += image.pixels[y * image.width + x] / float(block * block);
+  return out;
+}
+
 double imageMean(const Image& image, int channel) {
   double sum = 0;
   for (const auto& p : image.pixels) sum += channel < 0 ? (p.x + p.y + p.z) / 3.0 : p[channel];

@@ -8,6 +8,7 @@
 
 #include "image.h"
 #include "programs.h"
+#include "render_output.h"
 #include "vulkan_context.h"
 
 namespace manylight::test {
@@ -26,6 +27,18 @@ class GpuTest : public ::testing::Test {
 
 // A fresh directory for this test's files, under the build tree.
 std::string tempDir(const std::string& name);
+
+// The bundled scenes, by file name: scenePath("cornell-box.gltf").
+std::string scenePath(const std::string& name);
+inline const std::string kCornell = scenePath("cornell-box.gltf");
+inline const std::string kCornerLight = scenePath("corner-light.gltf");
+
+// Every render a test makes must be clean: no sample dropped as non-finite, none negative, and no
+// non-finite pixel in the image.
+void expectCleanRender(const RenderOutput& out);
+
+// Means of block x block tiles (the image's size divided by block, rounded down).
+Image tileMeans(const Image& image, uint32_t block);
 
 double imageMean(const Image& image, int channel = -1);  // -1: mean of r, g, b
 double rmse(const Image& a, const Image& b);

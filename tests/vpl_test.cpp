@@ -11,8 +11,6 @@
 namespace manylight::test {
 namespace {
 
-const std::string kCornell = std::string(MANYLIGHT_SOURCE_DIR) + "/scenes/cornell-box.gltf";
-const std::string kCornerLight = std::string(MANYLIGHT_SOURCE_DIR) + "/scenes/corner-light.gltf";
 
 class InstantRadiosity : public GpuTest {
  protected:
@@ -20,9 +18,7 @@ class InstantRadiosity : public GpuTest {
     GpuScene scene = upload(path);
     RenderOutput out = renderInstantRadiosity(context(), pipelines(), scene, settings, size, size);
     destroyGpuScene(context(), scene);
-    EXPECT_EQ(out.nonFiniteSamples, 0u);
-    EXPECT_EQ(out.negativeSamples, 0u);
-    EXPECT_TRUE(allFinite(out.image));
+    expectCleanRender(out);
     return out;
   }
 
@@ -43,19 +39,6 @@ class InstantRadiosity : public GpuTest {
   }
   int camera = -1;
 };
-
-// Means of block x block tiles: VPL error is low-frequency (splotches), while the per-pixel noise of the
-// primary hits and the direct light averages away, so errors between tiles measure the VPL part.
-Image tileMeans(const Image& image, uint32_t block) {
-  Image out;
-  out.width = image.width / block;
-  out.height = image.height / block;
-  out.pixels.assign(size_t(out.width) * out.height, glm::vec4(0));
-  for (uint32_t y = 0; y < out.height * block; ++y)
-    for (uint32_t x = 0; x < out.width * block; ++x)
-      out.pixels[(y / block) * out.width + x / block] += image.pixels[y * image.width + x] / float(block * block);
-  return out;
-}
 
 InstantRadiositySettings unclamped(uint32_t vpls) {
   InstantRadiositySettings s;
@@ -80,6 +63,8 @@ TEST_F(InstantRadiosity, UnclampedConvergesToThePathTracer) {
     s.samplesPerPixel = 2;
     s.directSamples = 64;
     RenderOutput out = render(kCornell, s, size);
+    // Tile means: VPL error is low-frequency (splotches), while the per-pixel noise of the primary hits
+    // and the direct light averages away, so errors between tiles measure the VPL part.
     errors.push_back(compareImages(tileMeans(out.image, 4), tileMeans(ref.image, 4)).rmse);
     RecordProperty("rmse_vpl_" + std::to_string(vpls), std::to_string(errors.back()));
   }
