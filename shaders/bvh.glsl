@@ -15,11 +15,13 @@ struct Hit {
 };
 
 // Wächter & Binder, "A Fast and Robust Method for Avoiding Self-Intersection" (Ray Tracing Gems, ch. 6):
-// move p off the surface along the geometric normal n (on the side the ray leaves) by a few ulps, scaled
-// to p's magnitude, with a fixed epsilon near the origin where ulps are too small.
-vec3 offsetRayOrigin(vec3 p, vec3 n) {
-  const float originEpsilon = 1.0 / 32.0;
-  const float floatScale = 1.0 / 65536.0;
+// move p off the surface along the geometric normal n (on the side the ray leaves) by 256 ulps of p's
+// coordinates, and by a fixed epsilon near the origin where ulps are too small. Their constants are for
+// a scene of unit size; here the near-origin epsilon is relative to the scene's size (SceneData.scale),
+// so a scene in millimetres offsets exactly as the same scene in metres. n = 0 leaves p where it is.
+vec3 offsetRayOrigin(SceneData scene, vec3 p, vec3 n) {
+  float originEpsilon = scene.scale * (1.0 / 32.0);
+  float floatScale = scene.scale * (1.0 / 65536.0);
   const float intScale = 256.0;
   ivec3 offsetInt = ivec3(intScale * n);
   vec3 pInt = vec3(intBitsToFloat(floatBitsToInt(p.x) + (p.x < 0.0 ? -offsetInt.x : offsetInt.x)),
@@ -117,5 +119,20 @@ bool closestHit(SceneData scene, vec3 origin, vec3 dir, float tMax, out Hit hit)
 bool occluded(SceneData scene, vec3 origin, vec3 dir, float tMax) {
   Hit hit;
   return traceRay(scene, origin, dir, tMax, true, hit);
+}
+
+// Whether anything blocks the segment between a surface point and another point: a point on an emitter,
+// a VPL, a receiver, or (toNormal = 0) a point light in space. Both ends move off their surfaces by the
+// robust offset above, each along its own normal toward the other end, so the segment can hit neither
+// the surface it leaves nor the one it ends on, at any distance from the origin and at any scale. (A
+// shadow ray shortened by a fixed fraction of its length instead hits the emitter it is aimed at once
+// the origin offset, 256 ulps, outgrows that fraction: far from the origin, or in a small scene.)
+// fromNormal must face the other end; toNormal may face either way.
+bool segmentOccluded(SceneData scene, vec3 from, vec3 fromNormal, vec3 to, vec3 toNormal) {
+  vec3 a = offsetRayOrigin(scene, from, fromNormal);
+  vec3 b = offsetRayOrigin(scene, to, dot(toNormal, a - to) < 0.0 ? -toNormal : toNormal);
+  vec3 d = b - a;
+  float len = length(d);
+  return len > 0.0 && occluded(scene, a, d / len, len);
 }
 #endif

@@ -31,21 +31,17 @@ struct PairCounts {
   uint clamped;
   uint compared;
   uint mismatches;
+  float absDifference;     // VISIBILITY_COMPARE: see RenderCounters
+  float energyDifference;
+  float rayEnergy;
 };
 
 float rayVisibility(SceneData scene, SurfaceRecord p, SurfaceRecord x) {
-  vec3 from = vplRayOrigin(p), to = offsetRayOrigin(x.position, x.geometricNormal);
-  vec3 d = to - from;
-  float len = length(d);
-  return occluded(scene, from, d / len, len) ? 0.0 : 1.0;
+  return segmentOccluded(scene, p.position, p.geometricNormal, x.position, x.geometricNormal) ? 0.0 : 1.0;
 }
 
-float visibility(SceneData scene, Vpl vpl, uint vplIndex, PrimaryHit x, inout PairCounts pairs, inout uint rays) {
-  if (VISIBILITY_MODE == VISIBILITY_RAY) {
-    rays++;
-    return rayVisibility(scene, vpl.surface, x.surface);
-  }
-  vec3 origin = vplRayOrigin(vpl.surface);
+float shadowVisibility(SceneData scene, Vpl vpl, uint vplIndex, PrimaryHit x) {
+  vec3 origin = vplRayOrigin(scene, vpl.surface);
   vec3 lookup = shadowLookupPoint(x.surface.position, x.surface.geometricNormal,
                                   length(x.surface.position - origin), pc.mapSize);
   vec3 d = lookup - origin;
@@ -53,17 +49,9 @@ float visibility(SceneData scene, Vpl vpl, uint vplIndex, PrimaryHit x, inout Pa
   vec3 t, b;
   shadowFrame(vpl.surface.normal, t, b);
   vec3 dLocal = vec3(dot(d, t), dot(d, b), dot(d, vpl.surface.normal)) / dist;
-  float v = 0.0;
-  if (dLocal.z > 0.0) {
-    uint texels = pc.mapSize * pc.mapSize;
-    v = shadowMapVisibility(Floats(pc.depths), (vplIndex - pc.depthBaseVpl) * texels, pc.mapSize, dLocal, dist);
-  }
-  if (VISIBILITY_MODE == VISIBILITY_COMPARE) {
-    rays++;
-    pairs.compared++;
-    if ((v >= 0.5) != (rayVisibility(scene, vpl.surface, x.surface) > 0.5)) pairs.mismatches++;
-  }
-  return v;
+  if (dLocal.z <= 0.0) return 0.0;
+  uint texels = pc.mapSize * pc.mapSize;
+  return shadowMapVisibility(Floats(pc.depths), (vplIndex - pc.depthBaseVpl) * texels, pc.mapSize, dLocal, dist);
 }
 
 // The VPL's emission toward x: its BRDF from the incident direction (diffuse lobe only on request).
@@ -79,7 +67,7 @@ void main() {
   uint pixel = pc.pixelOffset + local;
   SceneData scene = SceneRef(pc.scene).data;
   SampleCounts counts = noCounts();
-  PairCounts pairs = PairCounts(0u, 0u, 0u, 0u);
+  PairCounts pairs = PairCounts(0u, 0u, 0u, 0u, 0.0, 0.0, 0.0);
   if (local < pc.pixelCount) {
     PrimaryHit x;
     uint target = pixel;
@@ -95,24 +83,46 @@ void main() {
     vec3 sum = vec3(0.0), removed = vec3(0.0);
     Surface sx = fromRecord(x.surface);
     vec3 woLocal = toLocal(sx, x.wo);
+    float coincident2 = scene.scale * scene.scale * 1e-12;
+    vec3 xOrigin = offsetRayOrigin(scene, x.surface.position, x.surface.geometricNormal);
     for (uint i = pc.vplOffset; x.valid != 0u && i < pc.vplOffset + pc.vplCount; ++i) {
       Vpl vpl = Vpls(pc.vpls).v[i];
       vec3 d = x.surface.position - vpl.surface.position;
       float dist2 = dot(d, d);
-      if (!(dist2 > 1e-12)) continue;  // coincident: a measure-zero event, and G would be infinite
+      if (!(dist2 > coincident2)) continue;  // coincident: a measure-zero event, and G would be infinite
       float dist = sqrt(dist2);
       vec3 toX = d / dist;
       float cosP = dot(vpl.surface.normal, toX), cosX = -dot(x.surface.normal, toX);
-      if (cosP <= 0.0 || cosX <= 0.0 || dot(vpl.surface.geometricNormal, toX) <= 0.0 ||
-          dot(x.surface.geometricNormal, toX) >= 0.0)
+      // Which side of each surface the other end lies on is decided between the offset ends, as the shadow
+      // ray sees them: the two faces of a zero-thickness wall are then never lit through each other
+      // (between the unmoved points, rounding puts either face a few ulps in front of the other).
+      vec3 between = xOrigin - vplRayOrigin(scene, vpl.surface);
+      if (cosP <= 0.0 || cosX <= 0.0 || dot(vpl.surface.geometricNormal, between) <= 0.0 ||
+          dot(x.surface.geometricNormal, between) >= 0.0)
         continue;
       vec3 fxG = evalBrdf(sx.brdf, woLocal, toLocal(sx, -toX)) * (cosP * cosX / dist2);
       vec3 emitted = vpl.flux * vplEmission(vpl, toX);
       float peak = maxComponent(fxG);
       if (!(peak > 0.0) || maxComponent(emitted) <= 0.0) continue;
-      float v = visibility(scene, vpl, i, x, pairs, counts.rays);
-      if (v <= 0.0) continue;
       float w1 = min(1.0, pc.clampValue / peak);  // clampValue = +inf: w1 = 1
+      float v;
+      if (VISIBILITY_MODE == VISIBILITY_RAY) {
+        counts.rays++;
+        v = rayVisibility(scene, vpl.surface, x.surface);
+      } else {
+        v = shadowVisibility(scene, vpl, i, x);
+      }
+      if (VISIBILITY_MODE == VISIBILITY_COMPARE) {
+        counts.rays++;
+        float exact = rayVisibility(scene, vpl.surface, x.surface);
+        float energy = dot(emitted * fxG * w1, vec3(1.0));
+        pairs.compared++;
+        if ((v >= 0.5) != (exact > 0.5)) pairs.mismatches++;
+        pairs.absDifference += abs(v - exact);
+        pairs.energyDifference += (v - exact) * energy;
+        pairs.rayEnergy += exact * energy;
+      }
+      if (v <= 0.0) continue;
       vec3 full = emitted * fxG * v;
       if (!isFinite(full)) {
         counts.nonFinite++;
@@ -144,5 +154,15 @@ void main() {
     atomicAdd(counters.c.pairsClamped, clamped);
     if (compared > 0u) atomicAdd(counters.c.visibilityCompared, compared);
     if (mismatches > 0u) atomicAdd(counters.c.visibilityMismatches, mismatches);
+  }
+  if (VISIBILITY_MODE == VISIBILITY_COMPARE) {
+    float absDifference = subgroupAdd(pairs.absDifference), energyDifference = subgroupAdd(pairs.energyDifference);
+    float rayEnergy = subgroupAdd(pairs.rayEnergy);
+    if (subgroupElect()) {
+      Counters counters = Counters(pc.counters);
+      atomicAdd(counters.c.visibilityAbsDifference, absDifference);
+      atomicAdd(counters.c.visibilityEnergyDifference, energyDifference);
+      atomicAdd(counters.c.visibilityRayEnergy, rayEnergy);
+    }
   }
 }

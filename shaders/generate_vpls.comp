@@ -45,7 +45,7 @@ void main() {
         if (rngNext(rng) >= survive) break;
         flux /= survive;
       }
-      origin = offsetRayOrigin(s.position, s.geometricNormal);
+      origin = offsetRayOrigin(scene, s.position, s.geometricNormal);
       dir = next;
     }
   }

@@ -22,11 +22,11 @@ vec3 estimateDirect(SceneData scene, Surface s, vec3 wo, bool misWithBrdf, inout
   vec3 wi = toLocal(s, ls.direction);
   vec3 f = evalBrdf(s.brdf, wo, wi);
   if (maxComponent(f * ls.radiance) <= 0.0) return vec3(0.0);
-  vec3 origin = offsetRayOrigin(s.position, s.geometricNormal);
-  // Stop a shadow ray just short of an area light, so it does not hit the light itself.
-  float tMax = ls.isDelta ? ls.distance : ls.distance * (1.0 - 1e-4);
   rays += 1u;
-  if (occluded(scene, origin, ls.direction, tMax)) return vec3(0.0);
+  bool blocked = isinf(ls.distance)  // directional: a ray to infinity
+                     ? occluded(scene, offsetRayOrigin(scene, s.position, s.geometricNormal), ls.direction, INF)
+                     : segmentOccluded(scene, s.position, s.geometricNormal, ls.position, ls.normal);
+  if (blocked) return vec3(0.0);
   float weight = ls.isDelta || !misWithBrdf ? 1.0 : powerHeuristic(ls.pdf, pdfBrdf(s.brdf, wo, wi));
   return f * wi.z * ls.radiance * (weight / ls.pdf);
 }

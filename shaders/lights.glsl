@@ -19,6 +19,8 @@ struct LightSample {
   vec3 radiance;     // incident radiance (area) or intensity / d^2 (punctual), not yet divided by pdf
   float pdf;         // solid-angle pdf including the light selection; 0 = no contribution
   bool isDelta;      // punctual light: no MIS partner
+  vec3 position;     // the sampled point (area and point/spot lights), where a shadow ray ends
+  vec3 normal;       // its surface normal (area lights), or 0 for a point in space
 };
 
 // KHR_lights_punctual spot falloff, as the extension's reference implementation writes it.
@@ -47,6 +49,8 @@ LightSample sampleTriangleLight(SceneData scene, Light light, vec3 p, vec2 u) {
   vec2 bary = vec2(1.0 - su, u.y * su);  // uniform over the triangle
   vec3 y = tri.v0 + bary.x * tri.edge1 + bary.y * tri.edge2;
   vec3 ny = normalize(cross(tri.edge1, tri.edge2));
+  ls.position = y;
+  ls.normal = ny;
   vec3 d = y - p;
   ls.distance = length(d);
   if (!(ls.distance > 0.0)) return ls;
@@ -62,6 +66,8 @@ LightSample samplePunctualLight(Light light, vec3 p) {
   LightSample ls;
   ls.isDelta = true;
   ls.pdf = light.probability;
+  ls.position = light.position;
+  ls.normal = vec3(0.0);
   if (light.type == LIGHT_DIRECTIONAL) {
     ls.direction = -light.direction;
     ls.distance = INF;

@@ -25,7 +25,7 @@ void main() {
     counts.rays++;
     // A direction under the geometric surface (shading normals tilt) sees the surface itself: depth 0.
     bool above = dot(dir, s.geometricNormal) > 0.0;
-    bool found = above && closestHit(scene, vplRayOrigin(s), dir, INF, hit);
+    bool found = above && closestHit(scene, vplRayOrigin(scene, s), dir, INF, hit);
     Floats(pc.depths).v[index] = !above ? 0.0 : found ? hit.t : NO_OCCLUDER;
   }
   flushCounts(pc.counters, counts);

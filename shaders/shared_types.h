@@ -148,8 +148,13 @@ struct SceneData {
   uint lightCount;
   vec3 boundsMax;
   uint triangleCount;
+  // The scene's size: the largest extent of its bounds, rounded up to a power of two (so scaling a
+  // scene by a power of two scales it exactly). Every length tolerance of the shaders (ray offsets near
+  // the origin, coincidence tests) is relative to it, so an image does not change with the scene's units.
+  float scale;
+  uint pad0;
 };
-GPU_SIZE(SceneData, 64 + 64 + 32)
+GPU_SIZE(SceneData, 64 + 64 + 32 + 8)
 
 // Specialization constant ids: feature variants a scene may not call for, so the pipeline is compiled
 // without them (less JIT time on lavapipe, no dead branches).
@@ -180,8 +185,14 @@ struct RenderCounters {
   uint compensationFirstSegmentEnds;  // ... that ended after their first segment
   uint compensationSegments; // ... segments traced in all
   uint receiverCount;        // ... receivers written (the slot allocator)
+  // gather_vpls with VISIBILITY_COMPARE, over the compared pairs (float atomics): the sum of
+  // |V_map - V_ray|, of (V_map - V_ray) * E and of V_ray * E, E = the pair's clamped contribution (r+g+b)
+  // before visibility. A map can disagree a little on many pairs without any pair crossing 0.5.
+  float visibilityAbsDifference;
+  float visibilityEnergyDifference;
+  float visibilityRayEnergy;
 };
-GPU_SIZE(RenderCounters, 48)
+GPU_SIZE(RenderCounters, 60)
 
 // trace_paths.comp: one path per pixel of [pixelOffset, pixelOffset + pixelCount) for sample `sampleIndex`.
 struct PathTracePush {

@@ -44,7 +44,7 @@ void main() {
         if (bs.pdf == 0.0) break;
         vec3 dir = toWorld(s, bs.wi);
         if (dot(dir, s.geometricNormal) <= 0.0) break;
-        vec3 origin = offsetRayOrigin(s.position, s.geometricNormal);
+        vec3 origin = offsetRayOrigin(scene, s.position, s.geometricNormal);
         Hit hit;
         counts.rays++;
         traced++;

@@ -42,7 +42,7 @@ vec3 tracePath(SceneData scene, vec3 origin, vec3 dir, inout Rng rng, inout uint
       if (rngNext(rng) >= survive) break;
       throughput /= survive;
     }
-    origin = offsetRayOrigin(s.position, s.geometricNormal);
+    origin = offsetRayOrigin(scene, s.position, s.geometricNormal);
     dir = wiWorld;
   }
   return radiance;

@@ -30,7 +30,7 @@ void main() {
       vec3 n = normalize(cross(tri.edge1, tri.edge2));
       if (dot(n, ray.direction) > 0.0) n = -n;
       vec3 p = ray.origin + ray.direction * result.t;
-      result.occluded = occluded(scene, offsetRayOrigin(p, n), reflect(ray.direction, n), INF) ? 1u : 0u;
+      result.occluded = occluded(scene, offsetRayOrigin(scene, p, n), reflect(ray.direction, n), INF) ? 1u : 0u;
     }
   }
   RayResults(pc.results).v[i] = result;

@@ -47,7 +47,7 @@ EmittedRay emitFromTriangle(SceneData scene, Light light, vec4 u) {
   vec3 local = sampleCosineHemisphere(vec2(u.z, u.w));
   EmittedRay ray;
   ray.direction = frameToWorld(n, local);
-  ray.origin = offsetRayOrigin(tri.v0 + bary.x * tri.edge1 + bary.y * tri.edge2, n);
+  ray.origin = offsetRayOrigin(scene, tri.v0 + bary.x * tri.edge1 + bary.y * tri.edge2, n);
   vec3 Le = emittedRadiance(scene, material, interpolateUv(scene, shading.vertexIndex, bary), true);
   // Le cos / ((1 / A) (cos / pi) sidePdf p_select)
   ray.flux = Le * (PI * light.area / (sidePdf * light.probability));
@@ -61,7 +61,7 @@ EmittedRay emitFromPunctual(SceneData scene, Light light, vec4 u) {
   if (light.type == LIGHT_DIRECTIONAL) {
     // A disk as wide as the scene's bounding sphere, facing the light, behind the scene.
     vec3 center = 0.5 * (scene.boundsMin + scene.boundsMax);
-    float radius = 0.5 * length(scene.boundsMax - scene.boundsMin) + 1e-3;
+    float radius = 0.5 * length(scene.boundsMax - scene.boundsMin) * 1.001;
     vec2 disk = sqrt(u.x) * vec2(cos(2.0 * PI * u.y), sin(2.0 * PI * u.y)) * radius;
     ray.direction = light.direction;
     ray.origin = center - light.direction * (2.0 * radius) + frameToWorld(light.direction, vec3(disk, 0.0));
@@ -108,7 +108,7 @@ vec3 hemiOctDecode(vec2 e) {
 void shadowFrame(vec3 n, out vec3 t, out vec3 b) { basisFromNormal(n, t, b); }
 
 // Where shadow rays of a VPL start: off its surface on the lit side.
-vec3 vplRayOrigin(SurfaceRecord s) { return offsetRayOrigin(s.position, s.geometricNormal); }
+vec3 vplRayOrigin(SceneData scene, SurfaceRecord s) { return offsetRayOrigin(scene, s.position, s.geometricNormal); }
 
 const float NO_OCCLUDER = 3.4e38;
 

@@ -404,13 +404,15 @@ class GltfLoader {
 
   // ---- nodes -----------------------------------------------------------------------------------
 
-  static glm::mat4 localTransform(const tinygltf::Node& node) {
-    if (node.matrix.size() == 16) return glm::make_mat4(std::vector<float>(node.matrix.begin(), node.matrix.end()).data());
-    glm::mat4 m(1);
-    if (node.translation.size() == 3) m = glm::translate(m, glm::vec3(node.translation[0], node.translation[1], node.translation[2]));
+  // Node transforms are composed in double precision: a mesh under a node translated by 1e5 keeps its
+  // centimetres until finish() moves the whole scene next to the origin (see rebaseToOrigin).
+  static glm::dmat4 localTransform(const tinygltf::Node& node) {
+    if (node.matrix.size() == 16) return glm::make_mat4(node.matrix.data());
+    glm::dmat4 m(1);
+    if (node.translation.size() == 3) m = glm::translate(m, glm::dvec3(node.translation[0], node.translation[1], node.translation[2]));
     if (node.rotation.size() == 4)
-      m *= glm::mat4_cast(glm::quat(float(node.rotation[3]), float(node.rotation[0]), float(node.rotation[1]), float(node.rotation[2])));
-    if (node.scale.size() == 3) m = glm::scale(m, glm::vec3(node.scale[0], node.scale[1], node.scale[2]));
+      m *= glm::mat4_cast(glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]));
+    if (node.scale.size() == 3) m = glm::scale(m, glm::dvec3(node.scale[0], node.scale[1], node.scale[2]));
     return m;
   }
 
@@ -432,15 +434,15 @@ class GltfLoader {
       for (size_t n = 0; n < model_.nodes.size(); ++n)
         if (!isChild[n]) roots.push_back(int(n));
     }
-    for (int root : roots) visitNode(root, glm::mat4(1));
+    for (int root : roots) visitNode(root, glm::dmat4(1));
     if (options_.camera >= 0 && !scene_.camera.fromFile)
       throw SceneError(path_.string() + ": camera " + std::to_string(options_.camera) + " is not used by any node of the scene (" +
                        std::to_string(model_.cameras.size()) + " cameras)");
   }
 
-  void visitNode(int index, const glm::mat4& parent) {
+  void visitNode(int index, const glm::dmat4& parent) {
     const tinygltf::Node& node = model_.nodes[index];
-    glm::mat4 world = parent * localTransform(node);
+    glm::dmat4 world = parent * localTransform(node);
     std::string at = "/nodes/" + std::to_string(index);
     if (node.mesh >= 0) {
       if (size_t(node.mesh) >= model_.meshes.size()) fail(at + "/mesh", "mesh out of range");
@@ -488,7 +490,7 @@ class GltfLoader {
     return it == prim.attributes.end() ? -1 : it->second;
   }
 
-  void addPrimitive(const tinygltf::Primitive& prim, const std::string& at, const glm::mat4& world) {
+  void addPrimitive(const tinygltf::Primitive& prim, const std::string& at, const glm::dmat4& world) {
     int positionAccessor = attribute(prim, "POSITION");
     if (positionAccessor < 0) fail(at + "/attributes", "no POSITION attribute");
     auto positions = readAttribute(positionAccessor, at + "/attributes/POSITION", SIZE_MAX, 3);
@@ -505,13 +507,13 @@ class GltfLoader {
     std::vector<uint32_t> corners = triangleList(prim, at, n);
     if (corners.empty()) return;
 
-    glm::mat3 linear(world);
+    glm::mat3 linear{glm::dmat3(world)};
     glm::mat3 normalMatrix = glm::transpose(glm::inverse(linear));
     bool mirrored = glm::determinant(linear) < 0;  // a mirroring transform flips the winding
     uint32_t base = uint32_t(scene_.vertices.size());
     for (size_t i = 0; i < n; ++i) {
       gpu::Vertex v{};
-      v.position = glm::vec3(world * glm::vec4(glm::vec3(positions[i]), 1));
+      worldPositions_.push_back(glm::dvec3(world * glm::dvec4(glm::dvec3(positions[i]), 1)));
       v.normal = normals.empty() ? glm::vec3(0) : glm::normalize(normalMatrix * glm::vec3(normals[i]));
       if (!tangents.empty()) v.tangent = glm::vec4(glm::normalize(linear * glm::vec3(tangents[i])), tangents[i].w < 0 ? -1.f : 1.f);
       v.uv = uvs.empty() ? glm::vec2(0) : glm::vec2(uvs[i]);
@@ -522,7 +524,7 @@ class GltfLoader {
     for (size_t t = 0; t < corners.size(); t += 3) {
       glm::uvec3 tri(base + corners[t], base + corners[t + 1], base + corners[t + 2]);
       if (mirrored) std::swap(tri.y, tri.z);
-      glm::vec3 a = scene_.vertices[tri.x].position, b = scene_.vertices[tri.y].position, c = scene_.vertices[tri.z].position;
+      glm::dvec3 a = worldPositions_[tri.x], b = worldPositions_[tri.y], c = worldPositions_[tri.z];
       if (glm::length(glm::cross(b - a, c - a)) == 0) {
         degenerateTriangles_++;
         continue;
@@ -539,7 +541,7 @@ class GltfLoader {
     for (size_t t = firstTriangle; t < scene_.triangles.size(); ++t) {
       glm::uvec3 tri = scene_.triangles[t];
       gpu::Vertex &a = scene_.vertices[tri.x], &b = scene_.vertices[tri.y], &c = scene_.vertices[tri.z];
-      glm::vec3 e1 = b.position - a.position, e2 = c.position - a.position;
+      glm::vec3 e1(worldPositions_[tri.y] - worldPositions_[tri.x]), e2(worldPositions_[tri.z] - worldPositions_[tri.x]);
       glm::vec2 d1 = b.uv - a.uv, d2 = c.uv - a.uv;
       float det = d1.x * d2.y - d2.x * d1.y;
       if (std::abs(det) < 1e-12f) continue;
@@ -553,7 +555,7 @@ class GltfLoader {
       }
   }
 
-  void addCamera(int index, const std::string& at, const glm::mat4& world) {
+  void addCamera(int index, const std::string& at, const glm::dmat4& world) {
     if (size_t(index) >= model_.cameras.size()) fail(at, "camera " + std::to_string(index) + " out of range");
     if (scene_.camera.fromFile || (options_.camera >= 0 && options_.camera != index)) return;
     const tinygltf::Camera& cam = model_.cameras[index];
@@ -565,14 +567,14 @@ class GltfLoader {
     }
     float yfov = float(cam.perspective.yfov);
     if (!(yfov > 0 && yfov < 3.14159f)) fail("/cameras/" + std::to_string(index) + "/perspective/yfov", "must be in (0, pi)");
-    scene_.camera.position = glm::vec3(world * glm::vec4(0, 0, 0, 1));
-    scene_.camera.forward = glm::normalize(glm::vec3(world * glm::vec4(0, 0, -1, 0)));
-    scene_.camera.up = glm::normalize(glm::vec3(world * glm::vec4(0, 1, 0, 0)));
+    cameraPosition_ = glm::dvec3(world[3]);
+    scene_.camera.forward = glm::normalize(glm::vec3(world * glm::dvec4(0, 0, -1, 0)));
+    scene_.camera.up = glm::normalize(glm::vec3(world * glm::dvec4(0, 1, 0, 0)));
     scene_.camera.yfov = yfov;
     scene_.camera.fromFile = true;
   }
 
-  void addLight(const tinygltf::Value& lightIndex, const std::string& at, const glm::mat4& world) {
+  void addLight(const tinygltf::Value& lightIndex, const std::string& at, const glm::dmat4& world) {
     if (!lightIndex.IsInt() || lightIndex.Get<int>() < 0 || size_t(lightIndex.Get<int>()) >= model_.lights.size())
       fail(at, "light index missing or out of range (" + std::to_string(model_.lights.size()) + " lights)");
     int index = lightIndex.Get<int>();
@@ -585,8 +587,8 @@ class GltfLoader {
     if (!std::isfinite(color.x + color.y + color.z) || glm::any(glm::lessThan(color, glm::vec3(0))))
       fail(lightAt + "/color", "must be finite and >= 0");
     out.intensity = color * float(light.intensity);
-    out.position = glm::vec3(world * glm::vec4(0, 0, 0, 1));
-    out.direction = glm::normalize(glm::vec3(world * glm::vec4(0, 0, -1, 0)));
+    lightPositions_.push_back(glm::dvec3(world[3]));
+    out.direction = glm::normalize(glm::vec3(world * glm::dvec4(0, 0, -1, 0)));
     if (light.type == "point") {
       out.type = gpu::LIGHT_POINT;
     } else if (light.type == "spot") {
@@ -609,12 +611,7 @@ class GltfLoader {
     if (degenerateTriangles_)
       scene_.warnings.push_back(std::to_string(degenerateTriangles_) + " zero-area triangles skipped");
     if (scene_.triangles.empty()) throw SceneError(path_.string() + ": the scene has no triangles to render");
-    scene_.boundsMin = glm::vec3(INFINITY);
-    scene_.boundsMax = glm::vec3(-INFINITY);
-    for (const auto& v : scene_.vertices) {
-      scene_.boundsMin = glm::min(scene_.boundsMin, v.position);
-      scene_.boundsMax = glm::max(scene_.boundsMax, v.position);
-    }
+    rebaseToOrigin();
     if (!scene_.camera.fromFile) {  // frame the bounds from +z
       glm::vec3 center = (scene_.boundsMin + scene_.boundsMax) * 0.5f;
       float radius = glm::length(scene_.boundsMax - scene_.boundsMin) * 0.5f;
@@ -622,6 +619,22 @@ class GltfLoader {
       scene_.camera.forward = glm::vec3(0, 0, -1);
       scene_.warnings.push_back("no camera in the scene; framing it from +z");
     }
+  }
+
+  // Single precision keeps 24 bits of a coordinate: a scene 1e5 from the origin would keep 8 mm steps,
+  // and ray offsets (256 ulps there) of 2 m. So the renderer works around the centre of the scene's
+  // bounds, computed in double: world positions (geometry, camera, lights) are stored relative to it,
+  // and Scene::origin says where it was. An image is then the same wherever the scene stands.
+  void rebaseToOrigin() {
+    glm::dvec3 lo(INFINITY), hi(-INFINITY);
+    for (const auto& p : worldPositions_) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    scene_.origin = (lo + hi) * 0.5;
+    for (size_t i = 0; i < worldPositions_.size(); ++i) scene_.vertices[i].position = glm::vec3(worldPositions_[i] - scene_.origin);
+    for (size_t i = 0; i < lightPositions_.size(); ++i)
+      scene_.punctualLights[i].position = glm::vec3(lightPositions_[i] - scene_.origin);
+    scene_.camera.position = glm::vec3(cameraPosition_ - scene_.origin);
+    scene_.boundsMin = glm::vec3(lo - scene_.origin);
+    scene_.boundsMax = glm::vec3(hi - scene_.origin);
   }
 
   fs::path path_;
@@ -632,6 +645,8 @@ class GltfLoader {
   std::map<int, uint32_t> imageTextures_;
   uint32_t defaultMaterialIndex_ = 0;
   size_t degenerateTriangles_ = 0;
+  std::vector<glm::dvec3> worldPositions_, lightPositions_;  // parallel to scene_.vertices, punctualLights
+  glm::dvec3 cameraPosition_{0};
 };
 
 }  // namespace

@@ -52,6 +52,7 @@ GpuScene uploadScene(VulkanContext& ctx, const Scene& scene) {
   g.data.triangleCount = uint32_t(scene.triangles.size());
   g.data.boundsMin = scene.boundsMin;
   g.data.boundsMax = scene.boundsMax;
+  g.data.scale = sceneLengthScale(scene.boundsMin, scene.boundsMax);
   g.camera = scene.camera;
   setCamera(ctx, g, makeCamera(scene.camera, 1, 1));
 

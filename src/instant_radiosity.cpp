@@ -270,6 +270,22 @@ class InstantRadiosityRenderer {
         {"energy_share", imageEnergy > 0 ? energy / imageEnergy : 0.0}};
   }
 
+  // How the shadow maps' visibility differs from shadow rays over the compared (pixel, VPL) pairs: the
+  // fraction that cross 0.5 either way, the mean |V_map - V_ray|, and the energy the maps add (negative:
+  // remove), as a sum over the image in its units and relative to the energy those pairs carry with
+  // exact visibility (null where that is 0: a closed box lit from outside).
+  void addVisibilityComparison(RenderOutput& out, float fluxScale) const {
+    double compared = double(totals_.visibilityCompared);
+    double perImage = double(fluxScale) / settings_.samplesPerPixel;
+    out.methodStats["visibility_mismatch_fraction"] = compared ? totals_.visibilityMismatches / compared : 0.0;
+    out.methodStats["visibility_mean_abs_difference"] = compared ? totals_.visibilityAbsDifference / compared : 0.0;
+    out.methodStats["visibility_energy_moved"] = totals_.visibilityEnergyDifference * perImage;
+    out.methodStats["visibility_ray_energy"] = totals_.visibilityRayEnergy * perImage;
+    out.methodStats["visibility_energy_moved_relative"] =
+        totals_.visibilityRayEnergy > 0 ? nlohmann::json(totals_.visibilityEnergyDifference / totals_.visibilityRayEnergy)
+                                        : nlohmann::json(nullptr);
+  }
+
   VkDeviceAddress hitsOf(uint32_t sample) const { return hits_.address + VkDeviceAddress(sample) * pixels_ * sizeof(gpu::PrimaryHit); }
 
   RenderOutput finish(std::chrono::steady_clock::time_point start) {
@@ -293,9 +309,7 @@ class InstantRadiosityRenderer {
         {"energy_removed_relative", imageEnergy > 0 ? removed / imageEnergy : 0.0},
     };
     if (settings_.compensate) addCompensationStats(out, fluxScale, imageEnergy);
-    if (settings_.visibility == VplVisibility::Compare)
-      out.methodStats["visibility_mismatch_fraction"] =
-          totals_.visibilityCompared ? double(totals_.visibilityMismatches) / totals_.visibilityCompared : 0.0;
+    if (settings_.visibility == VplVisibility::Compare) addVisibilityComparison(out, fluxScale);
     out.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return out;
   }

@@ -13,6 +13,9 @@ gpu::RenderCounters drainCounters(VulkanContext& ctx, Buffer& counters, CounterT
   totals.pairsClamped += c.pairsClamped;
   totals.visibilityCompared += c.visibilityCompared;
   totals.visibilityMismatches += c.visibilityMismatches;
+  totals.visibilityAbsDifference += c.visibilityAbsDifference;
+  totals.visibilityEnergyDifference += c.visibilityEnergyDifference;
+  totals.visibilityRayEnergy += c.visibilityRayEnergy;
   totals.compensationPaths += c.compensationPaths;
   totals.compensationFirstSegmentEnds += c.compensationFirstSegmentEnds;
   totals.compensationSegments += c.compensationSegments;

@@ -18,6 +18,9 @@ struct CounterTotals {
   uint64_t pairsClamped = 0;
   uint64_t visibilityCompared = 0;
   uint64_t visibilityMismatches = 0;
+  double visibilityAbsDifference = 0;
+  double visibilityEnergyDifference = 0;
+  double visibilityRayEnergy = 0;
   uint64_t compensationPaths = 0;
   uint64_t compensationFirstSegmentEnds = 0;
   uint64_t compensationSegments = 0;

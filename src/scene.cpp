@@ -1,5 +1,6 @@
 #include "scene.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace manylight {
@@ -13,6 +14,13 @@ gpu::Camera makeCamera(const SceneCamera& c, uint32_t width, uint32_t height) {
   cam.tanHalfFovY = std::tan(c.yfov * 0.5f);
   cam.aspect = float(width) / float(height);
   return cam;
+}
+
+float sceneLengthScale(glm::vec3 boundsMin, glm::vec3 boundsMax) {
+  glm::vec3 extent = boundsMax - boundsMin;
+  float largest = std::max({extent.x, extent.y, extent.z});
+  if (!(largest > 0) || !std::isfinite(largest)) return 1.0f;
+  return std::exp2(std::ceil(std::log2(largest)));
 }
 
 gpu::Material defaultMaterial() {

@@ -51,11 +51,18 @@ struct Scene {
   SceneCamera camera;
   glm::vec3 boundsMin{0};
   glm::vec3 boundsMax{0};
+  // Positions above are relative to this point of the file's world space (the centre of its bounds, see
+  // gltf_loader.cpp: rebaseToOrigin), so that far-off scenes keep their precision.
+  glm::dvec3 origin{0};
   std::vector<std::string> warnings;
 };
 
 // The pinhole camera for an image of width x height (aspect from the output size, as glTF asks).
 gpu::Camera makeCamera(const SceneCamera& camera, uint32_t width, uint32_t height);
+
+// SceneData.scale: the largest extent of the bounds rounded up to a power of two (1 for empty or
+// degenerate bounds). Length tolerances in the shaders are relative to it.
+float sceneLengthScale(glm::vec3 boundsMin, glm::vec3 boundsMax);
 
 // A material with the glTF defaults (white, metallic 1, roughness 1, specular 1), as the spec fixes them.
 gpu::Material defaultMaterial();

@@ -78,8 +78,9 @@ TEST(Gltf, TransformsAndWindingAreApplied) {
   glm::vec3 n = glm::cross(scene.vertices[t.y].position - scene.vertices[t.x].position,
                            scene.vertices[t.z].position - scene.vertices[t.x].position);
   EXPECT_GT(n.z, 0) << "front face must still face +z after a mirroring scale";
-  EXPECT_FLOAT_EQ(scene.boundsMin.x, -2.0f);
-  EXPECT_FLOAT_EQ(scene.boundsMin.z, -3.0f);
+  // Positions are stored relative to Scene::origin (the centre of the bounds); in the file's world:
+  EXPECT_FLOAT_EQ(scene.boundsMin.x + float(scene.origin.x), -2.0f);
+  EXPECT_FLOAT_EQ(scene.boundsMin.z + float(scene.origin.z), -3.0f);
 }
 
 TEST(Gltf, StripsAndFansBecomeTriangles) {
@@ -186,7 +187,7 @@ TEST(Gltf, PunctualLightsAndCameraSelection) {
   Scene scene = loadGltf(writeDoc(doc, "lights"));
   ASSERT_EQ(scene.punctualLights.size(), 1u);
   EXPECT_FLOAT_EQ(scene.punctualLights[0].intensity.y, 4.0f);  // color * intensity, no photometric conversion
-  EXPECT_FLOAT_EQ(scene.punctualLights[0].position.y, 2.0f);
+  EXPECT_FLOAT_EQ(scene.punctualLights[0].position.y + float(scene.origin.y), 2.0f);  // relative to the origin
   SceneLoadOptions options;
   options.camera = 3;
   try {
