@@ -41,17 +41,14 @@ float rayVisibility(SceneData scene, SurfaceRecord p, SurfaceRecord x) {
 }
 
 float shadowVisibility(SceneData scene, Vpl vpl, uint vplIndex, PrimaryHit x) {
-  vec3 origin = vplRayOrigin(scene, vpl.surface);
-  vec3 lookup = shadowLookupPoint(x.surface.position, x.surface.geometricNormal,
-                                  length(x.surface.position - origin), pc.mapSize);
-  vec3 d = lookup - origin;
-  float dist = length(d);
+  vec3 d = x.surface.position - vplRayOrigin(scene, vpl.surface);
+  vec3 n = x.surface.geometricNormal;
   vec3 t, b;
   shadowFrame(vpl.surface.normal, t, b);
-  vec3 dLocal = vec3(dot(d, t), dot(d, b), dot(d, vpl.surface.normal)) / dist;
-  if (dLocal.z <= 0.0) return 0.0;
   uint texels = pc.mapSize * pc.mapSize;
-  return shadowMapVisibility(Floats(pc.depths), (vplIndex - pc.depthBaseVpl) * texels, pc.mapSize, dLocal, dist);
+  return shadowMapVisibility(Floats(pc.depths), (vplIndex - pc.depthBaseVpl) * texels, pc.mapSize,
+                             vec3(dot(d, t), dot(d, b), dot(d, vpl.surface.normal)),
+                             vec3(dot(n, t), dot(n, b), dot(n, vpl.surface.normal)));
 }
 
 // The VPL's emission toward x: its BRDF from the incident direction (diffuse lobe only on request).
@@ -111,6 +108,12 @@ void main() {
         v = rayVisibility(scene, vpl.surface, x.surface);
       } else {
         v = shadowVisibility(scene, vpl, i, x);
+        // Texels that disagree mark an edge of a shadow, where a map cannot tell an occluder grazed by
+        // the receiver's own direction from one its neighbours miss (a closed box seen past its edges).
+        if (VISIBILITY_MODE == VISIBILITY_HYBRID && v > 0.0 && v < 1.0) {
+          counts.rays++;
+          v = rayVisibility(scene, vpl.surface, x.surface);
+        }
       }
       if (VISIBILITY_MODE == VISIBILITY_COMPARE) {
         counts.rays++;

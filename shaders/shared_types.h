@@ -167,6 +167,7 @@ GPU_CONST SPEC_WEIGHTED_RECEIVERS = 3u;    // gather_vpls: receivers are compens
 GPU_CONST VISIBILITY_SHADOW_MAP = 0u;
 GPU_CONST VISIBILITY_RAY = 1u;
 GPU_CONST VISIBILITY_COMPARE = 2u;  // shadow maps for the image, shadow rays to count disagreements
+GPU_CONST VISIBILITY_HYBRID = 3u;   // shadow maps, and a shadow ray where the map's 2x2 footprint disagrees
 
 // ---- passes --------------------------------------------------------------------------------------
 

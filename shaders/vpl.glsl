@@ -112,37 +112,74 @@ vec3 vplRayOrigin(SceneData scene, SurfaceRecord s) { return offsetRayOrigin(sce
 
 const float NO_OCCLUDER = 3.4e38;
 
-// Shadow-map lookups move the receiver off its surface along its geometric normal by half a texel's
-// footprint at its distance (normal-offset shadows), then allow a small depth bias. A texel's depth is
-// the distance along its centre direction, and a receiver seen at a grazing angle changes depth fast
-// across a texel: without the offset it shadows itself (measured: 3.7% of pairs in an empty box disagreed
-// with shadow rays), and a slope-scaled depth bias instead lets light through real occluders near the
-// receiver. The texel's angle is about sqrt(2 pi) / mapSize on the hemi-octahedral map.
+// Shadow-map lookups. A texel's depth is the distance to the first hit along its centre direction, while
+// the receiver lies along a direction somewhere inside a 2x2 neighbourhood of texels, so "is the receiver
+// nearer than the depth" needs a reference depth for each texel.
+//
+// The first version compared every texel with the receiver's distance plus a bias wide enough for
+// grazing receivers, whose depth changes fast across a texel: 0.5 % + half a texel's angle, 4.4 % of the
+// distance at 32^2. Any occluder that near the receiver let light through: a camera inside a closed box
+// lit from outside saw the light wherever the box's walls met within 4.4 % of the VPL's distance.
+//
+// Now each texel's reference is where its own centre direction crosses the receiver's tangent plane
+// (receiver-plane depth; Isidoro 2006 does the same for rasterised maps): a planar receiver's own
+// surface, seen by a neighbouring texel, then lies exactly at the reference at any slope, so no slope
+// bias is needed. The plane is moved toward the VPL by a small margin along the receiver's normal (an
+// eighth of a texel's footprint, enough for the sag of a curved receiver between texel centres, and at
+// most half the plane's distance, for a VPL on the receiver's own plane); occluders closer to the
+// receiver than that margin, along its normal, are missed. Texels whose direction does not cross the
+// plane in front compare with the receiver's distance. The texel's angle is about sqrt(2 pi) / mapSize
+// on the hemi-octahedral map.
 float shadowTexelAngle(uint mapSize) { return 2.5 / float(mapSize); }
 
-vec3 shadowLookupPoint(vec3 receiver, vec3 receiverNormal, float dist, uint mapSize) {
-  return receiver + receiverNormal * (dist * 0.5 * shadowTexelAngle(mapSize));
+const float SHADOW_PLANE_MARGIN = 0.25;  // of a texel's footprint at the receiver's distance
+
+struct ShadowReceiver {
+  vec3 direction;       // unit, from the VPL's ray origin toward the receiver (map frame)
+  vec3 normal;          // the receiver's geometric normal, facing the VPL (map frame)
+  float planeDistance;  // the moved tangent plane's distance from the VPL's ray origin
+  float dist;           // the receiver's distance
+};
+
+ShadowReceiver shadowReceiver(vec3 receiverLocal, vec3 normalLocal, uint mapSize) {
+  ShadowReceiver r;
+  r.dist = length(receiverLocal);
+  r.direction = receiverLocal / r.dist;
+  r.normal = normalLocal;
+  float h = max(-dot(normalLocal, receiverLocal), 0.0);
+  r.planeDistance = h - min(r.dist * shadowTexelAngle(mapSize) * SHADOW_PLANE_MARGIN, 0.5 * h);
+  return r;
 }
 
-float shadowBias(float dist, uint mapSize) { return dist * (0.005 + 0.5 * shadowTexelAngle(mapSize)); }
+float referenceDepth(ShadowReceiver r, vec3 texelDirection) {
+  float approach = -dot(r.normal, texelDirection);
+  return approach > 0.0 ? min(r.planeDistance / approach, NO_OCCLUDER) : r.dist;
+}
 
-float texelVisibility(Floats depths, uint base, uint mapSize, ivec2 texel, float dist, float bias) {
+// Float rounding alone separates a surface from itself: the relative tolerance of a depth comparison.
+const float SHADOW_DEPTH_TOLERANCE = 1e-3;
+
+float texelVisibility(Floats depths, uint base, uint mapSize, ivec2 texel, ShadowReceiver r) {
   ivec2 t = clamp(texel, ivec2(0), ivec2(mapSize - 1u));
-  return dist <= depths.v[base + uint(t.y) * mapSize + uint(t.x)] + bias ? 1.0 : 0.0;
+  vec3 direction = hemiOctDecode((vec2(t) + 0.5) / float(mapSize) * 2.0 - 1.0);
+  float reference = referenceDepth(r, direction) * (1.0 - SHADOW_DEPTH_TOLERANCE);
+  return depths.v[base + uint(t.y) * mapSize + uint(t.x)] >= reference ? 1.0 : 0.0;
 }
 
-// Fraction of the 2x2 neighbourhood (bilinear weights) that sees `dist` along local direction dLocal.
+// Fraction of the 2x2 neighbourhood (bilinear weights) that sees the receiver. receiverLocal and
+// normalLocal are in the map's frame (z = the VPL's normal), relative to the VPL's ray origin.
 // Written out, not looped: see the loop budget note in README.md.
-float shadowMapVisibility(Floats depths, uint base, uint mapSize, vec3 dLocal, float dist) {
-  vec2 p = (hemiOctEncode(dLocal) * 0.5 + 0.5) * float(mapSize) - 0.5;
+float shadowMapVisibility(Floats depths, uint base, uint mapSize, vec3 receiverLocal, vec3 normalLocal) {
+  ShadowReceiver r = shadowReceiver(receiverLocal, normalLocal, mapSize);
+  if (r.direction.z <= 0.0) return 0.0;
+  vec2 p = (hemiOctEncode(r.direction) * 0.5 + 0.5) * float(mapSize) - 0.5;
   vec2 cell = floor(p);
   vec2 f = p - cell;
   ivec2 i = ivec2(cell);
-  float bias = shadowBias(dist, mapSize);
-  float v00 = texelVisibility(depths, base, mapSize, i, dist, bias);
-  float v10 = texelVisibility(depths, base, mapSize, i + ivec2(1, 0), dist, bias);
-  float v01 = texelVisibility(depths, base, mapSize, i + ivec2(0, 1), dist, bias);
-  float v11 = texelVisibility(depths, base, mapSize, i + ivec2(1, 1), dist, bias);
+  float v00 = texelVisibility(depths, base, mapSize, i, r);
+  float v10 = texelVisibility(depths, base, mapSize, i + ivec2(1, 0), r);
+  float v01 = texelVisibility(depths, base, mapSize, i + ivec2(0, 1), r);
+  float v11 = texelVisibility(depths, base, mapSize, i + ivec2(1, 1), r);
   return mix(mix(v00, v10, f.x), mix(v01, v11, f.x), f.y);
 }
 #endif

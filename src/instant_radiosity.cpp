@@ -31,6 +31,7 @@ uint32_t visibilityMode(VplVisibility v) {
   switch (v) {
     case VplVisibility::Ray: return gpu::VISIBILITY_RAY;
     case VplVisibility::Compare: return gpu::VISIBILITY_COMPARE;
+    case VplVisibility::Hybrid: return gpu::VISIBILITY_HYBRID;
     default: return gpu::VISIBILITY_SHADOW_MAP;
   }
 }

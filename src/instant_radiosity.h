@@ -9,7 +9,10 @@
 namespace manylight {
 
 enum class ClampMode { Automatic, Off, Fixed };
-enum class VplVisibility { ShadowMap, Ray, Compare };
+// ShadowMap: depth maps only; Hybrid: depth maps, with an exact shadow ray for each pair whose 2x2 map
+// footprint disagrees (edges, where maps leak); Ray: shadow rays only; Compare: maps for the image, rays
+// to measure how they differ.
+enum class VplVisibility { ShadowMap, Hybrid, Ray, Compare };
 
 struct InstantRadiositySettings {
   uint32_t targetVpls = 4096;     // light paths are traced until at least this many VPLs exist

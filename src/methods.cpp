@@ -18,7 +18,7 @@ const std::vector<OptionSpec>& methodOptions() {
     {"--lights", "N", "4096", "vpl: number of VPLs to aim for"},
     {"--clamp", "C|off|auto", "auto", "vpl: c of min{c, f_r G}; auto = N / (pi * scene area), see README"},
     {"--vpl-emission", "brdf|diffuse", "brdf", "vpl: VPLs emit through their whole BRDF lobe or its diffuse part"},
-    {"--visibility", "shadow-map|ray|compare", "shadow-map", "vpl: VPL visibility; compare = shadow maps, counting disagreements with rays"},
+    {"--visibility", "shadow-map|hybrid|ray|compare", "shadow-map", "vpl: VPL visibility; hybrid = shadow maps, shadow rays where a map's 2x2 footprint disagrees; compare = shadow maps, measured against rays"},
     {"--shadow-map-size", "S", "32", "vpl: texels per side of each VPL's depth map"},
     {"--direct-samples", "N", "16", "vpl: light samples per primary hit for direct light"},
     {"--compensate", "", "", "vpl: path-trace what clamping removed (Kollig & Keller): an unbiased sum"},
@@ -57,9 +57,11 @@ InstantRadiositySettings instantRadiositySettings(const ParsedOptions& options) 
     settings.clampValue = float(options.number("--clamp", 1e-6, 1e30));
   }
   settings.diffuseEmission = options.choice("--vpl-emission", {"brdf", "diffuse"}) == "diffuse";
-  std::string visibility = options.choice("--visibility", {"shadow-map", "ray", "compare"});
-  settings.visibility = visibility == "ray" ? VplVisibility::Ray
-                        : visibility == "compare" ? VplVisibility::Compare : VplVisibility::ShadowMap;
+  std::string visibility = options.choice("--visibility", {"shadow-map", "hybrid", "ray", "compare"});
+  settings.visibility = visibility == "ray"       ? VplVisibility::Ray
+                        : visibility == "hybrid"  ? VplVisibility::Hybrid
+                        : visibility == "compare" ? VplVisibility::Compare
+                                                  : VplVisibility::ShadowMap;
   settings.shadowMapSize = options.integer("--shadow-map-size", 2, 1024);
   settings.directSamples = options.integer("--direct-samples", 1, 4096);
   settings.compensate = options.has("--compensate");

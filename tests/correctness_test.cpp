@@ -270,9 +270,9 @@ TEST_F(Correctness, TwoAlbedoFurnaceSphereIsRightInEveryChannel) {
 }
 
 // A camera inside a closed box, the only light outside it: nothing may reach the inside. With shadow
-// rays every method gives exactly 0; shadow maps (which cannot resolve occluders within about a texel
-// of the receiver) leak, and --visibility compare must say so: the mean |V_map - V_ray| and the energy
-// the maps add are reported even when no pair's visibility crosses 0.5.
+// rays every method gives exactly 0; shadow maps leak (a texel's ray passes beside the outline that the
+// receiver's direction grazes: README, "What shadow maps cannot see"), --visibility compare must account
+// for all of that light, and hybrid visibility must remove most of it.
 TEST_F(Correctness, ClosedBoxLitFromOutsideStaysDark) {
   GltfBuilder b;
   int white = b.addMaterial(lambertMaterial({0.8f, 0.8f, 0.8f}));
@@ -298,7 +298,14 @@ TEST_F(Correctness, ClosedBoxLitFromOutsideStaysDark) {
   s.targetVpls = 256;
   s.visibility = VplVisibility::Compare;
   RenderOutput out = renderInstantRadiosity(context(), pipelines(), scene, s, 16, 16);
+  // Hybrid visibility traces a ray wherever the map's footprint disagrees: the leak must fall by more
+  // than 10x (measured on scenes/closed-box.gltf: 17x at 32^2).
+  s.visibility = VplVisibility::Hybrid;
+  RenderOutput hybrid = renderInstantRadiosity(context(), pipelines(), scene, s, 16, 16);
   destroyGpuScene(context(), scene);
+  expectCleanRender(hybrid);
+  EXPECT_GT(imageMean(out.image), 0.0) << "shadow maps are expected to leak into this shell";
+  EXPECT_LT(imageMean(hybrid.image), 0.1 * imageMean(out.image)) << "hybrid visibility must remove most of the leak";
   double leaked = imageMean(out.image) * 3 * 16 * 16;  // the image's energy (sum of r + g + b)
   EXPECT_GE(out.methodStats["visibility_ray_energy"].get<double>(), 0.0);
   EXPECT_NEAR(out.methodStats["visibility_energy_moved"].get<double>(), leaked, 1e-2 * leaked + 1e-6)
