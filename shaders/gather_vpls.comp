@@ -118,7 +118,7 @@ void main() {
       if (VISIBILITY_MODE == VISIBILITY_COMPARE) {
         counts.rays++;
         float exact = rayVisibility(scene, vpl.surface, x.surface);
-        float energy = dot(emitted * fxG * w1, vec3(1.0));
+        float energy = dot(emitted * fxG * w1 * weight, vec3(1.0));  // receivers: as they add to the image
         pairs.compared++;
         if ((v >= 0.5) != (exact > 0.5)) pairs.mismatches++;
         pairs.absDifference += abs(v - exact);

@@ -13,12 +13,14 @@ namespace {
 
 
 constexpr uint32_t kSize = 16, kTile = 8;
-constexpr uint32_t kRegions = (kSize / kTile) * (kSize / kTile);
+// Every channel of every kTile x kTile region is tested on its own: a bias in one colour (a wrong
+// channel of a throughput, say) hides in the luminance of a scene whose surfaces differ in colour.
+constexpr uint32_t kRegions = (kSize / kTile) * (kSize / kTile) * 3;
 
-// Mean radiance (average of r, g, b) of each kTile x kTile region.
+// Mean radiance of each kTile x kTile region, per channel (r, g, b of region 0, then region 1, ...).
 std::vector<double> regionMeans(const Image& image) {
   std::vector<double> means;
-  for (const glm::vec4& tile : tileMeans(image, kTile).pixels) means.push_back((double(tile.x) + tile.y + tile.z) / 3.0);
+  for (const glm::vec4& tile : tileMeans(image, kTile).pixels) means.insert(means.end(), {tile.x, tile.y, tile.z});
   return means;
 }
 
@@ -59,7 +61,8 @@ std::pair<double, double> worstZ(const RegionEstimate& a, const RegionEstimate& 
 
 class Compensation : public GpuTest {
  protected:
-  GpuScene upload(const std::string& path) { return uploadScene(context(), loadGltf(path)); }
+  GpuScene upload(const std::string& path) { return uploadScene(context(), loadGltf(path, {camera})); }
+  int camera = -1;
 
   std::vector<std::vector<double>> vplRenders(const std::string& path, InstantRadiositySettings s, uint32_t count) {
     GpuScene scene = upload(path);
@@ -109,7 +112,7 @@ InstantRadiositySettings settings(float c, bool compensate, uint32_t primarySamp
 }
 
 // Per-region means of `renders` independent compensated renders against 12 path-traced ones (z-test on
-// the 4 quadrants, Šidák-corrected to a family-wise false-alarm rate of 0.1%): equal for every c; the
+// each channel of the 4 quadrants, Šidák-corrected to a family-wise false-alarm rate of 0.1%): equal for every c; the
 // clamped renders alone must fail the same test, or it has no teeth.
 void Compensation::expectUnbiased(const std::string& scene, std::initializer_list<float> clampValues, uint32_t renders,
                                   uint32_t primarySamples) {
@@ -134,6 +137,17 @@ TEST_F(Compensation, UnbiasedOnTheCornerLightScene) { expectUnbiased(kCornerLigh
 
 // The Cornell box clamped hard: c = 0.2 and 0.05 remove a large share of its indirect light.
 TEST_F(Compensation, UnbiasedOnTheCornellBox) { expectUnbiased(kCornell, {0.2f, 0.05f}, 12, 2); }
+
+// Colour: a closed 2 m room with one blue wall (0.2, 0.3, 0.8) beside a point light 5 cm from the corner
+// it forms with two white walls (scenes/colored-corner.gltf), where a colour-dependent VPL deficit was
+// reported; 16 primary samples for the direct hot spot in view, as on the corner-light scene.
+TEST_F(Compensation, UnbiasedPerChannelInTheColoredCorner) { expectUnbiased(kColoredCorner, {0.2f, 0.05f}, 8, 16); }
+
+// Colour: the Cornell box with a second, point light 15 cm from its red wall, seen through camera 1.
+TEST_F(Compensation, UnbiasedPerChannelWithALightNearTheRedWall) {
+  camera = 1;
+  expectUnbiased(cornellWithLightNearRedWall("compensation-red-wall"), {0.2f, 0.05f}, 12, 2);
+}
 
 // With the automatic clamp most compensation paths find w1 = 1 at their first hit and stop there.
 TEST_F(Compensation, MostPathsEndAfterOneSegment) {

@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
 
 namespace manylight::test {
 
@@ -44,6 +47,19 @@ std::string tempDir(const std::string& name) {
 }
 
 std::string scenePath(const std::string& name) { return std::string(MANYLIGHT_SOURCE_DIR) + "/scenes/" + name; }
+
+std::string cornellWithLightNearRedWall(const std::string& tag) {
+  std::ifstream in(kCornell);
+  nlohmann::json doc = nlohmann::json::parse(in);
+  doc["extensionsUsed"].push_back("KHR_lights_punctual");
+  doc["extensions"]["KHR_lights_punctual"]["lights"] = {{{"type", "point"}, {"color", {1.0, 0.95, 0.9}}, {"intensity", 0.6}}};
+  doc["nodes"].push_back({{"name", "light near the red wall"}, {"translation", {-0.85, 1.2, 0.1}},
+                          {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+  doc["scenes"][doc.value("scene", 0)]["nodes"].push_back(doc["nodes"].size() - 1);
+  std::string path = tempDir(tag) + "/cornell-light-near-red-wall.gltf";
+  std::ofstream(path) << doc.dump();
+  return path;
+}
 
 void expectCleanRender(const RenderOutput& out) {
   EXPECT_EQ(out.nonFiniteSamples, 0u);

@@ -32,6 +32,11 @@ std::string tempDir(const std::string& name);
 std::string scenePath(const std::string& name);
 inline const std::string kCornell = scenePath("cornell-box.gltf");
 inline const std::string kCornerLight = scenePath("corner-light.gltf");
+inline const std::string kColoredCorner = scenePath("colored-corner.gltf");
+
+// The Cornell box with a second light: a point light 15 cm from the middle of its red wall, so that much
+// of the indirect light is red. Written under tempDir(tag) (tests run in parallel processes).
+std::string cornellWithLightNearRedWall(const std::string& tag);
 
 // Every render a test makes must be clean: no sample dropped as non-finite, none negative, and no
 // non-finite pixel in the image.
