@@ -117,19 +117,22 @@ const float NO_OCCLUDER = 3.4e38;
 // nearer than the depth" needs a reference depth for each texel.
 //
 // The first version compared every texel with the receiver's distance plus a bias wide enough for
-// grazing receivers, whose depth changes fast across a texel: 0.5 % + half a texel's angle, 4.4 % of the
-// distance at 32^2. Any occluder that near the receiver let light through: a camera inside a closed box
-// lit from outside saw the light wherever the box's walls met within 4.4 % of the VPL's distance.
+// grazing receivers, whose depth changes fast across a texel (0.5 % + half a texel's angle: 4.4 % of the
+// distance at 32^2), after moving the receiver half a texel's footprint off its surface.
 //
 // Now each texel's reference is where its own centre direction crosses the receiver's tangent plane
-// (receiver-plane depth; Isidoro 2006 does the same for rasterised maps): a planar receiver's own
-// surface, seen by a neighbouring texel, then lies exactly at the reference at any slope, so no slope
-// bias is needed. The plane is moved toward the VPL by a small margin along the receiver's normal (an
-// eighth of a texel's footprint, enough for the sag of a curved receiver between texel centres, and at
-// most half the plane's distance, for a VPL on the receiver's own plane); occluders closer to the
-// receiver than that margin, along its normal, are missed. Texels whose direction does not cross the
-// plane in front compare with the receiver's distance. The texel's angle is about sqrt(2 pi) / mapSize
-// on the hemi-octahedral map.
+// (receiver-plane depth, as Isidoro 2006 does for rasterised maps): a planar receiver's own surface, seen
+// by a neighbouring texel, then lies exactly at the reference at any slope, so no slope bias is needed.
+// The plane is moved toward the VPL by a margin along the receiver's normal, a quarter of a texel's
+// footprint (enough for the sag of a curved receiver between texel centres and for rounding), and at
+// most half the plane's distance (a VPL on the receiver's own plane). Texels whose direction does not
+// cross the plane in front compare with the receiver's distance. Measured against shadow rays this
+// disagrees less than the first version on the Cornell box and leaks less into a closed box (README).
+//
+// What no per-texel reference can fix: an occluder nearer to the receiver than the margin, and a texel
+// ray that passes beside an occluder the receiver's own direction grazes (the outline of an object seen
+// from the VPL). Those show as texels that disagree; VISIBILITY_HYBRID traces a ray for exactly those.
+// The texel's angle is about sqrt(2 pi) / mapSize on the hemi-octahedral map.
 float shadowTexelAngle(uint mapSize) { return 2.5 / float(mapSize); }
 
 const float SHADOW_PLANE_MARGIN = 0.25;  // of a texel's footprint at the receiver's distance

@@ -29,10 +29,27 @@ for n in 1024 4096 16384; do
   $m compare $d/cornell-vpl-$n.exr $d/cornell-pt.exr --json > $d/cornell-vpl-$n-error.json
 done
 
-# Shadow maps against shadow rays: the fraction of (pixel, VPL) pairs that disagree, by map size.
+# Shadow maps against shadow rays on the Cornell box: pairs that cross 0.5, mean |V_map - V_ray|, energy moved.
 for size in 32 128; do
-  $m render scenes/cornell-box.gltf --method vpl --lights 256 --width 64 --height 64 --visibility compare --clamp off \
+  $m render scenes/cornell-box.gltf --method vpl --lights 256 --width 64 --height 64 --visibility compare \
     --shadow-map-size $size -o $d/visibility-$size.exr --stats $d/visibility-$size.json
+done
+# A camera inside a closed box lit from outside: what each visibility lets in (exact answer: 0).
+$m render scenes/closed-box.gltf --method pt --spp 1 --max-depth 1 --width 32 --height 32 -o $d/closed-box-zero.exr
+for vis in shadow-map hybrid ray; do
+  for size in 32 128; do
+    for comp in "" --compensate; do
+      name=closed-box-$vis-$size${comp:+-compensated}
+      $m render scenes/closed-box.gltf --method vpl --lights 1024 --width 32 --height 32 --visibility $vis \
+        --shadow-map-size $size $comp -o $d/$name.exr --stats $d/$name.json
+      $m compare $d/$name.exr $d/closed-box-zero.exr --json > $d/$name-error.json
+    done
+  done
+done
+# What hybrid visibility costs: the Cornell box, 128x128, 1024 VPLs, each visibility.
+for vis in shadow-map hybrid ray; do
+  $m render scenes/cornell-box.gltf --method vpl --lights 1024 --width 128 --height 128 --visibility $vis \
+    -o $d/visibility-cost-$vis.exr --stats $d/visibility-cost-$vis.json
 done
 
 # The foundation's figures: path-tracing throughput and BVH rays per second.
