@@ -36,7 +36,7 @@ class Builder {
       b.grow(t.v0 + t.edge1);
       b.grow(t.v0 + t.edge2);
       boxes_.push_back(b);
-      centroids_.push_back((b.lo + b.hi) * 0.5f);
+      centroids_.push_back(b.lo * 0.5f + b.hi * 0.5f);  // (lo + hi) / 2 overflows for coordinates near FLT_MAX
     }
     bvh_.triangleOrder.resize(tris.size());
     std::iota(bvh_.triangleOrder.begin(), bvh_.triangleOrder.end(), 0u);
@@ -54,13 +54,14 @@ class Builder {
     Split best;
     for (int axis = 0; axis < 3; ++axis) {
       float lo = centroidBox.lo[axis], extent = centroidBox.hi[axis] - lo;
-      if (!(extent > 0)) continue;
+      if (!(extent > 0) || !std::isfinite(extent)) continue;  // flat, or too wide for float: no binning
       Box bins[kBins];
       uint32_t counts[kBins] = {};
       float scale = kBins / extent;
       for (uint32_t i = first; i < first + count; ++i) {
         uint32_t t = bvh_.triangleOrder[i];
-        int b = std::min(kBins - 1, int((centroids_[t][axis] - lo) * scale));
+        float position = (centroids_[t][axis] - lo) * scale;  // in [0, kBins]; NaN never reaches the cast
+        int b = position > 0 ? std::min(kBins - 1, int(std::min(position, float(kBins)))) : 0;
         bins[b].grow(boxes_[t]);
         counts[b]++;
       }

@@ -20,6 +20,16 @@ namespace {
 using json = nlohmann::json;
 namespace fs = std::filesystem;
 
+// Elements one accessor may have: far beyond any scene a device can hold (2^28 vec3 positions are 3 GiB),
+// small enough that no size computed from it wraps.
+constexpr size_t kMaxAccessorElements = size_t(1) << 28;
+// Positions farther from the origin than this are refused: single-precision rays (and the BVH builder's
+// box arithmetic) overflow long before float's 3.4e38.
+constexpr double kMaxCoordinate = 1e30;
+// Light intensities and emission strengths above this are refused: the shaders multiply them by areas,
+// pi and 1 / probabilities (light paths' flux), which must stay within single precision.
+constexpr float kMaxRadiometric = 1e20f;
+
 const std::set<std::string> kSupportedExtensions = {"KHR_lights_punctual", "KHR_materials_emissive_strength",
                                                     "KHR_materials_specular", "KHR_materials_anisotropy"};
 
@@ -128,7 +138,10 @@ class GltfLoader {
     } catch (const json::exception& e) {
       ErrorLocator locator;
       json::sax_parse(text, &locator);
-      fail(locator.pointer, std::string("not valid JSON (a non-finite number cannot be a factor): ") + e.what());
+      // nlohmann reports a number beyond double range (1e999) as out_of_range 406, syntax as parse_error.
+      bool overflow = dynamic_cast<const json::out_of_range*>(&e) != nullptr && e.id == 406;
+      fail(locator.pointer, std::string(overflow ? "a number beyond double range (every factor must be finite): "
+                                                 : "not valid JSON: ") + e.what());
     }
     if (!doc_.is_object()) fail("", "the document is not a JSON object");
   }
@@ -155,21 +168,52 @@ class GltfLoader {
     checkNodeGraph();
   }
 
+  // %XX escapes decoded, as the URI reference is resolved (tinygltf reads "%2e%2e/x" as "../x").
+  static std::string percentDecoded(const std::string& uri) {
+    std::string out;
+    for (size_t i = 0; i < uri.size(); ++i) {
+      if (uri[i] == '%' && i + 2 < uri.size() && isxdigit(uchar(uri[i + 1])) && isxdigit(uchar(uri[i + 2]))) {
+        out += char(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
+        i += 2;
+      } else {
+        out += uri[i];
+      }
+    }
+    return out;
+  }
+  static unsigned char uchar(char c) { return static_cast<unsigned char>(c); }
+
+  // A relative path that stays inside the scene's folder: no scheme, no root, no ".." that climbs out.
+  static bool staysInsideFolder(const std::string& uri) {
+    size_t colon = uri.find(':'), slash = uri.find('/');
+    if (colon != std::string::npos && (slash == std::string::npos || colon < slash)) return false;  // a scheme, C:
+    fs::path p = fs::path(uri).lexically_normal();
+    if (p.is_absolute() || p.has_root_name() || p.has_root_directory()) return false;
+    return p.empty() || *p.begin() != "..";
+  }
+
   void checkUris(const char* kind) {
     const json& items = array(kind);
     for (size_t i = 0; i < items.size(); ++i) {
       if (!items[i].is_object() || !items[i].contains("uri") || !items[i]["uri"].is_string()) continue;
       std::string uri = items[i]["uri"];
       if (uri.rfind("data:", 0) == 0) continue;
+      std::string at = std::string("/") + kind + "/" + std::to_string(i) + "/uri";
+      if (!options_.allowOutsideFiles && !(staysInsideFolder(uri) && staysInsideFolder(percentDecoded(uri))))
+        fail(at, "'" + uri + "' leaves the scene's folder (absolute, '..' or a scheme); --allow-outside-files permits it");
       fs::path file = path_.parent_path() / uri;
       if (!fs::is_regular_file(file))
         fail(std::string("/") + kind + "/" + std::to_string(i) + "/uri", "file not found: " + file.string());
     }
   }
 
+  // glTF nodes form strict trees (specification 3.5.3): no cycles, and no node with two parents, which
+  // would also make the scene's size exponential in the file's (40 levels of a node listed twice as a
+  // child is 2^40 instances).
   void checkNodeGraph() {
     const json& nodes = array("nodes");
     std::vector<int> state(nodes.size(), 0);  // 0 unvisited, 1 on the current path, 2 done
+    std::vector<int64_t> parent(nodes.size(), -1);
     std::function<void(size_t)> visit = [&](size_t n) {
       state[n] = 1;
       const json& children = nodes[n].value("children", json::array());
@@ -180,12 +224,26 @@ class GltfLoader {
           fail(where, "node index out of range (" + std::to_string(nodes.size()) + " nodes)");
         size_t child = children[c];
         if (state[child] == 1) fail(where, "node " + std::to_string(child) + " is its own ancestor (cycle)");
+        if (parent[child] >= 0)
+          fail(where, "node " + std::to_string(child) + " is already a child of node " + std::to_string(parent[child]) +
+                          " (glTF nodes form strict trees)");
+        parent[child] = int64_t(n);
         if (state[child] == 0) visit(child);
       }
       state[n] = 2;
     };
     for (size_t n = 0; n < nodes.size(); ++n)
       if (state[n] == 0) visit(n);
+    const json& scenes = array("scenes");
+    for (size_t s = 0; s < scenes.size(); ++s) {
+      const json& roots = scenes[s].is_object() ? scenes[s].value("nodes", json::array()) : json::array();
+      for (size_t r = 0; r < roots.size(); ++r)
+        if (roots[r].is_number_integer() && roots[r].get<int64_t>() >= 0 && roots[r].get<size_t>() < nodes.size() &&
+            parent[roots[r].get<size_t>()] >= 0)
+          fail("/scenes/" + std::to_string(s) + "/nodes/" + std::to_string(r),
+               "node " + std::to_string(roots[r].get<size_t>()) + " is a root of the scene and a child of node " +
+                   std::to_string(parent[roots[r].get<size_t>()]) + " (glTF nodes form strict trees)");
+    }
   }
 
   void loadModel() {
@@ -213,6 +271,11 @@ class GltfLoader {
     const tinygltf::Accessor& acc = model_.accessors[index];
     std::string at = "/accessors/" + std::to_string(index);
     if (acc.sparse.isSparse) fail(at + "/sparse", "sparse accessors are not supported");
+    // Every size below comes from the file: a count or offset near 2^64 must be refused before any
+    // arithmetic with it can wrap (and then pass a bounds check it should fail).
+    if (acc.count > kMaxAccessorElements)
+      fail(at + "/count", "count " + std::to_string(acc.count) + " exceeds the limit of " +
+                              std::to_string(kMaxAccessorElements) + " elements");
     AccessorView view;
     view.count = acc.count;
     view.components = tinygltf::GetNumComponentsInType(acc.type);
@@ -228,19 +291,24 @@ class GltfLoader {
     std::string bvAt = "/bufferViews/" + std::to_string(acc.bufferView);
     if (bv.buffer < 0 || size_t(bv.buffer) >= model_.buffers.size()) fail(bvAt + "/buffer", "buffer out of range");
     const tinygltf::Buffer& buffer = model_.buffers[bv.buffer];
-    if (bv.byteOffset + bv.byteLength > buffer.data.size())
-      fail(bvAt, "byteOffset + byteLength = " + std::to_string(bv.byteOffset + bv.byteLength) + " exceeds buffer " +
-                     std::to_string(bv.buffer) + " of " + std::to_string(buffer.data.size()) + " bytes");
+    if (!fitsWithin(bv.byteOffset, bv.byteLength, buffer.data.size()))
+      fail(bvAt, "byteOffset " + std::to_string(bv.byteOffset) + " + byteLength " + std::to_string(bv.byteLength) +
+                     " exceeds buffer " + std::to_string(bv.buffer) + " of " + std::to_string(buffer.data.size()) + " bytes");
     view.stride = bv.byteStride ? bv.byteStride : elementBytes;
     if (view.stride < elementBytes)
       fail(bvAt + "/byteStride", "byteStride " + std::to_string(view.stride) + " is smaller than the element (" +
                                      std::to_string(elementBytes) + " bytes)");
-    if (acc.count > 0 && acc.byteOffset + view.stride * (acc.count - 1) + elementBytes > bv.byteLength)
-      fail(at, "count " + std::to_string(acc.count) + " with stride " + std::to_string(view.stride) + " overruns " +
-                   bvAt + " (" + std::to_string(bv.byteLength) + " bytes)");
+    // count <= kMaxAccessorElements and stride <= 252 (tinygltf checks byteStride), so this cannot wrap.
+    size_t span = acc.count > 0 ? view.stride * (acc.count - 1) + elementBytes : 0;
+    if (!fitsWithin(acc.byteOffset, span, bv.byteLength))
+      fail(at, "byteOffset " + std::to_string(acc.byteOffset) + " + count " + std::to_string(acc.count) + " with stride " +
+                   std::to_string(view.stride) + " overruns " + bvAt + " (" + std::to_string(bv.byteLength) + " bytes)");
     view.data = buffer.data.data() + bv.byteOffset + acc.byteOffset;
     return view;
   }
+
+  // offset + length <= limit, without computing a sum that could wrap.
+  static bool fitsWithin(size_t offset, size_t length, size_t limit) { return offset <= limit && length <= limit - offset; }
 
   static float readComponent(const uint8_t* p, int type, bool normalized) {
     switch (type) {
@@ -304,6 +372,7 @@ class GltfLoader {
     if (!std::isfinite(x)) fail(at + "/" + key, "non-finite value");
     if (x < lo || x > hi)
       fail(at + "/" + key, std::to_string(x) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    if (!std::isfinite(float(x))) fail(at + "/" + key, std::to_string(x) + " is beyond single precision (3.4e38)");
     return float(x);
   }
 
@@ -336,8 +405,13 @@ class GltfLoader {
     int64_t t = info["index"];
     if (t < 0 || size_t(t) >= model_.textures.size()) fail(infoAt + "/index", "texture " + std::to_string(t) + " out of range");
     int source = model_.textures[t].source;
-    if (source < 0 || size_t(source) >= model_.images.size())
-      fail("/textures/" + std::to_string(t) + "/source", "image out of range");
+    if (source < 0) {  // legal (an extension may supply the image): nothing to sample here
+      scene_.warnings.push_back("/textures/" + std::to_string(t) + ": no source image; the texture is ignored");
+      return gpu::NO_TEXTURE;
+    }
+    if (size_t(source) >= model_.images.size())
+      fail("/textures/" + std::to_string(t) + "/source",
+           "image " + std::to_string(source) + " out of range (" + std::to_string(model_.images.size()) + " images)");
     if (auto it = imageTextures_.find(source); it != imageTextures_.end()) return it->second;
     const tinygltf::Image& image = model_.images[source];
     if (image.width <= 0 || image.height <= 0 || image.image.empty())
@@ -379,7 +453,7 @@ class GltfLoader {
       const json& ext = m.value("extensions", json::object());
       std::string extAt = at + "/extensions/";
       if (ext.contains("KHR_materials_emissive_strength"))
-        out.emission *= factor(ext["KHR_materials_emissive_strength"], "emissiveStrength", 1, 0, INFINITY,
+        out.emission *= factor(ext["KHR_materials_emissive_strength"], "emissiveStrength", 1, 0, kMaxRadiometric,
                                extAt + "KHR_materials_emissive_strength");
       if (ext.contains("KHR_materials_specular")) {
         const json& s = ext["KHR_materials_specular"];
@@ -448,7 +522,8 @@ class GltfLoader {
       if (size_t(node.mesh) >= model_.meshes.size()) fail(at + "/mesh", "mesh out of range");
       const tinygltf::Mesh& mesh = model_.meshes[node.mesh];
       for (size_t p = 0; p < mesh.primitives.size(); ++p)
-        addPrimitive(mesh.primitives[p], "/meshes/" + std::to_string(node.mesh) + "/primitives/" + std::to_string(p), world);
+        addPrimitive(mesh.primitives[p], "/meshes/" + std::to_string(node.mesh) + "/primitives/" + std::to_string(p), at,
+                     world);
     }
     if (node.camera >= 0) addCamera(node.camera, at + "/camera", world);
     if (auto ext = node.extensions.find("KHR_lights_punctual"); ext != node.extensions.end())
@@ -490,7 +565,8 @@ class GltfLoader {
     return it == prim.attributes.end() ? -1 : it->second;
   }
 
-  void addPrimitive(const tinygltf::Primitive& prim, const std::string& at, const glm::dmat4& world) {
+  void addPrimitive(const tinygltf::Primitive& prim, const std::string& at, const std::string& nodeAt,
+                    const glm::dmat4& world) {
     int positionAccessor = attribute(prim, "POSITION");
     if (positionAccessor < 0) fail(at + "/attributes", "no POSITION attribute");
     auto positions = readAttribute(positionAccessor, at + "/attributes/POSITION", SIZE_MAX, 3);
@@ -513,7 +589,11 @@ class GltfLoader {
     uint32_t base = uint32_t(scene_.vertices.size());
     for (size_t i = 0; i < n; ++i) {
       gpu::Vertex v{};
-      worldPositions_.push_back(glm::dvec3(world * glm::dvec4(glm::dvec3(positions[i]), 1)));
+      glm::dvec3 p(world * glm::dvec4(glm::dvec3(positions[i]), 1));
+      if (!(glm::length(p) < kMaxCoordinate))
+        fail(nodeAt, "places vertex " + std::to_string(i) + " of " + at + " at a distance of " +
+                         std::to_string(glm::length(p)) + " from the origin, beyond the renderer's limit of 1e30");
+      worldPositions_.push_back(p);
       v.normal = normals.empty() ? glm::vec3(0) : glm::normalize(normalMatrix * glm::vec3(normals[i]));
       if (!tangents.empty()) v.tangent = glm::vec4(glm::normalize(linear * glm::vec3(tangents[i])), tangents[i].w < 0 ? -1.f : 1.f);
       v.uv = uvs.empty() ? glm::vec2(0) : glm::vec2(uvs[i]);
@@ -567,6 +647,8 @@ class GltfLoader {
     }
     float yfov = float(cam.perspective.yfov);
     if (!(yfov > 0 && yfov < 3.14159f)) fail("/cameras/" + std::to_string(index) + "/perspective/yfov", "must be in (0, pi)");
+    if (!(std::abs(glm::determinant(glm::dmat3(world))) > 1e-30))
+      fail(at.substr(0, at.rfind('/')), "the camera's transform is singular (a scale of 0?): it has no view direction");
     cameraPosition_ = glm::dvec3(world[3]);
     scene_.camera.forward = glm::normalize(glm::vec3(world * glm::dvec4(0, 0, -1, 0)));
     scene_.camera.up = glm::normalize(glm::vec3(world * glm::dvec4(0, 1, 0, 0)));
@@ -584,11 +666,22 @@ class GltfLoader {
     glm::vec3 color(1);
     if (light.color.size() == 3) color = glm::vec3(light.color[0], light.color[1], light.color[2]);
     if (!std::isfinite(light.intensity) || light.intensity < 0) fail(lightAt + "/intensity", "must be finite and >= 0");
+    if (light.intensity > kMaxRadiometric)
+      fail(lightAt + "/intensity", std::to_string(light.intensity) + " is beyond the renderer's limit of 1e20");
     if (!std::isfinite(color.x + color.y + color.z) || glm::any(glm::lessThan(color, glm::vec3(0))))
       fail(lightAt + "/color", "must be finite and >= 0");
     out.intensity = color * float(light.intensity);
-    lightPositions_.push_back(glm::dvec3(world[3]));
-    out.direction = glm::normalize(glm::vec3(world * glm::dvec4(0, 0, -1, 0)));
+    if (!std::isfinite(out.intensity.x + out.intensity.y + out.intensity.z))
+      fail(lightAt + "/intensity", "color * intensity exceeds single precision (3.4e38)");
+    std::string nodeAt = at.substr(0, at.find("/extensions"));
+    glm::dvec3 position(world[3]);
+    if (!(glm::length(position) < kMaxCoordinate)) fail(nodeAt, "places the light beyond the renderer's limit of 1e30");
+    lightPositions_.push_back(position);
+    glm::dvec3 direction = glm::dmat3(world) * glm::dvec3(0, 0, -1);
+    // A spot or directional light under a zero scale has no direction (it would silently emit nothing).
+    if (light.type != "point" && !(glm::length(direction) > 1e-30))
+      fail(nodeAt, "the light's transform is singular (a scale of 0?): a " + light.type + " light needs a direction");
+    out.direction = glm::vec3(glm::normalize(direction));
     if (light.type == "point") {
       out.type = gpu::LIGHT_POINT;
     } else if (light.type == "spot") {

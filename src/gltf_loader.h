@@ -9,6 +9,9 @@ namespace manylight {
 
 struct SceneLoadOptions {
   int camera = -1;  // index into the file's cameras; -1 = the first camera met in the scene's node tree
+  // Buffer and image URIs may name only files inside the scene's folder (no "..", no absolute paths, no
+  // scheme but data:) unless this is set: a scene file must not read the rest of the machine.
+  bool allowOutsideFiles = false;
 };
 
 Scene loadGltf(const std::string& path, const SceneLoadOptions& options = {});

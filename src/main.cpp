@@ -28,13 +28,16 @@ namespace {
 const OptionSpec kDeviceOption{"--device", "D", "", "device index or name substring (default: discrete, integrated, then CPU)"};
 const OptionSpec kValidateOption{"--validate", "", "", "enable the Khronos validation layer; exit 4 on any validation error"};
 const OptionSpec kHelpOption{"--help", "", "", "show this help", "-h"};
+const OptionSpec kCameraOption{"--camera", "N", "", "index of the glTF camera to render through (default: the first in the scene)"};
+const OptionSpec kAllowOutsideOption{"--allow-outside-files", "", "",
+                                     "let buffer and image URIs name files outside the scene's folder"};
 
 // render: the output options, then every method option (methods.h), then the device options.
 std::vector<OptionSpec> renderOptions() {
   std::vector<OptionSpec> options = {{"--output", "OUT.exr", "", "output image (linear RGB float32 OpenEXR)", "-o"}};
   for (const OptionSpec& o : methodOptions()) options.push_back(o);
   for (const OptionSpec& o : std::vector<OptionSpec>{
-           {"--camera", "N", "", "index of the glTF camera to render through (default: the first in the scene)"},
+           kCameraOption, kAllowOutsideOption,
            {"--png", "PREVIEW.png", "", "also write an sRGB tone-mapped preview"},
            {"--stats", "STATS.json", "", "write timings, device and scene details as JSON"},
            kDeviceOption, kValidateOption, kHelpOption})
@@ -67,7 +70,7 @@ const std::vector<OptionSpec> kSweepOptions = {
     {"--budget", "SECONDS", "60", "a method's ladder stops after its first render slower than this"},
     {"--width", "W", "128", "image width"},
     {"--height", "H", "128", "image height"},
-    {"--camera", "N", "", "glTF camera index"},
+    kCameraOption, kAllowOutsideOption,
     kDeviceOption, kValidateOption, kHelpOption};
 
 const std::vector<OptionSpec> kCompareOptions = {
@@ -142,6 +145,25 @@ bool parseCommand(const std::vector<OptionSpec>& specs, const char* usage, int a
   return false;
 }
 
+SceneLoadOptions sceneLoadOptions(const ParsedOptions& options) {
+  SceneLoadOptions load;
+  if (options.has("--camera")) load.camera = int(options.integer("--camera", 0, 1u << 20));
+  load.allowOutsideFiles = options.has("--allow-outside-files");
+  return load;
+}
+
+// An output is checked before any work: the file type its name says, and a folder that exists and can be
+// written, so a render of many minutes does not end in a failed write.
+void checkOutputFile(const std::string& path, const std::string& extension, const std::string& option) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = char(tolower(c));
+  if (ext != extension) throw UsageError(option + " " + path + ": the file name must end in " + extension);
+  std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  if (dir.empty()) dir = ".";
+  if (!std::filesystem::is_directory(dir)) throw UsageError(option + " " + path + ": folder " + dir.string() + " does not exist");
+  if (access(dir.c_str(), W_OK) != 0) throw UsageError(option + " " + path + ": folder " + dir.string() + " is not writable");
+}
+
 int renderCommand(int argc, char** argv) {
   ParsedOptions options;
   if (!parseCommand(kRenderOptions, "manylight render SCENE.gltf -o OUT.exr [options]", argc, argv, options)) return 0;
@@ -149,11 +171,13 @@ int renderCommand(int argc, char** argv) {
   if (!options.has("--output")) throw UsageError("render needs -o OUT.exr");
   std::string method = options.choice("--method", kMethods);
   uint32_t width = options.integer("--width", 1, 16384), height = options.integer("--height", 1, 16384);
-  validateMethodOptions(method, options);  // before the (slow) scene load and device start
-  SceneLoadOptions loadOptions;
-  if (options.has("--camera")) loadOptions.camera = int(options.integer("--camera", 0, 1u << 20));
+  // Before the (slow) scene load and device start.
+  for (const std::string& warning : validateMethodOptions(method, options)) fprintf(stderr, "manylight: warning: %s\n", warning.c_str());
+  checkOutputFile(options.text("--output"), ".exr", "-o");
+  if (options.has("--png")) checkOutputFile(options.text("--png"), ".png", "--png");
+  if (options.has("--stats")) checkOutputFile(options.text("--stats"), ".json", "--stats");
 
-  Scene scene = loadGltf(options.positional[0], loadOptions);
+  Scene scene = loadGltf(options.positional[0], sceneLoadOptions(options));
   printWarnings(scene);
   auto ctx = openDevice(options);
   PipelineLibrary pipelines(*ctx);
@@ -273,12 +297,10 @@ int sweepCommand(int argc, char** argv) {
   sweep.budgetSeconds = options.number("--budget", 0.001, 1e7);
   std::vector<SweepSetting> ladder = sweepLadder(splitList(options.text("--methods")));
   uint32_t referenceSpp = options.integer("--reference-spp", 1, 1u << 20);
-  SceneLoadOptions loadOptions;
-  if (options.has("--camera")) loadOptions.camera = int(options.integer("--camera", 0, 1u << 20));
   std::string dir = options.text("--out");
   std::filesystem::create_directories(dir);
 
-  Scene scene = loadGltf(options.positional[0], loadOptions);
+  Scene scene = loadGltf(options.positional[0], sceneLoadOptions(options));
   printWarnings(scene);
   auto ctx = openDevice(options);
   PipelineLibrary pipelines(*ctx);

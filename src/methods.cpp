@@ -14,7 +14,7 @@ const std::vector<OptionSpec>& methodOptions() {
     {"--width", "W", "512", "image width in pixels"},
     {"--height", "H", "512", "image height in pixels"},
     {"--seed", "S", "1", "seed of the per-pixel random sequences"},
-    {"--max-depth", "N", "0", "maximum path segments from the camera; 0 = unlimited (Russian roulette)"},
+    {"--max-depth", "N", "0", "pt: maximum path segments from the camera; 0 = unlimited (Russian roulette)"},
     {"--lights", "N", "4096", "vpl: number of VPLs to aim for"},
     {"--clamp", "C|off|auto", "auto", "vpl: c of min{c, f_r G}; auto = N / (pi * scene area), see README"},
     {"--vpl-emission", "brdf|diffuse", "brdf", "vpl: VPLs emit through their whole BRDF lobe or its diffuse part"},
@@ -88,8 +88,16 @@ MethodRun runMethod(const std::string& method, const ParsedOptions& options, Vul
            {"compensate", s.compensate}, {"compensate_spp", s.compensateSpp}}};
 }
 
-void validateMethodOptions(const std::string& method, const ParsedOptions& options) {
-  if (method == "pt") pathTracerSettings(options); else instantRadiositySettings(options);
+std::vector<std::string> validateMethodOptions(const std::string& method, const ParsedOptions& options) {
+  // Every option is checked, whatever the method: a bad value is a mistake even where it does not apply.
+  pathTracerSettings(options);
+  instantRadiositySettings(options);
+  std::vector<std::string> unused;
+  const std::string prefix = method == "pt" ? "vpl:" : "pt:";
+  for (const OptionSpec& o : methodOptions())
+    if (options.has(o.name) && o.help.rfind(prefix, 0) == 0)
+      unused.push_back(o.name + " does not apply to --method " + method + "; ignored");
+  return unused;
 }
 
 }  // namespace manylight

@@ -27,8 +27,9 @@ ParsedOptions parseMethodArgs(const std::string& args);
 PathTracerSettings pathTracerSettings(const ParsedOptions& options);
 InstantRadiositySettings instantRadiositySettings(const ParsedOptions& options);
 
-// Throws UsageError for a bad value of any option the method reads.
-void validateMethodOptions(const std::string& method, const ParsedOptions& options);
+// Throws UsageError for a bad value of any method option (any method's), and returns a warning for each
+// option given that the method does not use (their help starts with "vpl:" or "pt:").
+std::vector<std::string> validateMethodOptions(const std::string& method, const ParsedOptions& options);
 
 MethodRun runMethod(const std::string& method, const ParsedOptions& options, VulkanContext& ctx,
                     PipelineLibrary& pipelines, GpuScene& scene, uint32_t width, uint32_t height,

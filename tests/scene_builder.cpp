@@ -152,6 +152,20 @@ std::string base64(const std::vector<uint8_t>& bytes) {
   return out;
 }
 
+std::vector<uint8_t> base64Decode(const std::string& text) {
+  static const std::string table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::vector<uint8_t> out;
+  uint32_t bits = 0;
+  int count = 0;
+  for (char c : text) {
+    size_t v = table.find(c);
+    if (v == std::string::npos) break;  // '=' padding or the end
+    bits = bits << 6 | uint32_t(v);
+    if ((count += 6) >= 8) out.push_back(uint8_t(bits >> (count -= 8)));
+  }
+  return out;
+}
+
 void icosphere(int subdivisions, float radius, bool inward, std::vector<glm::vec3>& positions,
                std::vector<uint32_t>& indices) {
   const float t = (1.0f + std::sqrt(5.0f)) / 2.0f;

@@ -51,5 +51,6 @@ void icosphere(int subdivisions, float radius, bool inward, std::vector<glm::vec
                std::vector<uint32_t>& indices);
 
 std::string base64(const std::vector<uint8_t>& bytes);
+std::vector<uint8_t> base64Decode(const std::string& text);  // stops at '=' or any other character
 
 }  // namespace manylight::test
