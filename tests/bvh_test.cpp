@@ -151,5 +151,19 @@ TEST_F(DeviceBvh, OffsetRaysDoNotSelfIntersect) {
   }
 }
 
+// Centroids whose sum overflows float (coordinates near 3e38) made the bin index int(NaN); coincident
+// triangles have no extent to bin.
+TEST(Bvh, BvhBuilderSurvivesHugeAndFlatInput) {
+  std::vector<gpu::TriangleGeometry> tris;
+  for (int i = 0; i < 64; ++i) {
+    float x = 3e38f * (i % 2 ? 1 : -1);  // centroids whose sum overflows float
+    tris.push_back({{x, float(i), 0}, {-x * 0.5f, 1, 0}, {0, 0, 1}});
+  }
+  for (int i = 0; i < 64; ++i) tris.push_back({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});  // coincident
+  Bvh bvh = buildBvh(tris);
+  EXPECT_GT(bvh.nodes.size(), 1u);
+  EXPECT_EQ(bvh.triangleOrder.size(), tris.size());
+}
+
 }  // namespace
 }  // namespace manylight::test

@@ -67,35 +67,31 @@ TEST(Cli, SceneErrorsNameTheFileAndExitTwo) {
   EXPECT_NE(bad.output.find("/meshes/0/primitives/0/indices"), std::string::npos) << bad.output;
 }
 
+// The exit code a command gives and a phrase its output must hold.
+void expectExit(const std::string& args, int exitCode, const std::string& phrase) {
+  CliRun r = manylight(args);
+  EXPECT_EQ(r.exitCode, exitCode) << args << ": " << r.output;
+  EXPECT_NE(r.output.find(phrase), std::string::npos) << args << ": expected '" << phrase << "' in " << r.output;
+}
+
 // An output that cannot be written, or of the wrong type, is refused before the scene is even loaded
 // (it used to fail after the whole render, with exit 1; `-o x.png` wrote EXR data into a .png).
 TEST(Cli, OutputsAreCheckedBeforeRendering) {
-  CliRun dir = manylight("render " + kCornell + " -o /no/such/folder/x.exr --spp 1 --width 8 --height 8");
-  EXPECT_EQ(dir.exitCode, 2) << dir.output;
-  EXPECT_NE(dir.output.find("/no/such/folder does not exist"), std::string::npos) << dir.output;
-  CliRun png = manylight("render " + kCornell + " -o x.png --spp 1 --width 8 --height 8");
-  EXPECT_EQ(png.exitCode, 2) << png.output;
-  EXPECT_NE(png.output.find("must end in .exr"), std::string::npos) << png.output;
-  CliRun stats = manylight("render " + kCornell + " -o x.exr --stats /no/such/folder/s.json --spp 1 --width 8 --height 8");
-  EXPECT_EQ(stats.exitCode, 2) << stats.output;
-  EXPECT_NE(stats.output.find("--stats"), std::string::npos) << stats.output;
+  const std::string render = "render " + kCornell + " --spp 1 --width 8 --height 8 ";
+  expectExit(render + "-o /no/such/folder/x.exr", 2, "/no/such/folder does not exist");
+  expectExit(render + "-o x.png", 2, "must end in .exr");
+  expectExit(render + "-o x.exr --stats /no/such/folder/s.json", 2, "--stats");
 }
 
 // Method options are validated whatever the method, and those it does not use are named in a warning.
 TEST(Cli, OptionsOfAnotherMethodAreCheckedAndWarnedAbout) {
-  CliRun bad = manylight("render " + kCornell + " -o x.exr --method pt --lights -5");
-  EXPECT_EQ(bad.exitCode, 2) << bad.output;
-  EXPECT_NE(bad.output.find("--lights"), std::string::npos) << bad.output;
-  std::string dir = tempDir("cli-unused");
-  CliRun unused = manylight("render " + kCornell + " -o " + dir + "/x.exr --method pt --lights 16 --spp 1 --width 8 --height 8");
-  EXPECT_EQ(unused.exitCode, 0) << unused.output;
-  EXPECT_NE(unused.output.find("--lights does not apply to --method pt"), std::string::npos) << unused.output;
+  const std::string render = "render " + kCornell + " --method pt --spp 1 --width 8 --height 8 ";
+  expectExit(render + "-o x.exr --lights -5", 2, "--lights");
+  expectExit(render + "-o " + tempDir("cli-unused") + "/x.exr --lights 16", 0, "--lights does not apply to --method pt");
 }
 
 TEST(Cli, ADeviceThatIsNotThereExitsThree) {
-  CliRun r = manylight("render " + kCornell + " -o x.exr --device 99 --spp 1 --width 8 --height 8");
-  EXPECT_EQ(r.exitCode, 3) << r.output;
-  EXPECT_NE(r.output.find("does not match --device 99"), std::string::npos) << r.output;
+  expectExit("render " + kCornell + " -o x.exr --device 99 --spp 1 --width 8 --height 8", 3, "does not match --device 99");
 }
 
 TEST(Cli, RenderWritesExrPngAndStats) {
