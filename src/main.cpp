@@ -294,7 +294,7 @@ int sweepCommand(int argc, char** argv) {
   SweepOptions sweep;
   sweep.width = options.integer("--width", 1, 16384);
   sweep.height = options.integer("--height", 1, 16384);
-  sweep.budgetSeconds = options.number("--budget", 0.001, 1e7);
+  sweep.budgetSeconds = options.number("--budget", 0, 1e7);  // 0: every ladder stops after its first render
   std::vector<SweepSetting> ladder = sweepLadder(splitList(options.text("--methods")));
   uint32_t referenceSpp = options.integer("--reference-spp", 1, 1u << 20);
   std::string dir = options.text("--out");

@@ -162,12 +162,12 @@ TEST(Cli, CompareReportsKnownDifferences) {
   EXPECT_GT(std::filesystem::file_size(dir + "/heat.png"), 50u);
 }
 
-// The sweep on a tiny image: a budget of 1 ms stops every curve after its first setting, so there is one
+// The sweep on a tiny image: a budget of 0 stops every curve after its first setting, so there is one
 // row per curve (pt, vpl clamp=auto, vpl clamp=off, vpl compensated), each with finite numbers, and the
-// plots exist.
+// plots exist. (A budget of 1 ms did not: a 1-spp 8x8 path-traced render once took 0.96 ms.)
 TEST(Cli, SweepWritesResultsAndPlots) {
   std::string dir = tempDir("cli-sweep");
-  CliRun r = manylight("sweep " + kCornell + " --out " + dir + " --width 8 --height 8 --budget 0.001 --reference-spp 8 --validate");
+  CliRun r = manylight("sweep " + kCornell + " --out " + dir + " --width 8 --height 8 --budget 0 --reference-spp 8 --validate");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("no --reference given"), std::string::npos) << "it must say it renders a reference";
   nlohmann::json doc = nlohmann::json::parse(std::ifstream(dir + "/results.json"));
