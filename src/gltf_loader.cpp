@@ -521,6 +521,7 @@ class GltfLoader {
     if (node.mesh >= 0) {
       if (size_t(node.mesh) >= model_.meshes.size()) fail(at + "/mesh", "mesh out of range");
       const tinygltf::Mesh& mesh = model_.meshes[node.mesh];
+      meshNodes_++;
       for (size_t p = 0; p < mesh.primitives.size(); ++p)
         addPrimitive(mesh.primitives[p], "/meshes/" + std::to_string(node.mesh) + "/primitives/" + std::to_string(p), at,
                      world);
@@ -700,10 +701,22 @@ class GltfLoader {
     scene_.punctualLights.push_back(out);
   }
 
+  // Says which step found nothing: no nodes, no node with a mesh, or meshes without (non-degenerate)
+  // triangles.
+  [[noreturn]] void failNothingToRender() const {
+    if (model_.nodes.empty()) fail("/nodes", "the file has no nodes: there is nothing to render");
+    std::string roots = model_.scenes.empty() ? std::string("/nodes") : "/scenes/" + std::to_string(std::max(model_.defaultScene, 0)) + "/nodes";
+    if (meshNodes_ == 0) fail(roots, "no node of the scene has a mesh: there is nothing to render");
+    if (degenerateTriangles_)
+      fail("/meshes", "every one of the scene's " + std::to_string(degenerateTriangles_) +
+                          " triangles has zero area (e.g. all positions 0)");
+    fail("/meshes", "the scene's meshes have no triangles (only points or lines, or empty primitives)");
+  }
+
   void finish() {
     if (degenerateTriangles_)
       scene_.warnings.push_back(std::to_string(degenerateTriangles_) + " zero-area triangles skipped");
-    if (scene_.triangles.empty()) throw SceneError(path_.string() + ": the scene has no triangles to render");
+    if (scene_.triangles.empty()) failNothingToRender();
     rebaseToOrigin();
     if (!scene_.camera.fromFile) {  // frame the bounds from +z
       glm::vec3 center = (scene_.boundsMin + scene_.boundsMax) * 0.5f;
@@ -738,6 +751,7 @@ class GltfLoader {
   std::map<int, uint32_t> imageTextures_;
   uint32_t defaultMaterialIndex_ = 0;
   size_t degenerateTriangles_ = 0;
+  size_t meshNodes_ = 0;  // nodes of the scene that carry a mesh
   std::vector<glm::dvec3> worldPositions_, lightPositions_;  // parallel to scene_.vertices, punctualLights
   glm::dvec3 cameraPosition_{0};
 };

@@ -200,6 +200,23 @@ TEST(Gltf, PunctualLightsAndCameraSelection) {
   }
 }
 
+// A file with nothing to render says which part is missing, not just "no triangles".
+TEST(Gltf, NothingToRenderSaysWhatIsMissing) {
+  json doc = quadScene().document();
+  doc["nodes"] = json::array();
+  doc["scenes"][0]["nodes"] = json::array();
+  expectError(doc, "no-nodes", "/nodes", "has no nodes");
+  doc = quadScene().document();
+  doc["nodes"][0].erase("mesh");
+  expectError(doc, "no-mesh-node", "/scenes/0/nodes", "no node of the scene has a mesh");
+  GltfBuilder b;
+  b.addMesh({{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, {0, 1, 2}, -1);
+  expectError(b.document(), "zero-positions", "/meshes", "zero area");
+  doc = quadScene().document();
+  doc["meshes"][0]["primitives"][0]["mode"] = 1;  // lines
+  expectError(doc, "only-lines", "/meshes", "only points or lines");
+}
+
 // ---- hostile and extreme files (issue 15): refused before anything reads outside a buffer, overflows or
 // runs for minutes ----
 
