@@ -135,7 +135,7 @@ struct Placement {
 const Placement kPlacements[] = {{{1e5f, -3e4f, 7e4f}, 1.0}, {{0, 0, 0}, 1e-3}, {{0, 0, 0}, 0.05}, {{-40, 10, 5}, 1e4}};
 
 void checkInvariance(const json& doc, const std::string& name, int camera, uint32_t size) {
-  std::string dir = tempDir("invariance-" + name);
+  std::string dir = tempDir("correctness-invariance-" + name);
   std::string basePath = GltfBuilder::write(doc, dir + "/base.gltf");
   for (Method method : {Method::PathTracer, Method::VplRays, Method::VplShadowMaps, Method::VplCompensated}) {
     Image base = render(basePath, method, size, 1, camera).image;
@@ -163,7 +163,7 @@ TEST_F(Correctness, PunctualLightsGiveTheSameImageAnywhereAndAtAnyScale) {
 // not change when the speck is added.
 TEST_F(Correctness, ShadowRaysMissTheirEmitterFarFromTheSceneCentre) {
   json doc = readJson(kCornell);
-  std::string dir = tempDir("far-from-centre");
+  std::string dir = tempDir("correctness-far-from-centre");
   std::string basePath = GltfBuilder::write(doc, dir + "/base.gltf");
   // A tiny triangle 200 m away: the room is then 100 m from the centre of the bounds, where 256 ulps
   // are 2 mm and a 1e-4 shortening of a 2 m shadow ray is 0.2 mm.
@@ -219,7 +219,7 @@ TEST_F(Correctness, TwoAlbedoFurnaceSphereIsRightInEveryChannel) {
   b.addMesh(positions, upper, b.addMaterial(lambertMaterial(a1, glm::vec3(Le))));
   b.addMesh(positions, lower, b.addMaterial(lambertMaterial(a2, glm::vec3(Le))));
   b.setCamera({0, 0, 0.3f}, 1.2f);  // looking along -z at the equator: both halves in view
-  std::string path = b.write(tempDir("furnace") + "/two-albedo.gltf");
+  std::string path = b.write(tempDir("correctness-furnace") + "/two-albedo.gltf");
 
   glm::vec3 S = glm::vec3(Le) / (1.0f - (a1 + a2) * 0.5f);
   for (Method method : {Method::VplRays, Method::PathTracer}) {
@@ -284,7 +284,7 @@ TEST_F(Correctness, ClosedBoxLitFromOutsideStaysDark) {
   b.addMesh(box, boxIdx, white);
   b.addPointLight({1.5f, 1.5f, 0.5f}, {1, 1, 1}, 10);
   b.setCamera({0, 0, 0.1f}, 1.4f);
-  std::string path = b.write(tempDir("closed-box") + "/closed.gltf");
+  std::string path = b.write(tempDir("correctness-closed-box") + "/closed.gltf");
   // Exactly 0 but for rays that slip through the shell's shared edges (Moller-Trumbore is not
   // watertight): the path tracer measured < 1e-6 and VPLs with shadow rays 5.0e-6, against pixels of
   // order 1 outside; shadow maps leak 1e-2 to 1 here.

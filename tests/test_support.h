@@ -25,7 +25,8 @@ class GpuTest : public ::testing::Test {
   uint32_t errorsBefore_ = 0;
 };
 
-// A fresh directory for this test's files, under the build tree.
+// A fresh directory for this test's files, under the build tree. It is emptied first, and tests run in
+// parallel processes: every test needs a name of its own.
 std::string tempDir(const std::string& name);
 
 // The bundled scenes, by file name: scenePath("cornell-box.gltf").
