@@ -40,8 +40,9 @@ float rayVisibility(SceneData scene, SurfaceRecord p, SurfaceRecord x) {
   return segmentOccluded(scene, p.position, p.geometricNormal, x.position, x.geometricNormal) ? 0.0 : 1.0;
 }
 
-float shadowVisibility(SceneData scene, Vpl vpl, uint vplIndex, PrimaryHit x) {
-  vec3 d = x.surface.position - vplRayOrigin(scene, vpl.surface);
+// vplOrigin: the VPL's ray origin (vplRayOrigin), where its map's rays start.
+float shadowVisibility(Vpl vpl, vec3 vplOrigin, uint vplIndex, PrimaryHit x) {
+  vec3 d = x.surface.position - vplOrigin;
   vec3 n = x.surface.geometricNormal;
   vec3 t, b;
   shadowFrame(vpl.surface.normal, t, b);
@@ -93,7 +94,8 @@ void main() {
       // Which side of each surface the other end lies on is decided between the offset ends, as the shadow
       // ray sees them: the two faces of a zero-thickness wall are then never lit through each other
       // (between the unmoved points, rounding puts either face a few ulps in front of the other).
-      vec3 between = xOrigin - vplRayOrigin(scene, vpl.surface);
+      vec3 vplOrigin = vplRayOrigin(scene, vpl.surface);
+      vec3 between = xOrigin - vplOrigin;
       if (cosP <= 0.0 || cosX <= 0.0 || dot(vpl.surface.geometricNormal, between) <= 0.0 ||
           dot(x.surface.geometricNormal, between) >= 0.0)
         continue;
@@ -107,7 +109,7 @@ void main() {
         counts.rays++;
         v = rayVisibility(scene, vpl.surface, x.surface);
       } else {
-        v = shadowVisibility(scene, vpl, i, x);
+        v = shadowVisibility(vpl, vplOrigin, i, x);
         // Texels that disagree mark an edge of a shadow, where a map cannot tell an occluder grazed by
         // the receiver's own direction from one its neighbours miss (a closed box seen past its edges).
         if (VISIBILITY_MODE == VISIBILITY_HYBRID && v > 0.0 && v < 1.0) {

@@ -202,8 +202,7 @@ class GltfLoader {
       if (!options_.allowOutsideFiles && !(staysInsideFolder(uri) && staysInsideFolder(percentDecoded(uri))))
         fail(at, "'" + uri + "' leaves the scene's folder (absolute, '..' or a scheme); --allow-outside-files permits it");
       fs::path file = path_.parent_path() / uri;
-      if (!fs::is_regular_file(file))
-        fail(std::string("/") + kind + "/" + std::to_string(i) + "/uri", "file not found: " + file.string());
+      if (!fs::is_regular_file(file)) fail(at, "file not found: " + file.string());
     }
   }
 
