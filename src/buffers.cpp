@@ -39,7 +39,7 @@ RawBuffer allocate(VulkanContext& ctx, VkDeviceSize bytes, VkBufferUsageFlags us
   VkResult r = vkAllocateMemory(ctx.device, &alloc, nullptr, &raw.memory);
   if (r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY) {
     vkDestroyBuffer(ctx.device, raw.buffer, nullptr);
-    throw std::runtime_error("out of device memory allocating " + mib(bytes) + " for '" + name + "' on " +
+    throw DeviceCapacityError("out of device memory allocating " + mib(bytes) + " for '" + name + "' on " +
                              ctx.info.name + " (" + mib(ctx.memory.current) + " already allocated)");
   }
   VK_CHECK(r);
@@ -68,10 +68,17 @@ void withStaging(VulkanContext& ctx, VkDeviceSize bytes, VkBufferUsageFlags usag
 }  // namespace
 
 Buffer createBuffer(VulkanContext& ctx, VkDeviceSize bytes, const std::string& name) {
-  if (bytes > ctx.limits.maxStorageBufferRange)
-    throw std::runtime_error("'" + name + "' needs " + mib(bytes) + ", more than the " +
-                             mib(ctx.limits.maxStorageBufferRange) + " storage-buffer limit of " + ctx.info.name +
-                             ": the scene or image is too big for this device");
+  if (bytes > ctx.info.maxBufferBytes)
+    throw DeviceCapacityError("'" + name + "' needs " + mib(bytes) + ", more than the largest buffer of " + ctx.info.name +
+                             " (" + mib(ctx.info.maxBufferBytes) +
+                             ", the least of maxBufferSize and maxMemoryAllocationSize): the scene or image is too "
+                             "big for this device");
+  // Refused before the allocation: a driver that allocates from system memory (lavapipe) would not fail,
+  // it would swap.
+  if (ctx.info.deviceLocalHeapBytes && ctx.memory.current + bytes > ctx.info.deviceLocalHeapBytes)
+    throw DeviceCapacityError("'" + name + "' needs " + mib(bytes) + ", with the " + mib(ctx.memory.current) +
+                             " already allocated more than the " + mib(ctx.info.deviceLocalHeapBytes) +
+                             " device-local heap of " + ctx.info.name + ": the scene or image is too big for this device");
   const VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT |
                                    VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
   RawBuffer raw = allocate(ctx, bytes, usage, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, name);

@@ -19,7 +19,7 @@ struct Buffer {
 };
 
 // A device-local storage buffer with a device address. Throws a clear error when `bytes` exceeds the
-// device's storage-buffer range or memory (scene too big for the device), naming the buffer.
+// device's largest buffer or its memory (scene too big for the device), naming the buffer.
 Buffer createBuffer(VulkanContext& ctx, VkDeviceSize bytes, const std::string& name);
 void destroyBuffer(VulkanContext& ctx, Buffer& buffer);
 

@@ -48,6 +48,19 @@ class InstantRadiosityRenderer {
                            const InstantRadiositySettings& settings, uint32_t width, uint32_t height)
       : ctx_(ctx), pipelines_(pipelines), scene_(scene), settings_(settings), width_(width), height_(height),
         pixels_(width * height), runner_(ctx), clamp_(effectiveClampValue(settings, scene.summary)) {
+    try {
+      allocateBuffers();
+    } catch (...) {  // one that does not fit the device: give back those allocated before it
+      releaseBuffers();
+      throw;
+    }
+  }
+
+  ~InstantRadiosityRenderer() { releaseBuffers(); }
+
+  void allocateBuffers() {
+    const InstantRadiositySettings& settings = settings_;
+    VulkanContext& ctx = ctx_;
     const uint32_t vplCapacity = kMaxPathsPerBatch * kMaxVplBounces;
     const uint32_t texels = settings.shadowMapSize * settings.shadowMapSize;
     hits_ = createBuffer(ctx, sizeof(gpu::PrimaryHit) * pixels_ * settings.samplesPerPixel, "primary hits");
@@ -69,7 +82,7 @@ class InstantRadiosityRenderer {
     }
   }
 
-  ~InstantRadiosityRenderer() {
+  void releaseBuffers() {
     for (Buffer* b : {&hits_, &direct_, &indirect_, &removed_, &vpls_, &depths_, &counters_, &receivers_,
                       &compensationDirect_, &compensationVpl_})
       destroyBuffer(ctx_, *b);

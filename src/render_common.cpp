@@ -29,9 +29,12 @@ Image resolveImage(VulkanContext& ctx, PipelineLibrary& pipelines, PassRunner& r
   Buffer image = createBuffer(ctx, sizeof(glm::vec4) * pixelCount, "image");
   const Pipeline& resolve = pipelines.get("resolve_image");
   runner.run("resolve_image", [&](VkCommandBuffer cmd) {
-    dispatch(cmd, resolve, pixelCount,
-             gpu::ResolvePush{accumulation.address, secondary ? secondary->address : 0, image.address, pixelCount,
-                              secondaryScale});
+    forEachPixelRange(pixelCount, [&](uint32_t first, uint32_t count) {
+      const VkDeviceAddress offset = VkDeviceAddress(first) * sizeof(glm::vec4);  // every buffer is a vec4 per pixel
+      dispatch(cmd, resolve, count,
+               gpu::ResolvePush{accumulation.address + offset, secondary ? secondary->address + offset : 0,
+                                image.address + offset, count, secondaryScale});
+    });
   });
   Image out;
   out.width = width;

@@ -13,6 +13,12 @@ struct VulkanError : std::runtime_error {
   VulkanError(const std::string& what, VkResult r) : std::runtime_error(what), result(r) {}
 };
 
+// The work does not fit the device (a buffer beyond its largest, or beyond its memory): raised before
+// the allocation, so before any rendering, with the numbers that do not fit. Exit 3 like other device errors.
+struct DeviceCapacityError : VulkanError {
+  explicit DeviceCapacityError(const std::string& what) : VulkanError(what, VK_ERROR_OUT_OF_DEVICE_MEMORY) {}
+};
+
 const char* vkResultName(VkResult result);
 [[noreturn]] void throwVulkanError(VkResult result, const char* expression, const char* file, int line);
 

@@ -1,5 +1,6 @@
 #include "vulkan_context.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -125,9 +126,19 @@ bool hasDeviceExtension(VkPhysicalDevice physical, const char* name) {
 DeviceInfo describeDevice(VkPhysicalDevice physical, uint32_t index) {
   VkPhysicalDeviceDriverProperties driver{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
   VkPhysicalDeviceIDProperties ids{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ID_PROPERTIES, &driver};
-  VkPhysicalDeviceSubgroupProperties subgroup{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES, &ids};
+  VkPhysicalDeviceMaintenance3Properties maintenance3{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES, &ids};
+  VkPhysicalDeviceSubgroupProperties subgroup{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES, &maintenance3};
   VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &subgroup};
+  vkGetPhysicalDeviceProperties(physical, &props.properties);
+  // maxBufferSize is Vulkan 1.3 (maintenance4); before that only the allocation size bounds a buffer.
+  VkPhysicalDeviceMaintenance4Properties maintenance4{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_4_PROPERTIES};
+  if (props.properties.apiVersion >= VK_API_VERSION_1_3) {
+    maintenance4.pNext = props.pNext;
+    props.pNext = &maintenance4;
+  }
   vkGetPhysicalDeviceProperties2(physical, &props);
+  VkPhysicalDeviceMemoryProperties memory;
+  vkGetPhysicalDeviceMemoryProperties(physical, &memory);
   VkPhysicalDeviceShaderAtomicFloatFeaturesEXT atomicFloat{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SHADER_ATOMIC_FLOAT_FEATURES_EXT};
   VkPhysicalDeviceVulkan12Features features12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
   VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &features12};
@@ -148,6 +159,11 @@ DeviceInfo describeDevice(VkPhysicalDevice physical, uint32_t index) {
   info.driverInfo = driver.driverInfo;
   info.deviceUuid = hex(ids.deviceUUID, VK_UUID_SIZE);
   info.driverUuid = hex(ids.driverUUID, VK_UUID_SIZE);
+  info.maxBufferBytes = maintenance3.maxMemoryAllocationSize;
+  if (maintenance4.maxBufferSize) info.maxBufferBytes = std::min<uint64_t>(info.maxBufferBytes, maintenance4.maxBufferSize);
+  for (uint32_t h = 0; h < memory.memoryHeapCount; ++h)
+    if (memory.memoryHeaps[h].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT)
+      info.deviceLocalHeapBytes = std::max<uint64_t>(info.deviceLocalHeapBytes, memory.memoryHeaps[h].size);
 
   std::vector<std::string> missing;
   if (props.properties.apiVersion < VK_API_VERSION_1_2) missing.push_back("Vulkan 1.2");

@@ -25,6 +25,10 @@ struct DeviceInfo {
   std::string driverInfo;
   std::string deviceUuid;
   std::string driverUuid;
+  // The largest single buffer: every buffer is reached through its device address, so the descriptor
+  // limit maxStorageBufferRange does not apply; maxBufferSize (Vulkan 1.3) and maxMemoryAllocationSize do.
+  uint64_t maxBufferBytes = 0;
+  uint64_t deviceLocalHeapBytes = 0;  // the largest device-local heap
   bool usable = false;
   std::string unusableReason;  // empty when usable
 };
