@@ -8,6 +8,22 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# The robustness build (tools/run-sanitizers.sh): AddressSanitizer and UndefinedBehaviorSanitizer on
+# everything, every report fatal; with MANYLIGHT_FUZZ (clang only) also libFuzzer's coverage and the
+# gltf_fuzzer target.
+option(MANYLIGHT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MANYLIGHT_FUZZ "Build the libFuzzer target for the glTF loader and the BVH builder (clang)" OFF)
+if(MANYLIGHT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(MANYLIGHT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MANYLIGHT_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(Vulkan REQUIRED)
 find_package(glm REQUIRED)
 find_package(TinyGLTF REQUIRED)
@@ -35,7 +51,7 @@ list(REMOVE_ITEM CORE_SOURCES ${CMAKE_SOURCE_DIR}/src/main.cpp)
 add_library(manylight_core STATIC ${CORE_SOURCES} ${BUILD_INFO})
 add_dependencies(manylight_core manylight_build_info)
 target_include_directories(manylight_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/shaders)
-target_compile_options(manylight_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers -Wno-restrict)
+target_compile_options(manylight_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 target_compile_definitions(manylight_core PUBLIC GLM_FORCE_XYZW_ONLY
   MANYLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(manylight_core PUBLIC manylight_shaders Vulkan::Vulkan glm::glm
@@ -43,7 +59,13 @@ target_link_libraries(manylight_core PUBLIC manylight_shaders Vulkan::Vulkan glm
 
 add_executable(manylight src/main.cpp)
 target_link_libraries(manylight PRIVATE manylight_core)
-target_compile_options(manylight PRIVATE -Wall -Wextra -Wno-missing-field-initializers -Wno-restrict)
+target_compile_options(manylight PRIVATE -Wall -Wextra -Wno-missing-field-initializers $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+
+if(MANYLIGHT_FUZZ)
+  add_executable(gltf_fuzzer tests/fuzz/gltf_fuzzer.cpp)
+  target_link_libraries(gltf_fuzzer PRIVATE manylight_core)
+  target_link_options(gltf_fuzzer PRIVATE -fsanitize=fuzzer)
+endif()
 
 include(CTest)
 if(BUILD_TESTING)

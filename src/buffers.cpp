@@ -13,7 +13,6 @@ uint32_t findMemoryType(const VulkanContext& ctx, uint32_t typeBits, VkMemoryPro
   return UINT32_MAX;
 }
 
-std::string mib(VkDeviceSize bytes) { return std::to_string((bytes + (1 << 20) - 1) >> 20) + " MiB"; }
 
 struct RawBuffer {
   VkBuffer buffer = VK_NULL_HANDLE;
@@ -66,6 +65,8 @@ void withStaging(VulkanContext& ctx, VkDeviceSize bytes, VkBufferUsageFlags usag
 }
 
 }  // namespace
+
+std::string mib(uint64_t bytes) { return std::to_string((bytes + (1 << 20) - 1) >> 20) + " MiB"; }
 
 Buffer createBuffer(VulkanContext& ctx, VkDeviceSize bytes, const std::string& name) {
   if (bytes > ctx.info.maxBufferBytes)

@@ -18,6 +18,9 @@ struct Buffer {
   std::string name;
 };
 
+// "N MiB", rounded up: how the size messages print bytes.
+std::string mib(uint64_t bytes);
+
 // A device-local storage buffer with a device address. Throws a clear error when `bytes` exceeds the
 // device's largest buffer or its memory (scene too big for the device), naming the buffer.
 Buffer createBuffer(VulkanContext& ctx, VkDeviceSize bytes, const std::string& name);

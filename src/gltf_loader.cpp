@@ -94,10 +94,11 @@ uint32_t packRgba8(const uint8_t* c) { return c[0] | (c[1] << 8) | (c[2] << 16) 
 
 class GltfLoader {
  public:
-  GltfLoader(const std::string& path, const SceneLoadOptions& options) : path_(path), options_(options) {}
+  // `bytes` is the file's content; `path` names it in messages and is where relative URIs resolve.
+  GltfLoader(const std::string& path, std::string bytes, const SceneLoadOptions& options)
+      : path_(path), bytes_(std::move(bytes)), options_(options) {}
 
   Scene load() {
-    if (!fs::is_regular_file(path_)) throw SceneError(path_.string() + ": file not found");
     scene_.path = path_.string();
     scene_.name = path_.filename().string();
     readDocument();
@@ -114,15 +115,16 @@ class GltfLoader {
     throw SceneError(path_.string() + ": " + pointer + ": " + message);
   }
 
+  // A .glb by its name or its magic (a .gltf that starts with "glTF" is not JSON).
   bool isBinary() const {
     std::string ext = path_.extension().string();
     for (char& c : ext) c = char(tolower(c));
-    return ext == ".glb";
+    return ext == ".glb" || (bytes_.size() >= 4 && bytes_.compare(0, 4, "glTF") == 0);
   }
 
   // The JSON document, from the text file or the first chunk of a .glb.
   void readDocument() {
-    std::string bytes = readFile(path_);
+    const std::string& bytes = bytes_;
     std::string text = bytes;
     if (isBinary()) {
       uint32_t header[5] = {};
@@ -163,9 +165,194 @@ class GltfLoader {
       if (!kSupportedExtensions.count(name))
         fail("/extensionsRequired/" + std::to_string(i), "required extension '" + name + "' is not supported");
     }
+    checkStructure();
     checkUris("buffers");
     checkUris("images");
+    checkBufferSizes();
     checkNodeGraph();
+  }
+
+  // ---- the structure tinygltf checks without saying where (or does not check) ------------------
+
+  // Calls fn(element, pointer) for each element of a top-level array, which must hold objects.
+  template <class Fn>
+  void forEachElement(const char* name, Fn&& fn) const {
+    const json& items = array(name);
+    for (size_t i = 0; i < items.size(); ++i) {
+      std::string at = std::string("/") + name + "/" + std::to_string(i);
+      if (!items[i].is_object()) fail(at, "must be an object");
+      fn(items[i], at);
+    }
+  }
+
+  // element[key], when present (or when required), must be an integer in [lo, hi].
+  void checkInteger(const json& element, const char* key, const std::string& at, int64_t lo, int64_t hi,
+                    bool required = false) const {
+    auto it = element.find(key);
+    if (it == element.end()) {
+      if (required) fail(at, std::string("'") + key + "' is missing");
+      return;
+    }
+    std::string where = at + "/" + key;
+    if (!it->is_number_integer()) fail(where, "must be an integer");
+    if (it->is_number_unsigned() ? it->get<uint64_t>() > uint64_t(hi) : (it->get<int64_t>() < lo || it->get<int64_t>() > hi))
+      fail(where, it->dump() + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+
+  // element[key], when present, must index the top-level array `target`.
+  void checkReference(const json& element, const char* key, const std::string& at, const char* target,
+                      bool required = false) const {
+    if (!element.contains(key) && !required) return;
+    checkInteger(element, key, at, 0, INT64_MAX, required);
+    const size_t count = array(target).size();
+    if (element[key].get<uint64_t>() >= count)
+      fail(at + "/" + key, element[key].dump() + " is out of range (" + std::to_string(count) + " " + target + ")");
+  }
+
+  // element[key], when present, must be an array of n finite numbers.
+  void checkNumbers(const json& element, const char* key, const std::string& at, size_t n) const {
+    auto it = element.find(key);
+    if (it == element.end()) return;
+    std::string where = at + "/" + key;
+    if (!it->is_array() || it->size() != n) fail(where, "must be an array of " + std::to_string(n) + " numbers");
+    for (size_t i = 0; i < n; ++i)
+      if (!(*it)[i].is_number() || !std::isfinite((*it)[i].get<double>()))
+        fail(where + "/" + std::to_string(i), "must be a finite number");
+  }
+
+  void checkStructure() {
+    for (const char* name : {"accessors", "bufferViews", "buffers", "images", "textures", "samplers", "materials",
+                             "meshes", "nodes", "scenes", "cameras"})
+      if (doc_.contains(name) && !doc_[name].is_array()) fail(std::string("/") + name, "must be an array");
+    checkReference(doc_, "scene", "", "scenes");
+    forEachElement("accessors", [&](const json& a, const std::string& at) {
+      checkReference(a, "bufferView", at, "bufferViews");
+      checkInteger(a, "byteOffset", at, 0, INT64_MAX);
+      static const std::set<int64_t> kComponentTypes = {5120, 5121, 5122, 5123, 5125, 5126};
+      checkInteger(a, "componentType", at, 5120, 5126, true);
+      if (!kComponentTypes.count(a["componentType"].get<int64_t>()))
+        fail(at + "/componentType", a["componentType"].dump() + " is not a glTF component type");
+      checkInteger(a, "count", at, 1, INT64_MAX, true);  // the element limit: viewAccessor, on use
+      static const std::set<std::string> kTypes = {"SCALAR", "VEC2", "VEC3", "VEC4", "MAT2", "MAT3", "MAT4"};
+      if (!a.contains("type") || !a["type"].is_string() || !kTypes.count(a["type"].get<std::string>()))
+        fail(at + "/type", "must be one of SCALAR, VEC2, VEC3, VEC4, MAT2, MAT3, MAT4");
+    });
+    forEachElement("bufferViews", [&](const json& v, const std::string& at) {
+      checkReference(v, "buffer", at, "buffers", true);
+      checkInteger(v, "byteOffset", at, 0, INT64_MAX);
+      checkInteger(v, "byteLength", at, 1, INT64_MAX, true);
+      checkInteger(v, "byteStride", at, 4, 252);
+      if (v.contains("byteStride") && v["byteStride"].get<int64_t>() % 4)
+        fail(at + "/byteStride", "must be a multiple of 4");
+    });
+    forEachElement("buffers", [&](const json& b, const std::string& at) {
+      checkInteger(b, "byteLength", at, 1, INT64_MAX, true);
+      if (b.contains("uri") && !b["uri"].is_string()) fail(at + "/uri", "must be a string");
+    });
+    forEachElement("images", [&](const json& image, const std::string& at) {
+      if (image.contains("uri") && !image["uri"].is_string()) fail(at + "/uri", "must be a string");
+      checkReference(image, "bufferView", at, "bufferViews");
+      if (!image.contains("uri") && !image.contains("bufferView")) fail(at, "has neither a uri nor a bufferView");
+    });
+    forEachElement("textures", [&](const json& t, const std::string& at) {
+      checkReference(t, "source", at, "images");
+      checkReference(t, "sampler", at, "samplers");
+    });
+    forEachElement("meshes", [&](const json& mesh, const std::string& at) {
+      if (!mesh.contains("primitives") || !mesh["primitives"].is_array() || mesh["primitives"].empty())
+        fail(at + "/primitives", "must be a non-empty array");
+      for (size_t p = 0; p < mesh["primitives"].size(); ++p) {
+        const json& prim = mesh["primitives"][p];
+        std::string primAt = at + "/primitives/" + std::to_string(p);
+        if (!prim.is_object()) fail(primAt, "must be an object");
+        if (!prim.contains("attributes") || !prim["attributes"].is_object())
+          fail(primAt + "/attributes", "must be an object");
+        for (auto& [name, value] : prim["attributes"].items()) {
+          (void)value;
+          checkReference(prim["attributes"], name.c_str(), primAt + "/attributes", "accessors");
+        }
+        checkReference(prim, "indices", primAt, "accessors");
+        checkReference(prim, "material", primAt, "materials");
+        checkInteger(prim, "mode", primAt, 0, 6);
+      }
+    });
+    forEachElement("nodes", [&](const json& node, const std::string& at) {
+      checkReference(node, "mesh", at, "meshes");
+      checkReference(node, "camera", at, "cameras");
+      checkNumbers(node, "matrix", at, 16);
+      checkNumbers(node, "translation", at, 3);
+      checkNumbers(node, "rotation", at, 4);
+      checkNumbers(node, "scale", at, 3);
+      if (node.contains("rotation")) {
+        const json& q = node["rotation"];
+        double norm = std::sqrt(q[0].get<double>() * q[0].get<double>() + q[1].get<double>() * q[1].get<double>() +
+                                q[2].get<double>() * q[2].get<double>() + q[3].get<double>() * q[3].get<double>());
+        if (!(std::abs(norm - 1) < 1e-3)) fail(at + "/rotation", "must be a unit quaternion (its length is " + std::to_string(norm) + ")");
+      }
+    });
+    forEachElement("scenes", [&](const json& scene, const std::string& at) {
+      if (!scene.contains("nodes")) return;
+      if (!scene["nodes"].is_array()) fail(at + "/nodes", "must be an array");
+      for (size_t r = 0; r < scene["nodes"].size(); ++r) {
+        const json& root = scene["nodes"][r];
+        if (!root.is_number_integer() || root.get<int64_t>() < 0 || root.get<uint64_t>() >= array("nodes").size())
+          fail(at + "/nodes/" + std::to_string(r), "node index out of range (" + std::to_string(array("nodes").size()) + " nodes)");
+      }
+    });
+    forEachElement("cameras", [&](const json& camera, const std::string& at) {
+      std::string type = camera.contains("type") && camera["type"].is_string() ? camera["type"].get<std::string>() : "";
+      if (type != "perspective" && type != "orthographic") fail(at + "/type", "must be 'perspective' or 'orthographic'");
+      if (type == "perspective" && (!camera.contains("perspective") || !camera["perspective"].is_object()))
+        fail(at + "/perspective", "is missing");
+    });
+  }
+
+  // Base64 payload -> decoded size, or SIZE_MAX when it is not base64.
+  static size_t base64DecodedSize(const std::string& payload) {
+    size_t n = payload.size(), padding = 0;
+    while (padding < 2 && n > padding && payload[n - 1 - padding] == '=') ++padding;
+    for (size_t i = 0; i + padding < n; ++i)
+      if (!isalnum(uchar(payload[i])) && payload[i] != '+' && payload[i] != '/') return SIZE_MAX;
+    if (n % 4) return SIZE_MAX;
+    return n / 4 * 3 - padding;
+  }
+
+  // Each buffer's data (data URI, file, or the .glb's BIN chunk) must hold the byteLength it declares.
+  void checkBufferSizes() {
+    forEachElement("buffers", [&](const json& b, const std::string& at) {
+      const size_t declared = b["byteLength"].get<size_t>();
+      size_t actual = 0;
+      std::string what;
+      if (!b.contains("uri")) {
+        if (!isBinary() || at != "/buffers/0") fail(at + "/uri", "is missing (only a .glb's first buffer may have none)");
+        actual = binChunkBytes();
+        what = "the .glb's BIN chunk";
+      } else if (std::string uri = b["uri"]; uri.rfind("data:", 0) == 0) {
+        size_t comma = uri.find(',');
+        if (comma == std::string::npos || uri.compare(comma - 7, 7, ";base64") != 0)
+          fail(at + "/uri", "a data URI must be base64-encoded");
+        actual = base64DecodedSize(uri.substr(comma + 1));
+        if (actual == SIZE_MAX) fail(at + "/uri", "the data URI is not valid base64");
+        what = "its data URI";
+      } else {
+        std::error_code ec;
+        actual = fs::file_size(path_.parent_path() / uri, ec);
+        what = "'" + uri + "'";
+      }
+      if (actual < declared)
+        fail(at + "/byteLength", std::to_string(declared) + " bytes declared, " + what + " has " + std::to_string(actual));
+    });
+  }
+
+  // The BIN chunk's length (0 when there is none) of a .glb whose header readDocument has checked.
+  size_t binChunkBytes() const {
+    uint32_t jsonLength = 0;
+    memcpy(&jsonLength, bytes_.data() + 12, 4);
+    size_t at = 20 + size_t(jsonLength);
+    if (bytes_.size() < at + 8) return 0;
+    uint32_t header[2];
+    memcpy(header, bytes_.data() + at, 8);
+    return header[1] == 0x004E4942u ? std::min<size_t>(header[0], bytes_.size() - at - 8) : 0;
   }
 
   // %XX escapes decoded, as the URI reference is resolved (tinygltf reads "%2e%2e/x" as "../x").
@@ -248,10 +435,25 @@ class GltfLoader {
   void loadModel() {
     tinygltf::TinyGLTF reader;
     std::string err, warn;
-    bool ok = isBinary() ? reader.LoadBinaryFromFile(&model_, &err, &warn, path_.string())
-                         : reader.LoadASCIIFromFile(&model_, &err, &warn, path_.string());
+    const std::string baseDir = path_.parent_path().string();
+    bool ok = isBinary() ? reader.LoadBinaryFromMemory(&model_, &err, &warn,
+                                                       reinterpret_cast<const unsigned char*>(bytes_.data()),
+                                                       unsigned(bytes_.size()), baseDir)
+                         : reader.LoadASCIIFromString(&model_, &err, &warn, bytes_.data(), unsigned(bytes_.size()),
+                                                      baseDir);
     if (!warn.empty()) scene_.warnings.push_back(warn);
-    if (!ok) fail("", "glTF parse failed: " + (err.empty() ? std::string("unknown error") : err));
+    if (!ok) fail(pointerInTinygltfError(err), "glTF parse failed: " + (err.empty() ? std::string("unknown error") : err));
+  }
+
+  // checkDocument catches what tinygltf checks of the structure; what is left is image decoding, which
+  // tinygltf reports as "image[N]".
+  static std::string pointerInTinygltfError(const std::string& err) {
+    size_t at = err.find("image[");
+    if (at == std::string::npos) return "";
+    size_t end = err.find(']', at);
+    std::string index = err.substr(at + 6, end == std::string::npos ? 0 : end - at - 6);
+    if (index.empty() || index.find_first_not_of("0123456789") != std::string::npos) return "";
+    return "/images/" + index;
   }
 
   // ---- accessors -------------------------------------------------------------------------------
@@ -650,6 +852,8 @@ class GltfLoader {
     if (!(std::abs(glm::determinant(glm::dmat3(world))) > 1e-30))
       fail(at.substr(0, at.rfind('/')), "the camera's transform is singular (a scale of 0?): it has no view direction");
     cameraPosition_ = glm::dvec3(world[3]);
+    if (!(glm::length(cameraPosition_) < kMaxCoordinate))
+      fail(at.substr(0, at.rfind('/')), "places the camera beyond the renderer's limit of 1e30 from the origin");
     scene_.camera.forward = glm::normalize(glm::vec3(world * glm::dvec4(0, 0, -1, 0)));
     scene_.camera.up = glm::normalize(glm::vec3(world * glm::dvec4(0, 1, 0, 0)));
     scene_.camera.yfov = yfov;
@@ -743,6 +947,7 @@ class GltfLoader {
   }
 
   fs::path path_;
+  std::string bytes_;
   SceneLoadOptions options_;
   json doc_;
   tinygltf::Model model_;
@@ -757,6 +962,17 @@ class GltfLoader {
 
 }  // namespace
 
-Scene loadGltf(const std::string& path, const SceneLoadOptions& options) { return GltfLoader(path, options).load(); }
+Scene loadGltf(const std::string& path, const SceneLoadOptions& options) {
+  if (!fs::is_regular_file(path)) throw SceneError(path + ": file not found");
+  std::string bytes = readFile(path);
+  // tinygltf takes the content's size as 32 bits; a .glb cannot be larger either.
+  if (bytes.size() > UINT32_MAX) throw SceneError(path + ": larger than 4 GiB, the most a glTF file can be read as");
+  return GltfLoader(path, std::move(bytes), options).load();
+}
+
+Scene loadGltfFromMemory(const std::string& bytes, const std::string& name, const SceneLoadOptions& options) {
+  if (bytes.size() > UINT32_MAX) throw SceneError(name + ": larger than 4 GiB, the most a glTF file can be read as");
+  return GltfLoader(name, bytes, options).load();
+}
 
 }  // namespace manylight

@@ -16,4 +16,8 @@ struct SceneLoadOptions {
 
 Scene loadGltf(const std::string& path, const SceneLoadOptions& options = {});
 
+// The same from a file's content (the fuzzer): `name` stands for the file in messages, and relative URIs
+// resolve against its folder. A .glb is told by its magic.
+Scene loadGltfFromMemory(const std::string& bytes, const std::string& name, const SceneLoadOptions& options = {});
+
 }  // namespace manylight

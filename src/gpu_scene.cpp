@@ -3,42 +3,84 @@
 #include <chrono>
 
 #include "scene_lights.h"
+#include "vk_check.h"
 
 namespace manylight {
 
-GpuScene uploadScene(VulkanContext& ctx, const Scene& scene) {
-  GpuScene g;
+HostSceneData prepareSceneData(const Scene& scene) {
+  HostSceneData h;
   std::vector<gpu::TriangleGeometry> geometry;
   geometry.reserve(scene.triangles.size());
   for (glm::uvec3 t : scene.triangles)
     geometry.push_back(makeTriangleGeometry(scene.vertices[t.x].position, scene.vertices[t.y].position,
                                             scene.vertices[t.z].position));
   auto start = std::chrono::steady_clock::now();
-  g.bvh = buildBvh(geometry);
-  g.summary.bvhBuildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  g.ordered = reorderTriangles(g.bvh, geometry);
+  h.bvh = buildBvh(geometry);
+  h.bvhBuildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  h.ordered = reorderTriangles(h.bvh, geometry);
 
-  std::vector<gpu::TriangleShading> shading;
-  shading.reserve(scene.triangles.size());
-  for (uint32_t t : g.bvh.triangleOrder) shading.push_back({scene.triangles[t], scene.triangleMaterials[t], gpu::NO_LIGHT});
-  std::vector<gpu::Light> lights = buildLightList(scene, g.ordered, shading);
+  h.shading.reserve(scene.triangles.size());
+  for (uint32_t t : h.bvh.triangleOrder) h.shading.push_back({scene.triangles[t], scene.triangleMaterials[t], gpu::NO_LIGHT});
+  h.lights = buildLightList(scene, h.ordered, h.shading);
 
-  std::vector<gpu::TextureInfo> textureInfos;
-  std::vector<uint32_t> texels;
   for (const SceneTexture& t : scene.textures) {
-    textureInfos.push_back({uint32_t(texels.size()), t.width, t.height, 0});
-    texels.insert(texels.end(), t.texels.begin(), t.texels.end());
+    h.textureInfos.push_back({uint32_t(h.texels.size()), t.width, t.height, 0});
+    h.texels.insert(h.texels.end(), t.texels.begin(), t.texels.end());
   }
+  return h;
+}
 
-  g.nodes = createBufferWith<gpu::BvhNode>(ctx, g.bvh.nodes, "bvh nodes");
-  g.triangles = createBufferWith<gpu::TriangleGeometry>(ctx, g.ordered, "triangles");
-  g.shading = createBufferWith<gpu::TriangleShading>(ctx, shading, "triangle shading");
-  g.vertices = createBufferWith<gpu::Vertex>(ctx, scene.vertices, "vertices");
-  g.materials = createBufferWith<gpu::Material>(ctx, scene.materials, "materials");
-  g.textures = createBufferWith<gpu::TextureInfo>(ctx, textureInfos, "texture infos");
-  g.texels = createBufferWith<uint32_t>(ctx, texels, "texels");
-  g.lights = createBufferWith<gpu::Light>(ctx, lights, "lights");
-  g.sceneData = createBuffer(ctx, sizeof(gpu::SceneData), "scene data");
+namespace {
+
+// Refuses, before the BVH build (seconds for millions of triangles), a scene whose buffers of known size
+// cannot fit the device: each within the largest buffer, together within the heap.
+void checkSceneFitsDevice(const VulkanContext& ctx, const Scene& scene) {
+  size_t texels = 0;
+  for (const SceneTexture& t : scene.textures) texels += t.texels.size();
+  const std::pair<const char*, uint64_t> buffers[] = {
+      {"triangles", uint64_t(scene.triangles.size()) * sizeof(gpu::TriangleGeometry)},
+      {"triangle shading", uint64_t(scene.triangles.size()) * sizeof(gpu::TriangleShading)},
+      {"vertices", uint64_t(scene.vertices.size()) * sizeof(gpu::Vertex)},
+      {"texels", uint64_t(texels) * sizeof(uint32_t)}};
+  uint64_t total = 0;
+  for (auto [name, bytes] : buffers) {
+    total += bytes;
+    if (bytes > ctx.info.maxBufferBytes)
+      throw DeviceCapacityError(scene.path + ": '" + name + "' needs " + mib(bytes) +
+                                ", more than the largest buffer of " + ctx.info.name + " (" +
+                                mib(ctx.info.maxBufferBytes) + "): the scene is too big for this device");
+  }
+  if (ctx.info.deviceLocalHeapBytes && ctx.memory.current + total > ctx.info.deviceLocalHeapBytes)
+    throw DeviceCapacityError(scene.path + ": " + std::to_string(scene.triangles.size()) + " triangles and " +
+                              std::to_string(scene.vertices.size()) + " vertices need " + mib(total) +
+                              " before their BVH, more than the " + mib(ctx.info.deviceLocalHeapBytes) +
+                              " device-local heap of " + ctx.info.name + ": the scene is too big for this device");
+}
+
+}  // namespace
+
+GpuScene uploadScene(VulkanContext& ctx, const Scene& scene) {
+  checkSceneFitsDevice(ctx, scene);
+  GpuScene g;
+  HostSceneData h = prepareSceneData(scene);
+  g.summary.bvhBuildMs = h.bvhBuildMs;
+  try {
+    g.nodes = createBufferWith<gpu::BvhNode>(ctx, h.bvh.nodes, "bvh nodes");
+    g.triangles = createBufferWith<gpu::TriangleGeometry>(ctx, h.ordered, "triangles");
+    g.shading = createBufferWith<gpu::TriangleShading>(ctx, h.shading, "triangle shading");
+    g.vertices = createBufferWith<gpu::Vertex>(ctx, scene.vertices, "vertices");
+    g.materials = createBufferWith<gpu::Material>(ctx, scene.materials, "materials");
+    g.textures = createBufferWith<gpu::TextureInfo>(ctx, h.textureInfos, "texture infos");
+    g.texels = createBufferWith<uint32_t>(ctx, h.texels, "texels");
+    g.lights = createBufferWith<gpu::Light>(ctx, h.lights, "lights");
+    g.sceneData = createBuffer(ctx, sizeof(gpu::SceneData), "scene data");
+  } catch (...) {  // a buffer that does not fit the device: give back the ones before it
+    destroyGpuScene(ctx, g);
+    throw;
+  }
+  g.bvh = std::move(h.bvh);
+  g.ordered = std::move(h.ordered);
+  const std::vector<gpu::Light>& lights = h.lights;
 
   g.data.nodes = g.nodes.address;
   g.data.triangles = g.triangles.address;

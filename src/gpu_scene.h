@@ -30,6 +30,19 @@ struct GpuScene {
   std::vector<gpu::TriangleGeometry> ordered;   // triangles in BVH order
 };
 
+// Everything uploadScene puts on the device, built on the host (BVH, BVH-ordered triangles and shading,
+// the light list, packed textures): all the work a scene file can steer, without a device (the fuzzer).
+struct HostSceneData {
+  Bvh bvh;
+  double bvhBuildMs = 0;
+  std::vector<gpu::TriangleGeometry> ordered;
+  std::vector<gpu::TriangleShading> shading;
+  std::vector<gpu::Light> lights;
+  std::vector<gpu::TextureInfo> textureInfos;
+  std::vector<uint32_t> texels;
+};
+HostSceneData prepareSceneData(const Scene& scene);
+
 // Specialization constants that compile out the features this scene does not use.
 std::vector<SpecConstant> sceneFeatureConstants(const GpuScene& gpuScene);
 

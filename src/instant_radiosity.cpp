@@ -261,8 +261,9 @@ class InstantRadiosityRenderer {
     drainCounters(ctx_, counters_, totals_);
   }
 
-  // The compensation term alone (a layer of the output) and what the compensation paths did.
-  void addCompensationStats(RenderOutput& out, float fluxScale, double imageEnergy) {
+  // The compensation term alone (a layer of the output), divided by each pixel's sample count: before
+  // resolveImage, which writes the image over those counts.
+  Image compensationLayer(float fluxScale) {
     auto direct = downloadAll<glm::vec4>(ctx_, direct_, pixels_);
     auto part = downloadAll<glm::vec4>(ctx_, compensationDirect_, pixels_);
     auto vpl = downloadAll<glm::vec4>(ctx_, compensationVpl_, pixels_);
@@ -271,6 +272,11 @@ class InstantRadiosityRenderer {
       float count = std::max(direct[i].w, 1.0f);
       layer.pixels[i] = glm::vec4((glm::vec3(part[i]) + glm::vec3(vpl[i]) * fluxScale) / count, 1.0f);
     }
+    return layer;
+  }
+
+  // The compensation layer and what the compensation paths did.
+  void addCompensationStats(RenderOutput& out, Image layer, double imageEnergy) {
     double energy = sumRgb(layer.pixels);
     out.layers["compensation"] = std::move(layer);
     uint64_t paths = totals_.compensationPaths;
@@ -306,6 +312,7 @@ class InstantRadiosityRenderer {
     // VPL flux is a sum over light paths: normalise by their number now that it is known.
     float fluxScale = lightPaths_ ? float(1.0 / double(lightPaths_)) : 0.0f;
     RenderOutput out;
+    Image compensation = settings_.compensate ? compensationLayer(fluxScale) : Image{};
     out.image = resolveImage(ctx_, pipelines_, runner_, direct_, &indirect_, fluxScale, width_, height_);
     double removed = sumRgb(downloadAll<glm::vec4>(ctx_, removed_, pixels_)) * fluxScale / settings_.samplesPerPixel;
     double imageEnergy = sumRgb(out.image.pixels);
@@ -322,7 +329,7 @@ class InstantRadiosityRenderer {
         {"pairs_clamped_fraction", totals_.pairsContributing ? double(totals_.pairsClamped) / totals_.pairsContributing : 0.0},
         {"energy_removed_relative", imageEnergy > 0 ? removed / imageEnergy : 0.0},
     };
-    if (settings_.compensate) addCompensationStats(out, fluxScale, imageEnergy);
+    if (settings_.compensate) addCompensationStats(out, std::move(compensation), imageEnergy);
     if (settings_.visibility == VplVisibility::Compare) addVisibilityComparison(out, fluxScale);
     out.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return out;

@@ -23,24 +23,24 @@ gpu::RenderCounters drainCounters(VulkanContext& ctx, Buffer& counters, CounterT
   return c;
 }
 
-Image resolveImage(VulkanContext& ctx, PipelineLibrary& pipelines, PassRunner& runner, const Buffer& accumulation,
+Image resolveImage(VulkanContext& ctx, PipelineLibrary& pipelines, PassRunner& runner, Buffer& accumulation,
                    const Buffer* secondary, float secondaryScale, uint32_t width, uint32_t height) {
   const uint32_t pixelCount = width * height;
-  Buffer image = createBuffer(ctx, sizeof(glm::vec4) * pixelCount, "image");
   const Pipeline& resolve = pipelines.get("resolve_image");
+  // In place: each invocation reads its pixel's sums and then writes its mean there, so a frame needs no
+  // second buffer of its size (which, allocated after the render, could fail after all the work).
   runner.run("resolve_image", [&](VkCommandBuffer cmd) {
     forEachPixelRange(pixelCount, [&](uint32_t first, uint32_t count) {
       const VkDeviceAddress offset = VkDeviceAddress(first) * sizeof(glm::vec4);  // every buffer is a vec4 per pixel
       dispatch(cmd, resolve, count,
                gpu::ResolvePush{accumulation.address + offset, secondary ? secondary->address + offset : 0,
-                                image.address + offset, count, secondaryScale});
+                                accumulation.address + offset, count, secondaryScale});
     });
   });
   Image out;
   out.width = width;
   out.height = height;
-  out.pixels = downloadAll<glm::vec4>(ctx, image, pixelCount);
-  destroyBuffer(ctx, image);
+  out.pixels = downloadAll<glm::vec4>(ctx, accumulation, pixelCount);
   return out;
 }
 

@@ -39,9 +39,9 @@ void forEachPixelRange(uint32_t pixelCount, Fn&& fn) {
     fn(first, std::min(kMaxPixelsPerDispatch, pixelCount - first));
 }
 
-// Runs the "resolve_image" pass: (accumulation + secondary * secondaryScale) / count per pixel, and
-// reads the image back. `secondary` may be null.
-Image resolveImage(VulkanContext& ctx, PipelineLibrary& pipelines, PassRunner& runner, const Buffer& accumulation,
+// Runs the "resolve_image" pass: (accumulation + secondary * secondaryScale) / count per pixel, written
+// over `accumulation` (its sums are gone afterwards), and reads the image back. `secondary` may be null.
+Image resolveImage(VulkanContext& ctx, PipelineLibrary& pipelines, PassRunner& runner, Buffer& accumulation,
                    const Buffer* secondary, float secondaryScale, uint32_t width, uint32_t height);
 
 }  // namespace manylight

@@ -215,10 +215,42 @@ TEST(Cli, BenchTinyNamesTheDeviceAndHasAMedianForEveryPass) {
   EXPECT_NE(r.output.find("| cornell-vpl | gather_vpls |"), std::string::npos) << r.output;
 }
 
+// tools/make_fuzz_corpus.py's malformed files (offsets, counts, strides, indices, URIs, node graphs, huge
+// numbers, wrong types): each one exits 2 with a message naming the file and the element its manifest
+// gives, as a JSON pointer; the legal ones render.
+TEST(Cli, EveryMalformedFileExitsTwoNamingTheFileAndTheElement) {
+  std::string dir = tempDir("cli-malformed");
+  std::string make = std::string("python3 ") + MANYLIGHT_SOURCE_DIR + "/tools/make_fuzz_corpus.py " + dir + " > /dev/null";
+  ASSERT_EQ(std::system(make.c_str()), 0) << make;
+  nlohmann::json manifest = nlohmann::json::parse(std::ifstream(dir + "/manifest.json"));
+  ASSERT_GT(manifest.size(), 100u);
+  size_t refused = 0;
+  for (auto& [name, pointer] : manifest.items()) {
+    std::string file = dir + "/" + name;
+    CliRun r = manylight("render " + file + " -o " + dir + "/out.exr --spp 1 --width 8 --height 8");
+    if (pointer.is_null()) {
+      EXPECT_EQ(r.exitCode, 0) << name << " is legal: " << r.output;
+      continue;
+    }
+    ++refused;
+    EXPECT_EQ(r.exitCode, 2) << name << ": " << r.output;
+    // "scene error: FILE: POINTER: what is wrong"
+    size_t at = r.output.find(file + ": ");
+    ASSERT_NE(at, std::string::npos) << name << ": the message does not name the file: " << r.output;
+    std::string rest = r.output.substr(at + file.size() + 2);
+    std::string named = rest.substr(0, rest.find(": "));
+    std::string expected = pointer.get<std::string>();
+    EXPECT_TRUE(named == expected || named.rfind(expected + "/", 0) == 0)
+        << name << ": names '" << named << "', expected '" << expected << "': " << r.output;
+  }
+  EXPECT_GT(refused, 100u);
+}
+
 TEST(Cli, DevicesListsLavapipe) {
   CliRun r = manylight("devices");
   EXPECT_EQ(r.exitCode, 0);
   EXPECT_NE(r.output.find("llvmpipe"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("largest buffer 2048 MiB"), std::string::npos) << r.output;
   CliRun wrong = manylight("render " + kCornell + " -o x.exr --device no-such-gpu");
   EXPECT_NE(wrong.exitCode, 0);
   EXPECT_NE(wrong.output.find("does not match --device no-such-gpu"), std::string::npos) << wrong.output;

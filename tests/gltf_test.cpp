@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "gltf_loader.h"
+#include "gpu_scene.h"
 #include "scene_builder.h"
 #include "test_support.h"
 
@@ -225,13 +226,20 @@ TEST(Gltf, NothingToRenderSaysWhatIsMissing) {
 TEST(Gltf, OffsetsAndCountsNearTwoToTheSixtyFourAreRefused) {
   // The quad's positions: accessor 0, 4 vec3 (48 bytes) in bufferView 0 (48 bytes) of a 72-byte buffer.
   // 2^64 - 24 + 48 wraps to 24 <= 48, and 2^64 - 8 + 48 wraps to 40 <= 72: both passed the old check and
-  // pointed the reader 24 or 8 bytes before the buffer.
+  // pointed the reader 24 or 8 bytes before the buffer. Offsets beyond 2^63 are refused as such; below,
+  // the bounds arithmetic must not wrap either.
   json doc = quadScene().document();
   doc["accessors"][0]["byteOffset"] = uint64_t(0) - 24;
-  expectError(doc, "accessor-offset", "/accessors/0", "overruns");
+  expectError(doc, "accessor-offset", "/accessors/0/byteOffset", "is outside [0, 9223372036854775807]");
   doc = quadScene().document();
   doc["bufferViews"][0]["byteOffset"] = uint64_t(0) - 8;
-  expectError(doc, "view-offset", "/bufferViews/0", "exceeds buffer 0");
+  expectError(doc, "view-offset", "/bufferViews/0/byteOffset", "is outside [0, 9223372036854775807]");
+  doc = quadScene().document();
+  doc["accessors"][0]["byteOffset"] = (uint64_t(1) << 63) - 8;
+  expectError(doc, "accessor-offset-63", "/accessors/0", "overruns");
+  doc = quadScene().document();
+  doc["bufferViews"][0]["byteOffset"] = (uint64_t(1) << 63) - 8;
+  expectError(doc, "view-offset-63", "/bufferViews/0", "exceeds buffer 0");
   doc = quadScene().document();
   doc["accessors"][0]["count"] = (uint64_t(0) - 64) / 12;
   expectError(doc, "count", "/accessors/0/count", "exceeds the limit");
@@ -335,6 +343,36 @@ TEST(Gltf, JsonSyntaxErrorsDoNotBlameFactors) {
   EXPECT_NE(message.find("not valid JSON"), std::string::npos) << message;
   EXPECT_EQ(message.find("non-finite"), std::string::npos) << message;
   EXPECT_EQ(message.find("factor"), std::string::npos) << message;
+}
+
+}  // namespace
+}  // namespace manylight::test
+
+namespace manylight::test {
+namespace {
+
+// Every input that ever crashed the loader or the BVH builder (the findings of issue 15, and whatever
+// the fuzzer finds: tools/run-sanitizers.sh leaves them as build-sanitize/fuzz-crash-*) is a file in
+// tests/fuzz/regressions. Each must be refused with a SceneError naming itself, or load, and then build
+// its BVH and light list (the fuzzer's path), with nothing else thrown. Under the sanitizer job any
+// read outside a buffer fails here too.
+TEST(GltfRegressions, EveryInputThatEverCrashedIsRefusedCleanly) {
+  const std::filesystem::path dir = std::filesystem::path(MANYLIGHT_SOURCE_DIR) / "tests/fuzz/regressions";
+  size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    ++files;
+    const std::string path = entry.path().string();
+    try {
+      Scene scene = loadGltf(path);
+      HostSceneData host = prepareSceneData(scene);
+      EXPECT_EQ(host.ordered.size(), scene.triangles.size()) << path;
+    } catch (const SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(path + ": /"), std::string::npos) << "names no element: " << e.what();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << path << ": " << e.what();
+    }
+  }
+  EXPECT_GE(files, 9u);
 }
 
 }  // namespace

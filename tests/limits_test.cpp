@@ -121,5 +121,30 @@ TEST_F(Limits, AnImageTooBigForTheDeviceIsRefusedWithTheNumbers) {
   destroyGpuScene(context(), g);
 }
 
+// A scene too big for the device is refused before its BVH is built. The device is made smaller for the
+// test (its limits are the context's): lavapipe's 2 GiB would need a 20M-triangle scene.
+TEST_F(Limits, ASceneTooBigForTheDeviceIsRefusedBeforeItsBvh) {
+  Scene scene = loadGltf(denseMesh(tempDir("limits-refused"), 200'000));  // 11 MiB of triangles
+  DeviceInfo& info = context().info;
+  const DeviceInfo saved = info;
+  info.deviceLocalHeapBytes = context().memory.current + (8u << 20);
+  try {
+    uploadScene(context(), scene);
+    ADD_FAILURE() << "a scene of 16 MiB was uploaded into 8 MiB";
+  } catch (const DeviceCapacityError& e) {
+    EXPECT_NE(std::string(e.what()).find("before their BVH, more than the"), std::string::npos) << e.what();
+  }
+  info = saved;
+  info.maxBufferBytes = 4u << 20;
+  try {
+    uploadScene(context(), scene);
+    ADD_FAILURE() << "7 MiB of triangles went into a 4 MiB buffer";
+  } catch (const DeviceCapacityError& e) {
+    EXPECT_NE(std::string(e.what()).find("'triangles' needs 7 MiB, more than the largest buffer"), std::string::npos)
+        << e.what();
+  }
+  info = saved;
+}
+
 }  // namespace
 }  // namespace manylight::test

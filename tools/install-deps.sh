@@ -10,6 +10,7 @@ packages=(
   libglm-dev libtinygltf-dev nlohmann-json3-dev
   libopenexr-dev libstb-dev libgtest-dev
   python3 python3-matplotlib
+  clang-14 libclang-rt-14-dev  # the sanitizer and fuzzer job (tools/run-sanitizers.sh): libFuzzer, ASan, UBSan
 )
 
 missing=()
