@@ -112,7 +112,8 @@ class GltfLoader {
 
  private:
   [[noreturn]] void fail(const std::string& pointer, const std::string& message) const {
-    throw SceneError(path_.string() + ": " + pointer + ": " + message);
+    // A file-level problem (bad JSON, a .glb header) has no element: then the message follows the file.
+    throw SceneError(path_.string() + ": " + (pointer.empty() ? "" : pointer + ": ") + message);
   }
 
   // A .glb by its name or its magic (a .gltf that starts with "glTF" is not JSON).

@@ -240,7 +240,8 @@ TEST(Cli, EveryMalformedFileExitsTwoNamingTheFileAndTheElement) {
     std::string rest = r.output.substr(at + file.size() + 2);
     std::string named = rest.substr(0, rest.find(": "));
     std::string expected = pointer.get<std::string>();
-    EXPECT_TRUE(named == expected || named.rfind(expected + "/", 0) == 0)
+    // "" in the manifest: a file-level problem (not JSON, no nodes), with or without a pointer.
+    EXPECT_TRUE(expected.empty() || named == expected || named.rfind(expected + "/", 0) == 0)
         << name << ": names '" << named << "', expected '" << expected << "': " << r.output;
   }
   EXPECT_GT(refused, 100u);

@@ -31,14 +31,16 @@ std::vector<glm::dvec3> bandMeans(const Image& image, uint32_t bands) {
 void expectSameBands(const Image& big, const Image& small, double tolerance) {
   auto a = bandMeans(big, 4), b = bandMeans(small, 4);
   for (int band = 0; band < 4; ++band)
-    for (int c = 0; c < 3; ++c)
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_GT(b[band][c], 0.002) << "band " << band << " channel " << c << " is dark: the test would prove nothing";
       EXPECT_NEAR(a[band][c], b[band][c], tolerance * b[band][c]) << "band " << band << " channel " << c;
+    }
 }
 
 PathTracerSettings directOnly(uint32_t spp) {
   PathTracerSettings s;
   s.samplesPerPixel = spp;
-  s.maxDepth = 1;  // direct light only: low noise, and the cost of a 4K frame stays a few seconds
+  s.maxDepth = 2;  // two segments, camera to surface to light: direct light only, low noise and cheap
   return s;
 }
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """A room (white walls, an area light in the ceiling) with a dense rippled heightfield on its floor:
-the large-scene test and benchmark. --triangles sets the heightfield's size (2 N^2 triangles for an N x N
+the large-scene test and benchmark (--emissive: every heightfield triangle is a light). --triangles sets the heightfield's size (2 N^2 triangles for an N x N
 grid, rounded to the nearest N). The heightfield goes to OUT.bin beside OUT.gltf (indexed, uint32)."""
 import argparse
 import array
@@ -36,6 +36,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("output", help="OUT.gltf (OUT.bin is written beside it)")
     parser.add_argument("--triangles", type=int, default=1_000_000)
+    parser.add_argument("--emissive", action="store_true",
+                        help="the heightfield glows (every triangle an area light): the many-lights case")
     args = parser.parse_args()
     n = max(1, round(math.sqrt(args.triangles / 2)))
 
@@ -44,6 +46,8 @@ def main():
     materials = {"white": g.lambert("white", [0.7, 0.7, 0.7]), "clay": g.lambert("clay", [0.6, 0.45, 0.3]),
                  "light": {"name": "light", "emissiveFactor": [1, 1, 1],
                            "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": 15.0}}}}
+    if args.emissive:
+        materials["clay"]["emissiveFactor"] = [0.3, 0.2, 0.1]
     objects = [(name, "white", tris) for name, tris in walls.items() if name != "front wall"]
     objects.append(("light", "light", light))
     camera = {"translation": [0, 1.0, 2.6], "yfov": 0.9}
