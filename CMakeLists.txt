@@ -35,8 +35,9 @@ find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 include(cmake/EmbedShaders.cmake)
 
-# Every compute shader is one pass; each becomes an embedded SPIR-V blob.
-file(GLOB SHADER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/*.comp)
+# Every compute shader is one pass; each becomes an embedded SPIR-V blob, named by its file stem.
+# shaders/lib: the headers every pass shares (and the shared passes); shaders/<method>: a method's passes.
+file(GLOB_RECURSE SHADER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/*.comp)
 manylight_embed_shaders(manylight_shaders ${SHADER_SOURCES})
 
 # The commit a benchmark ran, refreshed at every build.
@@ -46,18 +47,26 @@ add_custom_target(manylight_build_info
   BYPRODUCTS ${BUILD_INFO}
   COMMENT "build info")
 
-file(GLOB CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
-list(REMOVE_ITEM CORE_SOURCES ${CMAKE_SOURCE_DIR}/src/main.cpp)
+# The layers, each a folder: gpu (Vulkan plumbing) -> scene (glTF, BVH, the scene on the device) ->
+# render (what every method shares; render/<method>) -> eval (images, comparisons, stats, sweep, bench)
+# -> app (the command line).
+set(SOURCE_LAYERS gpu scene render render/pt render/vpl eval)
+set(CORE_SOURCES "")
+foreach(layer ${SOURCE_LAYERS})
+  file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${layer}/*.cpp)
+  list(APPEND CORE_SOURCES ${layer_sources})
+endforeach()
+list(TRANSFORM SOURCE_LAYERS PREPEND ${CMAKE_SOURCE_DIR}/src/ OUTPUT_VARIABLE SOURCE_INCLUDE_DIRS)
 add_library(manylight_core STATIC ${CORE_SOURCES} ${BUILD_INFO})
 add_dependencies(manylight_core manylight_build_info)
-target_include_directories(manylight_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/shaders)
+target_include_directories(manylight_core PUBLIC ${SOURCE_INCLUDE_DIRS} ${CMAKE_SOURCE_DIR}/shaders/lib)
 target_compile_options(manylight_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 target_compile_definitions(manylight_core PUBLIC GLM_FORCE_XYZW_ONLY
   MANYLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(manylight_core PUBLIC manylight_shaders Vulkan::Vulkan glm::glm
   tinygltf nlohmann_json::nlohmann_json OpenEXR::OpenEXR PkgConfig::STB)
 
-add_executable(manylight src/main.cpp)
+add_executable(manylight src/app/main.cpp)
 target_link_libraries(manylight PRIVATE manylight_core)
 target_compile_options(manylight PRIVATE -Wall -Wextra -Wno-missing-field-initializers $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 

@@ -1,4 +1,4 @@
-// The GLSL BRDF (shaders/brdf.glsl), exercised on the device through brdf_probe.comp: energy, pdf
+// The GLSL BRDF (shaders/lib/brdf.glsl), exercised on the device through brdf_probe.comp: energy, pdf
 // normalisation, sampling weights, and a chi-square test of the sampled directions against the pdf.
 #include <cmath>
 

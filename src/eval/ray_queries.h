@@ -1,4 +1,4 @@
-// Batch ray queries on the device (shaders/trace_rays.comp): the BVH tests' device side and the
+// Batch ray queries on the device (shaders/eval/trace_rays.comp): the BVH tests' device side and the
 // `manylight raybench` measurement of rays per second.
 #pragma once
 #include <vector>

@@ -1,5 +1,5 @@
 // Bounding volume hierarchy over triangles: binned SAH build on the host, flattened into BvhNode[] for
-// the shaders (shaders/bvh.glsl), plus a host traversal with the same semantics for tests.
+// the shaders (shaders/lib/bvh.glsl), plus a host traversal with the same semantics for tests.
 #pragma once
 #include <glm/glm.hpp>
 

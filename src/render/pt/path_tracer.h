@@ -1,4 +1,4 @@
-// --method pt: the reference path tracer (shaders/trace_paths.comp), the ground truth of this project.
+// --method pt: the reference path tracer (shaders/pt/trace_paths.comp), the ground truth of this project.
 #pragma once
 #include "gpu_scene.h"
 #include "programs.h"

@@ -46,7 +46,7 @@ class PipelineLibrary {
   PipelineLibrary(const PipelineLibrary&) = delete;
   PipelineLibrary& operator=(const PipelineLibrary&) = delete;
 
-  // The pipeline of shaders/<name>.comp with these specialization constants, compiled on first use.
+  // The pipeline of shaders/**/<name>.comp with these specialization constants, compiled on first use.
   const Pipeline& get(const std::string& name, const std::vector<SpecConstant>& constants = {});
   const std::vector<PipelineCompileRecord>& compileRecords() const { return records_; }
 
