@@ -59,7 +59,8 @@ endforeach()
 list(TRANSFORM SOURCE_LAYERS PREPEND ${CMAKE_SOURCE_DIR}/src/ OUTPUT_VARIABLE SOURCE_INCLUDE_DIRS)
 add_library(manylight_core STATIC ${CORE_SOURCES} ${BUILD_INFO})
 add_dependencies(manylight_core manylight_build_info)
-target_include_directories(manylight_core PUBLIC ${SOURCE_INCLUDE_DIRS} ${CMAKE_SOURCE_DIR}/shaders/lib)
+target_include_directories(manylight_core PUBLIC ${SOURCE_INCLUDE_DIRS} ${CMAKE_SOURCE_DIR}/shaders/lib
+  ${CMAKE_SOURCE_DIR}/shaders/pt ${CMAKE_SOURCE_DIR}/shaders/vpl ${CMAKE_SOURCE_DIR}/shaders/eval)
 target_compile_options(manylight_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 target_compile_definitions(manylight_core PUBLIC GLM_FORCE_XYZW_ONLY
   MANYLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "buffers.h"
-#include "shared_types.h"
+#include "eval_types.h"
 #include "pass_runner.h"
 #include "test_support.h"
 

@@ -4,6 +4,7 @@
 // histogram of sampled directions against the pdf integrated over the same bins (chi-square on the host).
 #include "brdf.glsl"
 #include "random.glsl"
+#include "eval_types.h"
 layout(local_size_x = 64) in;
 layout(push_constant, scalar) uniform Push { BrdfProbePush pc; };
 layout(buffer_reference, scalar) readonly buffer ProbeInputs { BrdfProbeInput v[]; };

@@ -5,7 +5,8 @@
 #extension GL_EXT_buffer_reference2 : require
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 
-#include "shared_types.h"
+#include "scene_types.h"
+#include "render_types.h"
 
 layout(buffer_reference, scalar) readonly buffer SceneRef { SceneData data; };
 layout(buffer_reference, scalar) readonly buffer BvhNodes { BvhNode v[]; };

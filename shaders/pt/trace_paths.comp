@@ -5,6 +5,7 @@
 // Russian roulette after `rouletteDepth` bounces and no depth cap unless `maxDepth` > 0.
 #include "accumulate.glsl"
 #include "integrator.glsl"
+#include "pt_types.h"
 
 layout(local_size_x = 64) in;
 layout(push_constant, scalar) uniform Push { PathTracePush pc; };

@@ -3,6 +3,7 @@
 #ifndef VPL_GLSL
 #define VPL_GLSL
 #include "lights.glsl"
+#include "vpl_types.h"
 #include "random.glsl"
 
 layout(buffer_reference, scalar) buffer Vpls { Vpl v[]; };

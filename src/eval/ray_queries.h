@@ -3,6 +3,7 @@
 #pragma once
 #include <vector>
 
+#include "eval_types.h"
 #include "gpu_scene.h"
 #include "programs.h"
 

@@ -5,7 +5,8 @@
 #include "image.h"
 #include "pass_runner.h"
 #include "programs.h"
-#include "shared_types.h"
+#include "render_types.h"
+#include "scene_types.h"
 
 namespace manylight {
 

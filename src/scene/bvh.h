@@ -6,7 +6,7 @@
 #include <span>
 #include <vector>
 
-#include "shared_types.h"
+#include "scene_types.h"
 
 namespace manylight {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "shared_types.h"
+#include "scene_types.h"
 
 namespace manylight {
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "pt_types.h"
 #include "render_common.h"
 
 namespace manylight {

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "render_common.h"
+#include "vpl_types.h"
 
 namespace manylight {
 namespace {

@@ -1,0 +1,89 @@
+// The evaluation passes: ray batches (raybench, BVH tests) and the BRDF probe (BRDF tests).
+#ifndef MANYLIGHT_EVAL_TYPES_H
+#define MANYLIGHT_EVAL_TYPES_H
+
+#include "shared_prelude.h"
+
+GPU_NAMESPACE_BEGIN
+
+// trace_rays.comp: closest-hit and any-hit queries for tests and the ray benchmark.
+struct RayQuery {
+  vec3 origin;
+  float tMax;
+  vec3 direction;
+  float pad;
+};
+GPU_SIZE(RayQuery, 32)
+
+struct RayResult {
+  float t;          // closest hit distance, or -1 for a miss
+  uint triangle;    // closest triangle (BVH order), or NO_LIGHT for a miss
+  uint occluded;    // any-hit answer for (0, tMax); with RAY_MODE_REFLECT, the secondary ray's hit
+  uint pad;
+};
+GPU_SIZE(RayResult, 16)
+
+GPU_CONST RAY_MODE_CLOSEST = 1u;
+GPU_CONST RAY_MODE_ANY = 2u;
+// After the closest hit, leave the surface by the robust offset along the reflected direction; `occluded`
+// then says whether that secondary ray hit anything (on a lone plane: self-intersection, i.e. acne).
+GPU_CONST RAY_MODE_REFLECT = 4u;
+
+struct TraceRaysPush {
+  DeviceAddress scene;
+  DeviceAddress rays;     // RayQuery[]
+  DeviceAddress results;  // RayResult[]
+  uint rayCount;
+  uint mode;              // RAY_MODE_* bits
+  uint repeat;            // trace each ray this many times (benchmark)
+  uint pad;
+};
+GPU_SIZE(TraceRaysPush, 40)
+
+// brdf_probe.comp: Monte Carlo moments of the BRDF for one (material, outgoing direction) per thread.
+struct BrdfProbeInput {
+  vec3 wo;            // outgoing direction in the shading frame (z = normal)
+  float roughness;
+  vec3 baseColor;
+  float metallic;
+  float specularFactor;
+  float anisotropyStrength;
+  uint sampleCount;
+  uint seed;
+};
+GPU_SIZE(BrdfProbeInput, 48)
+
+struct BrdfProbeOutput {
+  vec3 albedoSampled;    // E[f cos / pdf] over BRDF samples (a lost sample counts as 0)
+  float pdfIntegral;     // ∫ pdf dω, by uniform sphere sampling
+  vec3 albedoUniform;    // ∫ f cos dω, by uniform hemisphere sampling (independent of the sampler)
+  float lostFraction;    // share of BRDF samples that left the hemisphere (pdf 0): ∫ pdf = 1 - this
+  uint nonFinite;        // samples with a non-finite or negative value
+  uint pad0;
+  uint pad1;
+  uint pad2;
+};
+GPU_SIZE(BrdfProbeOutput, 48)
+
+// Histogram of sampled directions against the pdf (chi-square test).
+GPU_CONST BRDF_HIST_THETA = 16u;
+GPU_CONST BRDF_HIST_PHI = 32u;
+
+GPU_CONST BRDF_PROBE_MOMENTS = 0u;    // threadsPerProbe threads per probe: one BrdfProbeOutput each
+GPU_CONST BRDF_PROBE_HISTOGRAM = 1u;  // threadsPerProbe threads per probe: count sampled directions per bin
+GPU_CONST BRDF_PROBE_EXPECTED = 2u;   // one thread per (probe, bin): integrate the pdf over the bin
+
+struct BrdfProbePush {
+  DeviceAddress inputs;     // BrdfProbeInput[]
+  DeviceAddress outputs;    // BrdfProbeOutput[probeCount][threadsPerProbe]
+  DeviceAddress histogram;  // uint[probeCount][THETA*PHI], counts of sampled directions
+  DeviceAddress expected;   // float[probeCount][THETA*PHI], probability of each bin by the pdf
+  uint probeCount;
+  uint mode;                // BRDF_PROBE_*
+  uint threadsPerProbe;     // moments, histogram: each thread draws sampleCount / threadsPerProbe samples
+  uint pad;
+};
+GPU_SIZE(BrdfProbePush, 48)
+
+GPU_NAMESPACE_END
+#endif

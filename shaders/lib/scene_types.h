@@ -1,0 +1,161 @@
+// The scene as the shaders see it: BVH, triangles, vertices, materials, textures, lights, camera, and
+// the surface record every method stores.
+#ifndef MANYLIGHT_SCENE_TYPES_H
+#define MANYLIGHT_SCENE_TYPES_H
+
+#include "shared_prelude.h"
+
+GPU_NAMESPACE_BEGIN
+
+// ---- scene ---------------------------------------------------------------------------------------
+
+// Flattened BVH node. Interior: children at leftOrFirst and leftOrFirst + 1. Leaf: triangleCount > 0
+// triangles starting at leftOrFirst (in BVH order).
+struct BvhNode {
+  vec3 boundsMin;
+  uint leftOrFirst;
+  vec3 boundsMax;
+  uint triangleCount;
+};
+GPU_SIZE(BvhNode, 32)
+
+// Möller–Trumbore wants v0 and two edges; stored in BVH order so a leaf reads contiguous memory.
+struct TriangleGeometry {
+  vec3 v0;
+  vec3 edge1;
+  vec3 edge2;
+};
+GPU_SIZE(TriangleGeometry, 36)
+
+GPU_CONST NO_LIGHT = 0xffffffffu;
+
+// Per-triangle shading data, in BVH order like TriangleGeometry.
+struct TriangleShading {
+  uvec3 vertexIndex;
+  uint materialIndex;
+  uint lightIndex;  // index into the light list when the triangle emits, else NO_LIGHT
+};
+GPU_SIZE(TriangleShading, 20)
+
+// World-space vertex (node transforms are baked in on load). tangent.w is the bitangent sign.
+struct Vertex {
+  vec3 position;
+  vec3 normal;
+  vec4 tangent;
+  vec2 uv;
+};
+GPU_SIZE(Vertex, 48)
+
+GPU_CONST NO_TEXTURE = 0xffffffffu;
+GPU_CONST MATERIAL_DOUBLE_SIDED = 1u;
+
+// glTF pbrMetallicRoughness + KHR_materials_emissive_strength/specular/anisotropy. Texture fields index
+// the TextureInfo list or are NO_TEXTURE.
+struct Material {
+  vec4 baseColorFactor;
+  vec3 emission;  // emissiveFactor * emissiveStrength: radiance
+  float metallic;
+  vec3 specularColor;
+  float roughness;
+  float specularFactor;
+  float anisotropyStrength;
+  float anisotropyRotation;  // radians, counter-clockwise from the tangent
+  uint flags;
+  uint baseColorTexture;          // sRGB, RGBA
+  uint metallicRoughnessTexture;  // linear, G = roughness, B = metallic
+  uint emissiveTexture;           // sRGB
+  uint specularTexture;           // linear, A = specular
+  uint specularColorTexture;      // sRGB
+  uint anisotropyTexture;         // linear, RG = direction, B = strength
+  uint pad0;
+  uint pad1;
+};
+GPU_SIZE(Material, 96)
+
+// An RGBA8 image inside the shared texel buffer (one uint per texel), sampled bilinearly with repeat.
+struct TextureInfo {
+  uint texelOffset;
+  uint width;
+  uint height;
+  uint pad;
+};
+GPU_SIZE(TextureInfo, 16)
+
+GPU_CONST LIGHT_TRIANGLE = 0u;
+GPU_CONST LIGHT_POINT = 1u;
+GPU_CONST LIGHT_SPOT = 2u;
+GPU_CONST LIGHT_DIRECTIONAL = 3u;
+
+// Every light of the scene: emissive triangles and KHR_lights_punctual lights, in one list that is
+// sampled in proportion to (estimated) power through the cumulative distribution `cdf`.
+struct Light {
+  vec3 position;    // point/spot position
+  uint type;
+  vec3 direction;   // spot/directional: the direction light travels
+  uint triangle;    // LIGHT_TRIANGLE: triangle index (BVH order)
+  vec3 intensity;   // point/spot: radiant intensity; directional: irradiance
+  float probability;  // selection probability
+  float cdf;          // inclusive cumulative probability
+  float area;         // LIGHT_TRIANGLE: world-space area
+  float cosOuter;     // spot cone: cos(outerConeAngle)
+  float cosInner;     // spot cone: cos(innerConeAngle)
+};
+GPU_SIZE(Light, 64)
+
+struct Camera {
+  vec3 position;
+  float tanHalfFovY;
+  vec3 forward;
+  float aspect;
+  vec3 right;
+  float pad0;
+  vec3 up;
+  float pad1;
+};
+GPU_SIZE(Camera, 64)
+
+// The scene as the shaders see it: device addresses of every array, read through buffer references.
+struct SceneData {
+  DeviceAddress nodes;       // BvhNode[]
+  DeviceAddress triangles;   // TriangleGeometry[]
+  DeviceAddress shading;     // TriangleShading[]
+  DeviceAddress vertices;    // Vertex[]
+  DeviceAddress materials;   // Material[]
+  DeviceAddress textures;    // TextureInfo[]
+  DeviceAddress texels;      // uint[] (RGBA8)
+  DeviceAddress lights;      // Light[]
+  Camera camera;
+  vec3 boundsMin;
+  uint lightCount;
+  vec3 boundsMax;
+  uint triangleCount;
+  // The scene's size: the largest extent of its bounds, rounded up to a power of two (so scaling a
+  // scene by a power of two scales it exactly). Every length tolerance of the shaders (ray offsets near
+  // the origin, coincidence tests) is relative to it, so an image does not change with the scene's units.
+  float scale;
+  uint pad0;
+};
+GPU_SIZE(SceneData, 64 + 64 + 32 + 8)
+
+// Specialization constant ids: feature variants a scene may not call for, so the pipeline is compiled
+// without them (less JIT time on lavapipe, no dead branches).
+GPU_CONST SPEC_SCENE_HAS_TEXTURES = 0u;
+// Ids from SPEC_METHOD_FIRST on belong to each method's passes (vpl_types.h).
+GPU_CONST SPEC_METHOD_FIRST = 1u;
+
+// A surface point with its evaluated material: what a VPL and a primary hit both carry.
+struct SurfaceRecord {
+  vec3 position;
+  vec3 geometricNormal;  // unit, on the side that is lit (VPL) or seen (primary hit)
+  vec3 normal;           // shading frame
+  vec3 tangent;
+  vec3 baseColor;
+  float metallic;
+  vec2 alpha;
+  float specular;
+  vec3 specularColor;
+};
+GPU_SIZE(SurfaceRecord, 88)
+
+GPU_NAMESPACE_END
+#endif

@@ -1,0 +1,25 @@
+// The path tracer's pass.
+#ifndef MANYLIGHT_PT_TYPES_H
+#define MANYLIGHT_PT_TYPES_H
+
+#include "shared_prelude.h"
+
+GPU_NAMESPACE_BEGIN
+
+// trace_paths.comp: one path per pixel of [pixelOffset, pixelOffset + pixelCount) for sample `sampleIndex`.
+struct PathTracePush {
+  DeviceAddress scene;         // SceneData
+  DeviceAddress accumulation;  // vec4[] per pixel: rgb sum of finite samples, w = their count
+  DeviceAddress counters;      // RenderCounters
+  uvec2 imageSize;
+  uint pixelOffset;
+  uint pixelCount;
+  uint sampleIndex;
+  uint seed;
+  uint maxDepth;       // 0 = unlimited (Russian roulette ends paths)
+  uint rouletteDepth;  // bounces before Russian roulette starts
+};
+GPU_SIZE(PathTracePush, 56)
+
+GPU_NAMESPACE_END
+#endif
