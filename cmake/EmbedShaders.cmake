@@ -8,8 +8,14 @@ function(manylight_embed_shaders target)
   set(headers "")
   set(includes "")
   set(entries "")
+  set(stems "")
   foreach(src ${ARGN})
     get_filename_component(stem ${src} NAME_WE)
+    # The stem is the pipeline's name: two passes of one name in different folders would collide.
+    if(stem IN_LIST stems)
+      message(FATAL_ERROR "two shaders are named ${stem}.comp: a pass name must be unique (${src})")
+    endif()
+    list(APPEND stems ${stem})
     set(header ${out_dir}/${stem}.spv.h)
     add_custom_command(
       OUTPUT ${header}

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "bench.h"
 #include "image.h"
 #include "scene_builder.h"
 #include "test_support.h"
@@ -166,8 +167,9 @@ TEST(Cli, CompareReportsKnownDifferences) {
 // row per curve (pt, vpl clamp=auto, vpl clamp=off, vpl compensated), each with finite numbers, and the
 // plots exist. (A budget of 1 ms did not: a 1-spp 8x8 path-traced render once took 0.96 ms.)
 TEST(Cli, SweepWritesResultsAndPlots) {
-  std::string dir = tempDir("cli-sweep");
-  CliRun r = manylight("sweep " + kCornell + " --out " + dir + " --width 8 --height 8 --budget 0 --reference-spp 8 --validate");
+  // A quote and a space in --out: the plot script is run without a shell, so they are just characters.
+  std::string dir = tempDir("cli-sweep it's");
+  CliRun r = manylight("sweep " + kCornell + " --out \"" + dir + "\" --width 8 --height 8 --budget 0 --reference-spp 8 --validate");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("no --reference given"), std::string::npos) << "it must say it renders a reference";
   nlohmann::json doc = nlohmann::json::parse(std::ifstream(dir + "/results.json"));
@@ -204,7 +206,7 @@ TEST(Cli, BenchTinyNamesTheDeviceAndHasAMedianForEveryPass) {
   EXPECT_FALSE(j["build"]["commit"].get<std::string>().empty());
   ASSERT_EQ(j["cases"].size(), 2u);
   for (const auto& c : j["cases"]) {
-    EXPECT_EQ(c["scene_hash"].get<std::string>().size() > 0, true);
+    EXPECT_EQ(c["scene_hash"], hashFile(scenePath(c["scene"].get<std::string>()))) << c["name"];
     EXPECT_GT(c["passes"].size(), 1u) << c["name"];
     for (const auto& p : c["passes"]) {
       EXPECT_GT(p["median_ms"].get<double>(), 0.0) << c["name"] << " " << p["name"];
@@ -245,6 +247,17 @@ TEST(Cli, EveryMalformedFileExitsTwoNamingTheFileAndTheElement) {
         << name << ": names '" << named << "', expected '" << expected << "': " << r.output;
   }
   EXPECT_GT(refused, 100u);
+}
+
+// The scene hash a benchmark records names the file's bytes: equal for a copy, different for a file one
+// byte apart, and no hash at all for a file that cannot be read.
+TEST(Cli, SceneHashNamesTheBytes) {
+  std::string dir = tempDir("cli-hash");
+  std::filesystem::copy_file(kCornell, dir + "/copy.gltf");
+  EXPECT_EQ(hashFile(dir + "/copy.gltf"), hashFile(kCornell));
+  std::ofstream(dir + "/copy.gltf", std::ios::app) << " ";
+  EXPECT_NE(hashFile(dir + "/copy.gltf"), hashFile(kCornell));
+  EXPECT_THROW(hashFile(dir + "/missing.gltf"), std::runtime_error);
 }
 
 TEST(Cli, DevicesListsLavapipe) {

@@ -1,5 +1,7 @@
 // manylight: the command line. Exit codes: 0 done, 2 usage or scene error, 3 device or Vulkan error,
 // 4 the validation layer reported errors (with --validate), 1 anything else.
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -24,6 +26,19 @@
 using namespace manylight;
 
 namespace {
+
+// Runs a program with these arguments, no shell between (a quote or a space in a path is just a
+// character), and returns its exit status (-1 if it could not be started or did not exit).
+int runProgram(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
 
 const OptionSpec kDeviceOption{"--device", "D", "", "device index or name substring (default: discrete, integrated, then CPU)"};
 const OptionSpec kValidateOption{"--validate", "", "", "enable the Khronos validation layer; exit 4 on any validation error"};
@@ -335,10 +350,10 @@ int sweepCommand(int argc, char** argv) {
   // Debian's interpreter, where tools/install-deps.sh installs python3-matplotlib (another python3 earlier
   // on PATH, a pyenv one say, lacks it); MANYLIGHT_PYTHON overrides.
   const char* python = getenv("MANYLIGHT_PYTHON") ? getenv("MANYLIGHT_PYTHON") : "/usr/bin/python3";
-  std::string plot = std::string(python) + " " + MANYLIGHT_SOURCE_DIR + "/tools/plot_sweep.py '" + dir +
-                     "/results.json' '" + dir + "/sweep'";
-  if (std::system(plot.c_str()) != 0)
-    throw std::runtime_error("plotting failed (" + plot + "); results.csv and results.json are written");
+  std::vector<std::string> plot = {python, std::string(MANYLIGHT_SOURCE_DIR) + "/tools/plot_sweep.py",
+                                   dir + "/results.json", dir + "/sweep"};
+  if (runProgram(plot) != 0)
+    throw std::runtime_error("plotting failed (" + plot[0] + " " + plot[1] + "); results.csv and results.json are written");
   printf("| curve | setting | wall s | GPU s | relMSE | RMSE |\n|---|---|---:|---:|---:|---:|\n");
   for (const auto& r : rows)
     printf("| %s | %s | %.2f | %.2f | %.4g | %.4g |\n", r["curve"].get<std::string>().c_str(),

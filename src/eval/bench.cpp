@@ -42,6 +42,8 @@ const BenchSuite& findBenchSuite(const std::string& name) {
 
 std::string hashFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
+  // A benchmark must name the exact scene it ran: an unreadable file has no hash (FNV of nothing).
+  if (!in) throw std::runtime_error(path + ": cannot be read to hash it");
   uint64_t h = 1469598103934665603ull;
   for (char c; in.get(c);) h = (h ^ uint8_t(c)) * 1099511628211ull;
   std::ostringstream out;

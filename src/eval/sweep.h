@@ -19,7 +19,8 @@ struct SweepSetting {
   std::string args;   // render options
 };
 
-// The ladders, cheapest first on each curve. `methods`: a subset of kMethods.
+// The ladders, cheapest first on each curve. `methods`: names of curves, "pt", "vpl" and
+// "vpl-compensated" (instant radiosity with --compensate); UsageError for any other.
 std::vector<SweepSetting> sweepLadder(const std::vector<std::string>& methods);
 
 struct SweepOptions {
