@@ -184,7 +184,7 @@ int renderCommand(int argc, char** argv) {
   if (!parseCommand(kRenderOptions, "manylight render SCENE.gltf -o OUT.exr [options]", argc, argv, options)) return 0;
   if (options.positional.size() != 1) throw UsageError("render takes exactly one scene file");
   if (!options.has("--output")) throw UsageError("render needs -o OUT.exr");
-  std::string method = options.choice("--method", kMethods);
+  std::string method = options.choice("--method", methodNames());
   uint32_t width = options.integer("--width", 1, 16384), height = options.integer("--height", 1, 16384);
   // Before the (slow) scene load and device start.
   for (const std::string& warning : validateMethodOptions(method, options)) fprintf(stderr, "manylight: warning: %s\n", warning.c_str());

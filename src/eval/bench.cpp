@@ -11,23 +11,22 @@
 
 namespace manylight {
 
+// The suites; their cases come from the method table (each method lists its own), in its order.
 const std::vector<BenchSuite>& benchSuites() {
-  static const std::vector<BenchSuite> suites = {
-      {"tiny", "smoke test for CI on lavapipe: every pass once, seconds in all",
-       {{"cornell-pt", "cornell-box.gltf", "--method pt --spp 4 --width 32 --height 32"},
-        {"cornell-vpl", "cornell-box.gltf", "--method vpl --lights 256 --shadow-map-size 16 --width 32 --height 32"}}},
-      {"standard", "256x256: the path tracer and instant radiosity on both bundled scenes (minutes on lavapipe)",
-       {{"cornell-pt-64spp", "cornell-box.gltf", "--method pt --spp 64 --width 256 --height 256"},
-        {"cornell-vpl-4k", "cornell-box.gltf", "--method vpl --lights 4096 --width 256 --height 256"},
-        {"corner-pt-64spp", "corner-light.gltf", "--method pt --spp 64 --width 256 --height 256"},
-        {"corner-vpl-4k", "corner-light.gltf", "--method vpl --lights 4096 --width 256 --height 256"},
-        {"corner-vpl-4k-diffuse", "corner-light.gltf",
-         "--method vpl --lights 4096 --vpl-emission diffuse --width 256 --height 256"}}},
-      {"gpu", "1024x1024 and 64k VPLs: sized for discrete GPUs",
-       {{"cornell-pt-256spp", "cornell-box.gltf", "--method pt --spp 256 --width 1024 --height 1024"},
-        {"cornell-vpl-64k", "cornell-box.gltf", "--method vpl --lights 65536 --shadow-map-size 64 --width 1024 --height 1024"},
-        {"corner-vpl-64k", "corner-light.gltf", "--method vpl --lights 65536 --shadow-map-size 64 --width 1024 --height 1024"}}},
-  };
+  static const std::vector<BenchSuite> suites = [] {
+    std::vector<BenchSuite> all = {
+        {"tiny", "smoke test for CI on lavapipe: every pass once, seconds in all", {}},
+        {"standard", "256x256: the path tracer and instant radiosity on both bundled scenes (minutes on lavapipe)", {}},
+        {"gpu", "1024x1024 and 64k VPLs: sized for discrete GPUs", {}},
+    };
+    for (const MethodEntry* m : methodRegistry())
+      for (const MethodBenchCase& c : m->benchCases) {
+        auto suite = std::find_if(all.begin(), all.end(), [&](const BenchSuite& s) { return s.name == c.suite; });
+        if (suite == all.end()) throw std::logic_error(m->name + ": bench case " + c.name + " names no suite " + c.suite);
+        suite->cases.push_back({c.name, c.scene, c.args});
+      }
+    return all;
+  }();
   return suites;
 }
 
@@ -63,7 +62,7 @@ nlohmann::json summarize(std::vector<double> values) {
 nlohmann::json runCase(VulkanContext& ctx, PipelineLibrary& pipelines, const BenchCase& c, uint32_t repeat,
                        uint32_t warmup) {
   ParsedOptions options = parseMethodArgs(c.args);
-  std::string method = options.choice("--method", kMethods);
+  std::string method = options.choice("--method", methodNames());
   uint32_t width = options.integer("--width", 1, 16384), height = options.integer("--height", 1, 16384);
   std::string path = std::string(MANYLIGHT_SOURCE_DIR) + "/scenes/" + c.scene;
   GpuScene scene = uploadScene(ctx, loadGltf(path));

@@ -1,5 +1,6 @@
 #include "sweep.h"
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -9,26 +10,21 @@
 
 namespace manylight {
 
-std::vector<SweepSetting> sweepLadder(const std::vector<std::string>& methods) {
-  std::vector<SweepSetting> ladder;
-  for (const std::string& m : methods) {
-    if (m == "pt") {
-      for (uint32_t spp = 1; spp <= 4096; spp *= 2)
-        ladder.push_back({"pt", std::to_string(spp) + " spp", "--method pt --spp " + std::to_string(spp)});
-    } else if (m == "vpl") {
-      for (const char* clamp : {"auto", "off"})
-        for (uint32_t vpls : {256u, 1024u, 4096u, 16384u, 65536u})
-          ladder.push_back({std::string("vpl clamp=") + clamp, std::to_string(vpls) + " VPLs",
-                            "--method vpl --lights " + std::to_string(vpls) + " --clamp " + clamp});
-    } else if (m == "vpl-compensated") {  // automatic clamp plus compensation: unbiased
-      for (uint32_t vpls : {256u, 1024u, 4096u, 16384u, 65536u})
-        ladder.push_back({"vpl compensated", std::to_string(vpls) + " VPLs",
-                          "--method vpl --lights " + std::to_string(vpls) + " --compensate"});
-    } else {
-      throw UsageError("--methods: unknown method '" + m + "' (pt, vpl, vpl-compensated)");
+std::vector<SweepSetting> sweepLadder(const std::vector<std::string>& names) {
+  std::vector<const MethodLadder*> ladders;
+  for (const MethodEntry* m : methodRegistry())
+    for (const MethodLadder& l : m->ladders) ladders.push_back(&l);
+  std::vector<SweepSetting> settings;
+  for (const std::string& name : names) {
+    auto it = std::find_if(ladders.begin(), ladders.end(), [&](const MethodLadder* l) { return l->name == name; });
+    if (it == ladders.end()) {
+      std::string known;
+      for (const MethodLadder* l : ladders) known += (known.empty() ? "" : ", ") + l->name;
+      throw UsageError("--methods: unknown method '" + name + "' (" + known + ")");
     }
+    settings.insert(settings.end(), (*it)->settings.begin(), (*it)->settings.end());
   }
-  return ladder;
+  return settings;
 }
 
 nlohmann::json runSweep(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, const Image& reference,
@@ -41,7 +37,7 @@ nlohmann::json runSweep(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene
     if (log) log(s.curve + ": " + s.label);
     ParsedOptions parsed = parseMethodArgs(s.args + " --width " + std::to_string(options.width) + " --height " +
                                            std::to_string(options.height));
-    std::string method = parsed.choice("--method", kMethods);
+    std::string method = parsed.choice("--method", methodNames());
     MethodRun run = runMethod(method, parsed, ctx, pipelines, scene, options.width, options.height);
     ImageDifference d = compareImages(run.output.image, reference);
     nlohmann::json passes = nlohmann::json::object();

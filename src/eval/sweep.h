@@ -9,19 +9,16 @@
 
 #include "gpu_scene.h"
 #include "image.h"
+#include "methods.h"
 #include "programs.h"
 
 namespace manylight {
 
-struct SweepSetting {
-  std::string curve;  // one curve per method variant: "pt", "vpl clamp=auto", ...
-  std::string label;  // the setting on that curve: "64 spp", "4096 VPLs"
-  std::string args;   // render options
-};
+using SweepSetting = MethodSetting;
 
-// The ladders, cheapest first on each curve. `methods`: names of curves, "pt", "vpl" and
-// "vpl-compensated" (instant radiosity with --compensate); UsageError for any other.
-std::vector<SweepSetting> sweepLadder(const std::vector<std::string>& methods);
+// The ladders of the method table (methods.h), by name ("pt", "vpl", "vpl-compensated"), in the order
+// given; UsageError naming the known ones for any other.
+std::vector<SweepSetting> sweepLadder(const std::vector<std::string>& names);
 
 struct SweepOptions {
   uint32_t width = 128, height = 128;

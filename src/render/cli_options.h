@@ -29,6 +29,12 @@ class ParsedOptions {
   double number(const std::string& name, double lo, double hi) const;
   // The value, which must be one of `choices`.
   std::string choice(const std::string& name, const std::vector<std::string>& choices) const;
+  // A copy with these options unset (their defaults apply).
+  ParsedOptions without(const std::vector<std::string>& names) const {
+    ParsedOptions copy = *this;
+    for (const std::string& n : names) copy.values_.erase(n);
+    return copy;
+  }
   std::vector<std::string> positional;
 
  private:

@@ -1,29 +1,55 @@
 #include "methods.h"
 
-#include <cmath>
 #include <sstream>
 
 namespace manylight {
 
-const std::vector<std::string> kMethods = {"pt", "vpl"};
+const std::vector<const MethodEntry*>& methodRegistry() {
+  static const std::vector<const MethodEntry*> methods = {&pathTracerMethod(), &instantRadiosityMethod()};
+  return methods;
+}
+
+std::vector<std::string> methodNames() {
+  std::vector<std::string> names;
+  for (const MethodEntry* m : methodRegistry()) names.push_back(m->name);
+  return names;
+}
+
+const MethodEntry& findMethod(const std::string& name) {
+  std::string names;
+  for (const MethodEntry* m : methodRegistry()) {
+    if (m->name == name) return *m;
+    names += (names.empty() ? "" : ", ") + m->name;
+  }
+  throw UsageError("--method: unknown method '" + name + "' (choose from: " + names + ")");
+}
+
+// The options every method reads (each with its own range and default where it has one).
+const std::vector<OptionSpec>& sharedOptions() {
+  static const std::vector<OptionSpec> options = [] {
+    std::string methods;
+    for (const MethodEntry* m : methodRegistry()) methods += (methods.empty() ? "" : ", ") + m->name + " (" + m->summary + ")";
+    return std::vector<OptionSpec>{
+        {"--method", "NAME", methodRegistry().front()->name, methods},
+        {"--spp", "N", "", "samples per pixel (default: 64 for pt; primary hits per pixel, 1, for vpl)"},
+        {"--width", "W", "512", "image width in pixels"},
+        {"--height", "H", "512", "image height in pixels"},
+        {"--seed", "S", "1", "seed of the per-pixel random sequences"},
+    };
+  }();
+  return options;
+}
 
 const std::vector<OptionSpec>& methodOptions() {
-  static const std::vector<OptionSpec> options = {
-    {"--method", "NAME", "pt", "pt (reference path tracer) or vpl (instant radiosity with clamping)"},
-    {"--spp", "N", "", "samples per pixel (default: 64 for pt; primary hits per pixel, 1, for vpl)"},
-    {"--width", "W", "512", "image width in pixels"},
-    {"--height", "H", "512", "image height in pixels"},
-    {"--seed", "S", "1", "seed of the per-pixel random sequences"},
-    {"--max-depth", "N", "0", "pt: maximum path segments from the camera; 0 = unlimited (Russian roulette)"},
-    {"--lights", "N", "4096", "vpl: number of VPLs to aim for"},
-    {"--clamp", "C|off|auto", "auto", "vpl: c of min{c, f_r G}; auto = N / (pi * scene area), see README"},
-    {"--vpl-emission", "brdf|diffuse", "brdf", "vpl: VPLs emit through their whole BRDF lobe or its diffuse part"},
-    {"--visibility", "shadow-map|hybrid|ray|compare", "shadow-map", "vpl: VPL visibility; hybrid = shadow maps, shadow rays where a map's 2x2 footprint disagrees; compare = shadow maps, measured against rays"},
-    {"--shadow-map-size", "S", "32", "vpl: texels per side of each VPL's depth map"},
-    {"--direct-samples", "N", "16", "vpl: light samples per primary hit for direct light"},
-    {"--compensate", "", "", "vpl: path-trace what clamping removed (Kollig & Keller): an unbiased sum"},
-    {"--compensate-spp", "N", "4", "vpl: compensation paths per primary hit"},
-  };
+  static const std::vector<OptionSpec> options = [] {
+    std::vector<OptionSpec> all = sharedOptions();
+    for (const MethodEntry* m : methodRegistry())
+      for (OptionSpec o : m->options) {
+        o.help = m->name + ": " + o.help;
+        all.push_back(o);
+      }
+    return all;
+  }();
   return options;
 }
 
@@ -36,68 +62,29 @@ ParsedOptions parseMethodArgs(const std::string& args) {
   return parseOptions(methodOptions(), int(argv.size()), argv.data(), 2);
 }
 
-PathTracerSettings pathTracerSettings(const ParsedOptions& options) {
-  PathTracerSettings settings;
-  settings.samplesPerPixel = options.has("--spp") ? options.integer("--spp", 1, 1u << 20) : 64;
-  settings.seed = options.integer("--seed", 0, UINT32_MAX);
-  settings.maxDepth = options.integer("--max-depth", 0, 1024);
-  return settings;
-}
-
-InstantRadiositySettings instantRadiositySettings(const ParsedOptions& options) {
-  InstantRadiositySettings settings;
-  settings.samplesPerPixel = options.has("--spp") ? options.integer("--spp", 1, 1024) : 1;
-  settings.seed = options.integer("--seed", 0, UINT32_MAX);
-  settings.targetVpls = options.integer("--lights", 1, 1u << 24);
-  std::string clamp = options.text("--clamp");
-  if (clamp == "off") {
-    settings.clampMode = ClampMode::Off;
-  } else if (clamp != "auto") {
-    settings.clampMode = ClampMode::Fixed;
-    settings.clampValue = float(options.number("--clamp", 1e-6, 1e30));
+std::vector<std::string> validateMethodOptions(const std::string& method, const ParsedOptions& options) {
+  findMethod(method);
+  std::vector<std::string> unused;
+  std::vector<std::string> shared;
+  for (const OptionSpec& o : sharedOptions()) shared.push_back(o.name);
+  for (const MethodEntry* m : methodRegistry()) {
+    if (m->name == method) {
+      m->settings(options);
+      continue;
+    }
+    // A bad value of another method's own option is a mistake even where it does not apply; the shared
+    // ones (--spp ...) are that method's business only when it runs.
+    m->settings(options.without(shared));
+    for (const OptionSpec& o : m->options)
+      if (options.has(o.name)) unused.push_back(o.name + " does not apply to --method " + method + "; ignored");
   }
-  settings.diffuseEmission = options.choice("--vpl-emission", {"brdf", "diffuse"}) == "diffuse";
-  std::string visibility = options.choice("--visibility", {"shadow-map", "hybrid", "ray", "compare"});
-  settings.visibility = visibility == "ray"       ? VplVisibility::Ray
-                        : visibility == "hybrid"  ? VplVisibility::Hybrid
-                        : visibility == "compare" ? VplVisibility::Compare
-                                                  : VplVisibility::ShadowMap;
-  settings.shadowMapSize = options.integer("--shadow-map-size", 2, 1024);
-  settings.directSamples = options.integer("--direct-samples", 1, 4096);
-  settings.compensate = options.has("--compensate");
-  settings.compensateSpp = options.integer("--compensate-spp", 1, 1024);
-  return settings;
+  return unused;
 }
 
 MethodRun runMethod(const std::string& method, const ParsedOptions& options, VulkanContext& ctx,
                     PipelineLibrary& pipelines, GpuScene& scene, uint32_t width, uint32_t height,
                     const ProgressFn& progress) {
-  if (method == "pt") {
-    PathTracerSettings s = pathTracerSettings(options);
-    return {renderPathTraced(ctx, pipelines, scene, s, width, height, progress),
-            {{"method", "pt"}, {"spp", s.samplesPerPixel}, {"seed", s.seed}, {"max_depth", s.maxDepth},
-             {"roulette_depth", s.rouletteDepth}}};
-  }
-  InstantRadiositySettings s = instantRadiositySettings(options);
-  float clamp = effectiveClampValue(s, scene.summary);
-  return {renderInstantRadiosity(ctx, pipelines, scene, s, width, height, progress),
-          {{"method", "vpl"}, {"spp", s.samplesPerPixel}, {"seed", s.seed}, {"lights", s.targetVpls},
-           {"clamp", options.text("--clamp")}, {"clamp_value", std::isinf(clamp) ? nlohmann::json("off") : nlohmann::json(clamp)},
-           {"vpl_emission", s.diffuseEmission ? "diffuse" : "brdf"}, {"visibility", options.text("--visibility")},
-           {"shadow_map_size", s.shadowMapSize}, {"direct_samples", s.directSamples},
-           {"compensate", s.compensate}, {"compensate_spp", s.compensateSpp}}};
-}
-
-std::vector<std::string> validateMethodOptions(const std::string& method, const ParsedOptions& options) {
-  // Every option is checked, whatever the method: a bad value is a mistake even where it does not apply.
-  pathTracerSettings(options);
-  instantRadiositySettings(options);
-  std::vector<std::string> unused;
-  const std::string prefix = method == "pt" ? "vpl:" : "pt:";
-  for (const OptionSpec& o : methodOptions())
-    if (options.has(o.name) && o.help.rfind(prefix, 0) == 0)
-      unused.push_back(o.name + " does not apply to --method " + method + "; ignored");
-  return unused;
+  return findMethod(method).run(options, ctx, pipelines, scene, width, height, progress);
 }
 
 }  // namespace manylight

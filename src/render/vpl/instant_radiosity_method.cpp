@@ -1,0 +1,107 @@
+// --method vpl in the method table: instant radiosity with clamping and compensation; its options,
+// settings, sweep ladders and bench cases.
+#include <cmath>
+
+#include "instant_radiosity.h"
+#include "methods.h"
+
+namespace manylight {
+namespace {
+
+InstantRadiositySettings instantRadiositySettings(const ParsedOptions& options) {
+  InstantRadiositySettings settings;
+  settings.samplesPerPixel = options.has("--spp") ? options.integer("--spp", 1, 1024) : 1;
+  settings.seed = options.integer("--seed", 0, UINT32_MAX);
+  settings.targetVpls = options.integer("--lights", 1, 1u << 24);
+  std::string clamp = options.text("--clamp");
+  if (clamp == "off") {
+    settings.clampMode = ClampMode::Off;
+  } else if (clamp != "auto") {
+    settings.clampMode = ClampMode::Fixed;
+    settings.clampValue = float(options.number("--clamp", 1e-6, 1e30));
+  }
+  settings.diffuseEmission = options.choice("--vpl-emission", {"brdf", "diffuse"}) == "diffuse";
+  std::string visibility = options.choice("--visibility", {"shadow-map", "hybrid", "ray", "compare"});
+  settings.visibility = visibility == "ray"       ? VplVisibility::Ray
+                        : visibility == "hybrid"  ? VplVisibility::Hybrid
+                        : visibility == "compare" ? VplVisibility::Compare
+                                                  : VplVisibility::ShadowMap;
+  settings.shadowMapSize = options.integer("--shadow-map-size", 2, 1024);
+  settings.directSamples = options.integer("--direct-samples", 1, 4096);
+  settings.compensate = options.has("--compensate");
+  settings.compensateSpp = options.integer("--compensate-spp", 1, 1024);
+  return settings;
+}
+
+// `clampValue`: the c the render used (the automatic one depends on the scene), or null before it.
+nlohmann::json settingsJson(const InstantRadiositySettings& s, const ParsedOptions& options,
+                            const nlohmann::json& clampValue) {
+  return {{"method", "vpl"}, {"spp", s.samplesPerPixel}, {"seed", s.seed}, {"lights", s.targetVpls},
+          {"clamp", options.text("--clamp")}, {"clamp_value", clampValue},
+          {"vpl_emission", s.diffuseEmission ? "diffuse" : "brdf"}, {"visibility", options.text("--visibility")},
+          {"shadow_map_size", s.shadowMapSize}, {"direct_samples", s.directSamples},
+          {"compensate", s.compensate}, {"compensate_spp", s.compensateSpp}};
+}
+
+MethodRun run(const ParsedOptions& options, VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
+              uint32_t width, uint32_t height, const ProgressFn& progress) {
+  InstantRadiositySettings s = instantRadiositySettings(options);
+  float clamp = effectiveClampValue(s, scene.summary);
+  return {renderInstantRadiosity(ctx, pipelines, scene, s, width, height, progress),
+          settingsJson(s, options, std::isinf(clamp) ? nlohmann::json("off") : nlohmann::json(clamp))};
+}
+
+constexpr uint32_t kLadderVpls[] = {256u, 1024u, 4096u, 16384u, 65536u};
+
+std::vector<MethodSetting> clampLadder() {
+  std::vector<MethodSetting> ladder;
+  for (const char* clamp : {"auto", "off"})
+    for (uint32_t vpls : kLadderVpls)
+      ladder.push_back({std::string("vpl clamp=") + clamp, std::to_string(vpls) + " VPLs",
+                        "--method vpl --lights " + std::to_string(vpls) + " --clamp " + clamp});
+  return ladder;
+}
+
+std::vector<MethodSetting> compensatedLadder() {  // automatic clamp plus compensation: unbiased
+  std::vector<MethodSetting> ladder;
+  for (uint32_t vpls : kLadderVpls)
+    ladder.push_back({"vpl compensated", std::to_string(vpls) + " VPLs",
+                      "--method vpl --lights " + std::to_string(vpls) + " --compensate"});
+  return ladder;
+}
+
+}  // namespace
+
+const MethodEntry& instantRadiosityMethod() {
+  static const MethodEntry entry{
+      "vpl",
+      "instant radiosity with clamping",
+      {{"--lights", "N", "4096", "number of VPLs to aim for"},
+       {"--clamp", "C|off|auto", "auto", "c of min{c, f_r G}; auto = N / (pi * scene area), see README"},
+       {"--vpl-emission", "brdf|diffuse", "brdf", "VPLs emit through their whole BRDF lobe or its diffuse part"},
+       {"--visibility", "shadow-map|hybrid|ray|compare", "shadow-map",
+        "VPL visibility; hybrid = shadow maps, shadow rays where a map's 2x2 footprint disagrees; compare = "
+        "shadow maps, measured against rays"},
+       {"--shadow-map-size", "S", "32", "texels per side of each VPL's depth map"},
+       {"--direct-samples", "N", "16", "light samples per primary hit for direct light"},
+       {"--compensate", "", "", "path-trace what clamping removed (Kollig & Keller): an unbiased sum"},
+       {"--compensate-spp", "N", "4", "compensation paths per primary hit"}},
+      [](const ParsedOptions& options) {
+        return settingsJson(instantRadiositySettings(options), options, nullptr);
+      },
+      run,
+      {{"vpl", clampLadder()}, {"vpl-compensated", compensatedLadder()}},
+      {{"tiny", "cornell-vpl", "cornell-box.gltf", "--method vpl --lights 256 --shadow-map-size 16 --width 32 --height 32"},
+       {"standard", "cornell-vpl-4k", "cornell-box.gltf", "--method vpl --lights 4096 --width 256 --height 256"},
+       {"standard", "corner-vpl-4k", "corner-light.gltf", "--method vpl --lights 4096 --width 256 --height 256"},
+       {"standard", "corner-vpl-4k-diffuse", "corner-light.gltf",
+        "--method vpl --lights 4096 --vpl-emission diffuse --width 256 --height 256"},
+       {"gpu", "cornell-vpl-64k", "cornell-box.gltf",
+        "--method vpl --lights 65536 --shadow-map-size 64 --width 1024 --height 1024"},
+       {"gpu", "corner-vpl-64k", "corner-light.gltf",
+        "--method vpl --lights 65536 --shadow-map-size 64 --width 1024 --height 1024"}},
+  };
+  return entry;
+}
+
+}  // namespace manylight

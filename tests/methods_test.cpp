@@ -1,0 +1,88 @@
+// The method table (methods.h) on the host alone, with no Vulkan device: every method's options,
+// ladders and bench cases are consistent, and option validation names what does not apply.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <set>
+
+#include "bench.h"
+#include "methods.h"
+#include "sweep.h"
+
+namespace manylight {
+namespace {
+
+TEST(Methods, NamesAndOptionsAreUnique) {
+  std::set<std::string> names, options;
+  for (const MethodEntry* m : methodRegistry()) EXPECT_TRUE(names.insert(m->name).second) << m->name;
+  for (const OptionSpec& o : methodOptions()) EXPECT_TRUE(options.insert(o.name).second) << o.name;
+  EXPECT_EQ(methodNames(), (std::vector<std::string>{"pt", "vpl"}));
+  EXPECT_THROW(findMethod("bogus"), UsageError);
+}
+
+// A ladder's or a bench case's args must run the method that lists them, and use no other's options.
+void expectOwnArgs(const MethodEntry& m, const std::string& args, const std::string& what) {
+  ParsedOptions parsed = parseMethodArgs(args);
+  EXPECT_EQ(parsed.text("--method"), m.name) << what << ": " << args;
+  EXPECT_TRUE(validateMethodOptions(m.name, parsed).empty()) << what << ": " << args;
+  EXPECT_FALSE(m.settings(parsed).empty()) << what;
+}
+
+TEST(Methods, EveryLadderRunsItsOwnMethodAndIsFoundByName) {
+  for (const MethodEntry* m : methodRegistry())
+    for (const MethodLadder& l : m->ladders) {
+      ASSERT_FALSE(l.settings.empty()) << l.name;
+      for (const MethodSetting& s : l.settings) expectOwnArgs(*m, s.args, l.name);
+      EXPECT_EQ(sweepLadder({l.name}).size(), l.settings.size()) << l.name;
+    }
+  try {
+    sweepLadder({"pt", "bogus"});
+    ADD_FAILURE() << "an unknown ladder was accepted";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("vpl-compensated"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Methods, EveryBenchCaseIsInASuiteAndItsSceneExists) {
+  size_t cases = 0;
+  for (const MethodEntry* m : methodRegistry())
+    for (const MethodBenchCase& c : m->benchCases) {
+      ++cases;
+      expectOwnArgs(*m, c.args, c.name);
+      EXPECT_TRUE(std::filesystem::exists(std::string(MANYLIGHT_SOURCE_DIR) + "/scenes/" + c.scene)) << c.scene;
+      const BenchSuite& suite = findBenchSuite(c.suite);
+      EXPECT_EQ(std::count_if(suite.cases.begin(), suite.cases.end(), [&](const BenchCase& b) { return b.name == c.name; }), 1)
+          << c.name;
+    }
+  size_t inSuites = 0;
+  for (const BenchSuite& s : benchSuites()) inSuites += s.cases.size();
+  EXPECT_EQ(inSuites, cases);
+}
+
+TEST(Methods, OptionsOfAnotherMethodAreValidatedAndNamed) {
+  std::vector<std::string> warnings = validateMethodOptions("pt", parseMethodArgs("--method pt --lights 16 --compensate"));
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_NE(warnings[0].find("--lights does not apply to --method pt"), std::string::npos) << warnings[0];
+  EXPECT_TRUE(validateMethodOptions("vpl", parseMethodArgs("--method vpl --lights 16")).empty());
+  EXPECT_EQ(validateMethodOptions("vpl", parseMethodArgs("--method vpl --max-depth 3")).size(), 1u);
+  EXPECT_THROW(validateMethodOptions("pt", parseMethodArgs("--method pt --lights 0")), UsageError);
+  // A shared option is checked against the method that runs: 2048 spp is a path tracer's, not a VPL
+  // render's (whose limit of 1024 primary hits used to refuse it for --method pt).
+  EXPECT_TRUE(validateMethodOptions("pt", parseMethodArgs("--method pt --spp 2048")).empty());
+  EXPECT_THROW(validateMethodOptions("vpl", parseMethodArgs("--method vpl --spp 2048")), UsageError);
+  EXPECT_THROW(validateMethodOptions("vpl", parseMethodArgs("--method vpl --clamp -1")), UsageError);
+  EXPECT_THROW(validateMethodOptions("vpl", parseMethodArgs("--method vpl --max-depth 99999")), UsageError);
+}
+
+TEST(Methods, SettingsNameEveryOptionTheyRunWith) {
+  nlohmann::json vpl = findMethod("vpl").settings(parseMethodArgs("--method vpl --lights 300 --visibility ray"));
+  EXPECT_EQ(vpl["method"], "vpl");
+  EXPECT_EQ(vpl["lights"], 300);
+  EXPECT_EQ(vpl["visibility"], "ray");
+  nlohmann::json pt = findMethod("pt").settings(parseMethodArgs("--method pt --spp 8"));
+  EXPECT_EQ(pt["spp"], 8);
+  EXPECT_EQ(pt["max_depth"], 0);
+}
+
+}  // namespace
+}  // namespace manylight
