@@ -1,0 +1,50 @@
+// Images rendered before the restructure of issue 9 (tests/golden/*.exr, written by the binary of commit
+// 3bd87cb with the arguments below): every method must still render them. Refactoring must not change
+// what a method computes; a change that is meant to (a fix, a new estimator) regenerates these files
+// with `manylight render SCENE -o tests/golden/NAME.exr ARGS` in the same commit, and says why.
+#include "gltf_loader.h"
+#include "gpu_scene.h"
+#include "image_compare.h"
+#include "methods.h"
+#include "test_support.h"
+
+namespace manylight::test {
+namespace {
+
+struct Golden {
+  const char* name;
+  const char* scene;
+  const char* args;
+};
+
+const Golden kGoldens[] = {
+    {"cornell-pt", "cornell-box.gltf", "--spp 8"},
+    {"cornell-vpl", "cornell-box.gltf", "--method vpl --lights 512"},
+    {"corner-vpl-compensated", "corner-light.gltf", "--method vpl --lights 256 --compensate"},
+    {"cornell-vpl-hybrid", "cornell-box.gltf", "--method vpl --lights 256 --visibility hybrid"},
+};
+
+class Golden32 : public GpuTest {};
+
+// The tolerance is that of rendering the same image twice: VPL light and compensation are summed with
+// float atomics, whose order varies from run to run (relMSE about 1e-15, a few ulps per pixel).
+TEST_F(Golden32, EveryMethodStillRendersWhatItRenderedBefore) {
+  for (const Golden& g : kGoldens) {
+    Image before = readExr(std::string(MANYLIGHT_SOURCE_DIR) + "/tests/golden/" + g.name + ".exr");
+    ParsedOptions options = parseMethodArgs(std::string(g.args) + " --width 32 --height 32");
+    GpuScene scene = uploadScene(context(), loadGltf(scenePath(g.scene)));
+    MethodRun run = runMethod(options.text("--method"), options, context(), pipelines(), scene, 32, 32);
+    destroyGpuScene(context(), scene);
+    ASSERT_EQ(run.output.image.width, before.width) << g.name;
+    ImageDifference d = compareImages(run.output.image, before);
+    EXPECT_LT(d.relMse, 1e-12) << g.name;
+    float maxDifference = 0;
+    for (size_t i = 0; i < before.pixels.size(); ++i)
+      for (int c = 0; c < 3; ++c)
+        maxDifference = std::max(maxDifference, std::abs(run.output.image.pixels[i][c] - before.pixels[i][c]));
+    EXPECT_LT(maxDifference, 1e-4f) << g.name;
+  }
+}
+
+}  // namespace
+}  // namespace manylight::test
