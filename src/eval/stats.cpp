@@ -48,6 +48,8 @@ nlohmann::json renderStatsJson(const VulkanContext& ctx, const nlohmann::json& s
           {"passes", passes},
           {"gpu_ms_total", gpuTotal},
           {"wall_ms", out.wallMs},
+          {"submissions", out.submissions},
+          {"host_waits", out.hostWaits},
           {"samples_per_pixel", out.samplesPerPixel},
           {"samples", out.samplesPerPixel * out.image.width * out.image.height},
           {"rays_traced", out.raysTraced},

@@ -48,7 +48,9 @@ double PassRunner::run(const std::string& passName, const std::function<void(VkC
   submit.commandBufferCount = 1;
   submit.pCommandBuffers = &cmd_;
   VK_CHECK(vkQueueSubmit(ctx_.queue, 1, &submit, fence_));
+  ctx_.submissions++;
   VK_CHECK(vkWaitForFences(ctx_.device, 1, &fence_, VK_TRUE, UINT64_MAX));
+  ctx_.hostWaits++;
 
   uint64_t stamps[2];
   VK_CHECK(vkGetQueryPoolResults(ctx_.device, queries_, 0, 2, sizeof(stamps), stamps, sizeof(uint64_t),

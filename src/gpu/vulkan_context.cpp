@@ -377,7 +377,9 @@ void submitAndWait(VulkanContext& ctx, const std::function<void(VkCommandBuffer)
   submit.commandBufferCount = 1;
   submit.pCommandBuffers = &cmd;
   VK_CHECK(vkQueueSubmit(ctx.queue, 1, &submit, fence));
+  ctx.submissions++;
   VK_CHECK(vkWaitForFences(ctx.device, 1, &fence, VK_TRUE, UINT64_MAX));
+  ctx.hostWaits++;
   vkDestroyFence(ctx.device, fence, nullptr);
   vkFreeCommandBuffers(ctx.device, ctx.commandPool, 1, &cmd);
 }

@@ -65,6 +65,10 @@ struct VulkanContext {
   PFN_vkCmdBeginDebugUtilsLabelEXT cmdBeginLabel = nullptr;
   PFN_vkCmdEndDebugUtilsLabelEXT cmdEndLabel = nullptr;
   DeviceMemoryCounter memory;
+  // Every queue submission, and every time the host waited for the device (a fence): what a render costs
+  // in round trips (the stats report both).
+  uint64_t submissions = 0;
+  uint64_t hostWaits = 0;
 
   std::atomic<uint32_t> validationErrors{0};
   std::mutex messagesMutex;

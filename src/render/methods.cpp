@@ -84,7 +84,11 @@ std::vector<std::string> validateMethodOptions(const std::string& method, const 
 MethodRun runMethod(const std::string& method, const ParsedOptions& options, VulkanContext& ctx,
                     PipelineLibrary& pipelines, GpuScene& scene, uint32_t width, uint32_t height,
                     const ProgressFn& progress) {
-  return findMethod(method).run(options, ctx, pipelines, scene, width, height, progress);
+  const uint64_t submissionsBefore = ctx.submissions, waitsBefore = ctx.hostWaits;
+  MethodRun run = findMethod(method).run(options, ctx, pipelines, scene, width, height, progress);
+  run.output.submissions = ctx.submissions - submissionsBefore;
+  run.output.hostWaits = ctx.hostWaits - waitsBefore;
+  return run;
 }
 
 }  // namespace manylight

@@ -20,6 +20,8 @@ struct RenderOutput {
   uint64_t negativeSamples = 0;
   uint64_t raysTraced = 0;
   double wallMs = 0;
+  uint64_t submissions = 0;  // queue submissions during the render (runMethod counts them)
+  uint64_t hostWaits = 0;    // ... and host waits for the device
   nlohmann::json methodStats = nlohmann::json::object();  // what only this method measures
   std::map<std::string, Image> layers;                    // named parts of the image (e.g. "compensation")
 };
