@@ -6,29 +6,39 @@
 
 GPU_NAMESPACE_BEGIN
 
-// Render-wide counters, written with atomics. The host reads and zeroes them after every submission and
-// sums them in 64 bits, so they never wrap.
+// Every render counter, declared once: X(type, name, group). Shaders add to them with atomics; the host
+// sums them after every wait in 64 bits (uint) or double (float), so they never wrap, and the stats
+// report them in "counters", by group, under their names in snake_case. The struct, the host's totals,
+// its drain and its JSON all come from this list: a new counter is one line here and its atomicAdd.
+// Groups: render (every method), vpl, compensation, visibility (--visibility compare).
+#define MANYLIGHT_RENDER_COUNTERS(X)                                                                        \
+  X(uint, nonFiniteSamples, render)              /* samples dropped as NaN or Inf */                         \
+  X(uint, negativeSamples, render)               /* samples with a negative channel */                       \
+  X(uint, rays, render)                          /* rays traced, shadow rays included */                     \
+  X(uint, vplCount, vpl)                         /* generate_vpls: VPLs written (the slot allocator) */      \
+  X(uint, pairsContributing, vpl)                /* gather_vpls: (pixel, VPL) pairs with a contribution */   \
+  X(uint, pairsClamped, vpl)                     /* ... of which clamping reduced */                         \
+  X(uint, compensationPaths, compensation)       /* trace_compensation: paths started */                     \
+  X(uint, compensationFirstSegmentEnds, compensation) /* ... that ended after their first segment */         \
+  X(uint, compensationSegments, compensation)    /* ... segments traced in all */                            \
+  X(uint, receiverCount, compensation)           /* ... receivers written (the slot allocator) */            \
+  X(uint, receiverPairsContributing, compensation) /* gather_compensation: (receiver, VPL) pairs */           \
+  X(uint, receiverPairsClamped, compensation)    /* ... of which clamping reduced */                         \
+  X(uint, visibilityCompared, visibility)        /* gather_vpls: pairs checked both ways */                  \
+  X(uint, visibilityMismatches, visibility)      /* ... where the shadow map and the shadow ray disagree */  \
+  /* Over the compared pairs, the sums of |V_map - V_ray|, of (V_map - V_ray) E and of V_ray E, E the */    \
+  /* pair's clamped contribution (r+g+b) before visibility: a map can disagree a little on many pairs */    \
+  /* without any pair crossing 0.5. */                                                                      \
+  X(float, visibilityAbsDifference, visibility)                                                             \
+  X(float, visibilityEnergyDifference, visibility)                                                          \
+  X(float, visibilityRayEnergy, visibility)
+
+#define GPU_COUNTER_FIELD(type, name, group) type name;
 struct RenderCounters {
-  uint nonFiniteSamples;
-  uint negativeSamples;
-  uint rays;
-  uint vplCount;             // generate_vpls: VPLs written into this batch (the slot allocator)
-  uint pairsContributing;    // gather_vpls: (pixel, VPL) pairs with a non-zero unclamped contribution
-  uint pairsClamped;         // ... of which clamping reduced
-  uint visibilityCompared;   // gather_vpls with VISIBILITY_COMPARE: pairs checked both ways
-  uint visibilityMismatches; // ... where the shadow map and the shadow ray disagree
-  uint compensationPaths;    // trace_compensation: paths started
-  uint compensationFirstSegmentEnds;  // ... that ended after their first segment
-  uint compensationSegments; // ... segments traced in all
-  uint receiverCount;        // ... receivers written (the slot allocator)
-  // gather_vpls with VISIBILITY_COMPARE, over the compared pairs (float atomics): the sum of
-  // |V_map - V_ray|, of (V_map - V_ray) * E and of V_ray * E, E = the pair's clamped contribution (r+g+b)
-  // before visibility. A map can disagree a little on many pairs without any pair crossing 0.5.
-  float visibilityAbsDifference;
-  float visibilityEnergyDifference;
-  float visibilityRayEnergy;
+  MANYLIGHT_RENDER_COUNTERS(GPU_COUNTER_FIELD)
 };
-GPU_SIZE(RenderCounters, 60)
+#undef GPU_COUNTER_FIELD
+GPU_SIZE(RenderCounters, 68)
 
 // resolve_image.comp: (accumulation + secondary * secondaryScale) / count -> linear RGBA float image.
 struct ResolvePush {

@@ -155,8 +155,13 @@ void main() {
   uint compared = subgroupAdd(pairs.compared), mismatches = subgroupAdd(pairs.mismatches);
   if (subgroupElect()) {
     Counters counters = Counters(pc.counters);
-    atomicAdd(counters.c.pairsContributing, contributing);
-    atomicAdd(counters.c.pairsClamped, clamped);
+    if (WEIGHTED_RECEIVERS) {  // compensation receivers are not pixels: counted apart
+      atomicAdd(counters.c.receiverPairsContributing, contributing);
+      atomicAdd(counters.c.receiverPairsClamped, clamped);
+    } else {
+      atomicAdd(counters.c.pairsContributing, contributing);
+      atomicAdd(counters.c.pairsClamped, clamped);
+    }
     if (compared > 0u) atomicAdd(counters.c.visibilityCompared, compared);
     if (mismatches > 0u) atomicAdd(counters.c.visibilityMismatches, mismatches);
   }

@@ -36,7 +36,7 @@ nlohmann::json renderStatsJson(const VulkanContext& ctx, const nlohmann::json& s
   nlohmann::json passes = nlohmann::json::array();
   double gpuTotal = 0;
   for (const PassTiming& p : out.passes) {
-    passes.push_back({{"name", p.name}, {"gpu_ms", p.gpuMs}, {"submissions", p.submissions}});
+    passes.push_back({{"name", p.name}, {"gpu_ms", p.gpuMs}, {"submissions", p.submissions}, {"pieces", p.pieces}});
     gpuTotal += p.gpuMs;
   }
   nlohmann::json compiles = nlohmann::json::array();
@@ -50,6 +50,7 @@ nlohmann::json renderStatsJson(const VulkanContext& ctx, const nlohmann::json& s
           {"wall_ms", out.wallMs},
           {"submissions", out.submissions},
           {"host_waits", out.hostWaits},
+          {"counters", out.counters},
           {"samples_per_pixel", out.samplesPerPixel},
           {"samples", out.samplesPerPixel * out.image.width * out.image.height},
           {"rays_traced", out.raysTraced},

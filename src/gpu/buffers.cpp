@@ -64,6 +64,20 @@ void withStaging(VulkanContext& ctx, VkDeviceSize bytes, VkBufferUsageFlags usag
   release(ctx, staging);
 }
 
+// The Buffer of an allocation, with its device address, counted in the context's memory.
+Buffer withAddress(VulkanContext& ctx, const RawBuffer& raw, VkDeviceSize bytes, const std::string& name) {
+  Buffer b;
+  b.buffer = raw.buffer;
+  b.memory = raw.memory;
+  b.size = bytes;
+  b.name = name;
+  VkBufferDeviceAddressInfo addressInfo{VK_STRUCTURE_TYPE_BUFFER_DEVICE_ADDRESS_INFO};
+  addressInfo.buffer = b.buffer;
+  b.address = vkGetBufferDeviceAddress(ctx.device, &addressInfo);
+  ctx.memory.allocated(raw.allocationSize);
+  return b;
+}
+
 }  // namespace
 
 std::string mib(uint64_t bytes) { return std::to_string((bytes + (1 << 20) - 1) >> 20) + " MiB"; }
@@ -82,16 +96,15 @@ Buffer createBuffer(VulkanContext& ctx, VkDeviceSize bytes, const std::string& n
                              " device-local heap of " + ctx.info.name + ": the scene or image is too big for this device");
   const VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT |
                                    VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
-  RawBuffer raw = allocate(ctx, bytes, usage, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, name);
-  Buffer b;
-  b.buffer = raw.buffer;
-  b.memory = raw.memory;
-  b.size = bytes;
-  b.name = name;
-  VkBufferDeviceAddressInfo addressInfo{VK_STRUCTURE_TYPE_BUFFER_DEVICE_ADDRESS_INFO};
-  addressInfo.buffer = b.buffer;
-  b.address = vkGetBufferDeviceAddress(ctx.device, &addressInfo);
-  ctx.memory.allocated(raw.allocationSize);
+  return withAddress(ctx, allocate(ctx, bytes, usage, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, name), bytes, name);
+}
+
+Buffer createHostBuffer(VulkanContext& ctx, VkDeviceSize bytes, const std::string& name) {
+  const VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT;
+  const VkMemoryPropertyFlags hostVisible = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+  Buffer b = withAddress(ctx, allocate(ctx, bytes, usage, hostVisible, name), bytes, name);
+  VK_CHECK(vkMapMemory(ctx.device, b.memory, 0, bytes, 0, &b.mapped));
+  memset(b.mapped, 0, bytes);
   return b;
 }
 

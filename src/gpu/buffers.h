@@ -16,6 +16,7 @@ struct Buffer {
   VkDeviceSize size = 0;
   VkDeviceAddress address = 0;
   std::string name;
+  void* mapped = nullptr;  // host-visible buffers (createHostBuffer) only
 };
 
 // "N MiB", rounded up: how the size messages print bytes.
@@ -24,6 +25,9 @@ std::string mib(uint64_t bytes);
 // A device-local storage buffer with a device address. Throws a clear error when `bytes` exceeds the
 // device's largest buffer or its memory (scene too big for the device), naming the buffer.
 Buffer createBuffer(VulkanContext& ctx, VkDeviceSize bytes, const std::string& name);
+// A small host-visible, coherent buffer with a device address, mapped for its lifetime: what shaders
+// write and the host reads after every wait without a copy (render counters).
+Buffer createHostBuffer(VulkanContext& ctx, VkDeviceSize bytes, const std::string& name);
 void destroyBuffer(VulkanContext& ctx, Buffer& buffer);
 
 void uploadBytes(VulkanContext& ctx, Buffer& dst, const void* data, VkDeviceSize bytes);

@@ -1,5 +1,7 @@
 #include "pass_runner.h"
 
+#include <algorithm>
+
 #include "buffers.h"
 #include "vk_check.h"
 
@@ -15,34 +17,56 @@ PassRunner::PassRunner(VulkanContext& ctx) : ctx_(ctx) {
   VK_CHECK(vkCreateFence(ctx.device, &fenceInfo, nullptr, &fence_));
   VkQueryPoolCreateInfo queryInfo{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
   queryInfo.queryType = VK_QUERY_TYPE_TIMESTAMP;
-  queryInfo.queryCount = 2;
+  queryInfo.queryCount = 2 * kMaxPiecesPerBatch;
   VK_CHECK(vkCreateQueryPool(ctx.device, &queryInfo, nullptr, &queries_));
 }
 
 PassRunner::~PassRunner() {
+  if (open_) vkEndCommandBuffer(cmd_);  // unwinding from a throw: the batch is dropped
   vkDestroyQueryPool(ctx_.device, queries_, nullptr);
   vkDestroyFence(ctx_.device, fence_, nullptr);
   vkFreeCommandBuffers(ctx_.device, ctx_.commandPool, 1, &cmd_);
 }
 
-double PassRunner::run(const std::string& passName, const std::function<void(VkCommandBuffer)>& record) {
+void PassRunner::begin() {
+  if (open_) return;
   VK_CHECK(vkResetCommandBuffer(cmd_, 0));
-  VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  VK_CHECK(vkBeginCommandBuffer(cmd_, &begin));
-  vkCmdResetQueryPool(cmd_, queries_, 0, 2);
+  VkCommandBufferBeginInfo info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  info.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  VK_CHECK(vkBeginCommandBuffer(cmd_, &info));
+  vkCmdResetQueryPool(cmd_, queries_, 0, 2 * kMaxPiecesPerBatch);
+  open_ = true;
+}
+
+void PassRunner::recordSetup(const std::function<void(VkCommandBuffer)>& record) {
+  begin();
+  computeBarrier(cmd_);
+  record(cmd_);
+}
+
+void PassRunner::record(const std::string& passName, const std::function<void(VkCommandBuffer)>& record) {
+  if (pieces_.size() == kMaxPiecesPerBatch) flush();
+  begin();
+  auto it = std::find_if(timings_.begin(), timings_.end(), [&](const PassTiming& t) { return t.name == passName; });
+  if (it == timings_.end()) it = timings_.insert(timings_.end(), PassTiming{passName});
+  const uint32_t query = 2 * uint32_t(pieces_.size());
+  pieces_.push_back(size_t(it - timings_.begin()));
   if (ctx_.debugLabels) {
     VkDebugUtilsLabelEXT label{VK_STRUCTURE_TYPE_DEBUG_UTILS_LABEL_EXT};
     label.pLabelName = passName.c_str();
     ctx_.cmdBeginLabel(cmd_, &label);
   }
   computeBarrier(cmd_);
-  vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries_, 0);
+  vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries_, query);
   record(cmd_);
-  vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries_, 1);
+  vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries_, query + 1);
   if (ctx_.debugLabels) ctx_.cmdEndLabel(cmd_);
-  VK_CHECK(vkEndCommandBuffer(cmd_));
+}
 
+double PassRunner::flush() {
+  if (!open_) return 0;
+  VK_CHECK(vkEndCommandBuffer(cmd_));
+  open_ = false;
   VK_CHECK(vkResetFences(ctx_.device, 1, &fence_));
   VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
   submit.commandBufferCount = 1;
@@ -52,15 +76,29 @@ double PassRunner::run(const std::string& passName, const std::function<void(VkC
   VK_CHECK(vkWaitForFences(ctx_.device, 1, &fence_, VK_TRUE, UINT64_MAX));
   ctx_.hostWaits++;
 
-  uint64_t stamps[2];
-  VK_CHECK(vkGetQueryPoolResults(ctx_.device, queries_, 0, 2, sizeof(stamps), stamps, sizeof(uint64_t),
-                                 VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
-  double ms = double(stamps[1] - stamps[0]) * ctx_.limits.timestampPeriod * 1e-6;
-  auto it = std::find_if(timings_.begin(), timings_.end(), [&](const PassTiming& t) { return t.name == passName; });
-  if (it == timings_.end()) it = timings_.insert(timings_.end(), PassTiming{passName});
-  it->gpuMs += ms;
-  it->submissions++;
-  return ms;
+  double batchMs = 0;
+  if (!pieces_.empty()) {
+    std::vector<uint64_t> stamps(2 * pieces_.size());
+    VK_CHECK(vkGetQueryPoolResults(ctx_.device, queries_, 0, uint32_t(stamps.size()), stamps.size() * sizeof(uint64_t),
+                                   stamps.data(), sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+    std::vector<bool> inBatch(timings_.size(), false);
+    for (size_t p = 0; p < pieces_.size(); ++p) {
+      double ms = double(stamps[2 * p + 1] - stamps[2 * p]) * ctx_.limits.timestampPeriod * 1e-6;
+      timings_[pieces_[p]].gpuMs += ms;
+      timings_[pieces_[p]].pieces++;
+      batchMs += ms;
+      if (!inBatch[pieces_[p]]) timings_[pieces_[p]].submissions++;
+      inBatch[pieces_[p]] = true;
+    }
+  }
+  pieces_.clear();
+  if (afterWait_) afterWait_();
+  return batchMs;
+}
+
+double PassRunner::run(const std::string& passName, const std::function<void(VkCommandBuffer)>& record) {
+  this->record(passName, record);
+  return flush();
 }
 
 }  // namespace manylight

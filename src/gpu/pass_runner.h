@@ -1,6 +1,8 @@
-// A render is a flat list of named passes. PassRunner submits each bounded piece of a pass on its own
-// (so no submission runs for long and progress can be shown), brackets it with timestamps and a debug
-// label of the pass name, and sums the GPU time per name: the same name is the stats key.
+// A render is a flat list of named passes. PassRunner records each bounded piece of a pass into the
+// open batch (a command buffer), brackets it with timestamps and a debug label of the pass name, and
+// submits the batch only when the host needs something from the device (flush): a count to size the
+// next pass, an image to download, a progress point. The GPU time is summed per name: the same name is
+// the stats key. Every wait runs the after-wait hook (the render drains its counters there).
 #pragma once
 #include <vulkan/vulkan.h>
 
@@ -15,7 +17,8 @@ namespace manylight {
 struct PassTiming {
   std::string name;
   double gpuMs = 0;
-  uint32_t submissions = 0;
+  uint32_t submissions = 0;  // batches this pass had a piece in
+  uint32_t pieces = 0;       // times it was recorded (each bounded, each timed)
 };
 
 class PassRunner {
@@ -25,19 +28,34 @@ class PassRunner {
   PassRunner(const PassRunner&) = delete;
   PassRunner& operator=(const PassRunner&) = delete;
 
-  // Records `record` into a fresh command buffer (after a barrier on all earlier work), submits it,
-  // waits, and returns the GPU milliseconds it took.
+  // Records `record` as a piece of pass `passName` into the open batch, after a barrier on all earlier
+  // work. Nothing runs until flush() (or until the batch is full: then it is flushed first).
+  void record(const std::string& passName, const std::function<void(VkCommandBuffer)>& record);
+  // Records untimed set-up work (clears) into the open batch.
+  void recordSetup(const std::function<void(VkCommandBuffer)>& record);
+  // Submits the open batch, waits for it, adds its timestamps to the timings and runs the after-wait
+  // hook. Returns the GPU milliseconds of its pieces (0 when nothing was recorded).
+  double flush();
+  // record() then flush(): a pass whose result the host needs at once.
   double run(const std::string& passName, const std::function<void(VkCommandBuffer)>& record);
+
+  void setAfterWait(std::function<void()> hook) { afterWait_ = std::move(hook); }
 
   // In order of first use.
   const std::vector<PassTiming>& timings() const { return timings_; }
 
  private:
+  static constexpr uint32_t kMaxPiecesPerBatch = 256;  // two timestamps each
+  void begin();
+
   VulkanContext& ctx_;
   VkCommandBuffer cmd_ = VK_NULL_HANDLE;
   VkFence fence_ = VK_NULL_HANDLE;
   VkQueryPool queries_ = VK_NULL_HANDLE;
+  bool open_ = false;
+  std::vector<size_t> pieces_;  // the timing index of each recorded piece, in order
   std::vector<PassTiming> timings_;
+  std::function<void()> afterWait_;
 };
 
 }  // namespace manylight

@@ -1,26 +1,51 @@
 #include "render_common.h"
 
+#include <cctype>
+#include <cstring>
+#include <map>
+
 namespace manylight {
 
-gpu::RenderCounters drainCounters(VulkanContext& ctx, Buffer& counters, CounterTotals& totals) {
+CounterBuffer::CounterBuffer(VulkanContext& ctx, PassRunner& runner)
+    : ctx_(ctx), buffer_(createHostBuffer(ctx, sizeof(gpu::RenderCounters), "render counters")) {
+  runner.setAfterWait([this] { drain(); });
+}
+
+CounterBuffer::~CounterBuffer() { destroyBuffer(ctx_, buffer_); }
+
+void CounterBuffer::drain() {
   gpu::RenderCounters c;
-  downloadBytes(ctx, counters, &c, sizeof(c));
-  totals.nonFinite += c.nonFiniteSamples;
-  totals.negative += c.negativeSamples;
-  totals.rays += c.rays;
-  totals.vpls += c.vplCount;
-  totals.pairsContributing += c.pairsContributing;
-  totals.pairsClamped += c.pairsClamped;
-  totals.visibilityCompared += c.visibilityCompared;
-  totals.visibilityMismatches += c.visibilityMismatches;
-  totals.visibilityAbsDifference += c.visibilityAbsDifference;
-  totals.visibilityEnergyDifference += c.visibilityEnergyDifference;
-  totals.visibilityRayEnergy += c.visibilityRayEnergy;
-  totals.compensationPaths += c.compensationPaths;
-  totals.compensationFirstSegmentEnds += c.compensationFirstSegmentEnds;
-  totals.compensationSegments += c.compensationSegments;
-  clearBuffer(ctx, counters);
-  return c;
+  memcpy(&c, buffer_.mapped, sizeof(c));
+  memset(buffer_.mapped, 0, sizeof(c));
+#define MANYLIGHT_COUNTER_ADD(type, name, group) totals_.name += c.name;
+  MANYLIGHT_RENDER_COUNTERS(MANYLIGHT_COUNTER_ADD)
+#undef MANYLIGHT_COUNTER_ADD
+}
+
+namespace {
+
+std::string snakeCase(const char* camel) {
+  std::string out;
+  for (const char* c = camel; *c; ++c) {
+    if (isupper(uint8_t(*c))) out += '_';
+    out += char(tolower(uint8_t(*c)));
+  }
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json countersJson(const CounterTotals& totals) {
+  nlohmann::json groups = nlohmann::json::object();
+  std::map<std::string, bool> touched;
+#define MANYLIGHT_COUNTER_JSON(type, name, group)             \
+  groups[#group][snakeCase(#name)] = totals.name;             \
+  touched[#group] = touched[#group] || totals.name != 0;
+  MANYLIGHT_RENDER_COUNTERS(MANYLIGHT_COUNTER_JSON)
+#undef MANYLIGHT_COUNTER_JSON
+  for (const auto& [group, used] : touched)
+    if (!used && group != "render") groups.erase(group);
+  return groups;
 }
 
 Image resolveImage(VulkanContext& ctx, PipelineLibrary& pipelines, PassRunner& runner, Buffer& accumulation,

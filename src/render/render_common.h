@@ -1,6 +1,9 @@
 // What every method's host loop shares: the device's RenderCounters drained into 64-bit totals,
 // bounded pixel ranges, and the resolve into the output image.
 #pragma once
+#include <nlohmann/json.hpp>
+#include <type_traits>
+
 #include "buffers.h"
 #include "image.h"
 #include "pass_runner.h"
@@ -10,25 +13,39 @@
 
 namespace manylight {
 
+// The render counters summed over a render: a field per counter of MANYLIGHT_RENDER_COUNTERS, 64-bit
+// for the device's uints and double for its floats.
+template <class T>
+using CounterSum = std::conditional_t<std::is_floating_point_v<T>, double, uint64_t>;
+#define MANYLIGHT_COUNTER_TOTAL(type, name, group) CounterSum<decltype(gpu::RenderCounters::name)> name = 0;
 struct CounterTotals {
-  uint64_t nonFinite = 0;
-  uint64_t negative = 0;
-  uint64_t rays = 0;
-  uint64_t vpls = 0;
-  uint64_t pairsContributing = 0;
-  uint64_t pairsClamped = 0;
-  uint64_t visibilityCompared = 0;
-  uint64_t visibilityMismatches = 0;
-  double visibilityAbsDifference = 0;
-  double visibilityEnergyDifference = 0;
-  double visibilityRayEnergy = 0;
-  uint64_t compensationPaths = 0;
-  uint64_t compensationFirstSegmentEnds = 0;
-  uint64_t compensationSegments = 0;
+  MANYLIGHT_RENDER_COUNTERS(MANYLIGHT_COUNTER_TOTAL)
 };
+#undef MANYLIGHT_COUNTER_TOTAL
 
-// Adds the device counters to `totals`, zeroes them on the device, and returns what they held.
-gpu::RenderCounters drainCounters(VulkanContext& ctx, Buffer& counters, CounterTotals& totals);
+// {"render": {"non_finite_samples": ..., "rays": ...}, "vpl": {...}, ...}: every counter by its group,
+// those of groups a render never touched (all zero) left out.
+nlohmann::json countersJson(const CounterTotals& totals);
+
+// A render's RenderCounters in host-visible memory. Shaders add to them with atomics; after every wait
+// (the runner's after-wait hook) the host adds them into 64-bit totals and zeroes them, with no copy and
+// no submission, so their 32 bits need only hold one batch's work.
+class CounterBuffer {
+ public:
+  CounterBuffer(VulkanContext& ctx, PassRunner& runner);
+  ~CounterBuffer();
+  CounterBuffer(const CounterBuffer&) = delete;
+  CounterBuffer& operator=(const CounterBuffer&) = delete;
+
+  VkDeviceAddress address() const { return buffer_.address; }
+  const CounterTotals& totals() const { return totals_; }
+
+ private:
+  void drain();
+  VulkanContext& ctx_;
+  Buffer buffer_;
+  CounterTotals totals_;
+};
 
 // Pixels per dispatch, so the group count stays far below maxComputeWorkGroupCount[0] (65535 x 64).
 constexpr uint32_t kMaxPixelsPerDispatch = 1u << 20;

@@ -23,6 +23,7 @@ struct RenderOutput {
   uint64_t submissions = 0;  // queue submissions during the render (runMethod counts them)
   uint64_t hostWaits = 0;    // ... and host waits for the device
   nlohmann::json methodStats = nlohmann::json::object();  // what only this method measures
+  nlohmann::json counters = nlohmann::json::object();     // every render counter, by group (render_types.h)
   std::map<std::string, Image> layers;                    // named parts of the image (e.g. "compensation")
 };
 

@@ -30,12 +30,9 @@ RenderOutput renderPathTraced(VulkanContext& ctx, PipelineLibrary& pipelines, Gp
   const Pipeline& trace = pipelines.get("trace_paths", sceneFeatureConstants(scene));
 
   Buffer accumulation = createBuffer(ctx, sizeof(glm::vec4) * pixelCount, "accumulation");
-  Buffer counters = createBuffer(ctx, sizeof(gpu::RenderCounters), "render counters");
-  clearBuffer(ctx, accumulation);
-  clearBuffer(ctx, counters);
-
   PassRunner runner(ctx);
-  CounterTotals totals;
+  CounterBuffer counters(ctx, runner);
+  runner.recordSetup([&](VkCommandBuffer cmd) { vkCmdFillBuffer(cmd, accumulation.buffer, 0, VK_WHOLE_SIZE, 0); });
   uint32_t chunk = 1;
   for (uint32_t sample = 0; sample < settings.samplesPerPixel;) {
     uint32_t count = std::min(chunk, settings.samplesPerPixel - sample);
@@ -45,7 +42,7 @@ RenderOutput renderPathTraced(VulkanContext& ctx, PipelineLibrary& pipelines, Gp
           gpu::PathTracePush push{};
           push.scene = scene.sceneData.address;
           push.accumulation = accumulation.address;
-          push.counters = counters.address;
+          push.counters = counters.address();
           push.imageSize = {width, height};
           push.pixelOffset = first;
           push.pixelCount = count;
@@ -58,7 +55,6 @@ RenderOutput renderPathTraced(VulkanContext& ctx, PipelineLibrary& pipelines, Gp
         computeBarrier(cmd);  // sample s + 1 adds to the same accumulation texels
       }
     });
-    drainCounters(ctx, counters, totals);
     sample += count;
     chunk = nextChunkSamples(count, ms);
     if (progress) progress(double(sample) / settings.samplesPerPixel);
@@ -68,10 +64,11 @@ RenderOutput renderPathTraced(VulkanContext& ctx, PipelineLibrary& pipelines, Gp
   out.image = resolveImage(ctx, pipelines, runner, accumulation, nullptr, 0.0f, width, height);
   out.passes = runner.timings();
   out.samplesPerPixel = settings.samplesPerPixel;
-  out.nonFiniteSamples = totals.nonFinite;
-  out.negativeSamples = totals.negative;
-  out.raysTraced = totals.rays;
-  for (Buffer* b : {&accumulation, &counters}) destroyBuffer(ctx, *b);
+  out.nonFiniteSamples = counters.totals().nonFiniteSamples;
+  out.negativeSamples = counters.totals().negativeSamples;
+  out.raysTraced = counters.totals().rays;
+  out.counters = countersJson(counters.totals());
+  destroyBuffer(ctx, accumulation);
   out.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

@@ -27,6 +27,9 @@ constexpr uint32_t kVplsPerGatherDispatch = 64;
 // end after one segment and leave none; an overflow is counted and reported (it would lose energy).
 constexpr uint32_t kReceiversPerPath = 2;
 constexpr uint32_t kMaxReceivers = (128u << 20) / sizeof(gpu::Receiver);
+// Counted work ((receiver, VPL) pairs, rays) recorded between two waits at most: the 32-bit counters
+// are drained at every wait and must not wrap before it.
+constexpr uint64_t kMaxCountedWorkPerWait = 1ull << 30;
 
 uint32_t visibilityMode(VplVisibility v) {
   switch (v) {
@@ -48,7 +51,8 @@ class InstantRadiosityRenderer {
   InstantRadiosityRenderer(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
                            const InstantRadiositySettings& settings, uint32_t width, uint32_t height)
       : ctx_(ctx), pipelines_(pipelines), scene_(scene), settings_(settings), width_(width), height_(height),
-        pixels_(width * height), runner_(ctx), clamp_(effectiveClampValue(settings, scene.summary)) {
+        pixels_(width * height), runner_(ctx), counters_(ctx, runner_),
+        clamp_(effectiveClampValue(settings, scene.summary)) {
     try {
       allocateBuffers();
     } catch (...) {  // one that does not fit the device: give back those allocated before it
@@ -71,20 +75,26 @@ class InstantRadiosityRenderer {
     vpls_ = createBuffer(ctx, sizeof(gpu::Vpl) * vplCapacity, "VPL batch");
     if (settings.visibility != VplVisibility::Ray)
       depths_ = createBuffer(ctx, sizeof(float) * kShadowMapBatch * texels, "shadow maps");
-    counters_ = createBuffer(ctx, sizeof(gpu::RenderCounters), "render counters");
-    for (Buffer* b : {&direct_, &indirect_, &removed_, &counters_}) clearBuffer(ctx, *b);
+    clearOnDevice({&direct_, &indirect_, &removed_});
     if (settings.compensate) {
       uint64_t wanted = uint64_t(pixels_) * settings.samplesPerPixel * settings.compensateSpp * kReceiversPerPath;
       receiverCapacity_ = uint32_t(std::min<uint64_t>(wanted, kMaxReceivers));
       receivers_ = createBuffer(ctx, sizeof(gpu::Receiver) * receiverCapacity_, "compensation receivers");
       compensationDirect_ = createBuffer(ctx, sizeof(glm::vec4) * pixels_, "compensation (direct part)");
       compensationVpl_ = createBuffer(ctx, sizeof(glm::vec4) * pixels_, "compensation (VPL part)");
-      for (Buffer* b : {&compensationDirect_, &compensationVpl_}) clearBuffer(ctx, *b);
+      clearOnDevice({&compensationDirect_, &compensationVpl_});
     }
   }
 
+  // Recorded into the first batch: no submission of its own.
+  void clearOnDevice(std::initializer_list<Buffer*> buffers) {
+    runner_.recordSetup([&](VkCommandBuffer cmd) {
+      for (Buffer* b : buffers) vkCmdFillBuffer(cmd, b->buffer, 0, VK_WHOLE_SIZE, 0);
+    });
+  }
+
   void releaseBuffers() {
-    for (Buffer* b : {&hits_, &direct_, &indirect_, &removed_, &vpls_, &depths_, &counters_, &receivers_,
+    for (Buffer* b : {&hits_, &direct_, &indirect_, &removed_, &vpls_, &depths_, &receivers_,
                       &compensationDirect_, &compensationVpl_})
       destroyBuffer(ctx_, *b);
   }
@@ -122,13 +132,15 @@ class InstantRadiosityRenderer {
 
   void tracePrimaryHits(uint32_t sample) {
     const Pipeline& pipeline = pipelines_.get("trace_primary", sceneFeatureConstants(scene_));
-    runner_.run("trace_primary", [&](VkCommandBuffer cmd) {
+    // Each pixel sample traces up to 1 + 2 x directSamples rays: wait before the ray counter could wrap.
+    flushBefore(uint64_t(pixels_) * (1 + 2 * settings_.directSamples));
+    runner_.record("trace_primary", [&](VkCommandBuffer cmd) {
       forEachPixelRange(pixels_, [&](uint32_t first, uint32_t count) {
         gpu::TracePrimaryPush push{};
         push.scene = scene_.sceneData.address;
         push.hits = hitsOf(sample);
         push.direct = direct_.address;
-        push.counters = counters_.address;
+        push.counters = counters_.address();
         push.imageSize = {width_, height_};
         push.pixelOffset = first;
         push.pixelCount = count;
@@ -138,13 +150,15 @@ class InstantRadiosityRenderer {
         dispatch(cmd, pipeline, count, push);
       });
     });
-    drainCounters(ctx_, counters_, totals_);
   }
 
   // Compensation paths from the primary hits of one sample; their vertices become receivers.
   void traceCompensation(uint32_t sample) {
     const Pipeline& pipeline = pipelines_.get("trace_compensation", sceneFeatureConstants(scene_));
-    runner_.run("trace_compensation", [&](VkCommandBuffer cmd) {
+    // Each submission allocates receiver slots from zero, after those in use: wait for the count.
+    flush();
+    const uint64_t receiversBefore = counters_.totals().receiverCount;
+    runner_.record("trace_compensation", [&](VkCommandBuffer cmd) {
       forEachPixelRange(pixels_, [&](uint32_t first, uint32_t count) {
         gpu::CompensationPush push{};
         push.scene = scene_.sceneData.address;
@@ -153,7 +167,7 @@ class InstantRadiosityRenderer {
         push.receivers = receivers_.address + VkDeviceAddress(receiversUsed_) * sizeof(gpu::Receiver);
         push.direct = direct_.address;
         push.compensation = compensationDirect_.address;
-        push.counters = counters_.address;
+        push.counters = counters_.address();
         push.pixelOffset = first;
         push.pixelCount = count;
         push.sampleIndex = sample;
@@ -165,7 +179,8 @@ class InstantRadiosityRenderer {
         computeBarrier(cmd);
       });
     });
-    uint32_t written = drainCounters(ctx_, counters_, totals_).receiverCount;
+    flush();
+    uint32_t written = uint32_t(counters_.totals().receiverCount - receiversBefore);
     uint32_t kept = std::min(written, receiverCapacity_ - receiversUsed_);
     receiverOverflow_ += written - kept;
     receiversUsed_ += kept;
@@ -175,10 +190,12 @@ class InstantRadiosityRenderer {
     std::vector<SpecConstant> constants = gatherConstants();
     constants.push_back({gpu::SPEC_WEIGHTED_RECEIVERS, 1u});
     const Pipeline& pipeline = pipelines_.get("gather_vpls", constants);
-    runner_.run("gather_compensation", [&](VkCommandBuffer cmd) {
-      for (uint32_t v = first; v < first + count; v += kVplsPerGatherDispatch)
+    for (uint32_t v = first; v < first + count; v += kVplsPerGatherDispatch) {
+      const uint32_t vpls = std::min(kVplsPerGatherDispatch, first + count - v);
+      flushBefore(uint64_t(receiversUsed_) * vpls);
+      runner_.record("gather_compensation", [&](VkCommandBuffer cmd) {
         forEachPixelRange(receiversUsed_, [&](uint32_t receiverFirst, uint32_t receiverCount) {
-          gpu::GatherPush push = gatherPush(v, std::min(kVplsPerGatherDispatch, first + count - v), first);
+          gpu::GatherPush push = gatherPush(v, vpls, first);
           push.hits = receivers_.address;
           push.removed = compensationVpl_.address;  // the compensation term's own VPL light
           push.pixelOffset = receiverFirst;
@@ -186,8 +203,20 @@ class InstantRadiosityRenderer {
           dispatch(cmd, pipeline, receiverCount, push);
           computeBarrier(cmd);
         });
-    });
-    drainCounters(ctx_, counters_, totals_);
+      });
+    }
+  }
+
+  // Submits what is recorded and waits; the runner drains the counters.
+  void flush() {
+    runner_.flush();
+    pendingWork_ = 0;
+  }
+
+  // Waits first if `work` more counted pairs or rays could wrap a 32-bit counter before the next wait.
+  void flushBefore(uint64_t work) {
+    if (pendingWork_ + work > kMaxCountedWorkPerWait) flush();
+    pendingWork_ += work;
   }
 
   std::vector<SpecConstant> gatherConstants() const {
@@ -206,7 +235,7 @@ class InstantRadiosityRenderer {
     push.depths = depths_.address;
     push.indirect = indirect_.address;
     push.removed = removed_.address;
-    push.counters = counters_.address;
+    push.counters = counters_.address();
     push.vplOffset = vplOffset;
     push.vplCount = vplCount;
     push.depthBaseVpl = depthBaseVpl;
@@ -215,17 +244,21 @@ class InstantRadiosityRenderer {
     return push;
   }
 
+  // The batch's VPL count is the host's to know (it sizes the shadow-map and gather passes): this is the
+  // one wait of a VPL batch, and it also runs the previous batch's shadow maps and gathers.
   uint32_t generateVplBatch(uint32_t paths) {
     const Pipeline& pipeline = pipelines_.get("generate_vpls", sceneFeatureConstants(scene_));
-    runner_.run("generate_vpls", [&](VkCommandBuffer cmd) {
-      gpu::GenerateVplsPush push{scene_.sceneData.address, vpls_.address, counters_.address, uint32_t(lightPaths_),
+    const uint64_t vplsBefore = counters_.totals().vplCount;
+    runner_.record("generate_vpls", [&](VkCommandBuffer cmd) {
+      gpu::GenerateVplsPush push{scene_.sceneData.address, vpls_.address, counters_.address(), uint32_t(lightPaths_),
                                  paths, kMaxPathsPerBatch * kMaxVplBounces, settings_.seed, kMaxVplBounces,
                                  kVplRouletteDepth};
       dispatch(cmd, pipeline, paths, push);
     });
+    flush();
     lightPaths_ += paths;
     // Never more than the slots: each path writes at most kMaxVplBounces VPLs, so this cannot clip.
-    return std::min(drainCounters(ctx_, counters_, totals_).vplCount, kMaxPathsPerBatch * kMaxVplBounces);
+    return uint32_t(std::min<uint64_t>(counters_.totals().vplCount - vplsBefore, kMaxPathsPerBatch * kMaxVplBounces));
   }
 
   void renderShadowMaps(uint32_t first, uint32_t count) {
@@ -233,33 +266,36 @@ class InstantRadiosityRenderer {
     const uint32_t texels = settings_.shadowMapSize * settings_.shadowMapSize;
     // VPLs per dispatch so that one dispatch stays within kMaxPixelsPerDispatch threads.
     const uint32_t vplsPerDispatch = std::max(1u, kMaxPixelsPerDispatch / texels);
-    runner_.run("render_shadow_maps", [&](VkCommandBuffer cmd) {
+    flushBefore(uint64_t(count) * texels);
+    runner_.record("render_shadow_maps", [&](VkCommandBuffer cmd) {
       for (uint32_t v = first; v < first + count; v += vplsPerDispatch) {
         uint32_t n = std::min(vplsPerDispatch, first + count - v);
         gpu::ShadowMapPush push{scene_.sceneData.address, vpls_.address,
                                 depths_.address + VkDeviceAddress(v - first) * texels * sizeof(float),
-                                counters_.address, v, n, settings_.shadowMapSize, 0};
+                                counters_.address(), v, n, settings_.shadowMapSize, 0};
         dispatch(cmd, pipeline, n * texels, push);
       }
     });
-    drainCounters(ctx_, counters_, totals_);
   }
 
+  // One recorded piece per sample and VPL group, so that a wait can come between any two of them.
   void gather(uint32_t first, uint32_t count) {
     const Pipeline& pipeline = pipelines_.get("gather_vpls", gatherConstants());
-    runner_.run("gather_vpls", [&](VkCommandBuffer cmd) {
-      for (uint32_t sample = 0; sample < settings_.samplesPerPixel; ++sample)
-        for (uint32_t v = first; v < first + count; v += kVplsPerGatherDispatch)
+    for (uint32_t sample = 0; sample < settings_.samplesPerPixel; ++sample)
+      for (uint32_t v = first; v < first + count; v += kVplsPerGatherDispatch) {
+        const uint32_t vpls = std::min(kVplsPerGatherDispatch, first + count - v);
+        flushBefore(uint64_t(pixels_) * vpls);
+        runner_.record("gather_vpls", [&](VkCommandBuffer cmd) {
           forEachPixelRange(pixels_, [&](uint32_t pixelFirst, uint32_t pixelCount) {
-            gpu::GatherPush push = gatherPush(v, std::min(kVplsPerGatherDispatch, first + count - v), first);
+            gpu::GatherPush push = gatherPush(v, vpls, first);
             push.hits = hitsOf(sample);
             push.pixelOffset = pixelFirst;
             push.pixelCount = pixelCount;
             dispatch(cmd, pipeline, pixelCount, push);
             computeBarrier(cmd);  // the next dispatch adds to the same pixels
           });
-    });
-    drainCounters(ctx_, counters_, totals_);
+        });
+      }
   }
 
   // The compensation term alone (a layer of the output), divided by each pixel's sample count: before
@@ -280,12 +316,17 @@ class InstantRadiosityRenderer {
   void addCompensationStats(RenderOutput& out, Image layer, double imageEnergy) {
     double energy = sumRgb(layer.pixels);
     out.layers["compensation"] = std::move(layer);
-    uint64_t paths = totals_.compensationPaths;
+    uint64_t paths = counters_.totals().compensationPaths;
     out.methodStats["compensation"] = {
         {"paths", paths},
         {"paths_per_hit", settings_.compensateSpp},
-        {"first_segment_end_fraction", paths ? double(totals_.compensationFirstSegmentEnds) / paths : 0.0},
-        {"mean_segments_per_path", paths ? double(totals_.compensationSegments) / paths : 0.0},
+        {"first_segment_end_fraction", paths ? double(counters_.totals().compensationFirstSegmentEnds) / paths : 0.0},
+        {"receiver_pairs_contributing", counters_.totals().receiverPairsContributing},
+        {"receiver_pairs_clamped_fraction",
+         counters_.totals().receiverPairsContributing
+             ? double(counters_.totals().receiverPairsClamped) / counters_.totals().receiverPairsContributing
+             : 0.0},
+        {"mean_segments_per_path", paths ? double(counters_.totals().compensationSegments) / paths : 0.0},
         {"receivers", receiversUsed_},
         {"receiver_overflow", receiverOverflow_},
         {"energy_share", imageEnergy > 0 ? energy / imageEnergy : 0.0}};
@@ -296,20 +337,21 @@ class InstantRadiosityRenderer {
   // remove), as a sum over the image in its units and relative to the energy those pairs carry with
   // exact visibility (null where that is 0: a closed box lit from outside).
   void addVisibilityComparison(RenderOutput& out, float fluxScale) const {
-    double compared = double(totals_.visibilityCompared);
+    double compared = double(counters_.totals().visibilityCompared);
     double perImage = double(fluxScale) / settings_.samplesPerPixel;
-    out.methodStats["visibility_mismatch_fraction"] = compared ? totals_.visibilityMismatches / compared : 0.0;
-    out.methodStats["visibility_mean_abs_difference"] = compared ? totals_.visibilityAbsDifference / compared : 0.0;
-    out.methodStats["visibility_energy_moved"] = totals_.visibilityEnergyDifference * perImage;
-    out.methodStats["visibility_ray_energy"] = totals_.visibilityRayEnergy * perImage;
+    out.methodStats["visibility_mismatch_fraction"] = compared ? counters_.totals().visibilityMismatches / compared : 0.0;
+    out.methodStats["visibility_mean_abs_difference"] = compared ? counters_.totals().visibilityAbsDifference / compared : 0.0;
+    out.methodStats["visibility_energy_moved"] = counters_.totals().visibilityEnergyDifference * perImage;
+    out.methodStats["visibility_ray_energy"] = counters_.totals().visibilityRayEnergy * perImage;
     out.methodStats["visibility_energy_moved_relative"] =
-        totals_.visibilityRayEnergy > 0 ? nlohmann::json(totals_.visibilityEnergyDifference / totals_.visibilityRayEnergy)
+        counters_.totals().visibilityRayEnergy > 0 ? nlohmann::json(counters_.totals().visibilityEnergyDifference / counters_.totals().visibilityRayEnergy)
                                         : nlohmann::json(nullptr);
   }
 
   VkDeviceAddress hitsOf(uint32_t sample) const { return hits_.address + VkDeviceAddress(sample) * pixels_ * sizeof(gpu::PrimaryHit); }
 
   RenderOutput finish(std::chrono::steady_clock::time_point start) {
+    flush();  // the last batch's shadow maps and gathers
     // VPL flux is a sum over light paths: normalise by their number now that it is known.
     float fluxScale = lightPaths_ ? float(1.0 / double(lightPaths_)) : 0.0f;
     RenderOutput out;
@@ -319,15 +361,16 @@ class InstantRadiosityRenderer {
     double imageEnergy = sumRgb(out.image.pixels);
     out.passes = runner_.timings();
     out.samplesPerPixel = settings_.samplesPerPixel;
-    out.nonFiniteSamples = totals_.nonFinite;
-    out.negativeSamples = totals_.negative;
-    out.raysTraced = totals_.rays;
+    out.nonFiniteSamples = counters_.totals().nonFiniteSamples;
+    out.negativeSamples = counters_.totals().negativeSamples;
+    out.raysTraced = counters_.totals().rays;
+    out.counters = countersJson(counters_.totals());
     out.methodStats = {
-        {"vpl_count", totals_.vpls},
+        {"vpl_count", counters_.totals().vplCount},
         {"light_paths", lightPaths_},
         {"clamp", std::isinf(clamp_) ? nlohmann::json("off") : nlohmann::json(clamp_)},
-        {"pairs_contributing", totals_.pairsContributing},
-        {"pairs_clamped_fraction", totals_.pairsContributing ? double(totals_.pairsClamped) / totals_.pairsContributing : 0.0},
+        {"pairs_contributing", counters_.totals().pairsContributing},
+        {"pairs_clamped_fraction", counters_.totals().pairsContributing ? double(counters_.totals().pairsClamped) / counters_.totals().pairsContributing : 0.0},
         {"energy_removed_relative", imageEnergy > 0 ? removed / imageEnergy : 0.0},
     };
     if (settings_.compensate) addCompensationStats(out, std::move(compensation), imageEnergy);
@@ -342,12 +385,13 @@ class InstantRadiosityRenderer {
   const InstantRadiositySettings settings_;
   const uint32_t width_, height_, pixels_;
   PassRunner runner_;
+  CounterBuffer counters_;
   const float clamp_;
-  Buffer hits_, direct_, indirect_, removed_, vpls_, depths_, counters_;
+  Buffer hits_, direct_, indirect_, removed_, vpls_, depths_;
   Buffer receivers_, compensationDirect_, compensationVpl_;
   uint32_t receiverCapacity_ = 0, receiversUsed_ = 0;
   uint64_t receiverOverflow_ = 0;
-  CounterTotals totals_;
+  uint64_t pendingWork_ = 0;  // counted pairs and rays recorded since the last wait
   uint64_t lightPaths_ = 0;
 };
 
