@@ -63,7 +63,7 @@ target_include_directories(manylight_core PUBLIC ${SOURCE_INCLUDE_DIRS} ${CMAKE_
   ${CMAKE_SOURCE_DIR}/shaders/pt ${CMAKE_SOURCE_DIR}/shaders/vpl ${CMAKE_SOURCE_DIR}/shaders/eval)
 target_compile_options(manylight_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 target_compile_definitions(manylight_core PUBLIC GLM_FORCE_XYZW_ONLY
-  MANYLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  MANYLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" MANYLIGHT_GLSLANG="${GLSLANG_VALIDATOR}")
 target_link_libraries(manylight_core PUBLIC manylight_shaders Vulkan::Vulkan glm::glm
   tinygltf nlohmann_json::nlohmann_json OpenEXR::OpenEXR PkgConfig::STB)
 

@@ -1,7 +1,5 @@
 // manylight: the command line. Exit codes: 0 done, 2 usage or scene error, 3 device or Vulkan error,
 // 4 the validation layer reported errors (with --validate), 1 anything else.
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -20,6 +18,7 @@
 #include "path_tracer.h"
 #include "ray_queries.h"
 #include "stats.h"
+#include "subprocess.h"
 #include "sweep.h"
 #include "vk_check.h"
 
@@ -27,21 +26,12 @@ using namespace manylight;
 
 namespace {
 
-// Runs a program with these arguments, no shell between (a quote or a space in a path is just a
-// character), and returns its exit status (-1 if it could not be started or did not exit).
-int runProgram(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  int status = 0;
-  if (waitpid(pid, &status, 0) < 0) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 const OptionSpec kDeviceOption{"--device", "D", "", "device index or name substring (default: discrete, integrated, then CPU)"};
 const OptionSpec kValidateOption{"--validate", "", "", "enable the Khronos validation layer; exit 4 on any validation error"};
+const OptionSpec kShaderDirOption{"--shader-dir", "DIR", "",
+                                  "compile the passes at run time from this shader folder (laid out as shaders/) "
+                                  "instead of using the SPIR-V built in"};
 const OptionSpec kHelpOption{"--help", "", "", "show this help", "-h"};
 const OptionSpec kCameraOption{"--camera", "N", "", "index of the glTF camera to render through (default: the first in the scene)"};
 const OptionSpec kAllowOutsideOption{"--allow-outside-files", "", "",
@@ -52,7 +42,7 @@ std::vector<OptionSpec> renderOptions() {
   std::vector<OptionSpec> options = {{"--output", "OUT.exr", "", "output image (linear RGB float32 OpenEXR)", "-o"}};
   for (const OptionSpec& o : methodOptions()) options.push_back(o);
   for (const OptionSpec& o : std::vector<OptionSpec>{
-           kCameraOption, kAllowOutsideOption,
+           kCameraOption, kAllowOutsideOption, kShaderDirOption,
            {"--png", "PREVIEW.png", "", "also write an sRGB tone-mapped preview"},
            {"--stats", "STATS.json", "", "write timings, device and scene details as JSON"},
            kDeviceOption, kValidateOption, kHelpOption})
@@ -195,7 +185,8 @@ int renderCommand(int argc, char** argv) {
   Scene scene = loadGltf(options.positional[0], sceneLoadOptions(options));
   printWarnings(scene);
   auto ctx = openDevice(options);
-  PipelineLibrary pipelines(*ctx);
+  PipelineLibrary pipelines(*ctx, options.has("--shader-dir") ? folderShaderSource(options.text("--shader-dir"))
+                                                                : embeddedShaderSource());
   GpuScene gpuScene = uploadScene(*ctx, scene);
   MethodRun run = runMethod(method, options, *ctx, pipelines, gpuScene, width, height, progressBar());
   destroyGpuScene(*ctx, gpuScene);
@@ -399,6 +390,9 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const SceneError& e) {
     fprintf(stderr, "manylight: scene error: %s\n", e.what());
+    return 2;
+  } catch (const ShaderError& e) {
+    fprintf(stderr, "manylight: shader error: %s\n", e.what());
     return 2;
   } catch (const VulkanError& e) {
     fprintf(stderr, "manylight: %s\n", e.what());

@@ -59,7 +59,8 @@ nlohmann::json renderStatsJson(const VulkanContext& ctx, const nlohmann::json& s
           {"negative_samples", out.negativeSamples},
           {"peak_device_memory_bytes", ctx.memory.peak},
           {"method_stats", out.methodStats},
-          {"pipeline_compiles", compiles}};
+          {"pipeline_compiles", compiles},
+          {"shader_source", pipelines.source().describe()}};
 }
 
 void writeJsonFile(const std::string& path, const nlohmann::json& value) {

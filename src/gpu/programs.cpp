@@ -1,32 +1,105 @@
 #include "programs.h"
 
+#include <unistd.h>
+
 #include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <span>
 
+#include "subprocess.h"
 #include "vk_check.h"
 
 namespace manylight {
 
 const std::map<std::string, std::span<const uint32_t>>& embeddedShaders();  // generated
 
-PipelineLibrary::~PipelineLibrary() {
+namespace {
+
+class EmbeddedShaderSource : public ShaderSource {
+ public:
+  std::vector<uint32_t> spirv(const std::string& name) const override {
+    auto shader = embeddedShaders().find(name);
+    if (shader == embeddedShaders().end()) throw ShaderError("no embedded shader named '" + name + "'");
+    return {shader->second.begin(), shader->second.end()};
+  }
+  std::string describe() const override { return "embedded"; }
+};
+
+// Runs glslangValidator on <folder>/**/<name>.comp, as the build does (cmake/EmbedShaders.cmake).
+class FolderShaderSource : public ShaderSource {
+ public:
+  explicit FolderShaderSource(std::string folder) : folder_(std::move(folder)) {}
+
+  std::vector<uint32_t> spirv(const std::string& name) const override {
+    namespace fs = std::filesystem;
+    fs::path source;
+    std::error_code ec;
+    for (auto it = fs::recursive_directory_iterator(folder_, ec); !ec && it != fs::recursive_directory_iterator(); ++it)
+      if (it->path().filename() == name + ".comp") source = it->path();
+    if (source.empty()) throw ShaderError(folder_ + ": no " + name + ".comp in the shader folder");
+    fs::path out = fs::temp_directory_path() / ("manylight-" + std::to_string(getpid()) + "-" + name + ".spv");
+    fs::path log = out.string() + ".log";
+    std::vector<std::string> args = {MANYLIGHT_GLSLANG, "--quiet", "--target-env", "vulkan1.2",
+                                     "-I" + (fs::path(folder_) / "lib").string(), "-o", out.string(), source.string()};
+    int status = runProgram(args, log.string());
+    std::ifstream logIn(log);
+    std::string messages((std::istreambuf_iterator<char>(logIn)), {});
+    fs::remove(log, ec);
+    if (status != 0) {
+      fs::remove(out, ec);
+      throw ShaderError(source.string() + " does not compile:\n" + messages);
+    }
+    std::ifstream in(out, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    fs::remove(out, ec);
+    if (bytes.empty() || bytes.size() % 4) throw ShaderError(source.string() + ": glslang wrote no SPIR-V");
+    std::vector<uint32_t> words(bytes.size() / 4);
+    memcpy(words.data(), bytes.data(), bytes.size());
+    return words;
+  }
+  std::string describe() const override { return folder_; }
+
+ private:
+
+  std::string folder_;
+};
+
+}  // namespace
+
+std::unique_ptr<ShaderSource> embeddedShaderSource() { return std::make_unique<EmbeddedShaderSource>(); }
+std::unique_ptr<ShaderSource> folderShaderSource(const std::string& folder) {
+  if (!std::filesystem::is_directory(folder)) throw ShaderError(folder + ": not a shader folder");
+  return std::make_unique<FolderShaderSource>(folder);
+}
+
+PipelineLibrary::~PipelineLibrary() { destroyAll(); }
+
+void PipelineLibrary::destroyAll() {
   for (auto& [key, p] : pipelines_) vkDestroyPipeline(ctx_.device, p.pipeline, nullptr);
   for (auto& [name, p] : programs_) {
     vkDestroyPipelineLayout(ctx_.device, p->layout, nullptr);
     vkDestroyShaderModule(ctx_.device, p->module, nullptr);
   }
+  pipelines_.clear();
+  programs_.clear();
+}
+
+void PipelineLibrary::reload() {
+  destroyAll();
+  generation_++;
 }
 
 const Program& PipelineLibrary::program(const std::string& name) {
   if (auto it = programs_.find(name); it != programs_.end()) return *it->second;
-  auto shader = embeddedShaders().find(name);
-  if (shader == embeddedShaders().end()) throw std::runtime_error("no embedded shader named '" + name + "'");
+  const std::vector<uint32_t> words = source_->spirv(name);
   auto p = std::make_unique<Program>();
   p->name = name;
-  p->reflection = reflectSpirv(shader->second);
+  p->reflection = reflectSpirv(words);
   VkShaderModuleCreateInfo moduleInfo{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-  moduleInfo.codeSize = shader->second.size_bytes();
-  moduleInfo.pCode = shader->second.data();
+  moduleInfo.codeSize = words.size() * sizeof(uint32_t);
+  moduleInfo.pCode = words.data();
   VK_CHECK(vkCreateShaderModule(ctx_.device, &moduleInfo, nullptr, &p->module));
   VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, p->reflection.pushConstantBytes};
   VkPipelineLayoutCreateInfo layoutInfo{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
@@ -59,6 +132,7 @@ const Pipeline& PipelineLibrary::get(const std::string& name, const std::vector<
 
   Pipeline pipeline;
   pipeline.program = &prog;
+  pipeline.generation = generation_;
   pipeline.maxGroupCount = ctx_.limits.maxComputeWorkGroupCount[0];
   auto start = std::chrono::steady_clock::now();
   VK_CHECK(vkCreateComputePipelines(ctx_.device, ctx_.pipelineCache, 1, &info, nullptr, &pipeline.pipeline));
@@ -70,8 +144,9 @@ const Pipeline& PipelineLibrary::get(const std::string& name, const std::vector<
 void dispatchRaw(VkCommandBuffer cmd, const Pipeline& pipeline, uint32_t threadCount, const void* push, uint32_t pushBytes) {
   const Program& prog = *pipeline.program;
   if (pushBytes != prog.reflection.pushConstantBytes)
-    throw std::logic_error("push constants for '" + prog.name + "' are " + std::to_string(pushBytes) +
-                           " bytes but the shader declares " + std::to_string(prog.reflection.pushConstantBytes));
+    throw ShaderError("shader '" + prog.name + "' declares " + std::to_string(prog.reflection.pushConstantBytes) +
+                      " bytes of push constants, the host passes " + std::to_string(pushBytes) +
+                      ": the shader and the host's struct disagree");
   uint32_t local = prog.reflection.localSize[0];
   uint32_t groups = (threadCount + local - 1) / local;
   if (groups == 0) return;

@@ -6,6 +6,7 @@
 #include <cassert>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -26,9 +27,29 @@ struct Program {
   ShaderReflection reflection;
 };
 
+// A shader that does not compile, or that does not match the host (its push-constant block): reported
+// as an error naming the shader and where it came from, never an abort, so that a reload can go on.
+struct ShaderError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Where the SPIR-V of a pass comes from: the set embedded at build time (the default), or a shader
+// folder compiled at run time with glslangValidator (`--shader-dir`: the seam hot reload plugs into).
+class ShaderSource {
+ public:
+  virtual ~ShaderSource() = default;
+  // The SPIR-V of pass `name` (a file stem); ShaderError with the compiler's message when there is none.
+  virtual std::vector<uint32_t> spirv(const std::string& name) const = 0;
+  virtual std::string describe() const = 0;  // "embedded" or the folder
+};
+std::unique_ptr<ShaderSource> embeddedShaderSource();
+// `folder` is laid out as shaders/ is: <folder>/**/<name>.comp, headers in <folder>/lib.
+std::unique_ptr<ShaderSource> folderShaderSource(const std::string& folder);
+
 struct Pipeline {
   VkPipeline pipeline = VK_NULL_HANDLE;
   const Program* program = nullptr;
+  uint64_t generation = 0;  // the library's generation it was made in (reload() starts a new one)
   double compileMs = 0;  // vkCreateComputePipelines wall time (the LLVM JIT on lavapipe)
   uint32_t maxGroupCount = 65535;  // the device's maxComputeWorkGroupCount[0]
 };
@@ -38,10 +59,11 @@ struct PipelineCompileRecord {
   double compileMs;
 };
 
-// Owns every program and pipeline made from the embedded SPIR-V.
+// Owns every program and pipeline made from its shader source.
 class PipelineLibrary {
  public:
-  explicit PipelineLibrary(VulkanContext& ctx) : ctx_(ctx) {}
+  explicit PipelineLibrary(VulkanContext& ctx, std::unique_ptr<ShaderSource> source = embeddedShaderSource())
+      : ctx_(ctx), source_(std::move(source)) {}
   ~PipelineLibrary();
   PipelineLibrary(const PipelineLibrary&) = delete;
   PipelineLibrary& operator=(const PipelineLibrary&) = delete;
@@ -50,9 +72,18 @@ class PipelineLibrary {
   const Pipeline& get(const std::string& name, const std::vector<SpecConstant>& constants = {});
   const std::vector<PipelineCompileRecord>& compileRecords() const { return records_; }
 
+  // Drops every program and pipeline: the next get() of each takes its SPIR-V from the source again,
+  // in a new generation. The device must be idle (no recorded work may still use the old pipelines).
+  void reload();
+  uint64_t generation() const { return generation_; }
+  const ShaderSource& source() const { return *source_; }
+
  private:
   const Program& program(const std::string& name);
+  void destroyAll();
   VulkanContext& ctx_;
+  std::unique_ptr<ShaderSource> source_;
+  uint64_t generation_ = 0;
   std::map<std::string, std::unique_ptr<Program>> programs_;
   std::map<std::string, Pipeline> pipelines_;
   std::vector<PipelineCompileRecord> records_;
