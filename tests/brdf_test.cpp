@@ -66,7 +66,6 @@ ProbeRun runProbes(const std::vector<gpu::BrdfProbeInput>& inputs, bool withHist
     result.histogram = downloadAll<uint32_t>(ctx, hist, size_t(kBins) * n);
     result.expected = downloadAll<float>(ctx, expected, size_t(kBins) * n);
   }
-  for (Buffer* b : {&in, &out, &hist, &expected}) destroyBuffer(ctx, *b);
   return result;
 }
 

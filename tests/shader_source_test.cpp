@@ -66,6 +66,7 @@ TEST_F(ShaderSourceTest, APushConstantMismatchIsAReportedError) {
   std::string dir = copyOfShaders("shader-source-push");
   replaceInFile(dir + "/lib/resolve_image.comp", "{ ResolvePush pc; }", "{ ResolvePush pc; uint extra; }");
   PipelineLibrary folder(context(), folderShaderSource(dir));
+  const uint64_t allocatedBefore = context().memory.current;
   try {
     render(folder);
     ADD_FAILURE() << "a 36-byte push block was fed 32 bytes";
@@ -73,6 +74,8 @@ TEST_F(ShaderSourceTest, APushConstantMismatchIsAReportedError) {
     EXPECT_NE(std::string(e.what()).find("declares 36 bytes of push constants, the host passes 32"), std::string::npos)
         << e.what();
   }
+  // The render threw with its accumulation, counters and scene allocated: all of it released (RAII).
+  EXPECT_EQ(context().memory.current, allocatedBefore);
 }
 
 // The seam hot reload needs: edit a pass, reload, and the next render uses the edited pass.

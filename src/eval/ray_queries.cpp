@@ -23,8 +23,6 @@ RayBatchResult traceRayBatch(VulkanContext& ctx, PipelineLibrary& pipelines, con
     });
   }
   out.results = downloadAll<gpu::RayResult>(ctx, resultBuffer, rays.size());
-  destroyBuffer(ctx, rayBuffer);
-  destroyBuffer(ctx, resultBuffer);
   return out;
 }
 

@@ -1,6 +1,7 @@
 #include "buffers.h"
 
 #include <cstring>
+#include <utility>
 
 #include "vk_check.h"
 
@@ -67,6 +68,7 @@ void withStaging(VulkanContext& ctx, VkDeviceSize bytes, VkBufferUsageFlags usag
 // The Buffer of an allocation, with its device address, counted in the context's memory.
 Buffer withAddress(VulkanContext& ctx, const RawBuffer& raw, VkDeviceSize bytes, const std::string& name) {
   Buffer b;
+  b.ctx = &ctx;
   b.buffer = raw.buffer;
   b.memory = raw.memory;
   b.size = bytes;
@@ -108,14 +110,31 @@ Buffer createHostBuffer(VulkanContext& ctx, VkDeviceSize bytes, const std::strin
   return b;
 }
 
-void destroyBuffer(VulkanContext& ctx, Buffer& b) {
-  if (!b.buffer) return;
+Buffer& Buffer::operator=(Buffer&& other) noexcept {
+  if (this == &other) return *this;
+  reset();
+  buffer = std::exchange(other.buffer, VK_NULL_HANDLE);
+  memory = std::exchange(other.memory, VK_NULL_HANDLE);
+  size = std::exchange(other.size, 0);
+  address = std::exchange(other.address, 0);
+  name = std::move(other.name);
+  mapped = std::exchange(other.mapped, nullptr);
+  ctx = std::exchange(other.ctx, nullptr);
+  return *this;
+}
+
+void Buffer::reset() {
+  if (!buffer) return;
   VkMemoryRequirements req;
-  vkGetBufferMemoryRequirements(ctx.device, b.buffer, &req);
-  ctx.memory.freed(req.size);
-  vkDestroyBuffer(ctx.device, b.buffer, nullptr);
-  vkFreeMemory(ctx.device, b.memory, nullptr);
-  b = Buffer{};
+  vkGetBufferMemoryRequirements(ctx->device, buffer, &req);
+  ctx->memory.freed(req.size);
+  vkDestroyBuffer(ctx->device, buffer, nullptr);
+  vkFreeMemory(ctx->device, memory, nullptr);  // unmaps a mapped one
+  buffer = VK_NULL_HANDLE;
+  memory = VK_NULL_HANDLE;
+  size = 0;
+  address = 0;
+  mapped = nullptr;
 }
 
 void uploadBytes(VulkanContext& ctx, Buffer& dst, const void* data, VkDeviceSize bytes) {

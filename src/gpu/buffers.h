@@ -10,6 +10,9 @@
 
 namespace manylight {
 
+// A buffer and its memory, released when it goes out of scope or is reset: move-only, like every GPU
+// object of this renderer (PassRunner, PipelineLibrary, VulkanContext), so that a render that throws
+// leaks nothing into the next one (the tests share one context).
 struct Buffer {
   VkBuffer buffer = VK_NULL_HANDLE;
   VkDeviceMemory memory = VK_NULL_HANDLE;
@@ -17,6 +20,15 @@ struct Buffer {
   VkDeviceAddress address = 0;
   std::string name;
   void* mapped = nullptr;  // host-visible buffers (createHostBuffer) only
+  VulkanContext* ctx = nullptr;
+
+  Buffer() = default;
+  ~Buffer() { reset(); }
+  Buffer(Buffer&& other) noexcept { *this = std::move(other); }
+  Buffer& operator=(Buffer&& other) noexcept;
+  Buffer(const Buffer&) = delete;
+  Buffer& operator=(const Buffer&) = delete;
+  void reset();  // releases it now (and counts the memory as freed)
 };
 
 // "N MiB", rounded up: how the size messages print bytes.
@@ -28,7 +40,6 @@ Buffer createBuffer(VulkanContext& ctx, VkDeviceSize bytes, const std::string& n
 // A small host-visible, coherent buffer with a device address, mapped for its lifetime: what shaders
 // write and the host reads after every wait without a copy (render counters).
 Buffer createHostBuffer(VulkanContext& ctx, VkDeviceSize bytes, const std::string& name);
-void destroyBuffer(VulkanContext& ctx, Buffer& buffer);
 
 void uploadBytes(VulkanContext& ctx, Buffer& dst, const void* data, VkDeviceSize bytes);
 void downloadBytes(VulkanContext& ctx, const Buffer& src, void* data, VkDeviceSize bytes);

@@ -68,13 +68,7 @@ double PassRunner::flush() {
   VK_CHECK(vkEndCommandBuffer(cmd_));
   open_ = false;
   VK_CHECK(vkResetFences(ctx_.device, 1, &fence_));
-  VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-  submit.commandBufferCount = 1;
-  submit.pCommandBuffers = &cmd_;
-  VK_CHECK(vkQueueSubmit(ctx_.queue, 1, &submit, fence_));
-  ctx_.submissions++;
-  VK_CHECK(vkWaitForFences(ctx_.device, 1, &fence_, VK_TRUE, UINT64_MAX));
-  ctx_.hostWaits++;
+  submitAndWait(ctx_, cmd_, fence_);
 
   double batchMs = 0;
   if (!pieces_.empty()) {

@@ -39,6 +39,16 @@ bool hasLayer(const char* name) {
   return false;
 }
 
+bool hasInstanceExtension(const char* name) {
+  uint32_t count = 0;
+  vkEnumerateInstanceExtensionProperties(nullptr, &count, nullptr);
+  std::vector<VkExtensionProperties> extensions(count);
+  vkEnumerateInstanceExtensionProperties(nullptr, &count, extensions.data());
+  for (auto& e : extensions)
+    if (strcmp(e.extensionName, name) == 0) return true;
+  return false;
+}
+
 VkDebugUtilsMessengerCreateInfoEXT messengerInfo(VulkanContext* ctx) {
   VkDebugUtilsMessengerCreateInfoEXT info{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
   info.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
@@ -57,10 +67,11 @@ VkInstance createInstance(bool validation, VulkanContext* ctx) {
   app.pApplicationName = "manylight";
   app.apiVersion = VK_API_VERSION_1_3;
   std::vector<const char*> layers, extensions;
-  if (validation) {
-    layers.push_back(kValidationLayer);
+  if (validation) layers.push_back(kValidationLayer);
+  // Debug labels (a pass's name in a capture tool) whenever the loader offers them, not only under
+  // validation, which brings the extension itself.
+  if (validation || hasInstanceExtension(VK_EXT_DEBUG_UTILS_EXTENSION_NAME))
     extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
-  }
   VkInstanceCreateInfo info{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
   info.pApplicationInfo = &app;
   info.enabledLayerCount = uint32_t(layers.size());
@@ -302,12 +313,12 @@ std::unique_ptr<VulkanContext> createContext(const ContextOptions& options) {
         vkGetInstanceProcAddr(ctx->instance, "vkCreateDebugUtilsMessengerEXT"));
     VkDebugUtilsMessengerCreateInfoEXT info = messengerInfo(ctx.get());
     VK_CHECK(create(ctx->instance, &info, nullptr, &ctx->messenger));
-    ctx->cmdBeginLabel = reinterpret_cast<PFN_vkCmdBeginDebugUtilsLabelEXT>(
-        vkGetInstanceProcAddr(ctx->instance, "vkCmdBeginDebugUtilsLabelEXT"));
-    ctx->cmdEndLabel = reinterpret_cast<PFN_vkCmdEndDebugUtilsLabelEXT>(
-        vkGetInstanceProcAddr(ctx->instance, "vkCmdEndDebugUtilsLabelEXT"));
-    ctx->debugLabels = ctx->cmdBeginLabel && ctx->cmdEndLabel;
   }
+  ctx->cmdBeginLabel = reinterpret_cast<PFN_vkCmdBeginDebugUtilsLabelEXT>(
+      vkGetInstanceProcAddr(ctx->instance, "vkCmdBeginDebugUtilsLabelEXT"));
+  ctx->cmdEndLabel = reinterpret_cast<PFN_vkCmdEndDebugUtilsLabelEXT>(
+      vkGetInstanceProcAddr(ctx->instance, "vkCmdEndDebugUtilsLabelEXT"));
+  ctx->debugLabels = ctx->cmdBeginLabel && ctx->cmdEndLabel;
   auto devices = physicalDevices(ctx->instance);
   std::vector<DeviceInfo> infos;
   for (uint32_t i = 0; i < devices.size(); ++i) infos.push_back(describeDevice(devices[i], i));
@@ -358,6 +369,16 @@ VulkanContext::~VulkanContext() {
   if (instance) vkDestroyInstance(instance, nullptr);
 }
 
+void submitAndWait(VulkanContext& ctx, VkCommandBuffer cmd, VkFence fence) {
+  VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+  submit.commandBufferCount = 1;
+  submit.pCommandBuffers = &cmd;
+  VK_CHECK(vkQueueSubmit(ctx.queue, 1, &submit, fence));
+  ctx.submissions++;
+  VK_CHECK(vkWaitForFences(ctx.device, 1, &fence, VK_TRUE, UINT64_MAX));
+  ctx.hostWaits++;
+}
+
 void submitAndWait(VulkanContext& ctx, const std::function<void(VkCommandBuffer)>& record) {
   VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
   alloc.commandPool = ctx.commandPool;
@@ -373,13 +394,7 @@ void submitAndWait(VulkanContext& ctx, const std::function<void(VkCommandBuffer)
   VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
   VkFence fence;
   VK_CHECK(vkCreateFence(ctx.device, &fenceInfo, nullptr, &fence));
-  VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-  submit.commandBufferCount = 1;
-  submit.pCommandBuffers = &cmd;
-  VK_CHECK(vkQueueSubmit(ctx.queue, 1, &submit, fence));
-  ctx.submissions++;
-  VK_CHECK(vkWaitForFences(ctx.device, 1, &fence, VK_TRUE, UINT64_MAX));
-  ctx.hostWaits++;
+  submitAndWait(ctx, cmd, fence);
   vkDestroyFence(ctx.device, fence, nullptr);
   vkFreeCommandBuffers(ctx.device, ctx.commandPool, 1, &cmd);
 }

@@ -85,6 +85,9 @@ std::vector<DeviceInfo> listDevices(bool validation);
 
 // Runs `record` in a one-off command buffer and waits for it (uploads, readbacks, clears).
 void submitAndWait(VulkanContext& ctx, const std::function<void(VkCommandBuffer)>& record);
+// Submits a recorded command buffer, signalling `fence` (unsignalled), and waits for it: every
+// submission and host wait of the renderer goes through here and is counted.
+void submitAndWait(VulkanContext& ctx, VkCommandBuffer cmd, VkFence fence);
 
 // Saves the pipeline cache now (also done on destruction).
 void savePipelineCache(VulkanContext& ctx);

@@ -11,7 +11,6 @@ CounterBuffer::CounterBuffer(VulkanContext& ctx, PassRunner& runner)
   runner.setAfterWait([this] { drain(); });
 }
 
-CounterBuffer::~CounterBuffer() { destroyBuffer(ctx_, buffer_); }
 
 void CounterBuffer::drain() {
   gpu::RenderCounters c;

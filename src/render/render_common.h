@@ -33,7 +33,6 @@ nlohmann::json countersJson(const CounterTotals& totals);
 class CounterBuffer {
  public:
   CounterBuffer(VulkanContext& ctx, PassRunner& runner);
-  ~CounterBuffer();
   CounterBuffer(const CounterBuffer&) = delete;
   CounterBuffer& operator=(const CounterBuffer&) = delete;
 

@@ -64,20 +64,16 @@ GpuScene uploadScene(VulkanContext& ctx, const Scene& scene) {
   GpuScene g;
   HostSceneData h = prepareSceneData(scene);
   g.summary.bvhBuildMs = h.bvhBuildMs;
-  try {
-    g.nodes = createBufferWith<gpu::BvhNode>(ctx, h.bvh.nodes, "bvh nodes");
-    g.triangles = createBufferWith<gpu::TriangleGeometry>(ctx, h.ordered, "triangles");
-    g.shading = createBufferWith<gpu::TriangleShading>(ctx, h.shading, "triangle shading");
-    g.vertices = createBufferWith<gpu::Vertex>(ctx, scene.vertices, "vertices");
-    g.materials = createBufferWith<gpu::Material>(ctx, scene.materials, "materials");
-    g.textures = createBufferWith<gpu::TextureInfo>(ctx, h.textureInfos, "texture infos");
-    g.texels = createBufferWith<uint32_t>(ctx, h.texels, "texels");
-    g.lights = createBufferWith<gpu::Light>(ctx, h.lights, "lights");
-    g.sceneData = createBuffer(ctx, sizeof(gpu::SceneData), "scene data");
-  } catch (...) {  // a buffer that does not fit the device: give back the ones before it
-    destroyGpuScene(ctx, g);
-    throw;
-  }
+  // A buffer that does not fit throws; those before it are released with `g`.
+  g.nodes = createBufferWith<gpu::BvhNode>(ctx, h.bvh.nodes, "bvh nodes");
+  g.triangles = createBufferWith<gpu::TriangleGeometry>(ctx, h.ordered, "triangles");
+  g.shading = createBufferWith<gpu::TriangleShading>(ctx, h.shading, "triangle shading");
+  g.vertices = createBufferWith<gpu::Vertex>(ctx, scene.vertices, "vertices");
+  g.materials = createBufferWith<gpu::Material>(ctx, scene.materials, "materials");
+  g.textures = createBufferWith<gpu::TextureInfo>(ctx, h.textureInfos, "texture infos");
+  g.texels = createBufferWith<uint32_t>(ctx, h.texels, "texels");
+  g.lights = createBufferWith<gpu::Light>(ctx, h.lights, "lights");
+  g.sceneData = createBuffer(ctx, sizeof(gpu::SceneData), "scene data");
   g.bvh = std::move(h.bvh);
   g.ordered = std::move(h.ordered);
   const std::vector<gpu::Light>& lights = h.lights;
@@ -123,10 +119,10 @@ void setImageSize(VulkanContext& ctx, GpuScene& g, uint32_t width, uint32_t heig
   setCamera(ctx, g, makeCamera(g.camera, width, height));
 }
 
-void destroyGpuScene(VulkanContext& ctx, GpuScene& g) {
+void destroyGpuScene(VulkanContext&, GpuScene& g) {
   for (Buffer* b : {&g.nodes, &g.triangles, &g.shading, &g.vertices, &g.materials, &g.textures, &g.texels, &g.lights,
                     &g.sceneData})
-    destroyBuffer(ctx, *b);
+    b->reset();
 }
 
 }  // namespace manylight

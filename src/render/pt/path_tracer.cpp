@@ -68,7 +68,6 @@ RenderOutput renderPathTraced(VulkanContext& ctx, PipelineLibrary& pipelines, Gp
   out.negativeSamples = counters.totals().negativeSamples;
   out.raysTraced = counters.totals().rays;
   out.counters = countersJson(counters.totals());
-  destroyBuffer(ctx, accumulation);
   out.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

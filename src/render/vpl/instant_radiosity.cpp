@@ -53,15 +53,8 @@ class InstantRadiosityRenderer {
       : ctx_(ctx), pipelines_(pipelines), scene_(scene), settings_(settings), width_(width), height_(height),
         pixels_(width * height), runner_(ctx), counters_(ctx, runner_),
         clamp_(effectiveClampValue(settings, scene.summary)) {
-    try {
-      allocateBuffers();
-    } catch (...) {  // one that does not fit the device: give back those allocated before it
-      releaseBuffers();
-      throw;
-    }
+    allocateBuffers();  // one that does not fit throws; those before it are members, released then
   }
-
-  ~InstantRadiosityRenderer() { releaseBuffers(); }
 
   void allocateBuffers() {
     const InstantRadiositySettings& settings = settings_;
@@ -93,11 +86,6 @@ class InstantRadiosityRenderer {
     });
   }
 
-  void releaseBuffers() {
-    for (Buffer* b : {&hits_, &direct_, &indirect_, &removed_, &vpls_, &depths_, &receivers_,
-                      &compensationDirect_, &compensationVpl_})
-      destroyBuffer(ctx_, *b);
-  }
 
   RenderOutput render(const ProgressFn& progress) {
     auto start = std::chrono::steady_clock::now();
