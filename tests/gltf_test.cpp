@@ -249,6 +249,17 @@ TEST(Gltf, OffsetsAndCountsNearTwoToTheSixtyFourAreRefused) {
   expectError(doc, "zero-count", "/accessors/0/count", "exceeds the limit");
 }
 
+// The fuzzer's lower element limit: the same refusal, at the limit it is given.
+TEST(Gltf, TheAccessorElementLimitCanBeLowered) {
+  std::string path = writeDoc(quadScene().document(), "element-limit");
+  SceneLoadOptions options;
+  options.maxAccessorElements = 3;  // the quad has 4 positions
+  std::string message = loadError(path, options);
+  EXPECT_NE(message.find("/accessors/0/count: count 4 exceeds the limit of 3 elements"), std::string::npos) << message;
+  options.maxAccessorElements = 6;  // and 6 indices
+  EXPECT_EQ(loadError(path, options), "");
+}
+
 // The specification makes nodes strict trees; a node listed twice as a child made the scene exponential
 // (40 levels of two references each: 2^40 instances from a 10 KB file).
 TEST(Gltf, ANodeWithTwoParentsIsRefused) {

@@ -2,6 +2,7 @@
 
 #include <tiny_gltf.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -475,9 +476,10 @@ class GltfLoader {
     if (acc.sparse.isSparse) fail(at + "/sparse", "sparse accessors are not supported");
     // Every size below comes from the file: a count or offset near 2^64 must be refused before any
     // arithmetic with it can wrap (and then pass a bounds check it should fail).
-    if (acc.count > kMaxAccessorElements)
-      fail(at + "/count", "count " + std::to_string(acc.count) + " exceeds the limit of " +
-                              std::to_string(kMaxAccessorElements) + " elements");
+    const size_t limit = std::min(kMaxAccessorElements, options_.maxAccessorElements);
+    if (acc.count > limit)
+      fail(at + "/count", "count " + std::to_string(acc.count) + " exceeds the limit of " + std::to_string(limit) +
+                              " elements");
     AccessorView view;
     view.count = acc.count;
     view.components = tinygltf::GetNumComponentsInType(acc.type);

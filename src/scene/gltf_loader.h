@@ -12,6 +12,9 @@ struct SceneLoadOptions {
   // Buffer and image URIs may name only files inside the scene's folder (no "..", no absolute paths, no
   // scheme but data:) unless this is set: a scene file must not read the rest of the machine.
   bool allowOutsideFiles = false;
+  // Elements one accessor may have (never more than the loader's own limit, 2^28). The fuzzer lowers it:
+  // an accessor without a buffer view is that many zeros, gigabytes from a few bytes of input.
+  size_t maxAccessorElements = size_t(1) << 28;
 };
 
 Scene loadGltf(const std::string& path, const SceneLoadOptions& options = {});

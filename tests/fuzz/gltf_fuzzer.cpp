@@ -15,7 +15,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const bool binary = size >= 4 && bytes.compare(0, 4, "glTF") == 0;
   const std::string name = binary ? "/nonexistent-fuzz-folder/input.glb" : "/nonexistent-fuzz-folder/input.gltf";
   try {
-    manylight::Scene scene = manylight::loadGltfFromMemory(bytes, name);
+    manylight::SceneLoadOptions options;
+    options.maxAccessorElements = 1 << 20;  // within libFuzzer's memory limit, whatever the counts say
+    manylight::Scene scene = manylight::loadGltfFromMemory(bytes, name, options);
     manylight::HostSceneData host = manylight::prepareSceneData(scene);
     if (host.bvh.nodes.empty() || host.ordered.size() != scene.triangles.size()) __builtin_trap();
   } catch (const manylight::SceneError&) {
