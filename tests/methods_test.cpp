@@ -74,6 +74,27 @@ TEST(Methods, OptionsOfAnotherMethodAreValidatedAndNamed) {
   EXPECT_THROW(validateMethodOptions("vpl", parseMethodArgs("--method vpl --max-depth 99999")), UsageError);
 }
 
+// Option parsing, on its own: both spellings, defaults, ranges, choices, flags, and the mistakes.
+TEST(Options, ParseBothSpellingsDefaultsAndMistakes) {
+  ParsedOptions p = parseMethodArgs("--method vpl --lights=300 --spp 2 --compensate scene.gltf");
+  EXPECT_EQ(p.integer("--lights", 1, 1000), 300u);
+  EXPECT_EQ(p.integer("--spp", 1, 10), 2u);
+  EXPECT_TRUE(p.has("--compensate"));
+  EXPECT_FALSE(p.has("--clamp"));
+  EXPECT_EQ(p.text("--clamp"), "auto");  // the declared default
+  EXPECT_EQ(p.positional, std::vector<std::string>{"scene.gltf"});
+  EXPECT_EQ(p.choice("--vpl-emission", {"brdf", "diffuse"}), "brdf");
+  EXPECT_THROW(p.integer("--lights", 1, 100), UsageError);   // 300 is outside
+  EXPECT_THROW(p.choice("--method", {"pt"}), UsageError);     // vpl is not a choice
+  EXPECT_THROW(parseMethodArgs("--lights -5").integer("--lights", 1, 10), UsageError);
+  EXPECT_THROW(parseMethodArgs("--lights many").integer("--lights", 1, 10), UsageError);
+  EXPECT_THROW(parseMethodArgs("--frobnicate 1"), UsageError);
+  EXPECT_THROW(parseMethodArgs("--spp 1 --spp 2"), UsageError);
+  EXPECT_THROW(parseMethodArgs("--compensate=yes"), UsageError);
+  EXPECT_THROW(parseMethodArgs("--lights"), UsageError);  // needs a value
+  EXPECT_THROW(parseMethodArgs("--clamp x").number("--clamp", 0, 1), UsageError);
+}
+
 TEST(Methods, SettingsNameEveryOptionTheyRunWith) {
   nlohmann::json vpl = findMethod("vpl").settings(parseMethodArgs("--method vpl --lights 300 --visibility ray"));
   EXPECT_EQ(vpl["method"], "vpl");
