@@ -10,7 +10,10 @@ packages=(
   libglm-dev libtinygltf-dev nlohmann-json3-dev
   libopenexr-dev libstb-dev libgtest-dev
   python3 python3-matplotlib
-  clang-14 libclang-rt-14-dev  # the sanitizer and fuzzer job (tools/run-sanitizers.sh): libFuzzer, ASan, UBSan
+  # the sanitizer and fuzzer job (tools/run-sanitizers.sh): clang, its libFuzzer/ASan/UBSan runtimes (only
+  # recommended by clang-14, so --no-install-recommends would skip them) and llvm-symbolizer (llvm-14) for
+  # reports with file and line
+  clang-14 libclang-rt-14-dev llvm-14
 )
 
 missing=()

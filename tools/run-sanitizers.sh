@@ -15,6 +15,8 @@ cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=cl
 cmake --build "$BUILD" -j2
 
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+# Reports name file and line only with a symbolizer; install-deps.sh installs it with llvm-14.
+export ASAN_SYMBOLIZER_PATH=/usr/lib/llvm-14/bin/llvm-symbolizer
 # Leak detection is off for the GPU tests only: lavapipe, LLVM and the validation layer keep allocations
 # until exit and are unloaded before LeakSanitizer runs, so their reports cannot be told apart or
 # suppressed. The tests that need no device, and the fuzzer, run with it on.
