@@ -44,8 +44,10 @@ void PassRunner::recordSetup(const std::function<void(VkCommandBuffer)>& record)
   record(cmd_);
 }
 
-void PassRunner::record(const std::string& passName, const std::function<void(VkCommandBuffer)>& record) {
-  if (pieces_.size() == kMaxPiecesPerBatch) flush();
+void PassRunner::record(const std::string& passName, uint64_t countedWork,
+                        const std::function<void(VkCommandBuffer)>& record) {
+  if (pieces_.size() == kMaxPiecesPerBatch || countedWork_ + countedWork > kMaxCountedWorkPerBatch) flush();
+  countedWork_ += countedWork;
   begin();
   auto it = std::find_if(timings_.begin(), timings_.end(), [&](const PassTiming& t) { return t.name == passName; });
   if (it == timings_.end()) it = timings_.insert(timings_.end(), PassTiming{passName});
@@ -86,6 +88,7 @@ double PassRunner::flush() {
     }
   }
   pieces_.clear();
+  countedWork_ = 0;
   if (afterWait_) afterWait_();
   return batchMs;
 }

@@ -29,8 +29,13 @@ class PassRunner {
   PassRunner& operator=(const PassRunner&) = delete;
 
   // Records `record` as a piece of pass `passName` into the open batch, after a barrier on all earlier
-  // work. Nothing runs until flush() (or until the batch is full: then it is flushed first).
-  void record(const std::string& passName, const std::function<void(VkCommandBuffer)>& record);
+  // work. Nothing runs until flush(), or until the batch is full: then it is flushed first. Full is
+  // kMaxPiecesPerBatch pieces, or kMaxCountedWorkPerBatch of `countedWork`: what the piece may add to a
+  // 32-bit render counter (rays, pairs), which the after-wait hook drains at every wait.
+  void record(const std::string& passName, const std::function<void(VkCommandBuffer)>& record) {
+    this->record(passName, 0, record);
+  }
+  void record(const std::string& passName, uint64_t countedWork, const std::function<void(VkCommandBuffer)>& record);
   // Records untimed set-up work (clears) into the open batch.
   void recordSetup(const std::function<void(VkCommandBuffer)>& record);
   // Submits the open batch, waits for it, adds its timestamps to the timings and runs the after-wait
@@ -46,6 +51,7 @@ class PassRunner {
 
  private:
   static constexpr uint32_t kMaxPiecesPerBatch = 256;  // two timestamps each
+  static constexpr uint64_t kMaxCountedWorkPerBatch = 1ull << 30;  // a quarter of 32 bits: headroom
   void begin();
 
   VulkanContext& ctx_;
@@ -54,6 +60,7 @@ class PassRunner {
   VkQueryPool queries_ = VK_NULL_HANDLE;
   bool open_ = false;
   std::vector<size_t> pieces_;  // the timing index of each recorded piece, in order
+  uint64_t countedWork_ = 0;    // recorded since the last wait
   std::vector<PassTiming> timings_;
   std::function<void()> afterWait_;
 };

@@ -27,9 +27,6 @@ constexpr uint32_t kVplsPerGatherDispatch = 64;
 // end after one segment and leave none; an overflow is counted and reported (it would lose energy).
 constexpr uint32_t kReceiversPerPath = 2;
 constexpr uint32_t kMaxReceivers = (128u << 20) / sizeof(gpu::Receiver);
-// Counted work ((receiver, VPL) pairs, rays) recorded between two waits at most: the 32-bit counters
-// are drained at every wait and must not wrap before it.
-constexpr uint64_t kMaxCountedWorkPerWait = 1ull << 30;
 
 uint32_t visibilityMode(VplVisibility v) {
   switch (v) {
@@ -120,9 +117,10 @@ class InstantRadiosityRenderer {
 
   void tracePrimaryHits(uint32_t sample) {
     const Pipeline& pipeline = pipelines_.get("trace_primary", sceneFeatureConstants(scene_));
-    // Each pixel sample traces up to 1 + 2 x directSamples rays: wait before the ray counter could wrap.
-    flushBefore(uint64_t(pixels_) * (1 + 2 * settings_.directSamples));
-    runner_.record("trace_primary", [&](VkCommandBuffer cmd) {
+    // Each pixel sample traces up to 1 + 2 x directSamples rays (counted work: the runner waits before the
+    // ray counter could wrap).
+    const uint64_t rays = uint64_t(pixels_) * (1 + 2 * settings_.directSamples);
+    runner_.record("trace_primary", rays, [&](VkCommandBuffer cmd) {
       forEachPixelRange(pixels_, [&](uint32_t first, uint32_t count) {
         gpu::TracePrimaryPush push{};
         push.scene = scene_.sceneData.address;
@@ -144,7 +142,7 @@ class InstantRadiosityRenderer {
   void traceCompensation(uint32_t sample) {
     const Pipeline& pipeline = pipelines_.get("trace_compensation", sceneFeatureConstants(scene_));
     // Each submission allocates receiver slots from zero, after those in use: wait for the count.
-    flush();
+    runner_.flush();
     const uint64_t receiversBefore = counters_.totals().receiverCount;
     runner_.record("trace_compensation", [&](VkCommandBuffer cmd) {
       forEachPixelRange(pixels_, [&](uint32_t first, uint32_t count) {
@@ -167,7 +165,7 @@ class InstantRadiosityRenderer {
         computeBarrier(cmd);
       });
     });
-    flush();
+    runner_.flush();
     uint32_t written = uint32_t(counters_.totals().receiverCount - receiversBefore);
     uint32_t kept = std::min(written, receiverCapacity_ - receiversUsed_);
     receiverOverflow_ += written - kept;
@@ -180,8 +178,7 @@ class InstantRadiosityRenderer {
     const Pipeline& pipeline = pipelines_.get("gather_vpls", constants);
     for (uint32_t v = first; v < first + count; v += kVplsPerGatherDispatch) {
       const uint32_t vpls = std::min(kVplsPerGatherDispatch, first + count - v);
-      flushBefore(uint64_t(receiversUsed_) * vpls);
-      runner_.record("gather_compensation", [&](VkCommandBuffer cmd) {
+      runner_.record("gather_compensation", uint64_t(receiversUsed_) * vpls, [&](VkCommandBuffer cmd) {
         forEachPixelRange(receiversUsed_, [&](uint32_t receiverFirst, uint32_t receiverCount) {
           gpu::GatherPush push = gatherPush(v, vpls, first);
           push.hits = receivers_.address;
@@ -193,18 +190,6 @@ class InstantRadiosityRenderer {
         });
       });
     }
-  }
-
-  // Submits what is recorded and waits; the runner drains the counters.
-  void flush() {
-    runner_.flush();
-    pendingWork_ = 0;
-  }
-
-  // Waits first if `work` more counted pairs or rays could wrap a 32-bit counter before the next wait.
-  void flushBefore(uint64_t work) {
-    if (pendingWork_ + work > kMaxCountedWorkPerWait) flush();
-    pendingWork_ += work;
   }
 
   std::vector<SpecConstant> gatherConstants() const {
@@ -243,7 +228,7 @@ class InstantRadiosityRenderer {
                                  kVplRouletteDepth};
       dispatch(cmd, pipeline, paths, push);
     });
-    flush();
+    runner_.flush();
     lightPaths_ += paths;
     // Never more than the slots: each path writes at most kMaxVplBounces VPLs, so this cannot clip.
     return uint32_t(std::min<uint64_t>(counters_.totals().vplCount - vplsBefore, kMaxPathsPerBatch * kMaxVplBounces));
@@ -254,8 +239,7 @@ class InstantRadiosityRenderer {
     const uint32_t texels = settings_.shadowMapSize * settings_.shadowMapSize;
     // VPLs per dispatch so that one dispatch stays within kMaxPixelsPerDispatch threads.
     const uint32_t vplsPerDispatch = std::max(1u, kMaxPixelsPerDispatch / texels);
-    flushBefore(uint64_t(count) * texels);
-    runner_.record("render_shadow_maps", [&](VkCommandBuffer cmd) {
+    runner_.record("render_shadow_maps", uint64_t(count) * texels, [&](VkCommandBuffer cmd) {
       for (uint32_t v = first; v < first + count; v += vplsPerDispatch) {
         uint32_t n = std::min(vplsPerDispatch, first + count - v);
         gpu::ShadowMapPush push{scene_.sceneData.address, vpls_.address,
@@ -272,8 +256,7 @@ class InstantRadiosityRenderer {
     for (uint32_t sample = 0; sample < settings_.samplesPerPixel; ++sample)
       for (uint32_t v = first; v < first + count; v += kVplsPerGatherDispatch) {
         const uint32_t vpls = std::min(kVplsPerGatherDispatch, first + count - v);
-        flushBefore(uint64_t(pixels_) * vpls);
-        runner_.record("gather_vpls", [&](VkCommandBuffer cmd) {
+        runner_.record("gather_vpls", uint64_t(pixels_) * vpls, [&](VkCommandBuffer cmd) {
           forEachPixelRange(pixels_, [&](uint32_t pixelFirst, uint32_t pixelCount) {
             gpu::GatherPush push = gatherPush(v, vpls, first);
             push.hits = hitsOf(sample);
@@ -339,7 +322,7 @@ class InstantRadiosityRenderer {
   VkDeviceAddress hitsOf(uint32_t sample) const { return hits_.address + VkDeviceAddress(sample) * pixels_ * sizeof(gpu::PrimaryHit); }
 
   RenderOutput finish(std::chrono::steady_clock::time_point start) {
-    flush();  // the last batch's shadow maps and gathers
+    runner_.flush();  // the last batch's shadow maps and gathers
     // VPL flux is a sum over light paths: normalise by their number now that it is known.
     float fluxScale = lightPaths_ ? float(1.0 / double(lightPaths_)) : 0.0f;
     RenderOutput out;
@@ -379,7 +362,6 @@ class InstantRadiosityRenderer {
   Buffer receivers_, compensationDirect_, compensationVpl_;
   uint32_t receiverCapacity_ = 0, receiversUsed_ = 0;
   uint64_t receiverOverflow_ = 0;
-  uint64_t pendingWork_ = 0;  // counted pairs and rays recorded since the last wait
   uint64_t lightPaths_ = 0;
 };
 
