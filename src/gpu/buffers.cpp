@@ -84,12 +84,16 @@ Buffer withAddress(VulkanContext& ctx, const RawBuffer& raw, VkDeviceSize bytes,
 
 std::string mib(uint64_t bytes) { return std::to_string((bytes + (1 << 20) - 1) >> 20) + " MiB"; }
 
-Buffer createBuffer(VulkanContext& ctx, VkDeviceSize bytes, const std::string& name) {
+void requireBufferFits(const VulkanContext& ctx, const std::string& what, uint64_t bytes) {
   if (bytes > ctx.info.maxBufferBytes)
-    throw DeviceCapacityError("'" + name + "' needs " + mib(bytes) + ", more than the largest buffer of " + ctx.info.name +
-                             " (" + mib(ctx.info.maxBufferBytes) +
-                             ", the least of maxBufferSize and maxMemoryAllocationSize): the scene or image is too "
-                             "big for this device");
+    throw DeviceCapacityError(what + " needs " + mib(bytes) + ", more than the largest buffer of " + ctx.info.name +
+                              " (" + mib(ctx.info.maxBufferBytes) +
+                              ", the least of maxBufferSize and maxMemoryAllocationSize): the scene or image is too "
+                              "big for this device");
+}
+
+Buffer createBuffer(VulkanContext& ctx, VkDeviceSize bytes, const std::string& name) {
+  requireBufferFits(ctx, "'" + name + "'", bytes);
   // Refused before the allocation: a driver that allocates from system memory (lavapipe) would not fail,
   // it would swap.
   if (ctx.info.deviceLocalHeapBytes && ctx.memory.current + bytes > ctx.info.deviceLocalHeapBytes)

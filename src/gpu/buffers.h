@@ -34,6 +34,10 @@ struct Buffer {
 // "N MiB", rounded up: how the size messages print bytes.
 std::string mib(uint64_t bytes);
 
+// Throws DeviceCapacityError, "WHAT needs N MiB, more than the largest buffer of ...", unless a buffer of
+// `bytes` fits the device's largest (the least of maxBufferSize and maxMemoryAllocationSize).
+void requireBufferFits(const VulkanContext& ctx, const std::string& what, uint64_t bytes);
+
 // A device-local storage buffer with a device address. Throws a clear error when `bytes` exceeds the
 // device's largest buffer or its memory (scene too big for the device), naming the buffer.
 Buffer createBuffer(VulkanContext& ctx, VkDeviceSize bytes, const std::string& name);

@@ -45,10 +45,7 @@ void checkSceneFitsDevice(const VulkanContext& ctx, const Scene& scene) {
   uint64_t total = 0;
   for (auto [name, bytes] : buffers) {
     total += bytes;
-    if (bytes > ctx.info.maxBufferBytes)
-      throw DeviceCapacityError(scene.path + ": '" + name + "' needs " + mib(bytes) +
-                                ", more than the largest buffer of " + ctx.info.name + " (" +
-                                mib(ctx.info.maxBufferBytes) + "): the scene is too big for this device");
+    requireBufferFits(ctx, scene.path + ": '" + name + "'", bytes);
   }
   if (ctx.info.deviceLocalHeapBytes && ctx.memory.current + total > ctx.info.deviceLocalHeapBytes)
     throw DeviceCapacityError(scene.path + ": " + std::to_string(scene.triangles.size()) + " triangles and " +
