@@ -1,5 +1,6 @@
-// manylight: the command line. Exit codes: 0 done, 2 usage or scene error, 3 device or Vulkan error,
-// 4 the validation layer reported errors (with --validate), 1 anything else.
+// manylight: the command line. Exit codes: 0 done, 2 usage, scene or shader error, 3 device or Vulkan
+// error (work too big for the device included), 4 the validation layer reported errors (with
+// --validate), 1 anything else.
 #include <unistd.h>
 
 #include <cmath>
@@ -25,7 +26,6 @@
 using namespace manylight;
 
 namespace {
-
 
 const OptionSpec kDeviceOption{"--device", "D", "", "device index or name substring (default: discrete, integrated, then CPU)"};
 const OptionSpec kValidateOption{"--validate", "", "", "enable the Khronos validation layer; exit 4 on any validation error"};

@@ -14,7 +14,6 @@ uint32_t findMemoryType(const VulkanContext& ctx, uint32_t typeBits, VkMemoryPro
   return UINT32_MAX;
 }
 
-
 struct RawBuffer {
   VkBuffer buffer = VK_NULL_HANDLE;
   VkDeviceMemory memory = VK_NULL_HANDLE;

@@ -62,7 +62,6 @@ class FolderShaderSource : public ShaderSource {
   std::string describe() const override { return folder_; }
 
  private:
-
   std::string folder_;
 };
 

@@ -7,10 +7,9 @@
 namespace manylight {
 
 CounterBuffer::CounterBuffer(VulkanContext& ctx, PassRunner& runner)
-    : ctx_(ctx), buffer_(createHostBuffer(ctx, sizeof(gpu::RenderCounters), "render counters")) {
+    : buffer_(createHostBuffer(ctx, sizeof(gpu::RenderCounters), "render counters")) {
   runner.setAfterWait([this] { drain(); });
 }
-
 
 void CounterBuffer::drain() {
   gpu::RenderCounters c;

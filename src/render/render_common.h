@@ -41,7 +41,6 @@ class CounterBuffer {
 
  private:
   void drain();
-  VulkanContext& ctx_;
   Buffer buffer_;
   CounterTotals totals_;
 };

@@ -83,7 +83,6 @@ class InstantRadiosityRenderer {
     });
   }
 
-
   RenderOutput render(const ProgressFn& progress) {
     auto start = std::chrono::steady_clock::now();
     setImageSize(ctx_, scene_, width_, height_);
@@ -149,7 +148,6 @@ class InstantRadiosityRenderer {
         gpu::CompensationPush push{};
         push.scene = scene_.sceneData.address;
         push.hits = hitsOf(sample);
-        // Each submission allocates slots from zero (the counters are drained), after the ones in use.
         push.receivers = receivers_.address + VkDeviceAddress(receiversUsed_) * sizeof(gpu::Receiver);
         push.direct = direct_.address;
         push.compensation = compensationDirect_.address;
