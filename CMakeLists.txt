@@ -48,9 +48,10 @@ add_custom_target(manylight_build_info
   COMMENT "build info")
 
 # The layers, each a folder: gpu (Vulkan plumbing) -> scene (glTF, BVH, the scene on the device) ->
-# render (what every method shares; render/<method>) -> eval (images, comparisons, stats, sweep, bench)
+# render (what every method shares; render/stages: the many-light stages the methods compose;
+# render/<method>) -> eval (images, comparisons, stats, sweep, bench)
 # -> app (the command line).
-set(SOURCE_LAYERS gpu scene render render/pt render/vpl eval)
+set(SOURCE_LAYERS gpu scene render render/stages render/pt render/vpl eval)
 set(CORE_SOURCES "")
 foreach(layer ${SOURCE_LAYERS})
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${layer}/*.cpp)

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "bench.h"
+#include "instant_radiosity.h"
 #include "methods.h"
 #include "sweep.h"
 
@@ -103,6 +104,37 @@ TEST(Methods, SettingsNameEveryOptionTheyRunWith) {
   nlohmann::json pt = findMethod("pt").settings(parseMethodArgs("--method pt --spp 8"));
   EXPECT_EQ(pt["spp"], 8);
   EXPECT_EQ(pt["max_depth"], 0);
+}
+
+// The plan of stages instant radiosity runs: shadow maps only where visibility uses them, the
+// compensation stages only with compensation, every stage a pass name the stats and timestamps use.
+TEST(Methods, InstantRadiosityPlansTheStagesItsSettingsCallFor) {
+  using enum IrStage;
+  InstantRadiositySettings s;
+  InstantRadiosityPlan plain = planInstantRadiosity(s);
+  EXPECT_EQ(plain.perSample, std::vector<IrStage>({PrimaryHits}));
+  EXPECT_EQ(plain.perMapBatch, std::vector<IrStage>({ShadowMaps, GatherPixels}));
+  EXPECT_EQ(describePlan(plain),
+            "per sample: trace_primary; generate_vpls, then per 256 lights: render_shadow_maps, gather_vpls; "
+            "then resolve_image");
+
+  s.visibility = VplVisibility::Ray;
+  EXPECT_EQ(planInstantRadiosity(s).perMapBatch, std::vector<IrStage>({GatherPixels}));
+  for (VplVisibility v : {VplVisibility::Hybrid, VplVisibility::Compare}) {
+    s.visibility = v;
+    EXPECT_EQ(planInstantRadiosity(s).perMapBatch, std::vector<IrStage>({ShadowMaps, GatherPixels}));
+  }
+
+  s.visibility = VplVisibility::ShadowMap;
+  s.compensate = true;
+  InstantRadiosityPlan compensated = planInstantRadiosity(s);
+  EXPECT_EQ(compensated.perSample, std::vector<IrStage>({PrimaryHits, CompensationPaths}));
+  EXPECT_EQ(compensated.perMapBatch, std::vector<IrStage>({ShadowMaps, GatherPixels, GatherReceivers}));
+  std::set<std::string> names;
+  for (IrStage stage : {PrimaryHits, CompensationPaths, ShadowMaps, GatherPixels, GatherReceivers})
+    names.insert(stageName(stage));
+  EXPECT_EQ(names, std::set<std::string>({"trace_primary", "trace_compensation", "render_shadow_maps",
+                                          "gather_vpls", "gather_compensation"}));
 }
 
 }  // namespace

@@ -151,5 +151,37 @@ TEST_F(InstantRadiosity, DeviceMemoryDoesNotGrowWithTheVplCount) {
   EXPECT_EQ(peaks[0], peaks[1]);
 }
 
+// The light set streams its chunks through one chunk's storage: a light count spanning many chunks needs
+// the device memory of one. The lights are those of the same light paths whatever the chunking (a path's
+// random numbers come from its index), so the image stays that of the one-chunk render, but for the few
+// paths where the two stop apart: a light found in the wrong chunk or slot would change it everywhere.
+TEST_F(InstantRadiosity, ALightSetSpanningManyChunksUsesTheMemoryOfOne) {
+  InstantRadiositySettings s = unclamped(4096);
+  s.shadowMapSize = 8;
+  s.directSamples = 1;
+  context().memory.resetPeak();
+  RenderOutput oneChunk = render(kCornell, s, 16);
+  const uint64_t onePeak = context().memory.peak;
+  EXPECT_EQ(oneChunk.methodStats["light_chunks"].get<uint64_t>(), 1u);
+
+  s.lightChunkCapacity = 512;
+  context().memory.resetPeak();
+  RenderOutput manyChunks = render(kCornell, s, 16);
+  const uint64_t manyPeak = context().memory.peak;
+  EXPECT_GE(manyChunks.methodStats["light_chunks"].get<uint64_t>(), 8u);
+  EXPECT_GE(manyChunks.methodStats["vpl_count"].get<uint64_t>(), 4096u);
+  EXPECT_LT(manyPeak, onePeak);  // a chunk of 512 lights against one of 65536
+
+  s.targetVpls = 256;  // fewer lights than one small chunk holds: the same memory again
+  context().memory.resetPeak();
+  RenderOutput fewLights = render(kCornell, s, 16);
+  EXPECT_EQ(fewLights.methodStats["light_chunks"].get<uint64_t>(), 1u);
+  EXPECT_EQ(context().memory.peak, manyPeak);
+
+  ImageDifference d = compareImages(manyChunks.image, oneChunk.image);
+  RecordProperty("relmse_chunked_vs_one_chunk", std::to_string(d.relMse));
+  EXPECT_LT(d.relMse, 1e-4);  // measured 9e-6
+}
+
 }  // namespace
 }  // namespace manylight::test

@@ -1,8 +1,8 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// Instant radiosity, step 2, with clamping (Křivánek, "Clamping"): every pixel's primary hit x sums, over
-// a range of VPLs p,
-//     Phi * f_r(incident -> p -> x) * min{c, f_r(p -> x -> wo) G(p <-> x)} * V(p <-> x),
+// Gather stage, with clamping (Křivánek, "Clamping"): every pixel's primary hit x sums, over a selection
+// of lights p (each entry's light times its weight w_p),
+//     w_p * Phi * f_r(incident -> p -> x) * min{c, f_r(p -> x -> wo) G(p <-> x)} * V(p <-> x),
 // where the min is taken as w1 * f_r G with w1 = min{1, c / max_rgb(f_r G)}, so clamping scales a
 // contribution without changing its colour, and what it removes, (1 - w1) * Phi f_r f_r G V, is summed
 // too (the energy loss the stats report, and what compensation must add back).
@@ -40,14 +40,14 @@ float rayVisibility(SceneData scene, SurfaceRecord p, SurfaceRecord x) {
   return segmentOccluded(scene, p.position, p.geometricNormal, x.position, x.geometricNormal) ? 0.0 : 1.0;
 }
 
-// vplOrigin: the VPL's ray origin (vplRayOrigin), where its map's rays start.
-float shadowVisibility(Vpl vpl, vec3 vplOrigin, uint vplIndex, PrimaryHit x) {
+// vplOrigin: the VPL's ray origin (vplRayOrigin), where its map's rays start; entry: its selection entry.
+float shadowVisibility(Vpl vpl, vec3 vplOrigin, uint entry, PrimaryHit x) {
   vec3 d = x.surface.position - vplOrigin;
   vec3 n = x.surface.geometricNormal;
   vec3 t, b;
   shadowFrame(vpl.surface.normal, t, b);
   uint texels = pc.mapSize * pc.mapSize;
-  return shadowMapVisibility(Floats(pc.depths), (vplIndex - pc.depthBaseVpl) * texels, pc.mapSize,
+  return shadowMapVisibility(Floats(pc.depths), (entry - pc.depthBaseEntry) * texels, pc.mapSize,
                              vec3(dot(d, t), dot(d, b), dot(d, vpl.surface.normal)),
                              vec3(dot(n, t), dot(n, b), dot(n, vpl.surface.normal)));
 }
@@ -83,8 +83,11 @@ void main() {
     vec3 woLocal = toLocal(sx, x.wo);
     float coincident2 = scene.scale * scene.scale * 1e-12;
     vec3 xOrigin = offsetRayOrigin(scene, x.surface.position, x.surface.geometricNormal);
-    for (uint i = pc.vplOffset; x.valid != 0u && i < pc.vplOffset + pc.vplCount; ++i) {
-      Vpl vpl = Vpls(pc.vpls).v[i];
+    LightSelection lights = pc.lights;
+    for (uint i = lights.entryOffset; x.valid != 0u && i < lights.entryOffset + lights.entryCount; ++i) {
+      LightEntry entry = selectedEntry(lights, i);
+      Vpl vpl = loadLight(lights, entry.light);
+      vpl.flux *= entry.weight;
       vec3 d = x.surface.position - vpl.surface.position;
       float dist2 = dot(d, d);
       if (!(dist2 > coincident2)) continue;  // coincident: a measure-zero event, and G would be infinite

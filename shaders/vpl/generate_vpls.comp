@@ -3,7 +3,7 @@
 // Instant radiosity, step 1: light paths from the scene's lights (chosen by power), a VPL deposited at
 // every surface hit with the flux arriving there, continued by BRDF sampling with Russian roulette.
 // A VPL's emission is its cosine-weighted BRDF lobe (evaluated in gather_vpls), so it stores the
-// incident direction and the material.
+// incident direction and the material, in the light set's compact record (packLight).
 #include "accumulate.glsl"
 #include "vpl.glsl"
 
@@ -12,7 +12,7 @@ layout(push_constant, scalar) uniform Push { GenerateVplsPush pc; };
 
 void depositVpl(Surface s, vec3 incident, vec3 flux) {
   uint slot = atomicAdd(Counters(pc.counters).c.vplCount, 1u);
-  if (slot < pc.capacity) Vpls(pc.vpls).v[slot] = Vpl(toRecord(s), incident, flux);
+  if (slot < pc.capacity) LightRecords(pc.lights).v[slot] = packLight(s, incident, flux);
 }
 
 void main() {

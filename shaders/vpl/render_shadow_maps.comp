@@ -1,7 +1,7 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// Instant radiosity, visibility: one hemi-octahedral depth map per VPL, rendered by compute, every
-// texel one closest-hit ray through the BVH from the VPL into its emission hemisphere.
+// Visibility stage: one hemi-octahedral depth map per selected light, rendered by compute, every texel
+// one closest-hit ray through the BVH from the light into its emission hemisphere.
 #include "accumulate.glsl"
 #include "vpl.glsl"
 
@@ -13,9 +13,10 @@ void main() {
   uint texels = pc.mapSize * pc.mapSize;
   SceneData scene = SceneRef(pc.scene).data;
   SampleCounts counts = noCounts();
-  if (index < pc.vplCount * texels) {
-    uint vpl = index / texels, texel = index % texels;
-    SurfaceRecord s = Vpls(pc.vpls).v[pc.vplOffset + vpl].surface;
+  LightSelection lights = pc.lights;
+  if (index < lights.entryCount * texels) {
+    uint entry = index / texels, texel = index % texels;
+    SurfaceRecord s = loadLight(lights, selectedEntry(lights, lights.entryOffset + entry).light).surface;
     vec2 e = (vec2(texel % pc.mapSize, texel / pc.mapSize) + 0.5) / float(pc.mapSize) * 2.0 - 1.0;
     vec3 local = hemiOctDecode(e);
     vec3 t, b;

@@ -4,10 +4,58 @@
 #define VPL_GLSL
 #include "lights.glsl"
 #include "vpl_types.h"
+#include "packing.glsl"
 #include "random.glsl"
 
-layout(buffer_reference, scalar) buffer Vpls { Vpl v[]; };
+layout(buffer_reference, scalar) buffer LightRecords { LightRecord v[]; };
+layout(buffer_reference, scalar) readonly buffer LightChunks { uint64_t v[]; };
+layout(buffer_reference, scalar) readonly buffer LightEntries { LightEntry v[]; };
 layout(buffer_reference, scalar) buffer PrimaryHits { PrimaryHit v[]; };
+
+// ---- the light set -------------------------------------------------------------------------------
+
+// A virtual point light as the passes use it, unpacked from its LightRecord.
+struct Vpl {
+  SurfaceRecord surface;
+  vec3 incident;  // unit, from the VPL toward where its light came from
+  vec3 flux;
+};
+
+const float HALF_MAX = 65504.0;
+
+LightRecord packLight(Surface s, vec3 incident, vec3 flux) {
+  BrdfParams m = s.brdf;
+  m.specularColor = min(m.specularColor, vec3(HALF_MAX));  // glTF bounds it below only; a half would be inf
+  return LightRecord(s.position, s.normal, flux, packDirection(s.geometricNormal), packDirection(s.tangent),
+                     packDirection(incident), packUnorm2x16(m.baseColor.rg),
+                     packUnorm2x16(vec2(m.baseColor.b, m.metallic)), packHalf2x16(m.specularColor.rg),
+                     packHalf2x16(vec2(m.specularColor.b, m.specular)), packHalf2x16(m.alpha));
+}
+
+Vpl unpackLight(LightRecord r) {
+  vec2 baseB = unpackUnorm2x16(r.baseColorBMetallic), specularB = unpackHalf2x16(r.specularColorBSpecular);
+  // The decoded tangent is made orthogonal to the (exact) normal again: the frame's bitangent is their cross.
+  vec3 tangent = unpackDirection(r.tangent);
+  tangent = normalize(tangent - r.normal * dot(r.normal, tangent));
+  SurfaceRecord s = SurfaceRecord(r.position, unpackDirection(r.geometricNormal), r.normal, tangent,
+                                  vec3(unpackUnorm2x16(r.baseColorRG), baseB.x), baseB.y,
+                                  unpackHalf2x16(r.alpha), specularB.y,
+                                  vec3(unpackHalf2x16(r.specularColorRG), specularB.x));
+  return Vpl(s, unpackDirection(r.incident), r.flux);
+}
+
+// Entry e of a selection: from its list, or the contiguous range's light firstLight + e, weight 1.
+// (Not a ?: of the two: glslang then stores the buffer's struct type into the function's, invalid SPIR-V.)
+LightEntry selectedEntry(LightSelection selection, uint e) {
+  if (selection.entries == 0ul) return LightEntry(selection.firstLight + e, 1.0);
+  LightEntry entry = LightEntries(selection.entries).v[e];
+  return entry;
+}
+
+Vpl loadLight(LightSelection selection, uint light) {
+  uint64_t chunk = LightChunks(selection.chunks).v[light >> selection.chunkShift];
+  return unpackLight(LightRecords(chunk).v[light & ((1u << selection.chunkShift) - 1u)]);
+}
 
 // ---- light emission: the first segment of a light path ------------------------------------------
 

@@ -18,13 +18,34 @@ GPU_CONST VISIBILITY_RAY = 1u;
 GPU_CONST VISIBILITY_COMPARE = 2u;  // shadow maps for the image, shadow rays to count disagreements
 GPU_CONST VISIBILITY_HYBRID = 3u;   // shadow maps, and a shadow ray where the map's 2x2 footprint disagrees
 
-// A virtual point light: a light-path vertex that re-emits the flux arriving at it through its BRDF.
-struct Vpl {
-  SurfaceRecord surface;
-  vec3 incident;  // unit, from the VPL toward where its light came from
-  vec3 flux;      // unnormalised: the resolve divides by the number of light paths traced
+// A light of a light set, compact (68 bytes; the full SurfaceRecord form was 112): what the visibility
+// and gather stages fetch for every (receiver, light) pair. A virtual point light is a light-path vertex
+// that re-emits the flux arriving at it through its BRDF. Position, shading normal and flux stay 32-bit
+// floats (positions far from the origin, every contribution's cosine, flux sums); the other directions are
+// octahedral 2 x 16 bits (packing.glsl: 2e-5 rad at worst), the material 16-bit: colours and weights as
+// unorm16 where they lie in [0, 1], the specular colour (which may exceed 1) and roughness as halves.
+struct LightRecord {
+  vec3 position;
+  vec3 normal;                  // shading normal: the emission lobe's frame
+  vec3 flux;                    // unnormalised: the resolve divides by the number of light paths traced
+  uint geometricNormal;         // octahedral: the lit side, where the light's rays start
+  uint tangent;                 // octahedral: the anisotropy direction
+  uint incident;                // octahedral: toward where the light came from
+  uint baseColorRG;             // unorm16 x 2
+  uint baseColorBMetallic;      // unorm16 x 2
+  uint specularColorRG;         // half x 2
+  uint specularColorBSpecular;  // half x 2
+  uint alpha;                   // half x 2: GGX alpha along the tangent and the bitangent
 };
-GPU_SIZE(Vpl, 112)
+GPU_SIZE(LightRecord, 68)
+
+// One light of a selection, and its weight in the sum (the visibility and gather stages read a list of
+// these; no list is the contiguous range firstLight + e with weight 1).
+struct LightEntry {
+  uint light;  // index in the light set: chunk light >> chunkShift, slot light & (chunk capacity - 1)
+  float weight;
+};
+GPU_SIZE(LightEntry, 8)
 
 // The first camera-ray hit of one pixel sample: where VPL light is gathered.
 struct PrimaryHit {
@@ -81,7 +102,7 @@ GPU_SIZE(TracePrimaryPush, 64)
 // generate_vpls.comp: light paths [pathOffset, pathOffset + pathCount), a VPL at every surface hit.
 struct GenerateVplsPush {
   DeviceAddress scene;
-  DeviceAddress vpls;      // Vpl[capacity]
+  DeviceAddress lights;    // LightRecord[capacity]: the free slots of the light set's current chunk
   DeviceAddress counters;  // vplCount allocates slots
   uint pathOffset;
   uint pathCount;
@@ -92,39 +113,49 @@ struct GenerateVplsPush {
 };
 GPU_SIZE(GenerateVplsPush, 48)
 
-// render_shadow_maps.comp: a mapSize^2 hemi-octahedral depth map per VPL, one ray per texel.
+// Which lights a visibility or gather pass reads: entries [entryOffset, entryOffset + entryCount) of a
+// LightEntry list, or with entries = 0 the lights firstLight + e, weight 1; each light found through the
+// light set's chunk table.
+struct LightSelection {
+  DeviceAddress chunks;   // DeviceAddress[]: the light set's chunks, LightRecord[1 << chunkShift] each
+  DeviceAddress entries;  // LightEntry[], or 0
+  uint firstLight;
+  uint entryOffset;
+  uint entryCount;
+  uint chunkShift;
+};
+GPU_SIZE(LightSelection, 32)
+
+// render_shadow_maps.comp: a mapSize^2 hemi-octahedral depth map per selected light, one ray per texel.
 struct ShadowMapPush {
   DeviceAddress scene;
-  DeviceAddress vpls;
-  DeviceAddress depths;    // float[vplCount][mapSize^2], distance to the first hit (3.4e38: none)
+  DeviceAddress depths;    // float[entryCount][mapSize^2], distance to the first hit (3.4e38: none)
   DeviceAddress counters;
-  uint vplOffset;          // first VPL of the batch; depths[0] is its map
-  uint vplCount;
+  LightSelection lights;   // depths[0] is the map of entry entryOffset
   uint mapSize;
   uint pad;
 };
-GPU_SIZE(ShadowMapPush, 48)
+GPU_SIZE(ShadowMapPush, 64)
 
-// gather_vpls.comp: every pixel sums the clamped contributions of VPLs [vplOffset, vplOffset + vplCount).
+// gather_vpls.comp: every receiver sums the clamped contributions of the selected lights, each times its
+// entry's weight.
 struct GatherPush {
   DeviceAddress scene;
-  DeviceAddress vpls;
-  DeviceAddress depths;     // maps of the VPLs from depthBaseVpl on
+  DeviceAddress depths;     // maps of the entries from depthBaseEntry on
   DeviceAddress hits;       // PrimaryHit[pixelCount], or Receiver[] with WEIGHTED_RECEIVERS
   DeviceAddress indirect;   // vec4[] per pixel: sum of clamped contributions (unnormalised flux)
   DeviceAddress removed;    // vec4[] per pixel: what clamping took away (same units); with
                             // WEIGHTED_RECEIVERS instead the compensation term's own VPL light
   DeviceAddress counters;
+  LightSelection lights;
   uint pixelOffset;         // hits, indirect and removed are indexed by pixel (receivers: by receiver)
   uint pixelCount;
-  uint vplOffset;
-  uint vplCount;
-  uint depthBaseVpl;
+  uint depthBaseEntry;
   uint mapSize;
   float clampValue;         // c of min{c, f_r G}; +inf disables clamping
   uint pad;
 };
-GPU_SIZE(GatherPush, 88)
+GPU_SIZE(GatherPush, 104)
 
 GPU_NAMESPACE_END
 #endif

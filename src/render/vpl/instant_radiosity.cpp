@@ -5,37 +5,20 @@
 #include <cmath>
 #include <limits>
 
+#include <optional>
+#include <stdexcept>
+
+#include "primary_hits.h"
 #include "render_common.h"
 #include "vpl_types.h"
 
 namespace manylight {
 namespace {
 
-// Light paths per generate_vpls dispatch: small enough that the last batch overshoots the VPL target by
-// little, large enough to fill the device.
-constexpr uint32_t kMaxPathsPerBatch = 256;
-// VPLs per light path at most (the slot budget of a batch). Russian roulette ends paths long before;
-// a path still alive after 32 bounces carries less than albedo^32 of its flux.
-constexpr uint32_t kMaxVplBounces = 32;
-constexpr uint32_t kVplRouletteDepth = 3;
-// VPLs whose shadow maps exist at once: this, not the VPL count, bounds device memory.
-constexpr uint32_t kShadowMapBatch = 256;
-// VPLs per gather dispatch: each invocation loops over them (plus, with shadow rays, the traversal
-// loops), and llvmpipe allows 65535 loop iterations per invocation in total.
-constexpr uint32_t kVplsPerGatherDispatch = 64;
 // Receiver slots per compensation path, on average, and at most in all (one 128 MiB buffer). Most paths
 // end after one segment and leave none; an overflow is counted and reported (it would lose energy).
 constexpr uint32_t kReceiversPerPath = 2;
 constexpr uint32_t kMaxReceivers = (128u << 20) / sizeof(gpu::Receiver);
-
-uint32_t visibilityMode(VplVisibility v) {
-  switch (v) {
-    case VplVisibility::Ray: return gpu::VISIBILITY_RAY;
-    case VplVisibility::Compare: return gpu::VISIBILITY_COMPARE;
-    case VplVisibility::Hybrid: return gpu::VISIBILITY_HYBRID;
-    default: return gpu::VISIBILITY_SHADOW_MAP;
-  }
-}
 
 double sumRgb(const std::vector<glm::vec4>& pixels) {
   double sum = 0;
@@ -43,35 +26,55 @@ double sumRgb(const std::vector<glm::vec4>& pixels) {
   return sum;
 }
 
+GatherSettings gatherSettings(const InstantRadiositySettings& s, float clamp) {
+  return GatherSettings{s.visibility, s.diffuseEmission, clamp};
+}
+
+LightSetSettings lightSetSettings(const InstantRadiositySettings& s) {
+  return LightSetSettings{s.targetVpls, s.seed, s.lightChunkCapacity, LightResidency::Streamed};
+}
+
 class InstantRadiosityRenderer {
  public:
   InstantRadiosityRenderer(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
                            const InstantRadiositySettings& settings, uint32_t width, uint32_t height)
-      : ctx_(ctx), pipelines_(pipelines), scene_(scene), settings_(settings), width_(width), height_(height),
+      : ctx_(ctx), settings_(settings), plan_(planInstantRadiosity(settings)), width_(width), height_(height),
         pixels_(width * height), runner_(ctx), counters_(ctx, runner_),
-        clamp_(effectiveClampValue(settings, scene.summary)) {
-    allocateBuffers();  // one that does not fit throws; those before it are members, released then
+        stage_{ctx, pipelines, scene, runner_, counters_}, clamp_(effectiveClampValue(settings, scene.summary)),
+        // Each allocates as it is built; one that does not fit throws, and those before it are released.
+        primary_(stage_, width, height, settings.samplesPerPixel), lights_(stage_, lightSetSettings(settings)),
+        gather_(stage_, gatherSettings(settings, clamp_)) {
+    allocateBuffers();
   }
 
+  RenderOutput render(const ProgressFn& progress) {
+    auto start = std::chrono::steady_clock::now();
+    setImageSize(ctx_, stage_.scene, width_, height_);
+    for (uint32_t sample = 0; sample < settings_.samplesPerPixel; ++sample)
+      for (IrStage stage : plan_.perSample) runSampleStage(stage, sample);
+    lights_.generate(
+        [&](const LightChunk& chunk) {
+          forEachSelectionPart(lights_.all(chunk), ShadowMaps::kBatch, [&](const gpu::LightSelection& batch) {
+            for (IrStage stage : plan_.perMapBatch) runLightStage(stage, batch);
+          });
+        },
+        progress);
+    return finish(start);
+  }
+
+ private:
   void allocateBuffers() {
-    const InstantRadiositySettings& settings = settings_;
-    VulkanContext& ctx = ctx_;
-    const uint32_t vplCapacity = kMaxPathsPerBatch * kMaxVplBounces;
-    const uint32_t texels = settings.shadowMapSize * settings.shadowMapSize;
-    hits_ = createBuffer(ctx, sizeof(gpu::PrimaryHit) * pixels_ * settings.samplesPerPixel, "primary hits");
-    direct_ = createBuffer(ctx, sizeof(glm::vec4) * pixels_, "direct light");
-    indirect_ = createBuffer(ctx, sizeof(glm::vec4) * pixels_, "VPL light");
-    removed_ = createBuffer(ctx, sizeof(glm::vec4) * pixels_, "clamped-away light");
-    vpls_ = createBuffer(ctx, sizeof(gpu::Vpl) * vplCapacity, "VPL batch");
-    if (settings.visibility != VplVisibility::Ray)
-      depths_ = createBuffer(ctx, sizeof(float) * kShadowMapBatch * texels, "shadow maps");
+    direct_ = createBuffer(ctx_, sizeof(glm::vec4) * pixels_, "direct light");
+    indirect_ = createBuffer(ctx_, sizeof(glm::vec4) * pixels_, "VPL light");
+    removed_ = createBuffer(ctx_, sizeof(glm::vec4) * pixels_, "clamped-away light");
+    if (usesShadowMaps(settings_.visibility)) maps_.emplace(stage_, settings_.shadowMapSize);
     clearOnDevice({&direct_, &indirect_, &removed_});
-    if (settings.compensate) {
-      uint64_t wanted = uint64_t(pixels_) * settings.samplesPerPixel * settings.compensateSpp * kReceiversPerPath;
+    if (settings_.compensate) {
+      uint64_t wanted = uint64_t(pixels_) * settings_.samplesPerPixel * settings_.compensateSpp * kReceiversPerPath;
       receiverCapacity_ = uint32_t(std::min<uint64_t>(wanted, kMaxReceivers));
-      receivers_ = createBuffer(ctx, sizeof(gpu::Receiver) * receiverCapacity_, "compensation receivers");
-      compensationDirect_ = createBuffer(ctx, sizeof(glm::vec4) * pixels_, "compensation (direct part)");
-      compensationVpl_ = createBuffer(ctx, sizeof(glm::vec4) * pixels_, "compensation (VPL part)");
+      receivers_ = createBuffer(ctx_, sizeof(gpu::Receiver) * receiverCapacity_, "compensation receivers");
+      compensationDirect_ = createBuffer(ctx_, sizeof(glm::vec4) * pixels_, "compensation (direct part)");
+      compensationVpl_ = createBuffer(ctx_, sizeof(glm::vec4) * pixels_, "compensation (VPL part)");
       clearOnDevice({&compensationDirect_, &compensationVpl_});
     }
   }
@@ -83,71 +86,46 @@ class InstantRadiosityRenderer {
     });
   }
 
-  RenderOutput render(const ProgressFn& progress) {
-    auto start = std::chrono::steady_clock::now();
-    setImageSize(ctx_, scene_, width_, height_);
-    for (uint32_t s = 0; s < settings_.samplesPerPixel; ++s) {
-      tracePrimaryHits(s);
-      if (settings_.compensate) traceCompensation(s);
+  void runSampleStage(IrStage stage, uint32_t sample) {
+    switch (stage) {
+      case IrStage::PrimaryHits:
+        primary_.trace(sample, settings_.seed, settings_.directSamples, direct_.address);
+        break;
+      case IrStage::CompensationPaths: traceCompensation(sample); break;
+      default: throw std::logic_error(std::string(stageName(stage)) + " is not a per-sample stage");
     }
-    uint64_t vplsDone = 0;
-    while (vplsDone < settings_.targetVpls && scene_.data.lightCount > 0) {
-      uint32_t batch = generateVplBatch(nextBatchPaths(vplsDone));
-      for (uint32_t first = 0; first < batch; first += kShadowMapBatch) {
-        uint32_t count = std::min(kShadowMapBatch, batch - first);
-        if (settings_.visibility != VplVisibility::Ray) renderShadowMaps(first, count);
-        gather(first, count);
-        if (settings_.compensate) gatherCompensation(first, count);
-      }
-      vplsDone += batch;
-      if (batch == 0 && lightPaths_ > 64ull * settings_.targetVpls) break;  // light escapes the scene
-      if (progress) progress(std::min(1.0, double(vplsDone) / settings_.targetVpls));
-    }
-    return finish(start);
   }
 
- private:
-  // Aim the next batch at the VPLs still missing, using the VPLs-per-path seen so far.
-  uint32_t nextBatchPaths(uint64_t vplsDone) const {
-    double perPath = lightPaths_ ? double(vplsDone) / lightPaths_ : 2.0;
-    double wanted = (settings_.targetVpls - vplsDone) / std::max(perPath, 0.05);
-    return std::clamp(uint32_t(std::ceil(wanted)), 1u, kMaxPathsPerBatch);
+  void runLightStage(IrStage stage, const gpu::LightSelection& batch) {
+    switch (stage) {
+      case IrStage::ShadowMaps: maps_->render(batch); break;
+      case IrStage::GatherPixels:
+        for (uint32_t sample = 0; sample < settings_.samplesPerPixel; ++sample)
+          gather_.gather(stageName(stage), batch, maps(),
+                         GatherTarget{primary_.hits(sample), pixels_, false, indirect_.address, removed_.address});
+        break;
+      case IrStage::GatherReceivers:  // the compensation term's own VPL light, into both of its sums
+        gather_.gather(stageName(stage), batch, maps(),
+                       GatherTarget{receivers_.address, receiversUsed_, true, indirect_.address,
+                                    compensationVpl_.address});
+        break;
+      default: throw std::logic_error(std::string(stageName(stage)) + " is not a light stage");
+    }
   }
 
-  void tracePrimaryHits(uint32_t sample) {
-    const Pipeline& pipeline = pipelines_.get("trace_primary", sceneFeatureConstants(scene_));
-    // Each pixel sample traces up to 1 + 2 x directSamples rays (counted work: the runner waits before the
-    // ray counter could wrap).
-    const uint64_t rays = uint64_t(pixels_) * (1 + 2 * settings_.directSamples);
-    runner_.record("trace_primary", rays, [&](VkCommandBuffer cmd) {
-      forEachPixelRange(pixels_, [&](uint32_t first, uint32_t count) {
-        gpu::TracePrimaryPush push{};
-        push.scene = scene_.sceneData.address;
-        push.hits = hitsOf(sample);
-        push.direct = direct_.address;
-        push.counters = counters_.address();
-        push.imageSize = {width_, height_};
-        push.pixelOffset = first;
-        push.pixelCount = count;
-        push.sampleIndex = sample;
-        push.seed = settings_.seed;
-        push.directSamples = settings_.directSamples;
-        dispatch(cmd, pipeline, count, push);
-      });
-    });
-  }
+  const ShadowMaps* maps() const { return maps_ ? &*maps_ : nullptr; }
 
   // Compensation paths from the primary hits of one sample; their vertices become receivers.
   void traceCompensation(uint32_t sample) {
-    const Pipeline& pipeline = pipelines_.get("trace_compensation", sceneFeatureConstants(scene_));
+    const Pipeline& pipeline = stage_.pipelines.get("trace_compensation", sceneFeatureConstants(stage_.scene));
     // Each submission allocates receiver slots from zero, after those in use: wait for the count.
     runner_.flush();
     const uint64_t receiversBefore = counters_.totals().receiverCount;
     runner_.record("trace_compensation", [&](VkCommandBuffer cmd) {
       forEachPixelRange(pixels_, [&](uint32_t first, uint32_t count) {
         gpu::CompensationPush push{};
-        push.scene = scene_.sceneData.address;
-        push.hits = hitsOf(sample);
+        push.scene = stage_.scene.sceneData.address;
+        push.hits = primary_.hits(sample);
         push.receivers = receivers_.address + VkDeviceAddress(receiversUsed_) * sizeof(gpu::Receiver);
         push.direct = direct_.address;
         push.compensation = compensationDirect_.address;
@@ -168,103 +146,6 @@ class InstantRadiosityRenderer {
     uint32_t kept = std::min(written, receiverCapacity_ - receiversUsed_);
     receiverOverflow_ += written - kept;
     receiversUsed_ += kept;
-  }
-
-  void gatherCompensation(uint32_t first, uint32_t count) {
-    std::vector<SpecConstant> constants = gatherConstants();
-    constants.push_back({gpu::SPEC_WEIGHTED_RECEIVERS, 1u});
-    const Pipeline& pipeline = pipelines_.get("gather_vpls", constants);
-    for (uint32_t v = first; v < first + count; v += kVplsPerGatherDispatch) {
-      const uint32_t vpls = std::min(kVplsPerGatherDispatch, first + count - v);
-      runner_.record("gather_compensation", uint64_t(receiversUsed_) * vpls, [&](VkCommandBuffer cmd) {
-        forEachPixelRange(receiversUsed_, [&](uint32_t receiverFirst, uint32_t receiverCount) {
-          gpu::GatherPush push = gatherPush(v, vpls, first);
-          push.hits = receivers_.address;
-          push.removed = compensationVpl_.address;  // the compensation term's own VPL light
-          push.pixelOffset = receiverFirst;
-          push.pixelCount = receiverCount;
-          dispatch(cmd, pipeline, receiverCount, push);
-          computeBarrier(cmd);
-        });
-      });
-    }
-  }
-
-  std::vector<SpecConstant> gatherConstants() const {
-    std::vector<SpecConstant> constants = sceneFeatureConstants(scene_);
-    constants.push_back({gpu::SPEC_VISIBILITY_MODE, visibilityMode(settings_.visibility)});
-    constants.push_back({gpu::SPEC_VPL_EMISSION_DIFFUSE, settings_.diffuseEmission ? 1u : 0u});
-    return constants;
-  }
-
-  // The push constants of a gather over VPLs [vplOffset, vplOffset + vplCount) of the batch whose maps
-  // start at depthBaseVpl; the receiver fields are the caller's.
-  gpu::GatherPush gatherPush(uint32_t vplOffset, uint32_t vplCount, uint32_t depthBaseVpl) const {
-    gpu::GatherPush push{};
-    push.scene = scene_.sceneData.address;
-    push.vpls = vpls_.address;
-    push.depths = depths_.address;
-    push.indirect = indirect_.address;
-    push.removed = removed_.address;
-    push.counters = counters_.address();
-    push.vplOffset = vplOffset;
-    push.vplCount = vplCount;
-    push.depthBaseVpl = depthBaseVpl;
-    push.mapSize = settings_.shadowMapSize;
-    push.clampValue = clamp_;
-    return push;
-  }
-
-  // The batch's VPL count is the host's to know (it sizes the shadow-map and gather passes): this is the
-  // one wait of a VPL batch, and it also runs the previous batch's shadow maps and gathers.
-  uint32_t generateVplBatch(uint32_t paths) {
-    const Pipeline& pipeline = pipelines_.get("generate_vpls", sceneFeatureConstants(scene_));
-    const uint64_t vplsBefore = counters_.totals().vplCount;
-    runner_.record("generate_vpls", [&](VkCommandBuffer cmd) {
-      gpu::GenerateVplsPush push{scene_.sceneData.address, vpls_.address, counters_.address(), uint32_t(lightPaths_),
-                                 paths, kMaxPathsPerBatch * kMaxVplBounces, settings_.seed, kMaxVplBounces,
-                                 kVplRouletteDepth};
-      dispatch(cmd, pipeline, paths, push);
-    });
-    runner_.flush();
-    lightPaths_ += paths;
-    // Never more than the slots: each path writes at most kMaxVplBounces VPLs, so this cannot clip.
-    return uint32_t(std::min<uint64_t>(counters_.totals().vplCount - vplsBefore, kMaxPathsPerBatch * kMaxVplBounces));
-  }
-
-  void renderShadowMaps(uint32_t first, uint32_t count) {
-    const Pipeline& pipeline = pipelines_.get("render_shadow_maps", sceneFeatureConstants(scene_));
-    const uint32_t texels = settings_.shadowMapSize * settings_.shadowMapSize;
-    // VPLs per dispatch so that one dispatch stays within kMaxPixelsPerDispatch threads.
-    const uint32_t vplsPerDispatch = std::max(1u, kMaxPixelsPerDispatch / texels);
-    runner_.record("render_shadow_maps", uint64_t(count) * texels, [&](VkCommandBuffer cmd) {
-      for (uint32_t v = first; v < first + count; v += vplsPerDispatch) {
-        uint32_t n = std::min(vplsPerDispatch, first + count - v);
-        gpu::ShadowMapPush push{scene_.sceneData.address, vpls_.address,
-                                depths_.address + VkDeviceAddress(v - first) * texels * sizeof(float),
-                                counters_.address(), v, n, settings_.shadowMapSize, 0};
-        dispatch(cmd, pipeline, n * texels, push);
-      }
-    });
-  }
-
-  // One recorded piece per sample and VPL group, so that a wait can come between any two of them.
-  void gather(uint32_t first, uint32_t count) {
-    const Pipeline& pipeline = pipelines_.get("gather_vpls", gatherConstants());
-    for (uint32_t sample = 0; sample < settings_.samplesPerPixel; ++sample)
-      for (uint32_t v = first; v < first + count; v += kVplsPerGatherDispatch) {
-        const uint32_t vpls = std::min(kVplsPerGatherDispatch, first + count - v);
-        runner_.record("gather_vpls", uint64_t(pixels_) * vpls, [&](VkCommandBuffer cmd) {
-          forEachPixelRange(pixels_, [&](uint32_t pixelFirst, uint32_t pixelCount) {
-            gpu::GatherPush push = gatherPush(v, vpls, first);
-            push.hits = hitsOf(sample);
-            push.pixelOffset = pixelFirst;
-            push.pixelCount = pixelCount;
-            dispatch(cmd, pipeline, pixelCount, push);
-            computeBarrier(cmd);  // the next dispatch adds to the same pixels
-          });
-        });
-      }
   }
 
   // The compensation term alone (a layer of the output), divided by each pixel's sample count: before
@@ -317,15 +198,14 @@ class InstantRadiosityRenderer {
                                         : nlohmann::json(nullptr);
   }
 
-  VkDeviceAddress hitsOf(uint32_t sample) const { return hits_.address + VkDeviceAddress(sample) * pixels_ * sizeof(gpu::PrimaryHit); }
 
   RenderOutput finish(std::chrono::steady_clock::time_point start) {
     runner_.flush();  // the last batch's shadow maps and gathers
     // VPL flux is a sum over light paths: normalise by their number now that it is known.
-    float fluxScale = lightPaths_ ? float(1.0 / double(lightPaths_)) : 0.0f;
+    const float fluxScale = lights_.fluxScale();
     RenderOutput out;
     Image compensation = settings_.compensate ? compensationLayer(fluxScale) : Image{};
-    out.image = resolveImage(ctx_, pipelines_, runner_, direct_, &indirect_, fluxScale, width_, height_);
+    out.image = resolveImage(ctx_, stage_.pipelines, runner_, direct_, &indirect_, fluxScale, width_, height_);
     double removed = sumRgb(downloadAll<glm::vec4>(ctx_, removed_, pixels_)) * fluxScale / settings_.samplesPerPixel;
     double imageEnergy = sumRgb(out.image.pixels);
     out.passes = runner_.timings();
@@ -336,7 +216,10 @@ class InstantRadiosityRenderer {
     out.counters = countersJson(counters_.totals());
     out.methodStats = {
         {"vpl_count", counters_.totals().vplCount},
-        {"light_paths", lightPaths_},
+        {"light_paths", lights_.lightPaths()},
+        {"light_chunks", lights_.chunks().size()},
+        {"bytes_per_light", LightSet::kBytesPerLight},
+        {"stages", describePlan(plan_)},
         {"clamp", std::isinf(clamp_) ? nlohmann::json("off") : nlohmann::json(clamp_)},
         {"pairs_contributing", counters_.totals().pairsContributing},
         {"pairs_clamped_fraction", counters_.totals().pairsContributing ? double(counters_.totals().pairsClamped) / counters_.totals().pairsContributing : 0.0},
@@ -349,21 +232,55 @@ class InstantRadiosityRenderer {
   }
 
   VulkanContext& ctx_;
-  PipelineLibrary& pipelines_;
-  GpuScene& scene_;
   const InstantRadiositySettings settings_;
+  const InstantRadiosityPlan plan_;
   const uint32_t width_, height_, pixels_;
   PassRunner runner_;
   CounterBuffer counters_;
+  StageContext stage_;
   const float clamp_;
-  Buffer hits_, direct_, indirect_, removed_, vpls_, depths_;
+  PrimaryHits primary_;
+  LightSet lights_;
+  LightGather gather_;
+  std::optional<ShadowMaps> maps_;
+  Buffer direct_, indirect_, removed_;
   Buffer receivers_, compensationDirect_, compensationVpl_;
   uint32_t receiverCapacity_ = 0, receiversUsed_ = 0;
   uint64_t receiverOverflow_ = 0;
-  uint64_t lightPaths_ = 0;
 };
 
 }  // namespace
+
+InstantRadiosityPlan planInstantRadiosity(const InstantRadiositySettings& settings) {
+  InstantRadiosityPlan plan;
+  plan.perSample.push_back(IrStage::PrimaryHits);
+  if (settings.compensate) plan.perSample.push_back(IrStage::CompensationPaths);
+  if (usesShadowMaps(settings.visibility)) plan.perMapBatch.push_back(IrStage::ShadowMaps);
+  plan.perMapBatch.push_back(IrStage::GatherPixels);
+  if (settings.compensate) plan.perMapBatch.push_back(IrStage::GatherReceivers);
+  return plan;
+}
+
+const char* stageName(IrStage stage) {
+  switch (stage) {
+    case IrStage::PrimaryHits: return "trace_primary";
+    case IrStage::CompensationPaths: return "trace_compensation";
+    case IrStage::ShadowMaps: return "render_shadow_maps";
+    case IrStage::GatherPixels: return "gather_vpls";
+    case IrStage::GatherReceivers: return "gather_compensation";
+  }
+  return "unknown";
+}
+
+std::string describePlan(const InstantRadiosityPlan& plan) {
+  auto names = [](const std::vector<IrStage>& stages) {
+    std::string out;
+    for (IrStage s : stages) out += (out.empty() ? "" : ", ") + std::string(stageName(s));
+    return out;
+  };
+  return "per sample: " + names(plan.perSample) + "; generate_vpls, then per " +
+         std::to_string(ShadowMaps::kBatch) + " lights: " + names(plan.perMapBatch) + "; then resolve_image";
+}
 
 float automaticClampValue(uint32_t targetVpls, double surfaceArea) {
   return float(targetVpls / (M_PI * std::max(surfaceArea, 1e-12)));

@@ -2,17 +2,18 @@
 // tracer; indirect light from virtual point lights deposited along light paths, seen through
 // compute-rendered shadow maps (or exact shadow rays), each contribution clamped as the seed writes it.
 #pragma once
+#include <string>
+#include <vector>
+
+#include "gather.h"
 #include "gpu_scene.h"
+#include "light_set.h"
 #include "programs.h"
 #include "render_output.h"
 
 namespace manylight {
 
 enum class ClampMode { Automatic, Off, Fixed };
-// ShadowMap: depth maps only; Hybrid: depth maps, with an exact shadow ray for each pair whose 2x2 map
-// footprint disagrees (edges, where maps leak); Ray: shadow rays only; Compare: maps for the image, rays
-// to measure how they differ.
-enum class VplVisibility { ShadowMap, Hybrid, Ray, Compare };
 
 struct InstantRadiositySettings {
   uint32_t targetVpls = 4096;     // light paths are traced until at least this many VPLs exist
@@ -26,7 +27,21 @@ struct InstantRadiositySettings {
   uint32_t seed = 1;
   bool compensate = false;        // add back what clamping removed (Kollig & Keller 2004): unbiased
   uint32_t compensateSpp = 4;     // compensation paths per primary hit
+  uint32_t lightChunkCapacity = kDefaultLightChunkCapacity;  // VPLs per chunk of the streamed light set
 };
+
+// The stages of a render, in order: each is a pass name (its timestamp label and stats key).
+enum class IrStage { PrimaryHits, CompensationPaths, ShadowMaps, GatherPixels, GatherReceivers };
+struct InstantRadiosityPlan {
+  std::vector<IrStage> perSample;    // for each pixel sample, before the lights
+  std::vector<IrStage> perMapBatch;  // then, for each chunk of the light set, per ShadowMaps::kBatch lights
+};
+
+// Which stages the settings call for (host only: no device).
+InstantRadiosityPlan planInstantRadiosity(const InstantRadiositySettings& settings);
+const char* stageName(IrStage stage);
+// "per sample: trace_primary; per 256 lights: render_shadow_maps, gather_vpls; then resolve_image"
+std::string describePlan(const InstantRadiosityPlan& plan);
 
 // Automatic c: the f_r G that a Lambertian point (f_r = 1/pi) sees from a VPL at normal incidence at the
 // mean VPL spacing s = sqrt(A / N), A the scene's surface area: c = 1 / (pi s^2) = N / (pi A). Closer VPLs
@@ -37,9 +52,9 @@ float automaticClampValue(uint32_t targetVpls, double surfaceArea);
 // The c a render will use (+inf when clamping is off).
 float effectiveClampValue(const InstantRadiositySettings& settings, const SceneSummary& summary);
 
-// Passes: trace_primary (and trace_compensation), then per batch of light paths generate_vpls,
-// render_shadow_maps, gather_vpls (and gather_compensation); finally resolve_image. Device memory is
-// bounded by the batch sizes and the image, not by targetVpls. With compensation the output carries the
+// Runs the plan: its per-sample stages, then the light set (generate_vpls, streamed chunk by chunk) with
+// the per-batch stages over each chunk, finally resolve_image. Device memory is bounded by the image, a
+// chunk and the shadow-map batch, not by targetVpls. With compensation the output carries the
 // compensation term alone as the layer "compensation".
 RenderOutput renderInstantRadiosity(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
                                     const InstantRadiositySettings& settings, uint32_t width, uint32_t height,

@@ -1,0 +1,29 @@
+// The primary-hits stage (trace_primary): one camera ray per pixel and sample, its first hit kept as
+// the receiver of the gather stage, its emission and direct light (next-event estimation, as in the path
+// tracer) added into the image's accumulation. Device memory: a 104-byte hit per pixel and sample.
+#pragma once
+#include "stage_context.h"
+#include "vpl_types.h"
+
+namespace manylight {
+
+class PrimaryHits {
+ public:
+  PrimaryHits(StageContext& stage, uint32_t width, uint32_t height, uint32_t samplesPerPixel);
+
+  // Traces sample `sample` of every pixel: hits into hits(sample), direct light into `direct` (a vec4 per
+  // pixel, w = the pixel's sample count).
+  void trace(uint32_t sample, uint32_t seed, uint32_t directSamples, VkDeviceAddress direct);
+
+  VkDeviceAddress hits(uint32_t sample) const {
+    return hits_.address + VkDeviceAddress(sample) * pixels_ * sizeof(gpu::PrimaryHit);
+  }
+  uint32_t pixels() const { return pixels_; }
+
+ private:
+  StageContext& stage_;
+  const uint32_t width_, height_, pixels_;
+  Buffer hits_;
+};
+
+}  // namespace manylight

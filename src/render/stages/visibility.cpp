@@ -1,0 +1,27 @@
+#include "visibility.h"
+
+#include <stdexcept>
+
+namespace manylight {
+
+ShadowMaps::ShadowMaps(StageContext& stage, uint32_t mapSize)
+    : stage_(stage), mapSize_(mapSize),
+      depths_(createBuffer(stage.ctx, sizeof(float) * kBatch * mapSize * mapSize, "shadow maps")) {}
+
+void ShadowMaps::render(const gpu::LightSelection& selection) {
+  if (selection.entryCount > kBatch) throw std::logic_error("more shadow maps than a batch holds");
+  const Pipeline& pipeline = stage_.pipelines.get("render_shadow_maps", sceneFeatureConstants(stage_.scene));
+  const uint32_t texels = mapSize_ * mapSize_;
+  // Maps per dispatch so that one dispatch stays within kMaxPixelsPerDispatch threads.
+  const uint32_t mapsPerDispatch = std::max(1u, kMaxPixelsPerDispatch / texels);
+  stage_.runner.record("render_shadow_maps", uint64_t(selection.entryCount) * texels, [&](VkCommandBuffer cmd) {
+    forEachSelectionPart(selection, mapsPerDispatch, [&](const gpu::LightSelection& part) {
+      const VkDeviceAddress firstMap = VkDeviceAddress(part.entryOffset - selection.entryOffset) * texels;
+      gpu::ShadowMapPush push{stage_.scene.sceneData.address, depths_.address + firstMap * sizeof(float),
+                              stage_.counters.address(), part, mapSize_, 0};
+      dispatch(cmd, pipeline, part.entryCount * texels, push);
+    });
+  });
+}
+
+}  // namespace manylight

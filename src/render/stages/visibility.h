@@ -1,0 +1,38 @@
+// The visibility stage: a hemi-octahedral depth map for each light of a selection (render_shadow_maps),
+// at most kBatch at once. Device memory is the batch's maps, whatever the light count.
+#pragma once
+#include "stage_context.h"
+#include "vpl_types.h"
+
+namespace manylight {
+
+class ShadowMaps {
+ public:
+  static constexpr uint32_t kBatch = 256;  // maps that exist at once
+
+  ShadowMaps(StageContext& stage, uint32_t mapSize);
+
+  // Renders the maps of `selection`'s entries (at most kBatch of them): map k is entry entryOffset + k's.
+  void render(const gpu::LightSelection& selection);
+
+  VkDeviceAddress depths() const { return depths_.address; }
+  uint32_t mapSize() const { return mapSize_; }
+
+ private:
+  StageContext& stage_;
+  const uint32_t mapSize_;
+  Buffer depths_;
+};
+
+// Calls fn(part) for consecutive parts of `selection` of at most `entries` entries each.
+template <class Fn>
+void forEachSelectionPart(const gpu::LightSelection& selection, uint32_t entries, Fn&& fn) {
+  for (uint32_t first = 0; first < selection.entryCount; first += entries) {
+    gpu::LightSelection part = selection;
+    part.entryOffset = selection.entryOffset + first;
+    part.entryCount = std::min(entries, selection.entryCount - first);
+    fn(part);
+  }
+}
+
+}  // namespace manylight

@@ -1,0 +1,123 @@
+// The many-light stages on their own (src/render/stages): a resident light set over several chunks, and
+// the gather of a selection given as ranges, as a list, and as a list of weighted entries.
+#include <algorithm>
+#include <cmath>
+
+#include "gather.h"
+#include "gltf_loader.h"
+#include "light_set.h"
+#include "primary_hits.h"
+#include "test_support.h"
+#include "visibility.h"
+
+namespace manylight::test {
+namespace {
+
+class Stages : public GpuTest {
+ protected:
+  void SetUp() override {
+    GpuTest::SetUp();
+    scene_ = uploadScene(context(), loadGltf(kCornell));
+    setImageSize(context(), scene_, kSize, kSize);
+  }
+  void TearDown() override {
+    destroyGpuScene(context(), scene_);
+    GpuTest::TearDown();
+  }
+
+  static constexpr uint32_t kSize = 16, kPixels = kSize * kSize;
+  GpuScene scene_;
+  PassRunner runner_{context()};
+  CounterBuffer counters_{context(), runner_};
+  StageContext stage_{context(), pipelines(), scene_, runner_, counters_};
+};
+
+double sumRgb(const std::vector<glm::vec4>& pixels) {
+  double sum = 0;
+  for (const auto& p : pixels) sum += double(p.x) + p.y + p.z;
+  return sum;
+}
+
+// Every light of a resident set of several chunks, gathered through shadow maps into the pixels of one set
+// of primary hits three ways: each chunk as a range; one list naming every light once (weight 1); a list
+// naming every light twice, in the opposite order the second time, with weights 0.25 and 0.75. And the
+// same light paths as a streamed set, each chunk gathered as it is complete, through one chunk's storage.
+// All four are the same sum (up to float rounding): a light fetched from the wrong chunk or slot, a map
+// of the wrong entry or a weight not applied would change it.
+TEST_F(Stages, AGatherOfWeightedListsSumsWhatTheRangesSum) {
+  PrimaryHits primary(stage_, kSize, kSize, 1);
+  Buffer direct = createBuffer(context(), sizeof(glm::vec4) * kPixels, "direct light");
+  clearBuffer(context(), direct);
+  primary.trace(0, 7, 1, direct.address);
+
+  const uint32_t chunkCapacity = 64;
+  LightSet lights(stage_, LightSetSettings{300, 7, chunkCapacity, LightResidency::Resident});
+  lights.generate([](const LightChunk&) {});  // resident: nothing to do until every light exists
+  ASSERT_GE(lights.chunks().size(), 4u);
+  uint64_t inChunks = 0;
+  for (size_t c = 0; c < lights.chunks().size(); ++c) {
+    const LightChunk& chunk = lights.chunks()[c];
+    EXPECT_EQ(chunk.firstLight, c * chunkCapacity);
+    if (c + 1 < lights.chunks().size()) EXPECT_GT(chunk.count + LightSet::kMaxVplBounces, chunkCapacity);
+    inChunks += chunk.count;
+  }
+  EXPECT_EQ(inChunks, lights.lightCount());
+  EXPECT_GE(lights.lightCount(), 300u);
+
+  ShadowMaps maps(stage_, 16);
+  LightGather gather(stage_, GatherSettings{VplVisibility::ShadowMap, false, INFINITY});
+  Buffer indirect = createBuffer(context(), sizeof(glm::vec4) * kPixels, "VPL light");
+  Buffer removed = createBuffer(context(), sizeof(glm::vec4) * kPixels, "clamped-away light");
+  auto gatherSelection = [&](const gpu::LightSelection& selection) {
+    forEachSelectionPart(selection, ShadowMaps::kBatch, [&](const gpu::LightSelection& part) {
+      maps.render(part);
+      gather.gather("gather_vpls", part, &maps,
+                    GatherTarget{primary.hits(0), kPixels, false, indirect.address, removed.address});
+    });
+  };
+  auto gatherAll = [&](const std::vector<gpu::LightSelection>& selections) {
+    clearBuffer(context(), indirect);
+    clearBuffer(context(), removed);
+    for (const gpu::LightSelection& selection : selections) gatherSelection(selection);
+    runner_.flush();
+    return downloadAll<glm::vec4>(context(), indirect, kPixels);
+  };
+
+  std::vector<gpu::LightSelection> ranges;
+  std::vector<gpu::LightEntry> once, twice;
+  for (const LightChunk& chunk : lights.chunks()) {
+    ranges.push_back(lights.all(chunk));
+    for (uint32_t i = 0; i < chunk.count; ++i) {
+      once.push_back({chunk.firstLight + i, 1.0f});
+      twice.push_back({chunk.firstLight + i, 0.25f});
+    }
+  }
+  for (auto it = once.rbegin(); it != once.rend(); ++it) twice.push_back({it->light, 0.75f});
+  Buffer onceList = createBufferWith<gpu::LightEntry>(context(), once, "light list");
+  Buffer twiceList = createBufferWith<gpu::LightEntry>(context(), twice, "weighted light list");
+
+  std::vector<glm::vec4> byRanges = gatherAll(ranges);
+  std::vector<glm::vec4> byList = gatherAll({lights.list(onceList.address, uint32_t(once.size()))});
+  std::vector<glm::vec4> byWeights = gatherAll({lights.list(twiceList.address, uint32_t(twice.size()))});
+  clearBuffer(context(), indirect);
+  clearBuffer(context(), removed);
+  LightSet streamed(stage_, LightSetSettings{300, 7, chunkCapacity, LightResidency::Streamed});
+  streamed.generate([&](const LightChunk& chunk) { gatherSelection(streamed.all(chunk)); });
+  runner_.flush();
+  std::vector<glm::vec4> byStreaming = downloadAll<glm::vec4>(context(), indirect, kPixels);
+  ASSERT_EQ(streamed.lightCount(), lights.lightCount());
+  ASSERT_GT(sumRgb(byRanges), 0.0);
+  int lit = 0;
+  for (uint32_t i = 0; i < kPixels; ++i)
+    for (int c = 0; c < 3; ++c) {
+      const float expected = byRanges[i][c];
+      lit += expected > 0;
+      ASSERT_NEAR(byList[i][c], expected, 1e-5f * expected + 1e-9f) << "pixel " << i << " channel " << c;
+      ASSERT_NEAR(byWeights[i][c], expected, 1e-5f * expected + 1e-9f) << "pixel " << i << " channel " << c;
+      ASSERT_NEAR(byStreaming[i][c], expected, 1e-5f * expected + 1e-9f) << "pixel " << i << " channel " << c;
+    }
+  EXPECT_GT(lit, int(kPixels));  // most pixels see some VPL light, in every channel of the white walls
+}
+
+}  // namespace
+}  // namespace manylight::test
