@@ -168,9 +168,10 @@ TEST_F(InstantRadiosity, ALightSetSpanningManyChunksUsesTheMemoryOfOne) {
   context().memory.resetPeak();
   RenderOutput manyChunks = render(kCornell, s, 16);
   const uint64_t manyPeak = context().memory.peak;
+  RecordProperty("light_chunks", std::to_string(manyChunks.methodStats["light_chunks"].get<uint64_t>()));
   EXPECT_GE(manyChunks.methodStats["light_chunks"].get<uint64_t>(), 8u);
   EXPECT_GE(manyChunks.methodStats["vpl_count"].get<uint64_t>(), 4096u);
-  EXPECT_LT(manyPeak, onePeak);  // a chunk of 512 lights against one of 65536
+  EXPECT_LT(manyPeak, onePeak);  // a chunk of 512 lights against one of kDefaultLightChunkCapacity
 
   s.targetVpls = 256;  // fewer lights than one small chunk holds: the same memory again
   context().memory.resetPeak();

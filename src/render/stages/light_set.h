@@ -19,7 +19,7 @@ namespace manylight {
 
 enum class LightResidency { Streamed, Resident };
 
-constexpr uint32_t kDefaultLightChunkCapacity = 1u << 16;
+constexpr uint32_t kDefaultLightChunkCapacity = 1u << 14;  // 1.1 MB: a 4096-VPL render needs one
 
 struct LightSetSettings {
   uint64_t targetLights = 4096;  // light paths are traced until at least this many lights exist
