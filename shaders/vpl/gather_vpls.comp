@@ -36,10 +36,6 @@ struct PairCounts {
   float rayEnergy;
 };
 
-float rayVisibility(SceneData scene, SurfaceRecord p, SurfaceRecord x) {
-  return segmentOccluded(scene, p.position, p.geometricNormal, x.position, x.geometricNormal) ? 0.0 : 1.0;
-}
-
 // vplOrigin: the VPL's ray origin (vplRayOrigin), where its map's rays start; entry: its selection entry.
 float shadowVisibility(Vpl vpl, vec3 vplOrigin, uint entry, PrimaryHit x) {
   vec3 d = x.surface.position - vplOrigin;
@@ -50,14 +46,6 @@ float shadowVisibility(Vpl vpl, vec3 vplOrigin, uint entry, PrimaryHit x) {
   return shadowMapVisibility(Floats(pc.depths), (entry - pc.depthBaseEntry) * texels, pc.mapSize,
                              vec3(dot(d, t), dot(d, b), dot(d, vpl.surface.normal)),
                              vec3(dot(n, t), dot(n, b), dot(n, vpl.surface.normal)));
-}
-
-// The VPL's emission toward x: its BRDF from the incident direction (diffuse lobe only on request).
-vec3 vplEmission(Vpl vpl, vec3 toX) {
-  Surface p = fromRecord(vpl.surface);
-  vec3 wi = toLocal(p, vpl.incident), wo = toLocal(p, toX);
-  // The "common solution" of the seed keeps only the Lambertian part, and loses the glossy light.
-  return VPL_EMISSION_DIFFUSE ? evalDiffuseLobe(p.brdf, wi, wo) : evalBrdf(p.brdf, wi, wo);
 }
 
 void main() {
@@ -79,33 +67,16 @@ void main() {
       x = PrimaryHits(pc.hits).v[pixel];
     }
     vec3 sum = vec3(0.0), removed = vec3(0.0);
-    Surface sx = fromRecord(x.surface);
-    vec3 woLocal = toLocal(sx, x.wo);
-    float coincident2 = scene.scale * scene.scale * 1e-12;
-    vec3 xOrigin = offsetRayOrigin(scene, x.surface.position, x.surface.geometricNormal);
+    VplReceiver receiver = vplReceiver(scene, x);
     LightSelection lights = pc.lights;
     for (uint i = lights.entryOffset; x.valid != 0u && i < lights.entryOffset + lights.entryCount; ++i) {
       LightEntry entry = selectedEntry(lights, i);
       Vpl vpl = loadLight(lights, entry.light);
       vpl.flux *= entry.weight;
-      vec3 d = x.surface.position - vpl.surface.position;
-      float dist2 = dot(d, d);
-      if (!(dist2 > coincident2)) continue;  // coincident: a measure-zero event, and G would be infinite
-      float dist = sqrt(dist2);
-      vec3 toX = d / dist;
-      float cosP = dot(vpl.surface.normal, toX), cosX = -dot(x.surface.normal, toX);
-      // Which side of each surface the other end lies on is decided between the offset ends, as the shadow
-      // ray sees them: the two faces of a zero-thickness wall are then never lit through each other
-      // (between the unmoved points, rounding puts either face a few ulps in front of the other).
-      vec3 vplOrigin = vplRayOrigin(scene, vpl.surface);
-      vec3 between = xOrigin - vplOrigin;
-      if (cosP <= 0.0 || cosX <= 0.0 || dot(vpl.surface.geometricNormal, between) <= 0.0 ||
-          dot(x.surface.geometricNormal, between) >= 0.0)
-        continue;
-      vec3 fxG = evalBrdf(sx.brdf, woLocal, toLocal(sx, -toX)) * (cosP * cosX / dist2);
-      vec3 emitted = vpl.flux * vplEmission(vpl, toX);
+      VplPair pair = vplPair(scene, vpl, x, receiver, VPL_EMISSION_DIFFUSE);
+      if (!pair.valid) continue;
+      vec3 fxG = pair.fxG, emitted = pair.emitted, vplOrigin = pair.vplOrigin;
       float peak = maxComponent(fxG);
-      if (!(peak > 0.0) || maxComponent(emitted) <= 0.0) continue;
       float w1 = min(1.0, pc.clampValue / peak);  // clampValue = +inf: w1 = 1
       float v;
       if (VISIBILITY_MODE == VISIBILITY_RAY) {

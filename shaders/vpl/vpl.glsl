@@ -234,4 +234,69 @@ float shadowMapVisibility(Floats depths, uint base, uint mapSize, vec3 receiverL
   float v11 = texelVisibility(depths, base, mapSize, i + ivec2(1, 1), r);
   return mix(mix(v00, v10, f.x), mix(v01, v11, f.x), f.y);
 }
+// ---- a (receiver, VPL) pair: what every gather computes --------------------------------------------
+
+// What a receiver needs for every VPL, computed once.
+struct VplReceiver {
+  Surface surface;
+  vec3 woLocal;      // toward the camera (or the previous path vertex), in the shading frame
+  vec3 rayOrigin;    // where its shadow rays start
+  float coincident2; // squared distance below which a VPL is taken as coincident
+};
+
+VplReceiver vplReceiver(SceneData scene, PrimaryHit x) {
+  VplReceiver r;
+  r.surface = fromRecord(x.surface);
+  r.woLocal = toLocal(r.surface, x.wo);
+  r.rayOrigin = offsetRayOrigin(scene, x.surface.position, x.surface.geometricNormal);
+  r.coincident2 = scene.scale * scene.scale * 1e-12;
+  return r;
+}
+
+// The VPL's emission toward x: its BRDF from the incident direction (diffuse lobe only on request).
+vec3 vplEmission(Vpl vpl, vec3 toX, bool diffuseOnly) {
+  Surface p = fromRecord(vpl.surface);
+  vec3 wi = toLocal(p, vpl.incident), wo = toLocal(p, toX);
+  // The "common solution" of the seed keeps only the Lambertian part, and loses the glossy light.
+  return diffuseOnly ? evalDiffuseLobe(p.brdf, wi, wo) : evalBrdf(p.brdf, wi, wo);
+}
+
+// The unclamped, unoccluded contribution of a VPL at a receiver is emitted * fxG: emitted = Phi f_r at the
+// VPL, fxG = f_r G at the receiver (what clamping bounds). Not valid: no contribution at all.
+struct VplPair {
+  vec3 emitted;
+  vec3 fxG;
+  vec3 vplOrigin;  // the VPL's ray origin (vplRayOrigin), where its map's rays start
+  bool valid;
+};
+
+VplPair vplPair(SceneData scene, Vpl vpl, PrimaryHit x, VplReceiver receiver, bool diffuseEmission) {
+  VplPair pair;
+  pair.valid = false;
+  vec3 d = x.surface.position - vpl.surface.position;
+  float dist2 = dot(d, d);
+  if (!(dist2 > receiver.coincident2)) return pair;  // coincident: a measure-zero event, and G would be infinite
+  float dist = sqrt(dist2);
+  vec3 toX = d / dist;
+  float cosP = dot(vpl.surface.normal, toX), cosX = -dot(x.surface.normal, toX);
+  // Which side of each surface the other end lies on is decided between the offset ends, as the shadow
+  // ray sees them: the two faces of a zero-thickness wall are then never lit through each other
+  // (between the unmoved points, rounding puts either face a few ulps in front of the other).
+  pair.vplOrigin = vplRayOrigin(scene, vpl.surface);
+  vec3 between = receiver.rayOrigin - pair.vplOrigin;
+  if (cosP <= 0.0 || cosX <= 0.0 || dot(vpl.surface.geometricNormal, between) <= 0.0 ||
+      dot(x.surface.geometricNormal, between) >= 0.0)
+    return pair;
+  Surface sx = receiver.surface;
+  pair.fxG = evalBrdf(sx.brdf, receiver.woLocal, toLocal(sx, -toX)) * (cosP * cosX / dist2);
+  pair.emitted = vpl.flux * vplEmission(vpl, toX, diffuseEmission);
+  // A NaN f_r G is no contribution; a NaN emission goes on, to be counted as non-finite.
+  pair.valid = maxComponent(pair.fxG) > 0.0 && !(maxComponent(pair.emitted) <= 0.0);
+  return pair;
+}
+
+float rayVisibility(SceneData scene, SurfaceRecord p, SurfaceRecord x) {
+  return segmentOccluded(scene, p.position, p.geometricNormal, x.position, x.geometricNormal) ? 0.0 : 1.0;
+}
+
 #endif
