@@ -51,7 +51,7 @@ add_custom_target(manylight_build_info
 # render (what every method shares; render/stages: the many-light stages the methods compose;
 # render/<method>) -> eval (images, comparisons, stats, sweep, bench)
 # -> app (the command line).
-set(SOURCE_LAYERS gpu scene render render/stages render/pt render/vpl eval)
+set(SOURCE_LAYERS gpu scene render render/stages render/pt render/vpl render/mrcs eval)
 set(CORE_SOURCES "")
 foreach(layer ${SOURCE_LAYERS})
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${layer}/*.cpp)
@@ -61,7 +61,8 @@ list(TRANSFORM SOURCE_LAYERS PREPEND ${CMAKE_SOURCE_DIR}/src/ OUTPUT_VARIABLE SO
 add_library(manylight_core STATIC ${CORE_SOURCES} ${BUILD_INFO})
 add_dependencies(manylight_core manylight_build_info)
 target_include_directories(manylight_core PUBLIC ${SOURCE_INCLUDE_DIRS} ${CMAKE_SOURCE_DIR}/shaders/lib
-  ${CMAKE_SOURCE_DIR}/shaders/pt ${CMAKE_SOURCE_DIR}/shaders/vpl ${CMAKE_SOURCE_DIR}/shaders/eval)
+  ${CMAKE_SOURCE_DIR}/shaders/pt ${CMAKE_SOURCE_DIR}/shaders/vpl ${CMAKE_SOURCE_DIR}/shaders/mrcs
+  ${CMAKE_SOURCE_DIR}/shaders/eval)
 target_compile_options(manylight_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 target_compile_definitions(manylight_core PUBLIC GLM_FORCE_XYZW_ONLY
   MANYLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" MANYLIGHT_GLSLANG="${GLSLANG_VALIDATOR}")

@@ -10,6 +10,7 @@
 #include "bench.h"
 #include "image.h"
 #include "scene_builder.h"
+#include "methods.h"
 #include "test_support.h"
 
 namespace manylight::test {
@@ -204,7 +205,11 @@ TEST(Cli, BenchTinyNamesTheDeviceAndHasAMedianForEveryPass) {
                           "api_version", "device_uuid", "driver_uuid"})
     EXPECT_TRUE(j["device"].contains(key)) << key;
   EXPECT_FALSE(j["build"]["commit"].get<std::string>().empty());
-  ASSERT_EQ(j["cases"].size(), 2u);
+  size_t tinyCases = 0;  // one a method
+  for (const MethodEntry* m : methodRegistry())
+    for (const MethodBenchCase& c : m->benchCases) tinyCases += c.suite == "tiny";
+  ASSERT_EQ(tinyCases, methodRegistry().size());
+  ASSERT_EQ(j["cases"].size(), tinyCases);
   for (const auto& c : j["cases"]) {
     EXPECT_EQ(c["scene_hash"], hashFile(scenePath(c["scene"].get<std::string>()))) << c["name"];
     EXPECT_GT(c["passes"].size(), 1u) << c["name"];

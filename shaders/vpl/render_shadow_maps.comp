@@ -1,7 +1,7 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// Visibility stage: one hemi-octahedral depth map per selected light, rendered by compute, every texel
-// one closest-hit ray through the BVH from the light into its emission hemisphere.
+// Visibility stage: one hemi-octahedral depth map per selected light (or receiver point), rendered by
+// compute, every texel one closest-hit ray through the BVH from the point into its hemisphere.
 #include "accumulate.glsl"
 #include "vpl.glsl"
 
@@ -16,7 +16,12 @@ void main() {
   LightSelection lights = pc.lights;
   if (index < lights.entryCount * texels) {
     uint entry = index / texels, texel = index % texels;
-    SurfaceRecord s = loadLight(lights, selectedEntry(lights, lights.entryOffset + entry).light).surface;
+    uint selected = lights.entryOffset + entry;
+    SurfaceRecord s;  // (if/else, not ?: with a buffer's struct: see selectedEntry)
+    if (pc.points != 0ul)
+      s = PrimaryHits(pc.points).v[Uints(pc.pointIndices).v[selected]].surface;
+    else
+      s = loadLight(lights, selectedEntry(lights, selected).light).surface;
     vec2 e = (vec2(texel % pc.mapSize, texel / pc.mapSize) + 0.5) / float(pc.mapSize) * 2.0 - 1.0;
     vec3 local = hemiOctDecode(e);
     vec3 t, b;

@@ -126,16 +126,20 @@ struct LightSelection {
 };
 GPU_SIZE(LightSelection, 32)
 
-// render_shadow_maps.comp: a mapSize^2 hemi-octahedral depth map per selected light, one ray per texel.
+// render_shadow_maps.comp: a mapSize^2 hemi-octahedral depth map per selected light, one ray per texel;
+// or, with points != 0, per selected receiver point (row-column sampling's rows): entry e is then the
+// hit PrimaryHit[pointIndices[e]], and the selection's chunks are not read.
 struct ShadowMapPush {
   DeviceAddress scene;
-  DeviceAddress depths;    // float[entryCount][mapSize^2], distance to the first hit (3.4e38: none)
+  DeviceAddress depths;        // float[entryCount][mapSize^2], distance to the first hit (3.4e38: none)
   DeviceAddress counters;
-  LightSelection lights;   // depths[0] is the map of entry entryOffset
+  DeviceAddress points;        // PrimaryHit[], or 0: the maps are the lights'
+  DeviceAddress pointIndices;  // uint[]: the hit of each entry
+  LightSelection lights;       // depths[0] is the map of entry entryOffset
   uint mapSize;
   uint pad;
 };
-GPU_SIZE(ShadowMapPush, 64)
+GPU_SIZE(ShadowMapPush, 80)
 
 // gather_vpls.comp: every receiver sums the clamped contributions of the selected lights, each times its
 // entry's weight.

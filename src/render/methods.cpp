@@ -1,11 +1,13 @@
 #include "methods.h"
 
+#include <algorithm>
 #include <sstream>
 
 namespace manylight {
 
 const std::vector<const MethodEntry*>& methodRegistry() {
-  static const std::vector<const MethodEntry*> methods = {&pathTracerMethod(), &instantRadiosityMethod()};
+  static const std::vector<const MethodEntry*> methods = {&pathTracerMethod(), &instantRadiosityMethod(),
+                                                          &rowColumnMethod()};
   return methods;
 }
 
@@ -40,12 +42,21 @@ const std::vector<OptionSpec>& sharedOptions() {
   return options;
 }
 
+// "vpl, mrcs": the method that declares an option and those that borrow it.
+std::string methodsReading(const MethodEntry& owner, const std::string& option) {
+  std::string names = owner.name;
+  for (const MethodEntry* m : methodRegistry())
+    if (std::find(m->borrowedOptions.begin(), m->borrowedOptions.end(), option) != m->borrowedOptions.end())
+      names += ", " + m->name;
+  return names;
+}
+
 const std::vector<OptionSpec>& methodOptions() {
   static const std::vector<OptionSpec> options = [] {
     std::vector<OptionSpec> all = sharedOptions();
     for (const MethodEntry* m : methodRegistry())
       for (OptionSpec o : m->options) {
-        o.help = m->name + ": " + o.help;
+        o.help = methodsReading(*m, o.name) + ": " + o.help;
         all.push_back(o);
       }
     return all;
@@ -63,10 +74,10 @@ ParsedOptions parseMethodArgs(const std::string& args) {
 }
 
 std::vector<std::string> validateMethodOptions(const std::string& method, const ParsedOptions& options) {
-  findMethod(method);
   std::vector<std::string> unused;
   std::vector<std::string> shared;
   for (const OptionSpec& o : sharedOptions()) shared.push_back(o.name);
+  const MethodEntry& running = findMethod(method);
   for (const MethodEntry* m : methodRegistry()) {
     if (m->name == method) {
       m->settings(options);
@@ -75,8 +86,12 @@ std::vector<std::string> validateMethodOptions(const std::string& method, const 
     // A bad value of another method's own option is a mistake even where it does not apply; the shared
     // ones (--spp ...) are that method's business only when it runs.
     m->settings(options.without(shared));
-    for (const OptionSpec& o : m->options)
-      if (options.has(o.name)) unused.push_back(o.name + " does not apply to --method " + method + "; ignored");
+    for (const OptionSpec& o : m->options) {
+      bool borrowed = std::find(running.borrowedOptions.begin(), running.borrowedOptions.end(), o.name) !=
+                      running.borrowedOptions.end();
+      if (options.has(o.name) && !borrowed)
+        unused.push_back(o.name + " does not apply to --method " + method + "; ignored");
+    }
   }
   return unused;
 }

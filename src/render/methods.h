@@ -52,6 +52,8 @@ struct MethodEntry {
   MethodRunner run;
   std::vector<MethodLadder> ladders;
   std::vector<MethodBenchCase> benchCases;
+  // Options of other methods it reads as well (mrcs: vpl's --lights, --clamp, ...): no warning when given.
+  std::vector<std::string> borrowedOptions = {};
 };
 
 // Every method, in the order --help, sweeps and bench suites list them.
@@ -74,8 +76,9 @@ MethodRun runMethod(const std::string& method, const ParsedOptions& options, Vul
                     PipelineLibrary& pipelines, GpuScene& scene, uint32_t width, uint32_t height,
                     const ProgressFn& progress = {});
 
-// The entries, each defined beside its method (render/pt, render/vpl).
+// The entries, each defined beside its method (render/pt, render/vpl, render/mrcs).
 const MethodEntry& pathTracerMethod();
 const MethodEntry& instantRadiosityMethod();
+const MethodEntry& rowColumnMethod();
 
 }  // namespace manylight

@@ -75,6 +75,11 @@ uint32_t LightSet::traceBatch(uint32_t paths) {
   return uint32_t(std::min<uint64_t>(stage_.counters.totals().vplCount - before, capacity));
 }
 
+std::vector<gpu::LightRecord> LightSet::download(const LightChunk& chunk) const {
+  const Buffer& storage = settings_.residency == LightResidency::Resident ? storage_.at(chunk.index) : storage_.back();
+  return downloadAll<gpu::LightRecord>(stage_.ctx, storage, chunk.count);
+}
+
 void LightSet::generate(const std::function<void(const LightChunk&)>& onChunk, const ProgressFn& progress) {
   if (stage_.scene.data.lightCount == 0) return;
   startChunk();

@@ -67,6 +67,8 @@ class LightSet {
   // The flux of a light is a sum over light paths: what the image's light is scaled by once all are traced.
   float fluxScale() const { return lightPaths_ ? float(1.0 / double(lightPaths_)) : 0.0f; }
   const std::vector<LightChunk>& chunks() const { return chunks_; }  // Resident: every chunk so far
+  // The lights of a chunk, read back (Resident, or Streamed while the chunk is the current one).
+  std::vector<gpu::LightRecord> download(const LightChunk& chunk) const;
 
  private:
   uint32_t nextBatchPaths(uint32_t freeSlots) const;

@@ -8,7 +8,16 @@ ShadowMaps::ShadowMaps(StageContext& stage, uint32_t mapSize)
     : stage_(stage), mapSize_(mapSize),
       depths_(createBuffer(stage.ctx, sizeof(float) * kBatch * mapSize * mapSize, "shadow maps")) {}
 
-void ShadowMaps::render(const gpu::LightSelection& selection) {
+void ShadowMaps::render(const gpu::LightSelection& selection) { record(selection, 0, 0); }
+
+void ShadowMaps::renderAtPoints(VkDeviceAddress hits, VkDeviceAddress pointIndices, uint32_t first, uint32_t count) {
+  gpu::LightSelection points{};
+  points.entryOffset = first;
+  points.entryCount = count;
+  record(points, hits, pointIndices);
+}
+
+void ShadowMaps::record(const gpu::LightSelection& selection, VkDeviceAddress points, VkDeviceAddress pointIndices) {
   if (selection.entryCount > kBatch) throw std::logic_error("more shadow maps than a batch holds");
   const Pipeline& pipeline = stage_.pipelines.get("render_shadow_maps", sceneFeatureConstants(stage_.scene));
   const uint32_t texels = mapSize_ * mapSize_;
@@ -18,7 +27,7 @@ void ShadowMaps::render(const gpu::LightSelection& selection) {
     forEachSelectionPart(selection, mapsPerDispatch, [&](const gpu::LightSelection& part) {
       const VkDeviceAddress firstMap = VkDeviceAddress(part.entryOffset - selection.entryOffset) * texels;
       gpu::ShadowMapPush push{stage_.scene.sceneData.address, depths_.address + firstMap * sizeof(float),
-                              stage_.counters.address(), part, mapSize_, 0};
+                              stage_.counters.address(), points, pointIndices, part, mapSize_, 0};
       dispatch(cmd, pipeline, part.entryCount * texels, push);
     });
   });

@@ -14,11 +14,15 @@ class ShadowMaps {
 
   // Renders the maps of `selection`'s entries (at most kBatch of them): map k is entry entryOffset + k's.
   void render(const gpu::LightSelection& selection);
+  // Renders maps at receiver points instead: map k at hits[pointIndices[first + k]], k < count <= kBatch
+  // (row-column sampling's rows, whose visibility of every light each map gives).
+  void renderAtPoints(VkDeviceAddress hits, VkDeviceAddress pointIndices, uint32_t first, uint32_t count);
 
   VkDeviceAddress depths() const { return depths_.address; }
   uint32_t mapSize() const { return mapSize_; }
 
  private:
+  void record(const gpu::LightSelection& selection, VkDeviceAddress points, VkDeviceAddress pointIndices);
   StageContext& stage_;
   const uint32_t mapSize_;
   Buffer depths_;

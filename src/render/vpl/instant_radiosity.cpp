@@ -8,7 +8,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "primary_hits.h"
+#include "many_light_frame.h"
 #include "render_common.h"
 #include "vpl_types.h"
 
@@ -30,31 +30,29 @@ GatherSettings gatherSettings(const InstantRadiositySettings& s, float clamp) {
   return GatherSettings{s.visibility, s.diffuseEmission, clamp};
 }
 
-LightSetSettings lightSetSettings(const InstantRadiositySettings& s) {
-  return LightSetSettings{s.targetVpls, s.seed, s.lightChunkCapacity, LightResidency::Streamed};
+ManyLightFrameSettings frameSettings(const InstantRadiositySettings& s, float clamp, uint32_t width, uint32_t height) {
+  return ManyLightFrameSettings{width, height, s.samplesPerPixel,
+                                LightSetSettings{s.targetVpls, s.seed, s.lightChunkCapacity, LightResidency::Streamed},
+                                gatherSettings(s, clamp), s.shadowMapSize};
 }
 
 class InstantRadiosityRenderer {
  public:
   InstantRadiosityRenderer(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
                            const InstantRadiositySettings& settings, uint32_t width, uint32_t height)
-      : ctx_(ctx), settings_(settings), plan_(planInstantRadiosity(settings)), width_(width), height_(height),
-        pixels_(width * height), runner_(ctx), counters_(ctx, runner_),
-        stage_{ctx, pipelines, scene, runner_, counters_}, clamp_(effectiveClampValue(settings, scene.summary)),
-        // Each allocates as it is built; one that does not fit throws, and those before it are released.
-        primary_(stage_, width, height, settings.samplesPerPixel), lights_(stage_, lightSetSettings(settings)),
-        gather_(stage_, gatherSettings(settings, clamp_)) {
-    allocateBuffers();
+      : ctx_(ctx), settings_(settings), plan_(planInstantRadiosity(settings)),
+        clamp_(effectiveClampValue(settings, scene.summary)),
+        frame_(ctx, pipelines, scene, frameSettings(settings, clamp_, width, height)) {
+    if (settings.compensate) allocateCompensation();
   }
 
   RenderOutput render(const ProgressFn& progress) {
     auto start = std::chrono::steady_clock::now();
-    setImageSize(ctx_, stage_.scene, width_, height_);
     for (uint32_t sample = 0; sample < settings_.samplesPerPixel; ++sample)
       for (IrStage stage : plan_.perSample) runSampleStage(stage, sample);
-    lights_.generate(
+    frame_.lights.generate(
         [&](const LightChunk& chunk) {
-          forEachSelectionPart(lights_.all(chunk), ShadowMaps::kBatch, [&](const gpu::LightSelection& batch) {
+          forEachSelectionPart(frame_.lights.all(chunk), ShadowMaps::kBatch, [&](const gpu::LightSelection& batch) {
             for (IrStage stage : plan_.perMapBatch) runLightStage(stage, batch);
           });
         },
@@ -63,33 +61,22 @@ class InstantRadiosityRenderer {
   }
 
  private:
-  void allocateBuffers() {
-    direct_ = createBuffer(ctx_, sizeof(glm::vec4) * pixels_, "direct light");
-    indirect_ = createBuffer(ctx_, sizeof(glm::vec4) * pixels_, "VPL light");
-    removed_ = createBuffer(ctx_, sizeof(glm::vec4) * pixels_, "clamped-away light");
-    if (usesShadowMaps(settings_.visibility)) maps_.emplace(stage_, settings_.shadowMapSize);
-    clearOnDevice({&direct_, &indirect_, &removed_});
-    if (settings_.compensate) {
-      uint64_t wanted = uint64_t(pixels_) * settings_.samplesPerPixel * settings_.compensateSpp * kReceiversPerPath;
-      receiverCapacity_ = uint32_t(std::min<uint64_t>(wanted, kMaxReceivers));
-      receivers_ = createBuffer(ctx_, sizeof(gpu::Receiver) * receiverCapacity_, "compensation receivers");
-      compensationDirect_ = createBuffer(ctx_, sizeof(glm::vec4) * pixels_, "compensation (direct part)");
-      compensationVpl_ = createBuffer(ctx_, sizeof(glm::vec4) * pixels_, "compensation (VPL part)");
-      clearOnDevice({&compensationDirect_, &compensationVpl_});
-    }
-  }
-
-  // Recorded into the first batch: no submission of its own.
-  void clearOnDevice(std::initializer_list<Buffer*> buffers) {
-    runner_.recordSetup([&](VkCommandBuffer cmd) {
-      for (Buffer* b : buffers) vkCmdFillBuffer(cmd, b->buffer, 0, VK_WHOLE_SIZE, 0);
+  void allocateCompensation() {
+    const uint32_t pixels = frame_.pixels();
+    uint64_t wanted = uint64_t(pixels) * settings_.samplesPerPixel * settings_.compensateSpp * kReceiversPerPath;
+    receiverCapacity_ = uint32_t(std::min<uint64_t>(wanted, kMaxReceivers));
+    receivers_ = createBuffer(ctx_, sizeof(gpu::Receiver) * receiverCapacity_, "compensation receivers");
+    compensationDirect_ = createBuffer(ctx_, sizeof(glm::vec4) * pixels, "compensation (direct part)");
+    compensationVpl_ = createBuffer(ctx_, sizeof(glm::vec4) * pixels, "compensation (VPL part)");
+    frame_.runner.recordSetup([&](VkCommandBuffer cmd) {  // into the first batch: no submission of its own
+      for (Buffer* b : {&compensationDirect_, &compensationVpl_}) vkCmdFillBuffer(cmd, b->buffer, 0, VK_WHOLE_SIZE, 0);
     });
   }
 
   void runSampleStage(IrStage stage, uint32_t sample) {
     switch (stage) {
       case IrStage::PrimaryHits:
-        primary_.trace(sample, settings_.seed, settings_.directSamples, direct_.address);
+        frame_.primary.trace(sample, settings_.seed, settings_.directSamples, frame_.direct.address);
         break;
       case IrStage::CompensationPaths: traceCompensation(sample); break;
       default: throw std::logic_error(std::string(stageName(stage)) + " is not a per-sample stage");
@@ -98,38 +85,35 @@ class InstantRadiosityRenderer {
 
   void runLightStage(IrStage stage, const gpu::LightSelection& batch) {
     switch (stage) {
-      case IrStage::ShadowMaps: maps_->render(batch); break;
+      case IrStage::ShadowMaps: frame_.maps->render(batch); break;
       case IrStage::GatherPixels:
         for (uint32_t sample = 0; sample < settings_.samplesPerPixel; ++sample)
-          gather_.gather(stageName(stage), batch, maps(),
-                         GatherTarget{primary_.hits(sample), pixels_, false, indirect_.address, removed_.address});
+          frame_.gather.gather(stageName(stage), batch, frame_.shadowMaps(), frame_.pixelTarget(sample));
         break;
       case IrStage::GatherReceivers:  // the compensation term's own VPL light, into both of its sums
-        gather_.gather(stageName(stage), batch, maps(),
-                       GatherTarget{receivers_.address, receiversUsed_, true, indirect_.address,
-                                    compensationVpl_.address});
+        frame_.gather.gather(stageName(stage), batch, frame_.shadowMaps(),
+                             GatherTarget{receivers_.address, receiversUsed_, true, frame_.indirect.address,
+                                          compensationVpl_.address});
         break;
       default: throw std::logic_error(std::string(stageName(stage)) + " is not a light stage");
     }
   }
 
-  const ShadowMaps* maps() const { return maps_ ? &*maps_ : nullptr; }
-
   // Compensation paths from the primary hits of one sample; their vertices become receivers.
   void traceCompensation(uint32_t sample) {
-    const Pipeline& pipeline = stage_.pipelines.get("trace_compensation", sceneFeatureConstants(stage_.scene));
+    const Pipeline& pipeline = frame_.stage.pipelines.get("trace_compensation", sceneFeatureConstants(frame_.stage.scene));
     // Each submission allocates receiver slots from zero, after those in use: wait for the count.
-    runner_.flush();
-    const uint64_t receiversBefore = counters_.totals().receiverCount;
-    runner_.record("trace_compensation", [&](VkCommandBuffer cmd) {
-      forEachPixelRange(pixels_, [&](uint32_t first, uint32_t count) {
+    frame_.runner.flush();
+    const uint64_t receiversBefore = frame_.counters.totals().receiverCount;
+    frame_.runner.record("trace_compensation", [&](VkCommandBuffer cmd) {
+      forEachPixelRange(frame_.pixels(), [&](uint32_t first, uint32_t count) {
         gpu::CompensationPush push{};
-        push.scene = stage_.scene.sceneData.address;
-        push.hits = primary_.hits(sample);
+        push.scene = frame_.stage.scene.sceneData.address;
+        push.hits = frame_.primary.hits(sample);
         push.receivers = receivers_.address + VkDeviceAddress(receiversUsed_) * sizeof(gpu::Receiver);
-        push.direct = direct_.address;
+        push.direct = frame_.direct.address;
         push.compensation = compensationDirect_.address;
-        push.counters = counters_.address();
+        push.counters = frame_.counters.address();
         push.pixelOffset = first;
         push.pixelCount = count;
         push.sampleIndex = sample;
@@ -141,8 +125,8 @@ class InstantRadiosityRenderer {
         computeBarrier(cmd);
       });
     });
-    runner_.flush();
-    uint32_t written = uint32_t(counters_.totals().receiverCount - receiversBefore);
+    frame_.runner.flush();
+    uint32_t written = uint32_t(frame_.counters.totals().receiverCount - receiversBefore);
     uint32_t kept = std::min(written, receiverCapacity_ - receiversUsed_);
     receiverOverflow_ += written - kept;
     receiversUsed_ += kept;
@@ -151,11 +135,11 @@ class InstantRadiosityRenderer {
   // The compensation term alone (a layer of the output), divided by each pixel's sample count: before
   // resolveImage, which writes the image over those counts.
   Image compensationLayer(float fluxScale) {
-    auto direct = downloadAll<glm::vec4>(ctx_, direct_, pixels_);
-    auto part = downloadAll<glm::vec4>(ctx_, compensationDirect_, pixels_);
-    auto vpl = downloadAll<glm::vec4>(ctx_, compensationVpl_, pixels_);
-    Image layer{width_, height_, std::vector<glm::vec4>(pixels_)};
-    for (uint32_t i = 0; i < pixels_; ++i) {
+    auto direct = downloadAll<glm::vec4>(ctx_, frame_.direct, frame_.pixels());
+    auto part = downloadAll<glm::vec4>(ctx_, compensationDirect_, frame_.pixels());
+    auto vpl = downloadAll<glm::vec4>(ctx_, compensationVpl_, frame_.pixels());
+    Image layer{frame_.width, frame_.height, std::vector<glm::vec4>(frame_.pixels())};
+    for (uint32_t i = 0; i < frame_.pixels(); ++i) {
       float count = std::max(direct[i].w, 1.0f);
       layer.pixels[i] = glm::vec4((glm::vec3(part[i]) + glm::vec3(vpl[i]) * fluxScale) / count, 1.0f);
     }
@@ -166,17 +150,17 @@ class InstantRadiosityRenderer {
   void addCompensationStats(RenderOutput& out, Image layer, double imageEnergy) {
     double energy = sumRgb(layer.pixels);
     out.layers["compensation"] = std::move(layer);
-    uint64_t paths = counters_.totals().compensationPaths;
+    uint64_t paths = frame_.counters.totals().compensationPaths;
     out.methodStats["compensation"] = {
         {"paths", paths},
         {"paths_per_hit", settings_.compensateSpp},
-        {"first_segment_end_fraction", paths ? double(counters_.totals().compensationFirstSegmentEnds) / paths : 0.0},
-        {"receiver_pairs_contributing", counters_.totals().receiverPairsContributing},
+        {"first_segment_end_fraction", paths ? double(frame_.counters.totals().compensationFirstSegmentEnds) / paths : 0.0},
+        {"receiver_pairs_contributing", frame_.counters.totals().receiverPairsContributing},
         {"receiver_pairs_clamped_fraction",
-         counters_.totals().receiverPairsContributing
-             ? double(counters_.totals().receiverPairsClamped) / counters_.totals().receiverPairsContributing
+         frame_.counters.totals().receiverPairsContributing
+             ? double(frame_.counters.totals().receiverPairsClamped) / frame_.counters.totals().receiverPairsContributing
              : 0.0},
-        {"mean_segments_per_path", paths ? double(counters_.totals().compensationSegments) / paths : 0.0},
+        {"mean_segments_per_path", paths ? double(frame_.counters.totals().compensationSegments) / paths : 0.0},
         {"receivers", receiversUsed_},
         {"receiver_overflow", receiverOverflow_},
         {"energy_share", imageEnergy > 0 ? energy / imageEnergy : 0.0}};
@@ -187,42 +171,37 @@ class InstantRadiosityRenderer {
   // remove), as a sum over the image in its units and relative to the energy those pairs carry with
   // exact visibility (null where that is 0: a closed box lit from outside).
   void addVisibilityComparison(RenderOutput& out, float fluxScale) const {
-    double compared = double(counters_.totals().visibilityCompared);
+    double compared = double(frame_.counters.totals().visibilityCompared);
     double perImage = double(fluxScale) / settings_.samplesPerPixel;
-    out.methodStats["visibility_mismatch_fraction"] = compared ? counters_.totals().visibilityMismatches / compared : 0.0;
-    out.methodStats["visibility_mean_abs_difference"] = compared ? counters_.totals().visibilityAbsDifference / compared : 0.0;
-    out.methodStats["visibility_energy_moved"] = counters_.totals().visibilityEnergyDifference * perImage;
-    out.methodStats["visibility_ray_energy"] = counters_.totals().visibilityRayEnergy * perImage;
+    out.methodStats["visibility_mismatch_fraction"] = compared ? frame_.counters.totals().visibilityMismatches / compared : 0.0;
+    out.methodStats["visibility_mean_abs_difference"] = compared ? frame_.counters.totals().visibilityAbsDifference / compared : 0.0;
+    out.methodStats["visibility_energy_moved"] = frame_.counters.totals().visibilityEnergyDifference * perImage;
+    out.methodStats["visibility_ray_energy"] = frame_.counters.totals().visibilityRayEnergy * perImage;
     out.methodStats["visibility_energy_moved_relative"] =
-        counters_.totals().visibilityRayEnergy > 0 ? nlohmann::json(counters_.totals().visibilityEnergyDifference / counters_.totals().visibilityRayEnergy)
+        frame_.counters.totals().visibilityRayEnergy > 0 ? nlohmann::json(frame_.counters.totals().visibilityEnergyDifference / frame_.counters.totals().visibilityRayEnergy)
                                         : nlohmann::json(nullptr);
   }
 
 
   RenderOutput finish(std::chrono::steady_clock::time_point start) {
-    runner_.flush();  // the last batch's shadow maps and gathers
+    frame_.runner.flush();  // the last batch's shadow maps and gathers
     // VPL flux is a sum over light paths: normalise by their number now that it is known.
-    const float fluxScale = lights_.fluxScale();
+    const float fluxScale = frame_.lights.fluxScale();
     RenderOutput out;
     Image compensation = settings_.compensate ? compensationLayer(fluxScale) : Image{};
-    out.image = resolveImage(ctx_, stage_.pipelines, runner_, direct_, &indirect_, fluxScale, width_, height_);
-    double removed = sumRgb(downloadAll<glm::vec4>(ctx_, removed_, pixels_)) * fluxScale / settings_.samplesPerPixel;
+    frame_.resolveInto(out);
+    double removed = sumRgb(downloadAll<glm::vec4>(ctx_, frame_.removed, frame_.pixels())) * fluxScale /
+                     settings_.samplesPerPixel;
     double imageEnergy = sumRgb(out.image.pixels);
-    out.passes = runner_.timings();
-    out.samplesPerPixel = settings_.samplesPerPixel;
-    out.nonFiniteSamples = counters_.totals().nonFiniteSamples;
-    out.negativeSamples = counters_.totals().negativeSamples;
-    out.raysTraced = counters_.totals().rays;
-    out.counters = countersJson(counters_.totals());
     out.methodStats = {
-        {"vpl_count", counters_.totals().vplCount},
-        {"light_paths", lights_.lightPaths()},
-        {"light_chunks", lights_.chunks().size()},
+        {"vpl_count", frame_.counters.totals().vplCount},
+        {"light_paths", frame_.lights.lightPaths()},
+        {"light_chunks", frame_.lights.chunks().size()},
         {"bytes_per_light", LightSet::kBytesPerLight},
         {"stages", describePlan(plan_)},
         {"clamp", std::isinf(clamp_) ? nlohmann::json("off") : nlohmann::json(clamp_)},
-        {"pairs_contributing", counters_.totals().pairsContributing},
-        {"pairs_clamped_fraction", counters_.totals().pairsContributing ? double(counters_.totals().pairsClamped) / counters_.totals().pairsContributing : 0.0},
+        {"pairs_contributing", frame_.counters.totals().pairsContributing},
+        {"pairs_clamped_fraction", frame_.counters.totals().pairsContributing ? double(frame_.counters.totals().pairsClamped) / frame_.counters.totals().pairsContributing : 0.0},
         {"energy_removed_relative", imageEnergy > 0 ? removed / imageEnergy : 0.0},
     };
     if (settings_.compensate) addCompensationStats(out, std::move(compensation), imageEnergy);
@@ -234,16 +213,8 @@ class InstantRadiosityRenderer {
   VulkanContext& ctx_;
   const InstantRadiositySettings settings_;
   const InstantRadiosityPlan plan_;
-  const uint32_t width_, height_, pixels_;
-  PassRunner runner_;
-  CounterBuffer counters_;
-  StageContext stage_;
   const float clamp_;
-  PrimaryHits primary_;
-  LightSet lights_;
-  LightGather gather_;
-  std::optional<ShadowMaps> maps_;
-  Buffer direct_, indirect_, removed_;
+  ManyLightFrame frame_;
   Buffer receivers_, compensationDirect_, compensationVpl_;
   uint32_t receiverCapacity_ = 0, receiversUsed_ = 0;
   uint64_t receiverOverflow_ = 0;

@@ -43,6 +43,11 @@ const char* stageName(IrStage stage);
 // "per sample: trace_primary; per 256 lights: render_shadow_maps, gather_vpls; then resolve_image"
 std::string describePlan(const InstantRadiosityPlan& plan);
 
+struct ParsedOptions;
+// The settings --method vpl's options give (UsageError on a bad value); the other many-light methods
+// read the same options.
+InstantRadiositySettings instantRadiositySettings(const ParsedOptions& options);
+
 // Automatic c: the f_r G that a Lambertian point (f_r = 1/pi) sees from a VPL at normal incidence at the
 // mean VPL spacing s = sqrt(A / N), A the scene's surface area: c = 1 / (pi s^2) = N / (pi A). Closer VPLs
 // than one spacing are where a single VPL stands for much more than its share of the light, so they are

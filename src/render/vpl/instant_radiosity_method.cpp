@@ -6,7 +6,6 @@
 #include "methods.h"
 
 namespace manylight {
-namespace {
 
 InstantRadiositySettings instantRadiositySettings(const ParsedOptions& options) {
   InstantRadiositySettings settings;
@@ -32,6 +31,8 @@ InstantRadiositySettings instantRadiositySettings(const ParsedOptions& options) 
   settings.compensateSpp = options.integer("--compensate-spp", 1, 1024);
   return settings;
 }
+
+namespace {
 
 // `clampValue`: the c the render used (the automatic one depends on the scene), or null before it.
 nlohmann::json settingsJson(const InstantRadiositySettings& s, const ParsedOptions& options,

@@ -1,0 +1,70 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Row-column sampling, the rows: every light of a range against a block of row points (pixels' primary
+// hits), the same clamped contribution the gather of the columns computes, seen through a shadow ray or
+// the row's shadow map. Each invocation is one light and adds its block's part of |rho_j|^2 and P rho_j to its
+// reduced column; the blocks are dispatched one after another, so no atomics are needed.
+#include "accumulate.glsl"
+#include "../vpl/vpl.glsl"  // the VPL stages: the light set, the (receiver, light) pair
+#include "mrcs_types.h"
+
+layout(local_size_x = 64) in;
+layout(push_constant, scalar) uniform Push { RowsPush pc; };
+
+// The row's map looked up toward the light: visibility is symmetric, so the light is the "receiver" of a
+// map at the row point (the same receiver-plane lookup as the lights' maps, with the light's geometric
+// normal as the receiver's plane).
+float rowMapVisibility(Vpl vpl, PrimaryHit x, uint row) {
+  vec3 origin = vplRayOrigin(SceneRef(pc.scene).data, x.surface);
+  vec3 d = vpl.surface.position - origin, n = vpl.surface.geometricNormal;
+  vec3 t, b;
+  shadowFrame(x.surface.normal, t, b);
+  vec3 z = x.surface.normal;
+  return shadowMapVisibility(Floats(pc.rowMaps), (row - pc.rowMapBase) * pc.mapSize * pc.mapSize, pc.mapSize,
+                             vec3(dot(d, t), dot(d, b), dot(d, z)), vec3(dot(n, t), dot(n, b), dot(n, z)));
+}
+
+void main() {
+  uint local = gl_GlobalInvocationID.x;
+  SceneData scene = SceneRef(pc.scene).data;
+  SampleCounts counts = noCounts();
+  LightSelection lights = pc.lights;
+  if (local < lights.entryCount) {
+    LightEntry entry = selectedEntry(lights, lights.entryOffset + local);
+    Vpl vpl = loadLight(lights, entry.light);
+    Floats columns = Floats(pc.columns);
+    Floats projection = Floats(pc.projection);
+    uint column = entry.light * MRCS_COLUMN_FLOATS;
+    float norm2 = 0.0;
+    float projected[MRCS_PROJECTION_DIMS];
+    for (uint d = 0u; d < MRCS_PROJECTION_DIMS; ++d) projected[d] = 0.0;
+    for (uint r = pc.rowOffset; r < pc.rowOffset + pc.rowCount; ++r) {
+      PrimaryHit x = PrimaryHits(pc.hits).v[Uints(pc.rowPixels).v[r]];
+      if (x.valid == 0u) continue;
+      VplPair pair = vplPair(scene, vpl, x, vplReceiver(scene, x), pc.diffuseEmission != 0u);
+      if (!pair.valid) continue;
+      float w1 = min(1.0, pc.clampValue / maxComponent(pair.fxG));
+      float v;
+      if (pc.rowMaps == 0ul) {
+        counts.rays++;
+        v = rayVisibility(scene, vpl.surface, x.surface);
+      } else {
+        v = rowMapVisibility(vpl, x, r);
+      }
+      if (v <= 0.0) continue;
+      vec3 c = pair.emitted * pair.fxG * (w1 * v);
+      if (!isFinite(c)) {
+        counts.nonFinite++;
+        continue;
+      }
+      norm2 += dot(c, c);
+      uint p = r * 3u * MRCS_PROJECTION_DIMS;
+      for (uint d = 0u; d < MRCS_PROJECTION_DIMS; ++d)
+        projected[d] += projection.v[p + d] * c.x + projection.v[p + MRCS_PROJECTION_DIMS + d] * c.y +
+                        projection.v[p + 2u * MRCS_PROJECTION_DIMS + d] * c.z;
+    }
+    columns.v[column] += norm2;
+    for (uint d = 0u; d < MRCS_PROJECTION_DIMS; ++d) columns.v[column + 1u + d] += projected[d];
+  }
+  flushCounts(pc.counters, counts);
+}

@@ -1,0 +1,41 @@
+// Matrix row-column sampling (Hasan, Pellacini & Bala 2007): the row pass's push constants and the
+// layout of the reduced columns it writes.
+#ifndef MANYLIGHT_MRCS_TYPES_H
+#define MANYLIGHT_MRCS_TYPES_H
+
+#include "shared_prelude.h"
+#include "../vpl/vpl_types.h"  // relative: the shaders of every method see only lib/ on their path
+
+GPU_NAMESPACE_BEGIN
+
+// The reduced column of light j is rho_j: its clamped contribution (RGB) at each of the R row points,
+// 3R numbers. The clustering needs only |rho_j| and the directions rho_j / |rho_j|, compared through a
+// random projection to MRCS_PROJECTION_DIMS dimensions (Johnson-Lindenstrauss; the paper projects too),
+// so a column is stored as MRCS_COLUMN_FLOATS floats: |rho_j|^2, then P rho_j. 36 bytes a light.
+GPU_CONST MRCS_PROJECTION_DIMS = 8u;
+GPU_CONST MRCS_COLUMN_FLOATS = 9u;
+
+// gather_rows.comp: for each selected light (a contiguous range), its contributions at rows
+// [rowOffset, rowOffset + rowCount), added into its reduced column. Visibility: a shadow ray, or the
+// paper's way, a depth map at each row point (the hemisphere around its normal) looked up toward the light.
+struct RowsPush {
+  DeviceAddress scene;
+  DeviceAddress hits;        // PrimaryHit[] of the image, by pixel
+  DeviceAddress rowPixels;   // uint[]: the pixel of each row
+  DeviceAddress projection;  // float[row][3][MRCS_PROJECTION_DIMS]: the random projection P
+  DeviceAddress columns;     // float[light][MRCS_COLUMN_FLOATS], by the light's index in the set
+  DeviceAddress counters;
+  LightSelection lights;
+  uint rowOffset;
+  uint rowCount;
+  float clampValue;          // c of min{c, f_r G}: the matrix is of the clamped contributions
+  uint diffuseEmission;      // 1: lights emit through their diffuse lobe only
+  DeviceAddress rowMaps;     // 0: a shadow ray per (row, light); else the rows' shadow maps from
+                             // rowMapBase on (render_shadow_maps at the row points)
+  uint rowMapBase;
+  uint mapSize;
+};
+GPU_SIZE(RowsPush, 112)
+
+GPU_NAMESPACE_END
+#endif

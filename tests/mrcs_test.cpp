@@ -1,0 +1,215 @@
+// Matrix row-column sampling (--method mrcs): the clustering on synthetic reduced matrices (no device),
+// and the renders against instant radiosity's image of the same light set.
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "clustering.h"
+#include "gltf_loader.h"
+#include "gpu_scene.h"
+#include "image_compare.h"
+#include "row_column.h"
+#include "test_support.h"
+
+namespace manylight::test {
+namespace {
+
+// Three groups of 100 lit columns, each group's directions near one axis of the projection, norms from
+// 0.5 to 2, and 20 lights no row saw.
+ReducedColumns threeGroupsAndUnseen() {
+  ReducedColumns columns;
+  columns.dims = 8;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> jitter(-0.05f, 0.05f), norm(0.5f, 2.0f), place(0.0f, 10.0f);
+  for (uint32_t j = 0; j < 320; ++j) {
+    const bool unseen = j >= 300;
+    columns.norm.push_back(unseen ? 0.0f : norm(rng));
+    std::vector<float> u(8, 0.0f);
+    if (!unseen) {
+      for (float& x : u) x = jitter(rng);
+      u[j / 100] += 1.0f;
+    }
+    columns.direction.insert(columns.direction.end(), u.begin(), u.end());
+    columns.position.push_back({place(rng), place(rng), place(rng)});
+  }
+  return columns;
+}
+
+int groupOf(uint32_t j) { return j >= 300 ? 3 : int(j / 100); }
+
+TEST(RowColumnClustering, RecoversKnownGroupsAndKeepsEveryLightOnce) {
+  ReducedColumns columns = threeGroupsAndUnseen();
+  for (uint64_t seed : {1u, 2u, 3u}) {
+    Clustering c = clusterLights(columns, 12, seed);
+    EXPECT_EQ(c.zeroColumns, 20u);
+    EXPECT_LE(c.clusters.size(), 12u);
+    std::multiset<uint32_t> seen;
+    uint32_t unseenClusters = 0;
+    for (const LightCluster& cluster : c.clusters) {
+      ASSERT_FALSE(cluster.members.empty());
+      std::set<int> groups;
+      for (uint32_t j : cluster.members) groups.insert(groupOf(j)), seen.insert(j);
+      EXPECT_EQ(groups.size(), 1u) << "a cluster mixes groups (seed " << seed << ")";
+      EXPECT_EQ(cluster.byNorm, *groups.begin() != 3);
+      unseenClusters += !cluster.byNorm;
+    }
+    EXPECT_EQ(unseenClusters, 3u);  // a quarter of 12
+    EXPECT_EQ(seen.size(), columns.size());
+    EXPECT_EQ(std::set<uint32_t>(seen.begin(), seen.end()).size(), columns.size());
+    // Far below one cluster per group of mixed directions: what splitting by the cost formula buys.
+    std::vector<uint32_t> all(300);
+    for (uint32_t j = 0; j < 300; ++j) all[j] = j;
+    EXPECT_LT(c.cost, 0.05 * clusterCost(columns, all));
+  }
+}
+
+// E[sum of weight x value] over the representatives is the sum of every light's value, for values
+// unlike the norms (the lights the rows barely saw included): the estimate is unbiased.
+TEST(RowColumnClustering, RepresentativesAreUnbiasedForAnyColumnValues) {
+  ReducedColumns columns = threeGroupsAndUnseen();
+  std::vector<uint32_t> lightIndex(columns.size());
+  std::vector<double> value(columns.size());
+  double exact = 0;
+  for (uint32_t j = 0; j < columns.size(); ++j) {
+    lightIndex[j] = 1000 + j;
+    value[j] = 1.0 + std::sin(double(j)) + (j % 7 == 0 ? 5.0 : 0.0);
+    exact += value[j];
+  }
+  Clustering c = clusterLights(columns, 12, 9);
+  double sum = 0;
+  const int trials = 20000;
+  for (int t = 0; t < trials; ++t)
+    for (const gpu::LightEntry& e : pickRepresentatives(c, columns, lightIndex, 100 + t))
+      sum += e.weight * value[e.light - 1000];
+  EXPECT_NEAR(sum / trials, exact, 0.01 * exact);
+}
+
+TEST(RowColumnClustering, RowPixelsAreOnePerTileInsideTheImage) {
+  std::vector<uint32_t> rows = stratifiedRowPixels(64, 32, 128, 3);
+  EXPECT_EQ(rows.size(), 128u);  // 16 x 8 tiles
+  std::set<uint32_t> tiles;
+  for (uint32_t p : rows) {
+    ASSERT_LT(p, 64u * 32u);
+    tiles.insert((p / 64 / 4) * 16 + (p % 64) / 4);
+  }
+  EXPECT_EQ(tiles.size(), 128u);
+}
+
+class RowColumn : public GpuTest {
+ protected:
+  GpuScene upload() {
+    SceneLoadOptions options;
+    options.camera = 1;  // the boxes, the light out of view
+    return uploadScene(context(), loadGltf(kCornell, options));
+  }
+};
+
+// Unbiased with respect to instant radiosity's image of the same light set: over independent choices of
+// the projection, the clusters and the representatives (the same lights, rows and primary hits), the mean
+// row-column image matches the brute-force one in every channel of every 4x4 tile, by a t-test on each
+// with a Bonferroni bound on the family (108 tests, family-wise significance 1 %).
+TEST_F(RowColumn, MeanOverChoicesIsTheBruteForceImage) {
+  const uint32_t size = 24, tiles = 6, trials = 24;
+  GpuScene scene = upload();
+  RowColumnSettings s;
+  s.lights.targetVpls = 1024;
+  s.lights.shadowMapSize = 16;
+  s.lights.directSamples = 4;
+  s.rows = 64;
+  s.columns = 64;
+  RenderOutput brute = renderInstantRadiosity(context(), pipelines(), scene, s.lights, size, size);
+  std::vector<Image> means;
+  for (uint32_t t = 0; t < trials; ++t) {
+    s.choiceSeed = 1000 + t;
+    RenderOutput out = renderRowColumn(context(), pipelines(), scene, s, size, size);
+    expectCleanRender(out);
+    ASSERT_EQ(out.methodStats["vpl_count"], brute.methodStats["vpl_count"]);
+    ASSERT_EQ(out.methodStats["columns"].get<uint32_t>(), 64u);
+    means.push_back(tileMeans(out.image, size / tiles));
+  }
+  destroyGpuScene(context(), scene);
+  Image bruteTiles = tileMeans(brute.image, size / tiles);
+  const double tCritical = 4.9;  // two-sided 0.01 / 108 with 23 degrees of freedom
+  double worst = 0;
+  for (uint32_t i = 0; i < tiles * tiles; ++i)
+    for (int c = 0; c < 3; ++c) {
+      double sum = 0, sum2 = 0;
+      for (const Image& m : means) sum += m.pixels[i][c], sum2 += double(m.pixels[i][c]) * m.pixels[i][c];
+      const double mean = sum / trials, variance = std::max(0.0, (sum2 - trials * mean * mean) / (trials - 1));
+      const double standardError = std::sqrt(variance / trials) + 1e-6 * std::abs(mean);
+      const double t = std::abs(mean - bruteTiles.pixels[i][c]) / standardError;
+      worst = std::max(worst, t);
+      EXPECT_LT(t, tCritical) << "tile " << i << " channel " << c << ": " << mean << " against "
+                              << bruteTiles.pixels[i][c];
+    }
+  RecordProperty("worst_t", std::to_string(worst));
+}
+
+// What the clustering buys: at the same number of rendered columns, the error against the brute-force
+// image is well below that of C lights drawn uniformly (weight L / C) or in proportion to their flux
+// (the two baselines), each the mean relMSE over three choice seeds. Measured at 64^2 with 4096 lights,
+// 256 rows and 256 columns: 0.0010 against 0.012 (flux) and 0.011 (uniform).
+TEST_F(RowColumn, ClusteringBeatsUniformAndFluxSelectionAtTheSameColumnCount) {
+  const uint32_t size = 32;
+  GpuScene scene = upload();
+  RowColumnSettings s;
+  s.lights.targetVpls = 2048;
+  s.lights.shadowMapSize = 16;
+  s.lights.directSamples = 4;
+  s.rows = 128;
+  s.columns = 128;
+  RenderOutput brute = renderInstantRadiosity(context(), pipelines(), scene, s.lights, size, size);
+  auto meanError = [&](ColumnSelection selection) {
+    s.selection = selection;
+    double sum = 0;
+    for (uint32_t seed : {1u, 2u, 3u}) {
+      s.choiceSeed = seed;
+      RenderOutput out = renderRowColumn(context(), pipelines(), scene, s, size, size);
+      expectCleanRender(out);
+      sum += compareImages(out.image, brute.image).relMse;
+    }
+    return sum / 3;
+  };
+  const double clusters = meanError(ColumnSelection::Clusters);
+  const double uniform = meanError(ColumnSelection::Uniform);
+  const double flux = meanError(ColumnSelection::Power);
+  destroyGpuScene(context(), scene);
+  RecordProperty("relmse_clusters", std::to_string(clusters));
+  RecordProperty("relmse_uniform", std::to_string(uniform));
+  RecordProperty("relmse_flux", std::to_string(flux));
+  EXPECT_LT(clusters, 0.5 * uniform);
+  EXPECT_LT(clusters, 0.5 * flux);
+}
+
+// The rows' two ways of seeing the lights agree: the clustering from rows seen through maps gives an
+// image as close to brute force as from rows seen through shadow rays (within a factor), and both are
+// unbiased estimates, so neither is far off.
+TEST_F(RowColumn, RowsSeenThroughMapsClusterAlmostAsWellAsThroughRays) {
+  const uint32_t size = 32;
+  GpuScene scene = upload();
+  RowColumnSettings s;
+  s.lights.targetVpls = 2048;
+  s.lights.shadowMapSize = 16;
+  s.lights.directSamples = 4;
+  s.rows = 128;
+  s.columns = 128;
+  RenderOutput brute = renderInstantRadiosity(context(), pipelines(), scene, s.lights, size, size);
+  double error[2] = {0, 0};
+  for (RowVisibility v : {RowVisibility::Ray, RowVisibility::ShadowMap})
+    for (uint32_t seed : {1u, 2u, 3u}) {
+      s.rowVisibility = v;
+      s.choiceSeed = seed;
+      RenderOutput out = renderRowColumn(context(), pipelines(), scene, s, size, size);
+      expectCleanRender(out);
+      EXPECT_EQ(out.methodStats["row_visibility"], v == RowVisibility::Ray ? "ray" : "shadow-map");
+      error[int(v)] += compareImages(out.image, brute.image).relMse / 3;
+    }
+  destroyGpuScene(context(), scene);
+  RecordProperty("relmse_rows_by_ray", std::to_string(error[0]));
+  RecordProperty("relmse_rows_by_map", std::to_string(error[1]));
+  EXPECT_LT(error[1], 4 * error[0]);
+  EXPECT_LT(error[0], 0.02);
+}
+
+}  // namespace
+}  // namespace manylight::test

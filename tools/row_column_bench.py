@@ -1,0 +1,117 @@
+#!/usr/bin/python3
+"""Row-column sampling against brute force, and how its time grows (issue 10's benchmarks).
+
+    tools/row_column_bench.py BUILD/manylight OUT_DIR [--quick]
+
+1. Brute force (`--method vpl`) and row-column sampling (`--method mrcs`) on the same light set (same
+   --lights and --seed: the same light paths), per scene: wall and GPU time of each, and the relMSE of
+   row-column sampling against the brute-force image (`manylight compare`).
+2. Growth: row-column sampling's time per stage as the light count grows at fixed rows and columns, and
+   as the column count grows at a fixed light count.
+
+Writes OUT_DIR/results.json and OUT_DIR/growth.png (and .svg). Every number comes from the renders' own
+stats (--stats). --quick runs small settings (a check that the tool works, not a measurement).
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def render(binary, out_dir, name, scene, args):
+    exr = os.path.join(out_dir, name + ".exr")
+    stats = os.path.join(out_dir, name + ".json")
+    command = [binary, "render", os.path.join(ROOT, "scenes", scene), "-o", exr, "--stats", stats] + args.split()
+    print("  " + " ".join(command[1:]), flush=True)
+    subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
+    with open(stats) as f:
+        s = json.load(f)
+    passes = {p["name"]: p["gpu_ms"] for p in s["passes"]}
+    return {"exr": exr, "args": args, "wall_ms": s["wall_ms"], "gpu_ms": s["gpu_ms_total"], "passes": passes,
+            "method_stats": s["method_stats"]}
+
+
+def rel_mse(binary, image, reference):
+    out = subprocess.run([binary, "compare", image, reference, "--json"], check=True, capture_output=True, text=True)
+    return json.loads(out.stdout)["rel_mse"]
+
+
+def stage_times(run):
+    p = run["passes"]
+    return {"lights": p.get("generate_vpls", 0.0), "rows": p.get("gather_rows", 0.0),
+            "clustering": run["method_stats"].get("clustering_ms", 0.0),
+            "columns": p.get("render_shadow_maps", 0.0) + p.get("gather_vpls", 0.0)}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("binary")
+    parser.add_argument("out_dir")
+    parser.add_argument("--quick", action="store_true")
+    a = parser.parse_args()
+    os.makedirs(a.out_dir, exist_ok=True)
+    q = a.quick
+    size = 16 if q else 64
+    lights = 2048 if q else 100000
+    rows, columns = (32, 64) if q else (256, 1024)
+    common = f"--width {size} --height {size} --direct-samples 4"
+    results = {"size": size, "lights": lights, "rows": rows, "columns": columns, "comparisons": [], "growth": {}}
+
+    print("brute force against row-column sampling", flush=True)
+    for scene, camera, label in [("cornell-box.gltf", 1, "cornell camera 1"), ("corner-light.gltf", 0, "corner-light (glossy)")]:
+        base = f"{common} --camera {camera} --lights {lights}"
+        tag = scene.split(".")[0]
+        brute = render(a.binary, a.out_dir, f"{tag}-brute", scene, f"--method vpl {base}")
+        mrcs = render(a.binary, a.out_dir, f"{tag}-mrcs", scene, f"--method mrcs {base} --rows {rows} --columns {columns}")
+        error = rel_mse(a.binary, mrcs["exr"], brute["exr"])
+        results["comparisons"].append({"scene": label, "brute": brute, "mrcs": mrcs, "rel_mse": error,
+                                       "speedup_wall": brute["wall_ms"] / mrcs["wall_ms"]})
+        print(f"  {label}: brute {brute['wall_ms'] / 1e3:.1f} s, mrcs {mrcs['wall_ms'] / 1e3:.1f} s, "
+              f"{brute['wall_ms'] / mrcs['wall_ms']:.1f}x, relMSE {error:.4g}", flush=True)
+
+    print("growth", flush=True)
+    light_counts = [1024, 4096] if q else [10000, 100000, 1000000]
+    column_counts = [32, 128] if q else [256, 1024, 4096]
+    by_lights, by_columns = [], []
+    for n in light_counts:
+        run = render(a.binary, a.out_dir, f"growth-l{n}", "cornell-box.gltf",
+                     f"--method mrcs {common} --camera 1 --lights {n} --rows {rows} --columns {columns}")
+        by_lights.append({"lights": n, "vpl_count": run["method_stats"]["vpl_count"], **stage_times(run)})
+    for c in column_counts:
+        run = render(a.binary, a.out_dir, f"growth-c{c}", "cornell-box.gltf",
+                     f"--method mrcs {common} --camera 1 --lights {lights} --rows {rows} --columns {c}")
+        by_columns.append({"columns": c, **stage_times(run)})
+    results["growth"] = {"by_lights": by_lights, "by_columns": by_columns}
+    with open(os.path.join(a.out_dir, "results.json"), "w") as f:
+        json.dump(results, f, indent=2)
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    for ax, series, key, title in [(axes[0], by_lights, "lights", f"{rows} rows, {columns} columns"),
+                                   (axes[1], by_columns, "columns", f"{lights} lights, {rows} rows")]:
+        x = [s[key] for s in series]
+        for stage in ["lights", "rows", "clustering", "columns"]:
+            ax.plot(x, [max(s[stage], 1e-3) for s in series], marker="o", label=stage)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(key)
+        ax.set_ylabel("ms (GPU; clustering: host)")
+        ax.set_title(title)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend()
+    fig.suptitle(f"row-column sampling on lavapipe, Cornell box camera 1, {size}x{size}")
+    fig.tight_layout()
+    for ext in ("png", "svg"):
+        fig.savefig(os.path.join(a.out_dir, "growth." + ext))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
