@@ -211,5 +211,33 @@ TEST_F(RowColumn, RowsSeenThroughMapsClusterAlmostAsWellAsThroughRays) {
   EXPECT_LT(error[0], 0.02);
 }
 
+// Device memory beyond the light set itself does not depend on the light count: a render with 1M lights
+// needs what one with 33k needs, plus 104 bytes for every light slot (the 68-byte light and its 36-byte
+// reduced column; a chunk of 16384 slots holds at least 16352 lights).
+TEST_F(RowColumn, DeviceMemoryBeyondTheLightsDoesNotGrowWithTheirCount) {
+  GpuScene scene = upload();
+  RowColumnSettings s;
+  s.lights.shadowMapSize = 8;
+  s.lights.directSamples = 1;
+  s.rows = 16;
+  s.rowMapSize = 8;
+  s.columns = 16;
+  std::vector<int64_t> beyond;
+  for (uint32_t lights : {33000u, 1000000u}) {
+    s.lights.targetVpls = lights;
+    context().memory.resetPeak();
+    RenderOutput out = renderRowColumn(context(), pipelines(), scene, s, 8, 8);
+    expectCleanRender(out);
+    const uint64_t chunks = out.methodStats["light_chunks"].get<uint64_t>();
+    EXPECT_GE(out.methodStats["vpl_count"].get<uint64_t>(), lights);
+    EXPECT_EQ(out.methodStats["bytes_per_light"].get<uint64_t>(), 104u);
+    const uint64_t perLight = chunks * kDefaultLightChunkCapacity * 104;
+    RecordProperty("peak_device_memory_" + std::to_string(lights), std::to_string(context().memory.peak));
+    beyond.push_back(int64_t(context().memory.peak) - int64_t(perLight));
+  }
+  destroyGpuScene(context(), scene);
+  EXPECT_NEAR(double(beyond[1]), double(beyond[0]), 1 << 20) << beyond[0] << " against " << beyond[1];
+}
+
 }  // namespace
 }  // namespace manylight::test

@@ -6,8 +6,9 @@
 1. Brute force (`--method vpl`) and row-column sampling (`--method mrcs`) on the same light set (same
    --lights and --seed: the same light paths), per scene: wall and GPU time of each, and the relMSE of
    row-column sampling against the brute-force image (`manylight compare`).
-2. Growth: row-column sampling's time per stage as the light count grows at fixed rows and columns, and
-   as the column count grows at a fixed light count.
+2. Growth: row-column sampling's time per stage (and peak device memory) as the light count grows at
+   fixed rows and columns; its time and error against the brute-force render as the column count, and
+   as the row count, grow at the brute-force render's light count.
 
 Writes OUT_DIR/results.json and OUT_DIR/growth.png (and .svg). Every number comes from the renders' own
 stats (--stats). --quick runs small settings (a check that the tool works, not a measurement).
@@ -26,17 +27,23 @@ import matplotlib.pyplot as plt  # noqa: E402
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def render(binary, out_dir, name, scene, args):
+def render(binary, out_dir, name, scene, args, reuse=False):
     exr = os.path.join(out_dir, name + ".exr")
     stats = os.path.join(out_dir, name + ".json")
-    command = [binary, "render", os.path.join(ROOT, "scenes", scene), "-o", exr, "--stats", stats] + args.split()
-    print("  " + " ".join(command[1:]), flush=True)
-    subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
+    if not (reuse and os.path.exists(stats) and os.path.exists(exr)):
+        run_render(binary, scene, exr, stats, args)
     with open(stats) as f:
         s = json.load(f)
     passes = {p["name"]: p["gpu_ms"] for p in s["passes"]}
     return {"exr": exr, "args": args, "wall_ms": s["wall_ms"], "gpu_ms": s["gpu_ms_total"], "passes": passes,
-            "method_stats": s["method_stats"]}
+            "method_stats": s["method_stats"], "peak_device_memory_bytes": s["peak_device_memory_bytes"]}
+
+
+def run_render(binary, scene, exr, stats, args):
+    command = [binary, "render", os.path.join(ROOT, "scenes", scene), "-o", exr, "--png", exr[:-4] + ".png",
+               "--stats", stats] + args.split()
+    print("  " + " ".join(command[1:]), flush=True)
+    subprocess.run(command, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
 
 def rel_mse(binary, image, reference):
@@ -46,9 +53,10 @@ def rel_mse(binary, image, reference):
 
 def stage_times(run):
     p = run["passes"]
-    return {"lights": p.get("generate_vpls", 0.0), "rows": p.get("gather_rows", 0.0),
-            "clustering": run["method_stats"].get("clustering_ms", 0.0),
-            "columns": p.get("render_shadow_maps", 0.0) + p.get("gather_vpls", 0.0)}
+    return {"lights_ms": p.get("generate_vpls", 0.0), "rows_ms": p.get("gather_rows", 0.0),
+            "clustering_ms": run["method_stats"].get("clustering_ms", 0.0),
+            "columns_ms": p.get("render_shadow_maps", 0.0) + p.get("gather_vpls", 0.0),
+            "wall_ms": run["wall_ms"]}
 
 
 def main():
@@ -56,6 +64,8 @@ def main():
     parser.add_argument("binary")
     parser.add_argument("out_dir")
     parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--reuse-brute-force", action="store_true",
+                        help="keep the brute-force renders already in OUT_DIR (they take minutes)")
     a = parser.parse_args()
     os.makedirs(a.out_dir, exist_ok=True)
     q = a.quick
@@ -69,7 +79,7 @@ def main():
     for scene, camera, label in [("cornell-box.gltf", 1, "cornell camera 1"), ("corner-light.gltf", 0, "corner-light (glossy)")]:
         base = f"{common} --camera {camera} --lights {lights}"
         tag = scene.split(".")[0]
-        brute = render(a.binary, a.out_dir, f"{tag}-brute", scene, f"--method vpl {base}")
+        brute = render(a.binary, a.out_dir, f"{tag}-brute", scene, f"--method vpl {base}", a.reuse_brute_force)
         mrcs = render(a.binary, a.out_dir, f"{tag}-mrcs", scene, f"--method mrcs {base} --rows {rows} --columns {columns}")
         error = rel_mse(a.binary, mrcs["exr"], brute["exr"])
         results["comparisons"].append({"scene": label, "brute": brute, "mrcs": mrcs, "rel_mse": error,
@@ -80,16 +90,23 @@ def main():
     print("growth", flush=True)
     light_counts = [1024, 4096] if q else [10000, 100000, 1000000]
     column_counts = [32, 128] if q else [256, 1024, 4096]
-    by_lights, by_columns = [], []
+    row_counts = [16, 64] if q else [64, 256, 1024]
+    cornell_brute = results["comparisons"][0]["brute"]["exr"]
+    by_lights, by_columns, by_rows = [], [], []
     for n in light_counts:
         run = render(a.binary, a.out_dir, f"growth-l{n}", "cornell-box.gltf",
                      f"--method mrcs {common} --camera 1 --lights {n} --rows {rows} --columns {columns}")
-        by_lights.append({"lights": n, "vpl_count": run["method_stats"]["vpl_count"], **stage_times(run)})
+        by_lights.append({"lights": n, "vpl_count": run["method_stats"]["vpl_count"], **stage_times(run),
+                          "peak_device_memory_bytes": run["peak_device_memory_bytes"]})
     for c in column_counts:
         run = render(a.binary, a.out_dir, f"growth-c{c}", "cornell-box.gltf",
                      f"--method mrcs {common} --camera 1 --lights {lights} --rows {rows} --columns {c}")
-        by_columns.append({"columns": c, **stage_times(run)})
-    results["growth"] = {"by_lights": by_lights, "by_columns": by_columns}
+        by_columns.append({"columns": c, **stage_times(run), "rel_mse": rel_mse(a.binary, run["exr"], cornell_brute)})
+    for r in row_counts:  # the same lights as the brute-force render: its error is measured too
+        run = render(a.binary, a.out_dir, f"growth-r{r}", "cornell-box.gltf",
+                     f"--method mrcs {common} --camera 1 --lights {lights} --rows {r} --columns {columns}")
+        by_rows.append({"rows": r, **stage_times(run), "rel_mse": rel_mse(a.binary, run["exr"], cornell_brute)})
+    results["growth"] = {"by_lights": by_lights, "by_columns": by_columns, "by_rows": by_rows}
     with open(os.path.join(a.out_dir, "results.json"), "w") as f:
         json.dump(results, f, indent=2)
 
@@ -98,7 +115,7 @@ def main():
                                    (axes[1], by_columns, "columns", f"{lights} lights, {rows} rows")]:
         x = [s[key] for s in series]
         for stage in ["lights", "rows", "clustering", "columns"]:
-            ax.plot(x, [max(s[stage], 1e-3) for s in series], marker="o", label=stage)
+            ax.plot(x, [max(s[stage + "_ms"], 1e-3) for s in series], marker="o", label=stage)
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel(key)
