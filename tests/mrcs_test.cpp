@@ -102,6 +102,30 @@ class RowColumn : public GpuTest {
     options.camera = 1;  // the boxes, the light out of view
     return uploadScene(context(), loadGltf(kCornell, options));
   }
+
+  // What the tests that compare errors render: 2048 lights, 128 rows, 128 columns, small maps.
+  static RowColumnSettings smallSettings() {
+    RowColumnSettings s;
+    s.lights.targetVpls = 2048;
+    s.lights.shadowMapSize = 16;
+    s.lights.directSamples = 4;
+    s.rows = 128;
+    s.columns = 128;
+    return s;
+  }
+
+  // The mean relMSE against the brute-force image over choice seeds 1 to 3, every render clean.
+  double meanRelMse(GpuScene& scene, RowColumnSettings s, const Image& brute) {
+    double sum = 0;
+    for (uint32_t seed : {1u, 2u, 3u}) {
+      s.choiceSeed = seed;
+      RenderOutput out = renderRowColumn(context(), pipelines(), scene, s, brute.width, brute.height);
+      expectCleanRender(out);
+      EXPECT_EQ(out.methodStats["row_visibility"], s.rowVisibility == RowVisibility::Ray ? "ray" : "shadow-map");
+      sum += compareImages(out.image, brute).relMse;
+    }
+    return sum / 3;
+  }
 };
 
 // Unbiased with respect to instant radiosity's image of the same light set: over independent choices of
@@ -150,60 +174,33 @@ TEST_F(RowColumn, MeanOverChoicesIsTheBruteForceImage) {
 // (the two baselines), each the mean relMSE over three choice seeds. Measured at 64^2 with 4096 lights,
 // 256 rows and 256 columns: 0.0010 against 0.012 (flux) and 0.011 (uniform).
 TEST_F(RowColumn, ClusteringBeatsUniformAndFluxSelectionAtTheSameColumnCount) {
-  const uint32_t size = 32;
   GpuScene scene = upload();
-  RowColumnSettings s;
-  s.lights.targetVpls = 2048;
-  s.lights.shadowMapSize = 16;
-  s.lights.directSamples = 4;
-  s.rows = 128;
-  s.columns = 128;
-  RenderOutput brute = renderInstantRadiosity(context(), pipelines(), scene, s.lights, size, size);
-  auto meanError = [&](ColumnSelection selection) {
+  RowColumnSettings s = smallSettings();
+  const Image brute = renderInstantRadiosity(context(), pipelines(), scene, s.lights, 32, 32).image;
+  double error[3];
+  for (ColumnSelection selection : {ColumnSelection::Clusters, ColumnSelection::Uniform, ColumnSelection::Power}) {
     s.selection = selection;
-    double sum = 0;
-    for (uint32_t seed : {1u, 2u, 3u}) {
-      s.choiceSeed = seed;
-      RenderOutput out = renderRowColumn(context(), pipelines(), scene, s, size, size);
-      expectCleanRender(out);
-      sum += compareImages(out.image, brute.image).relMse;
-    }
-    return sum / 3;
-  };
-  const double clusters = meanError(ColumnSelection::Clusters);
-  const double uniform = meanError(ColumnSelection::Uniform);
-  const double flux = meanError(ColumnSelection::Power);
+    error[int(selection)] = meanRelMse(scene, s, brute);
+  }
   destroyGpuScene(context(), scene);
-  RecordProperty("relmse_clusters", std::to_string(clusters));
-  RecordProperty("relmse_uniform", std::to_string(uniform));
-  RecordProperty("relmse_flux", std::to_string(flux));
-  EXPECT_LT(clusters, 0.5 * uniform);
-  EXPECT_LT(clusters, 0.5 * flux);
+  RecordProperty("relmse_clusters", std::to_string(error[0]));
+  RecordProperty("relmse_uniform", std::to_string(error[1]));
+  RecordProperty("relmse_flux", std::to_string(error[2]));
+  EXPECT_LT(error[0], 0.5 * error[1]);
+  EXPECT_LT(error[0], 0.5 * error[2]);
 }
 
 // The rows' two ways of seeing the lights agree: the clustering from rows seen through maps gives an
-// image as close to brute force as from rows seen through shadow rays (within a factor), and both are
-// unbiased estimates, so neither is far off.
+// image about as close to brute force as from rows seen through shadow rays.
 TEST_F(RowColumn, RowsSeenThroughMapsClusterAlmostAsWellAsThroughRays) {
-  const uint32_t size = 32;
   GpuScene scene = upload();
-  RowColumnSettings s;
-  s.lights.targetVpls = 2048;
-  s.lights.shadowMapSize = 16;
-  s.lights.directSamples = 4;
-  s.rows = 128;
-  s.columns = 128;
-  RenderOutput brute = renderInstantRadiosity(context(), pipelines(), scene, s.lights, size, size);
-  double error[2] = {0, 0};
-  for (RowVisibility v : {RowVisibility::Ray, RowVisibility::ShadowMap})
-    for (uint32_t seed : {1u, 2u, 3u}) {
-      s.rowVisibility = v;
-      s.choiceSeed = seed;
-      RenderOutput out = renderRowColumn(context(), pipelines(), scene, s, size, size);
-      expectCleanRender(out);
-      EXPECT_EQ(out.methodStats["row_visibility"], v == RowVisibility::Ray ? "ray" : "shadow-map");
-      error[int(v)] += compareImages(out.image, brute.image).relMse / 3;
-    }
+  RowColumnSettings s = smallSettings();
+  const Image brute = renderInstantRadiosity(context(), pipelines(), scene, s.lights, 32, 32).image;
+  double error[2];
+  for (RowVisibility v : {RowVisibility::Ray, RowVisibility::ShadowMap}) {
+    s.rowVisibility = v;
+    error[int(v)] = meanRelMse(scene, s, brute);
+  }
   destroyGpuScene(context(), scene);
   RecordProperty("relmse_rows_by_ray", std::to_string(error[0]));
   RecordProperty("relmse_rows_by_map", std::to_string(error[1]));

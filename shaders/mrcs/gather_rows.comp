@@ -14,9 +14,9 @@ layout(push_constant, scalar) uniform Push { RowsPush pc; };
 // The row's map looked up toward the light: visibility is symmetric, so the light is the "receiver" of a
 // map at the row point (the same receiver-plane lookup as the lights' maps, with the light's geometric
 // normal as the receiver's plane).
-float rowMapVisibility(Vpl vpl, PrimaryHit x, uint row) {
-  vec3 origin = vplRayOrigin(SceneRef(pc.scene).data, x.surface);
-  vec3 d = vpl.surface.position - origin, n = vpl.surface.geometricNormal;
+// rowOrigin: where the row map's rays start (the receiver's ray origin).
+float rowMapVisibility(Vpl vpl, PrimaryHit x, vec3 rowOrigin, uint row) {
+  vec3 d = vpl.surface.position - rowOrigin, n = vpl.surface.geometricNormal;
   vec3 t, b;
   shadowFrame(x.surface.normal, t, b);
   vec3 z = x.surface.normal;
@@ -41,7 +41,8 @@ void main() {
     for (uint r = pc.rowOffset; r < pc.rowOffset + pc.rowCount; ++r) {
       PrimaryHit x = PrimaryHits(pc.hits).v[Uints(pc.rowPixels).v[r]];
       if (x.valid == 0u) continue;
-      VplPair pair = vplPair(scene, vpl, x, vplReceiver(scene, x), pc.diffuseEmission != 0u);
+      VplReceiver receiver = vplReceiver(scene, x);
+      VplPair pair = vplPair(scene, vpl, x, receiver, pc.diffuseEmission != 0u);
       if (!pair.valid) continue;
       float w1 = min(1.0, pc.clampValue / maxComponent(pair.fxG));
       float v;
@@ -49,7 +50,7 @@ void main() {
         counts.rays++;
         v = rayVisibility(scene, vpl.surface, x.surface);
       } else {
-        v = rowMapVisibility(vpl, x, r);
+        v = rowMapVisibility(vpl, x, receiver.rayOrigin, r);
       }
       if (v <= 0.0) continue;
       vec3 c = pair.emitted * pair.fxG * (w1 * v);

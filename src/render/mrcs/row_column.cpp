@@ -13,9 +13,11 @@
 namespace manylight {
 namespace {
 
-// Rows per gather_rows dispatch: each invocation traces a shadow ray per row, and llvmpipe allows 65535
-// loop iterations per invocation (the traversal's included).
-constexpr uint32_t kRowsPerDispatch = 16;
+// Rows per gather_rows dispatch: llvmpipe allows 65535 loop iterations per invocation, the traversal's
+// included, so with a shadow ray per row few; a map lookup has no loop, and more rows a dispatch is 12 %
+// faster (16k lights, 256 rows: 653 ms against 744 ms).
+constexpr uint32_t kRowsPerDispatchWithRays = 16;
+constexpr uint32_t kRowsPerDispatchWithMaps = 64;
 
 double milliseconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
@@ -94,8 +96,9 @@ class RowColumnRenderer {
     for (uint32_t batch = 0; batch < rows; batch += ShadowMaps::kBatch) {
       const uint32_t batchRows = std::min(ShadowMaps::kBatch, rows - batch);
       if (rowMaps) rowMaps->renderAtPoints(frame_.primary.hits(0), rowPixels.address, batch, batchRows);
-      for (uint32_t first = batch; first < batch + batchRows; first += kRowsPerDispatch) {
-        const uint32_t count = std::min(kRowsPerDispatch, batch + batchRows - first);
+      const uint32_t rowsPerDispatch = rowMaps ? kRowsPerDispatchWithMaps : kRowsPerDispatchWithRays;
+      for (uint32_t first = batch; first < batch + batchRows; first += rowsPerDispatch) {
+        const uint32_t count = std::min(rowsPerDispatch, batch + batchRows - first);
         for (const LightChunk& chunk : frame_.lights.chunks())
           frame_.runner.record("gather_rows", uint64_t(chunk.count) * count, [&](VkCommandBuffer cmd) {
             gpu::RowsPush push{frame_.stage.scene.sceneData.address, frame_.primary.hits(0), rowPixels.address,
