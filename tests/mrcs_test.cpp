@@ -128,45 +128,57 @@ class RowColumn : public GpuTest {
   }
 };
 
-// Unbiased with respect to instant radiosity's image of the same light set: over independent choices of
-// the projection, the clusters and the representatives (the same lights, rows and primary hits), the mean
-// row-column image matches the brute-force one in every channel of every 4x4 tile, by a t-test on each
-// with a Bonferroni bound on the family (108 tests, family-wise significance 1 %).
+// Unbiased with respect to instant radiosity's image of the same light set, with and without
+// compensation: over independent choices of the projection, the clusters and the representatives (the
+// same lights, rows, primary hits and compensation paths), the mean row-column image matches the
+// brute-force one in every channel of every 4x4 tile, by a t-test on each with a Bonferroni bound on the
+// family (108 tests a case, family-wise significance 1 %). With compensation the clamp is low, so that the
+// receivers' gather of the representatives carries much of the light (leaving it out fails this test).
 TEST_F(RowColumn, MeanOverChoicesIsTheBruteForceImage) {
   const uint32_t size = 24, tiles = 6, trials = 24;
   GpuScene scene = upload();
-  RowColumnSettings s;
-  s.lights.targetVpls = 1024;
-  s.lights.shadowMapSize = 16;
-  s.lights.directSamples = 4;
-  s.rows = 64;
-  s.columns = 64;
-  RenderOutput brute = renderInstantRadiosity(context(), pipelines(), scene, s.lights, size, size);
-  std::vector<Image> means;
-  for (uint32_t t = 0; t < trials; ++t) {
-    s.choiceSeed = 1000 + t;
-    RenderOutput out = renderRowColumn(context(), pipelines(), scene, s, size, size);
-    expectCleanRender(out);
-    ASSERT_EQ(out.methodStats["vpl_count"], brute.methodStats["vpl_count"]);
-    ASSERT_EQ(out.methodStats["columns"].get<uint32_t>(), 64u);
-    means.push_back(tileMeans(out.image, size / tiles));
+  for (bool compensate : {false, true}) {
+    SCOPED_TRACE(compensate ? "compensated" : "clamped");
+    RowColumnSettings s;
+    s.lights.targetVpls = 1024;
+    s.lights.shadowMapSize = 16;
+    s.lights.directSamples = 4;
+    s.lights.compensate = compensate;
+    s.lights.compensateSpp = 2;
+    if (compensate) {  // a clamp 20 times below the automatic one: what compensation adds is then large
+      s.lights.clampMode = ClampMode::Fixed;
+      s.lights.clampValue = automaticClampValue(s.lights.targetVpls, scene.summary.surfaceArea) / 20;
+    }
+    s.rows = 64;
+    s.columns = 64;
+    RenderOutput brute = renderInstantRadiosity(context(), pipelines(), scene, s.lights, size, size);
+    std::vector<Image> means;
+    for (uint32_t t = 0; t < trials; ++t) {
+      s.choiceSeed = 1000 + t;
+      RenderOutput out = renderRowColumn(context(), pipelines(), scene, s, size, size);
+      expectCleanRender(out);
+      ASSERT_EQ(out.methodStats["vpl_count"], brute.methodStats["vpl_count"]);
+      ASSERT_EQ(out.methodStats["columns"].get<uint32_t>(), 64u);
+      ASSERT_EQ(out.layers.count("compensation"), compensate ? 1u : 0u);
+      means.push_back(tileMeans(out.image, size / tiles));
+    }
+    Image bruteTiles = tileMeans(brute.image, size / tiles);
+    const double tCritical = 4.9;  // two-sided 0.01 / 108 with 23 degrees of freedom
+    double worst = 0;
+    for (uint32_t i = 0; i < tiles * tiles; ++i)
+      for (int c = 0; c < 3; ++c) {
+        double sum = 0, sum2 = 0;
+        for (const Image& m : means) sum += m.pixels[i][c], sum2 += double(m.pixels[i][c]) * m.pixels[i][c];
+        const double mean = sum / trials, variance = std::max(0.0, (sum2 - trials * mean * mean) / (trials - 1));
+        const double standardError = std::sqrt(variance / trials) + 1e-6 * std::abs(mean);
+        const double t = std::abs(mean - bruteTiles.pixels[i][c]) / standardError;
+        worst = std::max(worst, t);
+        EXPECT_LT(t, tCritical) << "tile " << i << " channel " << c << ": " << mean << " against "
+                                << bruteTiles.pixels[i][c];
+      }
+    RecordProperty(compensate ? "worst_t_compensated" : "worst_t", std::to_string(worst));
   }
   destroyGpuScene(context(), scene);
-  Image bruteTiles = tileMeans(brute.image, size / tiles);
-  const double tCritical = 4.9;  // two-sided 0.01 / 108 with 23 degrees of freedom
-  double worst = 0;
-  for (uint32_t i = 0; i < tiles * tiles; ++i)
-    for (int c = 0; c < 3; ++c) {
-      double sum = 0, sum2 = 0;
-      for (const Image& m : means) sum += m.pixels[i][c], sum2 += double(m.pixels[i][c]) * m.pixels[i][c];
-      const double mean = sum / trials, variance = std::max(0.0, (sum2 - trials * mean * mean) / (trials - 1));
-      const double standardError = std::sqrt(variance / trials) + 1e-6 * std::abs(mean);
-      const double t = std::abs(mean - bruteTiles.pixels[i][c]) / standardError;
-      worst = std::max(worst, t);
-      EXPECT_LT(t, tCritical) << "tile " << i << " channel " << c << ": " << mean << " against "
-                              << bruteTiles.pixels[i][c];
-    }
-  RecordProperty("worst_t", std::to_string(worst));
 }
 
 // What the clustering buys: at the same number of rendered columns, the error against the brute-force

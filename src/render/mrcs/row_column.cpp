@@ -6,6 +6,7 @@
 #include <random>
 
 #include "clustering.h"
+#include "compensation.h"
 #include "mrcs_types.h"
 #include "many_light_frame.h"
 #include "render_common.h"
@@ -43,11 +44,15 @@ class RowColumnRenderer {
                                       LightSetSettings{settings.lights.targetVpls, settings.lights.seed,
                                                        settings.lights.lightChunkCapacity, LightResidency::Resident},
                                       GatherSettings{settings.lights.visibility, settings.lights.diffuseEmission, clamp_},
-                                      settings.lights.shadowMapSize}) {}
+                                      settings.lights.shadowMapSize}) {
+    if (settings.lights.compensate)
+      compensation_.emplace(frame_, settings.lights.compensateSpp, clamp_, settings.lights.seed);
+  }
 
   RenderOutput render(const ProgressFn& progress) {
     auto start = std::chrono::steady_clock::now();
     frame_.primary.trace(0, settings_.lights.seed, settings_.lights.directSamples, frame_.direct.address);
+    if (compensation_) compensation_->tracePaths(0);
     frame_.lights.generate([](const LightChunk&) {});  // resident: the rows need every light at once
     if (progress) progress(0.3);
     ReducedColumns columns = settings_.selection == ColumnSelection::Clusters ? measureRows() : readLights();
@@ -155,12 +160,17 @@ class RowColumnRenderer {
     if (entries.empty()) return;
     Buffer list = createBufferWith<gpu::LightEntry>(ctx_, entries, "representative lights");
     forEachSelectionPart(frame_.lights.list(list.address, uint32_t(entries.size())), ShadowMaps::kBatch,
-                         [&](const gpu::LightSelection& part) { frame_.mapAndGather(part, 0); });
+                         [&](const gpu::LightSelection& part) {
+                           frame_.mapAndGather(part, 0);
+                           // The receivers gather the same weighted representatives: unbiased for theirs too.
+                           if (compensation_) compensation_->gatherReceivers(part);
+                         });
     frame_.runner.flush();  // before `list` goes
   }
 
   RenderOutput finish(std::chrono::steady_clock::time_point start, const std::vector<gpu::LightEntry>& entries) {
     RenderOutput out;
+    Image compensation = compensation_ ? compensation_->layer(frame_.lights.fluxScale()) : Image{};
     frame_.resolveInto(out);
     const char* selection = settings_.selection == ColumnSelection::Clusters ? "clusters"
                             : settings_.selection == ColumnSelection::Uniform ? "uniform" : "power";
@@ -179,6 +189,7 @@ class RowColumnRenderer {
         {"clustering_ms", clusteringMs_},
         {"pairs_contributing", frame_.counters.totals().pairsContributing},
     };
+    if (compensation_) compensation_->addTo(out, std::move(compensation));
     out.wallMs = milliseconds(start);
     return out;
   }
@@ -187,6 +198,7 @@ class RowColumnRenderer {
   const RowColumnSettings settings_;
   const float clamp_;
   ManyLightFrame frame_;
+  std::optional<Compensation> compensation_;
   std::vector<uint32_t> rowPixels_, lightIndex_;
   std::vector<float> flux_;
   Clustering clustering_;

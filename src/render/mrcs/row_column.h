@@ -5,7 +5,8 @@
 // of low cost. Columns: one representative per cluster, picked in proportion to its reduced column's norm
 // and weighted by the cluster's norm over its own, gathered into every pixel with shadow maps, as
 // instant radiosity gathers its lights (the same stages, over a list of weighted entries). Unbiased with
-// respect to instant radiosity's image of the same light set (the same settings and seed).
+// respect to instant radiosity's image of the same light set (the same settings and seed), compensation
+// included: the compensation paths' receivers gather the same weighted representatives.
 #pragma once
 #include "instant_radiosity.h"
 
@@ -32,8 +33,9 @@ struct RowColumnSettings {
 // Row pixels: one per tile of a grid of about `rows` tiles over the image, jittered inside its tile.
 std::vector<uint32_t> stratifiedRowPixels(uint32_t width, uint32_t height, uint32_t rows, uint64_t seed);
 
-// Passes: trace_primary, generate_vpls (the whole light set, resident), gather_rows, then (host)
-// clustering, render_shadow_maps and gather_vpls for the representatives, resolve_image.
+// Passes: trace_primary [, trace_compensation], generate_vpls (the whole light set, resident),
+// [render_shadow_maps at the row points,] gather_rows, then (host) the clustering, render_shadow_maps,
+// gather_vpls [and gather_compensation] for the representatives, resolve_image.
 RenderOutput renderRowColumn(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
                              const RowColumnSettings& settings, uint32_t width, uint32_t height,
                              const ProgressFn& progress = {});

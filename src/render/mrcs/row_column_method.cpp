@@ -21,7 +21,6 @@ RowColumnSettings rowColumnSettings(const ParsedOptions& options) {
                        : selection == "power" ? ColumnSelection::Power
                                               : ColumnSelection::Clusters;
   settings.choiceSeed = options.integer("--choice-seed", 0, UINT32_MAX);
-  settings.lights.compensate = false;  // not (yet) for row-column sampling: --compensate is vpl's alone
   if (options.has("--spp") && settings.lights.samplesPerPixel != 1)
     throw UsageError("--spp: --method mrcs renders one primary hit per pixel");
   return settings;
@@ -34,7 +33,8 @@ nlohmann::json settingsJson(const RowColumnSettings& s, const ParsedOptions& opt
           {"choice_seed", s.choiceSeed}, {"clamp", options.text("--clamp")}, {"clamp_value", clampValue},
           {"vpl_emission", s.lights.diffuseEmission ? "diffuse" : "brdf"},
           {"visibility", options.text("--visibility")}, {"shadow_map_size", s.lights.shadowMapSize},
-          {"direct_samples", s.lights.directSamples}};
+          {"direct_samples", s.lights.directSamples}, {"compensate", s.lights.compensate},
+          {"compensate_spp", s.lights.compensateSpp}};
 }
 
 MethodRun run(const ParsedOptions& options, VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
@@ -74,7 +74,8 @@ const MethodEntry& rowColumnMethod() {
         "--method mrcs --lights 1024 --rows 64 --columns 128 --shadow-map-size 16 --width 32 --height 32"},
        {"standard", "cornell-mrcs-16k", "cornell-box.gltf",
         "--method mrcs --lights 16384 --rows 256 --columns 1024 --width 256 --height 256"}},
-      {"--lights", "--clamp", "--vpl-emission", "--visibility", "--shadow-map-size", "--direct-samples"},
+      {"--lights", "--clamp", "--vpl-emission", "--visibility", "--shadow-map-size", "--direct-samples",
+       "--compensate", "--compensate-spp"},
   };
   return entry;
 }
