@@ -64,19 +64,27 @@ def main():
     parser.add_argument("binary")
     parser.add_argument("out_dir")
     parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--size", type=int, help="image width and height (default 64; --quick: 16)")
+    parser.add_argument("--comparisons-only", action="store_true", help="leave out the growth runs")
+    parser.add_argument("--scenes", choices=["both", "cornell", "corner"], default="both",
+                        help="the comparisons' scenes (the growth runs need the Cornell box's)")
     parser.add_argument("--reuse-brute-force", action="store_true",
                         help="keep the brute-force renders already in OUT_DIR (they take minutes)")
     a = parser.parse_args()
+    if a.scenes == "corner" and not a.comparisons_only:
+        parser.error("the growth runs are measured against the Cornell box's brute-force render: add --comparisons-only")
     os.makedirs(a.out_dir, exist_ok=True)
     q = a.quick
-    size = 16 if q else 64
+    size = a.size or (16 if q else 64)
     lights = 2048 if q else 100000
     rows, columns = (32, 64) if q else (256, 1024)
     common = f"--width {size} --height {size} --direct-samples 4"
     results = {"size": size, "lights": lights, "rows": rows, "columns": columns, "comparisons": [], "growth": {}}
 
     print("brute force against row-column sampling", flush=True)
-    for scene, camera, label in [("cornell-box.gltf", 1, "cornell camera 1"), ("corner-light.gltf", 0, "corner-light (glossy)")]:
+    scenes = [("cornell-box.gltf", 1, "cornell camera 1"), ("corner-light.gltf", 0, "corner-light (glossy)")]
+    scenes = [x for x in scenes if a.scenes == "both" or x[0].startswith(a.scenes)]
+    for scene, camera, label in scenes:
         base = f"{common} --camera {camera} --lights {lights}"
         tag = scene.split(".")[0]
         brute = render(a.binary, a.out_dir, f"{tag}-brute", scene, f"--method vpl {base}", a.reuse_brute_force)
@@ -87,6 +95,10 @@ def main():
         print(f"  {label}: brute {brute['wall_ms'] / 1e3:.1f} s, mrcs {mrcs['wall_ms'] / 1e3:.1f} s, "
               f"{brute['wall_ms'] / mrcs['wall_ms']:.1f}x, relMSE {error:.4g}", flush=True)
 
+    if a.comparisons_only:
+        with open(os.path.join(a.out_dir, "results.json"), "w") as f:
+            json.dump(results, f, indent=2)
+        return 0
     print("growth", flush=True)
     light_counts = [1024, 4096] if q else [10000, 100000, 1000000]
     column_counts = [32, 128] if q else [256, 1024, 4096]
