@@ -1,11 +1,14 @@
 // The many-light stages on their own (src/render/stages): a resident light set over several chunks, and
 // the gather of a selection given as ranges, as a list, and as a list of weighted entries.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <random>
 
 #include "gather.h"
 #include "gltf_loader.h"
 #include "light_set.h"
+#include "nearest_lights.h"
 #include "primary_hits.h"
 #include "test_support.h"
 #include "visibility.h"
@@ -58,7 +61,9 @@ TEST_F(Stages, AGatherOfWeightedListsSumsWhatTheRangesSum) {
   for (size_t c = 0; c < lights.chunks().size(); ++c) {
     const LightChunk& chunk = lights.chunks()[c];
     EXPECT_EQ(chunk.firstLight, c * chunkCapacity);
-    if (c + 1 < lights.chunks().size()) EXPECT_GT(chunk.count + LightSet::kMaxVplBounces, chunkCapacity);
+    if (c + 1 < lights.chunks().size()) {
+      EXPECT_GT(chunk.count + LightSet::kMaxVplBounces, chunkCapacity);
+    }
     inChunks += chunk.count;
   }
   EXPECT_EQ(inChunks, lights.lightCount());
@@ -117,6 +122,75 @@ TEST_F(Stages, AGatherOfWeightedListsSumsWhatTheRangesSum) {
       ASSERT_NEAR(byStreaming[i][c], expected, 1e-5f * expected + 1e-9f) << "pixel " << i << " channel " << c;
     }
   EXPECT_GT(lit, int(kPixels));  // most pixels see some VPL light, in every channel of the white walls
+}
+
+std::vector<float> bruteForceKthNearest(const std::vector<glm::vec3>& points, uint32_t k) {
+  std::vector<float> out(points.size(), 0.0f);
+  for (size_t i = 0; i < points.size(); ++i) {
+    std::vector<float> d;
+    for (size_t j = 0; j < points.size(); ++j)
+      if (j != i) d.push_back(glm::length(points[j] - points[i]));
+    std::sort(d.begin(), d.end());
+    if (!d.empty()) out[i] = d[std::min<size_t>(k, d.size()) - 1];
+  }
+  return out;
+}
+
+// Points like a light set's: on three walls of a room 1e4 from the origin, a dense cluster in a corner,
+// duplicates, and one light far from the rest.
+std::vector<glm::vec3> roomLikePoints(uint32_t n, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const glm::vec3 offset(1e4f, -3e3f, 2e3f);
+  std::vector<glm::vec3> points;
+  for (uint32_t i = 0; i < n; ++i) {
+    float a = u(rng) * 4, b = u(rng) * 3;
+    switch (i % 4) {
+      case 0: points.push_back(offset + glm::vec3(a, b, 0)); break;
+      case 1: points.push_back(offset + glm::vec3(0, b, a)); break;
+      case 2: points.push_back(offset + glm::vec3(a, 0, b)); break;
+      default: points.push_back(offset + glm::vec3(u(rng), u(rng), u(rng)) * 0.01f); break;
+    }
+  }
+  points.push_back(points[5]);
+  points.push_back(points[5]);
+  points.push_back(offset + glm::vec3(400, 300, 200));
+  return points;
+}
+
+// The tree's k-th nearest distances are exactly the brute-force ones (no device).
+TEST(NearestLights, KthNearestDistanceMatchesBruteForce) {
+  std::vector<glm::vec3> points = roomLikePoints(3000, 7);
+  for (uint32_t k : {1u, 5u, 20u}) {
+    std::vector<float> grid = kthNearestDistance(points, k), exact = bruteForceKthNearest(points, k);
+    for (size_t i = 0; i < points.size(); ++i) ASSERT_EQ(grid[i], exact[i]) << "point " << i << ", k " << k;
+  }
+  EXPECT_EQ(kthNearestDistance(points, 1)[5], 0.0f);  // coincident with its duplicates
+}
+
+TEST(NearestLights, FewPointsAndDegenerateSets) {
+  EXPECT_EQ(kthNearestDistance({}, 4).size(), 0u);
+  EXPECT_EQ(kthNearestDistance({glm::vec3(1)}, 4), std::vector<float>{0.0f});
+  std::vector<glm::vec3> two = {glm::vec3(0), glm::vec3(3, 4, 0)};
+  EXPECT_EQ(kthNearestDistance(two, 4), std::vector<float>({5.0f, 5.0f}));  // fewer than k others
+  std::vector<glm::vec3> same(100, glm::vec3(2, 2, 2));
+  for (float d : kthNearestDistance(same, 8)) EXPECT_EQ(d, 0.0f);
+  std::vector<glm::vec3> line;  // all on one line: a flat bounding box
+  for (int i = 0; i < 500; ++i) line.push_back(glm::vec3(float(i), 0, 0));
+  std::vector<float> d = kthNearestDistance(line, 2);
+  EXPECT_EQ(d[0], 2.0f);
+  EXPECT_EQ(d[250], 1.0f);
+}
+
+// How long a million lights take (recorded, not asserted: timing is for benchmarks).
+TEST(NearestLights, AMillionLightsInOnePass) {
+  std::vector<glm::vec3> points = roomLikePoints(1000000, 3);
+  auto start = std::chrono::steady_clock::now();
+  std::vector<float> d = kthNearestDistance(points, 10);
+  double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  RecordProperty("ms_for_1m_lights_k10", std::to_string(ms));
+  ASSERT_EQ(d.size(), points.size());
+  for (size_t i = 0; i < points.size(); i += 9973) ASSERT_TRUE(std::isfinite(d[i]) && d[i] >= 0.0f);
 }
 
 }  // namespace
