@@ -164,6 +164,8 @@ def mutations():
         ("root-is-child", setter(["nodes", 0, "children"], [3]), "/scenes/0/nodes/3"),
         ("child-out-of-range", setter(["nodes", 0, "children"], [55]), "/nodes/0/children/0"),
         ("child-negative", setter(["nodes", 0, "children"], [-1]), "/nodes/0/children/0"),
+        ("children-a-string", setter(["nodes", 0, "children"], "buffer"), "/nodes/0/children"),
+        ("children-an-object", setter(["nodes", 0, "children"], {"0": 1}), "/nodes/0/children"),
         # huge and non-finite numbers
         ("scale-overflows-float", setter(["nodes", 0, "scale"], [1e39, 1, 1]), "/nodes/0"),
         ("translation-beyond-limit", setter(["nodes", 0, "translation"], [1e31, 0, 0]), "/nodes/0"),

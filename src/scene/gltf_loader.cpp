@@ -279,6 +279,7 @@ class GltfLoader {
       }
     });
     forEachElement("nodes", [&](const json& node, const std::string& at) {
+      if (node.contains("children") && !node["children"].is_array()) fail(at + "/children", "must be an array");
       checkReference(node, "mesh", at, "meshes");
       checkReference(node, "camera", at, "cameras");
       checkNumbers(node, "matrix", at, 16);
