@@ -43,7 +43,7 @@ const char* stageName(IrStage stage);
 // "per sample: trace_primary; per 256 lights: render_shadow_maps, gather_vpls; then resolve_image"
 std::string describePlan(const InstantRadiosityPlan& plan);
 
-struct ParsedOptions;
+class ParsedOptions;
 // The settings --method vpl's options give (UsageError on a bad value); the other many-light methods
 // read the same options.
 InstantRadiositySettings instantRadiositySettings(const ParsedOptions& options);
