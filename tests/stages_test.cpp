@@ -35,12 +35,6 @@ class Stages : public GpuTest {
   StageContext stage_{context(), pipelines(), scene_, runner_, counters_};
 };
 
-double sumRgb(const std::vector<glm::vec4>& pixels) {
-  double sum = 0;
-  for (const auto& p : pixels) sum += double(p.x) + p.y + p.z;
-  return sum;
-}
-
 // Every light of a resident set of several chunks, gathered through shadow maps into the pixels of one set
 // of primary hits three ways: each chunk as a range; one list naming every light once (weight 1); a list
 // naming every light twice, in the opposite order the second time, with weights 0.25 and 0.75. And the

@@ -90,4 +90,10 @@ void writePng(const std::string& path, const Image& image, bool applyToneMap) {
     throw std::runtime_error(path + ": cannot write PNG");
 }
 
+double sumRgb(const std::vector<glm::vec4>& pixels) {
+  double sum = 0;
+  for (const auto& p : pixels) sum += double(p.x) + p.y + p.z;
+  return sum;
+}
+
 }  // namespace manylight

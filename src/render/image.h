@@ -25,4 +25,7 @@ Image readExr(const std::string& path, std::map<std::string, std::string>* attri
 // as they are (false-colour images).
 void writePng(const std::string& path, const Image& image, bool toneMap = true);
 
+// The sum of r + g + b over the pixels, in double: an image's (or a per-pixel buffer's) energy.
+double sumRgb(const std::vector<glm::vec4>& pixels);
+
 }  // namespace manylight

@@ -1,8 +1,8 @@
 #include "row_column.h"
 
 #include <chrono>
-#include <optional>
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "clustering.h"
@@ -97,7 +97,7 @@ class RowColumnRenderer {
     const Pipeline& pipeline = frame_.stage.pipelines.get("gather_rows", sceneFeatureConstants(frame_.stage.scene));
     std::optional<ShadowMaps> rowMaps;
     if (settings_.rowVisibility == RowVisibility::ShadowMap) rowMaps.emplace(frame_.stage, settings_.rowMapSize);
-    // Rows in batches of the maps that exist at once, each batch in blocks of kRowsPerDispatch.
+    // Rows in batches of the maps that exist at once, each batch in dispatches of rowsPerDispatch rows.
     for (uint32_t batch = 0; batch < rows; batch += ShadowMaps::kBatch) {
       const uint32_t batchRows = std::min(ShadowMaps::kBatch, rows - batch);
       if (rowMaps) rowMaps->renderAtPoints(frame_.primary.hits(0), rowPixels.address, batch, batchRows);

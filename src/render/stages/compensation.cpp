@@ -7,12 +7,6 @@ namespace {
 
 constexpr uint32_t kMaxReceivers = (128u << 20) / sizeof(gpu::Receiver);
 
-double sumRgb(const std::vector<glm::vec4>& pixels) {
-  double sum = 0;
-  for (const auto& p : pixels) sum += double(p.x) + p.y + p.z;
-  return sum;
-}
-
 uint32_t receiverCapacity(const ManyLightFrame& frame, uint32_t pathsPerHit) {
   uint64_t wanted = uint64_t(frame.pixels()) * frame.samplesPerPixel * pathsPerHit * Compensation::kReceiversPerPath;
   return uint32_t(std::min<uint64_t>(wanted, kMaxReceivers));

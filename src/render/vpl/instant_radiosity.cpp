@@ -16,12 +16,6 @@
 namespace manylight {
 namespace {
 
-double sumRgb(const std::vector<glm::vec4>& pixels) {
-  double sum = 0;
-  for (const auto& p : pixels) sum += double(p.x) + p.y + p.z;
-  return sum;
-}
-
 GatherSettings gatherSettings(const InstantRadiositySettings& s, float clamp) {
   return GatherSettings{s.visibility, s.diffuseEmission, clamp};
 }
