@@ -51,7 +51,7 @@ add_custom_target(manylight_build_info
 # render (what every method shares; render/stages: the many-light stages the methods compose;
 # render/<method>) -> eval (images, comparisons, stats, sweep, bench)
 # -> app (the command line).
-set(SOURCE_LAYERS gpu scene render render/stages render/pt render/vpl render/vsl render/mrcs eval)
+set(SOURCE_LAYERS gpu scene render render/stages render/pt render/vpl render/vsl render/mrcs render/auto eval)
 set(CORE_SOURCES "")
 foreach(layer ${SOURCE_LAYERS})
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${layer}/*.cpp)

@@ -98,7 +98,7 @@ TEST(Cli, ADeviceThatIsNotThereExitsThree) {
 
 TEST(Cli, RenderWritesExrPngAndStats) {
   std::string dir = tempDir("cli-render");
-  CliRun r = manylight("render " + kCornell + " --spp 4 --width 40 --height 30 --validate -o " + dir +
+  CliRun r = manylight("render " + kCornell + " --method pt --spp 4 --width 40 --height 30 --validate -o " + dir +
                     "/out.exr --png " + dir + "/out.png --stats " + dir + "/stats.json");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   std::map<std::string, std::string> attributes;
@@ -128,6 +128,43 @@ TEST(Cli, RenderWritesExrPngAndStats) {
     EXPECT_GT(pass["gpu_ms"].get<double>(), 0) << pass["name"];
   }
   EXPECT_EQ(passNames, (std::set<std::string>{"trace_paths", "resolve_image"}));
+}
+
+// No --method: the automatic plan, printed with its reasons; the files name the method it chose, and the
+// stats the pipelines' variant.
+TEST(Cli, DefaultRenderFollowsTheAutomaticPlanAndSaysWhy) {
+  std::string dir = tempDir("cli-auto");
+  CliRun r = manylight("render " + kCornell + " --lights 64 --pilot-lights 128 --width 16 --height 16 --validate -o " +
+                       dir + "/auto.exr --stats " + dir + "/stats.json");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_NE(r.output.find("light model: point lights, clamped, because 0 of 4 materials are glossy"), std::string::npos)
+      << r.output;
+  std::map<std::string, std::string> attributes;
+  readExr(dir + "/auto.exr", &attributes);
+  EXPECT_EQ(attributes["manylight.method"], "vpl");
+  nlohmann::json stats = nlohmann::json::parse(std::ifstream(dir + "/stats.json"));
+  EXPECT_EQ(stats["settings"]["method"], "vpl");
+  const std::string plan = stats["settings"]["auto"]["plan"];  // compensated or not: 64 VPLs clamp hard
+  EXPECT_EQ(plan.rfind("--method vpl --lights 64", 0), 0u) << plan;
+  EXPECT_NE(r.output.find("render options: " + plan + "\n"), std::string::npos) << r.output;
+  EXPECT_EQ(stats["passes"][0]["name"], "auto_pilot");
+  EXPECT_EQ(stats["scene"]["shader_features"], "triangle lights");
+  size_t specialised = 0;
+  for (const auto& p : stats["pipeline_compiles"]) {
+    if (p["pass"] == "resolve_image") continue;  // reads no scene
+    EXPECT_EQ(p["variant"]["scene_features"], "triangle lights") << p;
+    specialised++;
+  }
+  EXPECT_GE(specialised, 4u);  // trace_primary, generate_vpls, render_shadow_maps, gather_vpls
+
+  CliRun explain = manylight("explain " + kCornell + " --pilot-lights 0");  // the scene file alone, no device
+  ASSERT_EQ(explain.exitCode, 0) << explain.output;
+  EXPECT_NE(explain.output.find("compensation: none, because clamping's loss was not measured"), std::string::npos)
+      << explain.output;
+  CliRun piloted = manylight("explain " + scenePath("kitchen.gltf") + " --pilot-lights 256 --validate");
+  ASSERT_EQ(piloted.exitCode, 0) << piloted.output;
+  EXPECT_NE(piloted.output.find("pilot: "), std::string::npos) << piloted.output;
+  EXPECT_NE(piloted.output.find("render options: --method vsl --lights 4096"), std::string::npos) << piloted.output;
 }
 
 TEST(Cli, VplRenderReportsItsMethodStats) {

@@ -32,7 +32,7 @@ constexpr double kCompactLightRelMse = 1e-8;
 constexpr float kCompactLightDifference = 1e-3f;
 
 const Golden kGoldens[] = {
-    {"cornell-pt", "cornell-box.gltf", "--spp 8", kRerunRelMse, kRerunDifference},
+    {"cornell-pt", "cornell-box.gltf", "--method pt --spp 8", kRerunRelMse, kRerunDifference},
     {"cornell-vpl", "cornell-box.gltf", "--method vpl --lights 512", kCompactLightRelMse, kCompactLightDifference},
     {"corner-vpl-compensated", "corner-light.gltf", "--method vpl --lights 256 --compensate", kCompactLightRelMse,
      kCompactLightDifference},

@@ -17,8 +17,9 @@ TEST(Methods, NamesAndOptionsAreUnique) {
   std::set<std::string> names, options;
   for (const MethodEntry* m : methodRegistry()) EXPECT_TRUE(names.insert(m->name).second) << m->name;
   for (const OptionSpec& o : methodOptions()) EXPECT_TRUE(options.insert(o.name).second) << o.name;
-  EXPECT_EQ(methodNames(), (std::vector<std::string>{"pt", "vpl", "vsl", "mrcs"}));
+  EXPECT_EQ(methodNames(), (std::vector<std::string>{"auto", "pt", "vpl", "vsl", "mrcs"}));
   EXPECT_THROW(findMethod("bogus"), UsageError);
+  EXPECT_EQ(parseMethodArgs("").text("--method"), "auto");  // the default: the automatic plan
 }
 
 // A ladder's or a bench case's args must run the method that lists them, and use no other's options.

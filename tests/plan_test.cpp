@@ -1,5 +1,5 @@
-// The automatic plan's first part (issue 13), without a device: the facts a scene is analysed into, on
-// the bundled scenes, and the plan function on synthetic facts, one case per branch.
+// The automatic plan (issue 13), without a device: the facts a scene is analysed into, on the bundled
+// scenes, and the plan function on synthetic facts (with and without a pilot), one case per branch.
 #include <gtest/gtest.h>
 
 #include "auto_plan.h"
@@ -38,38 +38,51 @@ TEST(SceneFeatures, BundledScenesAreAnalysedAsTheirScriptsBuildThem) {
   EXPECT_EQ(hall.scale, 8.0f);   // 8 m wide, 5 m tall: the largest extent, rounded up to a power of two
 }
 
-TEST(AutoPlan, EachBranchIsTakenForTheFactsThatCallForIt) {
+PlanRequest lights(uint32_t count) {
+  PlanRequest request;
+  request.lights = count;
+  return request;
+}
+
+TEST(AutoPlan, WithoutAPilotTheSceneFileDecides) {
+  const PilotFacts none;
   SceneFeatures diffuse;
   diffuse.materials = diffuse.lambert = 3;
   diffuse.pointLights = 1;
-  AutoPlan plain = planRender(diffuse, 4096);
+  diffuse.triangles = 100;
+  AutoPlan plain = planRender(diffuse, none, lights(4096));
   EXPECT_EQ(plain.args, "--method vpl --lights 4096");
+  EXPECT_EQ(plain.method, "vpl");
+  EXPECT_TRUE(plain.clampedPointLights);
   EXPECT_TRUE(hasDecision(plain, "light model", "point lights, clamped"));
-  EXPECT_TRUE(hasDecision(plain, "textures", "compiled out"));
+  EXPECT_TRUE(hasDecision(plain, "compensation", "none"));  // not measured
+  EXPECT_TRUE(hasDecision(plain, "shaders", "specialised to point lights"));
 
   SceneFeatures glossy = diffuse;
-  glossy.glossy = glossy.metallic = 1;
+  glossy.glossy = glossy.metallic = glossy.specularLobe = 1;
   glossy.textures = glossy.textured = 1;
-  AutoPlan spheres = planRender(glossy, 4096);
+  glossy.textureSlots = gpu::SCENE_FEATURE_BASE_COLOR_TEXTURE;
+  AutoPlan spheres = planRender(glossy, none, lights(4096));
   EXPECT_EQ(spheres.args, "--method vsl --lights 4096");
+  EXPECT_FALSE(spheres.clampedPointLights);
   EXPECT_TRUE(hasDecision(spheres, "emission", "whole BRDF lobe"));
-  EXPECT_TRUE(hasDecision(spheres, "textures", "sampled"));
+  EXPECT_TRUE(hasDecision(spheres, "shaders", "specialised to base colour textures, specular lobe, point lights"));
 
-  SceneFeatures brushed = diffuse;  // anisotropic alone, at any roughness, is glossy along one axis
+  SceneFeatures brushed = diffuse;  // anisotropic alone counts when nothing was measured
   brushed.anisotropic = 1;
-  EXPECT_EQ(planRender(brushed, 4096).args, "--method vsl --lights 4096");
+  EXPECT_EQ(planRender(brushed, none, lights(4096)).args, "--method vsl --lights 4096");
 
-  AutoPlan many = planRender(glossy, 100000);
+  AutoPlan many = planRender(glossy, none, lights(100000));
   EXPECT_EQ(many.args, "--method mrcs --light-model vsl --lights 100000");
   EXPECT_TRUE(hasDecision(many, "lights", "row-column sampling"));
   EXPECT_FALSE(hasDecision(many, "warning", "near-mirror receivers"));
   glossy.nearMirror = 1;
-  EXPECT_TRUE(hasDecision(planRender(glossy, 100000), "warning", "near-mirror receivers"));
-  EXPECT_EQ(planRender(diffuse, kRowColumnLights).args, "--method mrcs --light-model vpl --lights 32768");
+  EXPECT_TRUE(hasDecision(planRender(glossy, none, lights(100000)), "warning", "near-mirror receivers"));
+  EXPECT_EQ(planRender(diffuse, none, lights(kRowColumnLights)).args, "--method mrcs --light-model vpl --lights 32768");
 
   SceneFeatures dark;
   dark.materials = dark.lambert = 1;
-  EXPECT_EQ(planRender(dark, 4096).args, "--method pt");
+  EXPECT_EQ(planRender(dark, none, lights(4096)).args, "--method pt");
 
   // Every plan's options parse as the methods' own (no option of another method, values in range).
   for (const AutoPlan& p : {plain, spheres, many}) {
@@ -77,6 +90,93 @@ TEST(AutoPlan, EachBranchIsTakenForTheFactsThatCallForIt) {
     EXPECT_TRUE(validateMethodOptions(options.text("--method"), options).empty()) << p.args;
   }
   EXPECT_FALSE(describeAutoPlan(spheres).empty());
+}
+
+// Facts of a pilot over a scene with glossy materials: what it measured decides.
+PilotFacts measured(double glossyIndirect, double glossyLit, double indirectToDirect, double clampRemoved,
+                    double glossyPixels = 0.5) {
+  PilotFacts pilot;
+  pilot.paths.glossyPixelShare = glossyPixels;
+  pilot.ran = true;
+  pilot.paths.vertices = 2048;
+  pilot.paths.glossyIndirectShare = glossyIndirect;
+  pilot.paths.glossyLitShare = glossyLit;
+  pilot.paths.indirectToDirect = indirectToDirect;
+  pilot.clampRemovedShare = clampRemoved;
+  pilot.clamp = 10;
+  return pilot;
+}
+
+TEST(AutoPlan, ThePilotDecidesTheLightModelCompensationAndThePathTracer) {
+  SceneFeatures f;
+  f.materials = 4;
+  f.lambert = 2;
+  f.glossy = f.specularLobe = 2;
+  f.spotLights = 1;
+  f.triangles = 1u << 20;  // not small
+
+  // Glossy materials that receive almost no light: point lights; clamping removes little: no compensation.
+  AutoPlan dim = planRender(f, measured(0.001, 0.01, 0.6, 0.02), lights(4096));
+  EXPECT_EQ(dim.args, "--method vpl --lights 4096");
+  EXPECT_TRUE(hasDecision(dim, "compensation", "none"));
+  // ... removes much: compensation.
+  AutoPlan lossy = planRender(f, measured(0.001, 0.01, 0.6, 0.2), lights(4096));
+  EXPECT_EQ(lossy.args, "--method vpl --lights 4096 --compensate");
+  EXPECT_TRUE(hasDecision(lossy, "compensation", "on"));
+  PlanRequest strict = lights(4096);
+  strict.compensationShare = 0.5;
+  EXPECT_EQ(planRender(f, measured(0.001, 0.01, 0.6, 0.2), strict).args, "--method vpl --lights 4096");
+  // Lit glossy surfaces the camera hardly sees, which hold little light: point lights.
+  EXPECT_EQ(planRender(f, measured(0.3, 0.01, 0.6, 0.0, 0.01), lights(4096)).method, "vpl");
+  // Glossy surfaces in view lit indirectly, or holding light they would emit as glossy VPLs (seen or
+  // not): spherical lights, which are not clamped (no compensation decision).
+  for (const PilotFacts& glossy : {measured(0.01, 0.01, 0.6, 0.2), measured(0.0, 0.3, 0.6, 0.2, 0.0)}) {
+    AutoPlan plan = planRender(f, glossy, lights(4096));
+    EXPECT_EQ(plan.args, "--method vsl --lights 4096");
+    EXPECT_TRUE(hasDecision(plan, "light model", "spherical lights"));
+    EXPECT_FALSE(hasDecision(plan, "compensation", "on"));
+  }
+  // A small scene where a bounce keeps little light: the path tracer; a large one keeps its VPLs.
+  SceneFeatures small = f;
+  small.triangles = 12;
+  EXPECT_EQ(planRender(small, measured(0.0, 0.0, 0.01, 0.0), lights(4096)).args, "--method pt");
+  EXPECT_EQ(planRender(f, measured(0.0, 0.0, 0.01, 0.0), lights(4096)).method, "vpl");
+  // Light paths that hit nothing: the path tracer.
+  PilotFacts empty = measured(0, 0, 0, -1);
+  empty.paths.vertices = 0;
+  EXPECT_TRUE(hasDecision(planRender(f, empty, lights(4096)), "method", "path tracer"));
+}
+
+TEST(AutoPlan, WhatTheUserGivesOverridesTheDecision) {
+  SceneFeatures f;
+  f.materials = f.lambert = 2;
+  f.emissiveTriangles = 2;
+  f.triangles = 100;
+  const PilotFacts lossy = measured(0.0, 0.0, 0.6, 0.2);
+  PlanRequest request = lights(4096);
+  request.lightModel = "vsl";
+  AutoPlan spheres = planRender(f, lossy, request);
+  EXPECT_EQ(spheres.args, "--method vsl --lights 4096");
+  EXPECT_TRUE(hasDecision(spheres, "light model", "spherical lights"));
+  request.lightModel = "";
+  request.clampOff = true;
+  AutoPlan unclamped = planRender(f, lossy, request);
+  EXPECT_EQ(unclamped.args, "--method vpl --lights 4096");
+  EXPECT_FALSE(unclamped.clampedPointLights);
+  request.clampOff = false;
+  request.compensate = true;
+  EXPECT_EQ(planRender(f, measured(0.0, 0.0, 0.6, 0.0), request).args, "--method vpl --lights 4096 --compensate");
+}
+
+TEST(SceneFeatures, FeatureBitsNameWhatTheShadersKeep) {
+  SceneFeatures cornell = analyseScene(loadGltf(scenePath("cornell-box.gltf")));
+  EXPECT_EQ(sceneFeatureBits(cornell), gpu::SCENE_FEATURE_TRIANGLE_LIGHTS);  // Lambert, untextured, one area light
+  SceneFeatures kitchen = analyseScene(loadGltf(scenePath("kitchen.gltf")));
+  EXPECT_EQ(sceneFeatureBits(kitchen),
+            gpu::SCENE_FEATURE_ANISOTROPY | gpu::SCENE_FEATURE_SPECULAR_LOBE | gpu::SCENE_FEATURE_SPOT_LIGHTS);
+  EXPECT_EQ(describeFeatureBits(0), "none");
+  EXPECT_EQ(describeFeatureBits(gpu::SCENE_FEATURE_EMISSIVE_TEXTURE | gpu::SCENE_FEATURE_POINT_LIGHTS),
+            "emission textures, point lights");
 }
 
 }  // namespace

@@ -159,7 +159,7 @@ WatchRun startWatch(const std::string& name, const std::vector<std::string>& ren
 // loaded passes including it, a shader the host no longer matches and a broken one, each reported while
 // the last image stays, the fix, and Ctrl-C.
 TEST(Watch, ReloadsEditedShadersKeepsTheLastGoodImageOnAnErrorAndStopsCleanly) {
-  WatchRun run = startWatch("watch-workflow", {"--spp", "2", "--width", "16", "--height", "16"});
+  WatchRun run = startWatch("watch-workflow", {"--method", "pt", "--spp", "2", "--width", "16", "--height", "16"});
   WatchProcess& watch = *run.process;
   const fs::path shaders = run.shaders, out = run.out;
   ASSERT_TRUE(watch.started());
@@ -209,7 +209,7 @@ TEST(Watch, ReloadsEditedShadersKeepsTheLastGoodImageOnAnErrorAndStopsCleanly) {
 // samples), and so does Ctrl-C: neither waits for thousands of samples to finish.
 TEST(Watch, AChangeOrCtrlCAbandonsTheRenderInProgress) {
   // About a minute of samples on lavapipe: far longer than the test waits.
-  WatchRun run = startWatch("watch-abandon", {"--spp", "65536", "--width", "32", "--height", "32"});
+  WatchRun run = startWatch("watch-abandon", {"--method", "pt", "--spp", "65536", "--width", "32", "--height", "32"});
   WatchProcess& watch = *run.process;
   const fs::path shaders = run.shaders, out = run.out;
   ASSERT_TRUE(watch.started());

@@ -58,6 +58,8 @@ vec3 dielectricF0(BrdfParams m) { return min(DIELECTRIC_F0 * m.specularColor, ve
 // The Lambertian base of f_r alone: what a "diffuse-only" VPL keeps of its BRDF.
 vec3 evalDiffuseLobe(BrdfParams m, vec3 wo, vec3 wi) {
   if (wo.z <= 0.0 || wi.z <= 0.0) return vec3(0.0);
+  // A scene without a specular lobe has specular = metallic = 0 everywhere: no Fresnel weight.
+  if (!sceneHas(SCENE_FEATURE_SPECULAR_LOBE)) return m.baseColor * INV_PI;
   vec3 f0 = dielectricF0(m), f90 = vec3(m.specular);
   vec3 diffuseWeight = (1.0 - schlick(f0, f90, wo.z)) * (1.0 - schlick(f0, f90, wi.z));
   return (1.0 - m.metallic) * diffuseWeight * m.baseColor * INV_PI;
@@ -66,6 +68,7 @@ vec3 evalDiffuseLobe(BrdfParams m, vec3 wo, vec3 wi) {
 // f_r(wo, wi), without the cosine. Zero unless both directions are above the surface.
 vec3 evalBrdf(BrdfParams m, vec3 wo, vec3 wi) {
   if (wo.z <= 0.0 || wi.z <= 0.0) return vec3(0.0);
+  if (!sceneHas(SCENE_FEATURE_SPECULAR_LOBE)) return evalDiffuseLobe(m, wo, wi);
   vec3 h = normalize(wo + wi);
   float vDotH = max(dot(wo, h), 0.0);
   float visibility = 1.0 / (4.0 * wo.z * wi.z * (1.0 + smithLambda(wo, m.alpha) + smithLambda(wi, m.alpha)));
@@ -77,6 +80,7 @@ vec3 evalBrdf(BrdfParams m, vec3 wo, vec3 wi) {
 
 // Probability of choosing the specular lobe: its expected share of the reflected energy at wo.
 float specularLobeProbability(BrdfParams m, vec3 wo) {
+  if (!sceneHas(SCENE_FEATURE_SPECULAR_LOBE)) return 0.0;
   float fresnel = maxComponent(schlick(dielectricF0(m), vec3(m.specular), wo.z));
   float specularWeight = mix(fresnel, 1.0, m.metallic);
   float diffuseWeight = (1.0 - m.metallic) * (1.0 - fresnel) * luminance(m.baseColor);
@@ -92,6 +96,7 @@ float pdfGgxVndf(vec3 wo, vec3 wi, vec2 alpha) {
 
 float pdfBrdf(BrdfParams m, vec3 wo, vec3 wi) {
   if (wo.z <= 0.0 || wi.z <= 0.0) return 0.0;
+  if (!sceneHas(SCENE_FEATURE_SPECULAR_LOBE)) return wi.z * INV_PI;
   float pSpecular = specularLobeProbability(m, wo);
   return pSpecular * pdfGgxVndf(wo, wi, m.alpha) + (1.0 - pSpecular) * wi.z * INV_PI;
 }

@@ -8,6 +8,11 @@
 #include "scene_types.h"
 #include "render_types.h"
 
+// The scene's features (scene_types.h): code for a feature the scene lacks is compiled out when the
+// host specialises the pipeline; unspecialised (the probes), every feature is there.
+layout(constant_id = SPEC_SCENE_FEATURES) const uint SCENE_FEATURES = 4095u;
+bool sceneHas(uint feature) { return (SCENE_FEATURES & feature) != 0u; }
+
 layout(buffer_reference, scalar) readonly buffer SceneRef { SceneData data; };
 layout(buffer_reference, scalar) readonly buffer BvhNodes { BvhNode v[]; };
 layout(buffer_reference, scalar) readonly buffer TriangleGeometries { TriangleGeometry v[]; };

@@ -3,6 +3,14 @@
 #define LIGHTS_GLSL
 #include "scene.glsl"
 
+// Light-type tests that fold to a constant when the scene has one kind of light only (SCENE_FEATURES).
+bool isTriangleLight(Light light) {
+  if (!sceneHas(SCENE_FEATURE_TRIANGLE_LIGHTS)) return false;
+  if (!sceneHas(SCENE_FEATURE_PUNCTUAL_LIGHTS)) return true;
+  return light.type == LIGHT_TRIANGLE;
+}
+bool isLightType(Light light, uint type, uint feature) { return sceneHas(feature) && light.type == type; }
+
 uint selectLight(SceneData scene, float u) {
   Lights lights = Lights(scene.lights);
   uint lo = 0u, hi = scene.lightCount - 1u;
@@ -68,7 +76,7 @@ LightSample samplePunctualLight(Light light, vec3 p) {
   ls.pdf = light.probability;
   ls.position = light.position;
   ls.normal = vec3(0.0);
-  if (light.type == LIGHT_DIRECTIONAL) {
+  if (isLightType(light, LIGHT_DIRECTIONAL, SCENE_FEATURE_DIRECTIONAL_LIGHTS)) {
     ls.direction = -light.direction;
     ls.distance = INF;
     ls.radiance = light.intensity;  // irradiance on a surface facing the light
@@ -79,14 +87,14 @@ LightSample samplePunctualLight(Light light, vec3 p) {
   ls.distance = sqrt(dist2);
   ls.direction = d / ls.distance;
   ls.radiance = light.intensity / dist2;
-  if (light.type == LIGHT_SPOT) ls.radiance *= spotAttenuation(light, ls.direction);
+  if (isLightType(light, LIGHT_SPOT, SCENE_FEATURE_SPOT_LIGHTS)) ls.radiance *= spotAttenuation(light, ls.direction);
   if (!(dist2 > 0.0)) ls.pdf = 0.0;
   return ls;
 }
 
 LightSample sampleLight(SceneData scene, vec3 p, vec3 u) {
   Light light = Lights(scene.lights).v[selectLight(scene, u.x)];
-  return light.type == LIGHT_TRIANGLE ? sampleTriangleLight(scene, light, p, u.yz) : samplePunctualLight(light, p);
+  return isTriangleLight(light) ? sampleTriangleLight(scene, light, p, u.yz) : samplePunctualLight(light, p);
 }
 
 float powerHeuristic(float a, float b) {

@@ -31,11 +31,9 @@ vec4 sampleTexture(SceneData scene, uint texture, vec2 uv, bool srgb) {
   return mix(mix(c00, c10, f.x), mix(c01, c11, f.x), f.y);
 }
 
-// False for scenes without textures: the texture code is then compiled out of the pipeline.
-layout(constant_id = SPEC_SCENE_HAS_TEXTURES) const bool SCENE_HAS_TEXTURES = true;
-
-vec4 textureOr(SceneData scene, uint texture, vec2 uv, bool srgb, vec4 fallback) {
-  if (!SCENE_HAS_TEXTURES || texture == NO_TEXTURE) return fallback;
+// `slot` is the texture's SCENE_FEATURE_*_TEXTURE bit: a slot no material of the scene fills is compiled out.
+vec4 textureOr(SceneData scene, uint slot, uint texture, vec2 uv, bool srgb, vec4 fallback) {
+  if (!sceneHas(slot) || texture == NO_TEXTURE) return fallback;
   return sampleTexture(scene, texture, uv, srgb);
 }
 
@@ -47,7 +45,7 @@ vec2 interpolateUv(SceneData scene, uvec3 vi, vec2 bary) {
 // Radiance leaving a point of an emissive triangle toward its front (or either side when double-sided).
 vec3 emittedRadiance(SceneData scene, Material material, vec2 uv, bool frontFacing) {
   if (!frontFacing && (material.flags & MATERIAL_DOUBLE_SIDED) == 0u) return vec3(0.0);
-  return material.emission * textureOr(scene, material.emissiveTexture, uv, true, vec4(1.0)).rgb;
+  return material.emission * textureOr(scene, SCENE_FEATURE_EMISSIVE_TEXTURE, material.emissiveTexture, uv, true, vec4(1.0)).rgb;
 }
 
 struct Surface {
@@ -102,15 +100,21 @@ Surface loadSurface(SceneData scene, Hit hit, vec3 origin, vec3 rayDir) {
   s.lightIndex = shading.lightIndex;
   s.emission = shading.lightIndex == NO_LIGHT ? vec3(0.0) : emittedRadiance(scene, material, uv, frontFacing);
 
-  vec4 baseColor = material.baseColorFactor * textureOr(scene, material.baseColorTexture, uv, true, vec4(1.0));
-  vec4 mr = textureOr(scene, material.metallicRoughnessTexture, uv, false, vec4(1.0));
-  float specular = material.specularFactor * textureOr(scene, material.specularTexture, uv, false, vec4(1.0)).a;
-  vec3 specularColor = material.specularColor * textureOr(scene, material.specularColorTexture, uv, true, vec4(1.0)).rgb;
-  vec3 aniso = textureOr(scene, material.anisotropyTexture, uv, false, vec4(1.0, 0.5, 1.0, 1.0)).rgb;
-  vec2 anisoDir = normalize(aniso.rg * 2.0 - 1.0 + vec2(1e-9, 0.0));
-  float cr = cos(material.anisotropyRotation), sr = sin(material.anisotropyRotation);
-  anisoDir = vec2(cr * anisoDir.x - sr * anisoDir.y, sr * anisoDir.x + cr * anisoDir.y);
-  float anisotropy = clamp(material.anisotropyStrength * aniso.b, 0.0, 1.0);
+  vec4 baseColor = material.baseColorFactor * textureOr(scene, SCENE_FEATURE_BASE_COLOR_TEXTURE, material.baseColorTexture, uv, true, vec4(1.0));
+  vec4 mr = textureOr(scene, SCENE_FEATURE_METALLIC_ROUGHNESS_TEXTURE, material.metallicRoughnessTexture, uv, false, vec4(1.0));
+  float specular = material.specularFactor * textureOr(scene, SCENE_FEATURE_SPECULAR_TEXTURE, material.specularTexture, uv, false, vec4(1.0)).a;
+  vec3 specularColor = material.specularColor * textureOr(scene, SCENE_FEATURE_SPECULAR_COLOR_TEXTURE, material.specularColorTexture, uv, true, vec4(1.0)).rgb;
+  // Without anisotropy the lobe is isotropic, so the frame's tangent may be any: the vertex tangent.
+  vec2 anisoDir = vec2(1.0, 0.0);
+  float anisotropy = 0.0;
+  if (sceneHas(SCENE_FEATURE_ANISOTROPY)) {
+    vec3 aniso = textureOr(scene, SCENE_FEATURE_ANISOTROPY_TEXTURE, material.anisotropyTexture, uv, false,
+                           vec4(1.0, 0.5, 1.0, 1.0)).rgb;
+    anisoDir = normalize(aniso.rg * 2.0 - 1.0 + vec2(1e-9, 0.0));
+    float cr = cos(material.anisotropyRotation), sr = sin(material.anisotropyRotation);
+    anisoDir = vec2(cr * anisoDir.x - sr * anisoDir.y, sr * anisoDir.x + cr * anisoDir.y);
+    anisotropy = clamp(material.anisotropyStrength * aniso.b, 0.0, 1.0);
+  }
 
   buildShadingFrame(s, a.normal * w.x + b.normal * w.y + c.normal * w.z,
                     a.tangent * w.x + b.tangent * w.y + c.tangent * w.z, anisoDir);

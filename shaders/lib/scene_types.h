@@ -139,7 +139,24 @@ GPU_SIZE(SceneData, 64 + 64 + 32 + 8)
 
 // Specialization constant ids: feature variants a scene may not call for, so the pipeline is compiled
 // without them (less JIT time on lavapipe, no dead branches).
-GPU_CONST SPEC_SCENE_HAS_TEXTURES = 0u;
+// SPEC_SCENE_FEATURES holds SCENE_FEATURE_* bits: the features some triangle of the scene uses (host:
+// sceneFeatureBits, from the scene's analysis). A shader compiles out the code of every feature whose bit
+// is clear; the default, SCENE_FEATURES_ALL, is the general pipeline.
+GPU_CONST SPEC_SCENE_FEATURES = 0u;
+GPU_CONST SCENE_FEATURE_BASE_COLOR_TEXTURE = 1u;
+GPU_CONST SCENE_FEATURE_METALLIC_ROUGHNESS_TEXTURE = 2u;
+GPU_CONST SCENE_FEATURE_EMISSIVE_TEXTURE = 4u;
+GPU_CONST SCENE_FEATURE_SPECULAR_TEXTURE = 8u;
+GPU_CONST SCENE_FEATURE_SPECULAR_COLOR_TEXTURE = 16u;
+GPU_CONST SCENE_FEATURE_ANISOTROPY_TEXTURE = 32u;
+GPU_CONST SCENE_FEATURE_ANISOTROPY = 64u;       // some anisotropyStrength > 0
+GPU_CONST SCENE_FEATURE_SPECULAR_LOBE = 128u;   // some metallic > 0 or specularFactor > 0 (else pure Lambert)
+GPU_CONST SCENE_FEATURE_TRIANGLE_LIGHTS = 256u;
+GPU_CONST SCENE_FEATURE_POINT_LIGHTS = 512u;
+GPU_CONST SCENE_FEATURE_SPOT_LIGHTS = 1024u;
+GPU_CONST SCENE_FEATURE_DIRECTIONAL_LIGHTS = 2048u;
+GPU_CONST SCENE_FEATURE_PUNCTUAL_LIGHTS = 512u | 1024u | 2048u;
+GPU_CONST SCENE_FEATURES_ALL = 4095u;
 // Ids from SPEC_METHOD_FIRST on belong to each method's passes (vpl_types.h).
 GPU_CONST SPEC_METHOD_FIRST = 1u;
 

@@ -114,7 +114,7 @@ EmittedRay emitFromTriangle(SceneData scene, Light light, vec4 u) {
 EmittedRay emitFromPunctual(SceneData scene, Light light, vec4 u) {
   EmittedRay ray;
   ray.valid = true;
-  if (light.type == LIGHT_DIRECTIONAL) {
+  if (isLightType(light, LIGHT_DIRECTIONAL, SCENE_FEATURE_DIRECTIONAL_LIGHTS)) {
     // A disk as wide as the scene's bounding sphere, facing the light, behind the scene.
     vec3 center = 0.5 * (scene.boundsMin + scene.boundsMax);
     float radius = 0.5 * length(scene.boundsMax - scene.boundsMin) * 1.001;
@@ -125,7 +125,7 @@ EmittedRay emitFromPunctual(SceneData scene, Light light, vec4 u) {
     return ray;
   }
   ray.origin = light.position;
-  if (light.type == LIGHT_SPOT) {  // uniform inside the outer cone
+  if (isLightType(light, LIGHT_SPOT, SCENE_FEATURE_SPOT_LIGHTS)) {  // uniform inside the outer cone
     ray.direction = frameToWorld(light.direction, sampleUniformCone(light.cosOuter, u.xy));
     float pdf = 1.0 / (2.0 * PI * (1.0 - light.cosOuter));
     ray.flux = light.intensity * (spotAttenuation(light, -ray.direction) / (pdf * light.probability));
@@ -141,7 +141,7 @@ EmittedRay emitFromPunctual(SceneData scene, Light light, vec4 u) {
 EmittedRay emitFromLight(SceneData scene, inout Rng rng) {
   Light light = Lights(scene.lights).v[selectLight(scene, rngNext(rng))];
   vec4 u = vec4(rngNext2(rng), rngNext2(rng));
-  return light.type == LIGHT_TRIANGLE ? emitFromTriangle(scene, light, u) : emitFromPunctual(scene, light, u);
+  return isTriangleLight(light) ? emitFromTriangle(scene, light, u) : emitFromPunctual(scene, light, u);
 }
 
 // ---- shadow maps ---------------------------------------------------------------------------------

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include "auto_plan.h"
+#include "auto_method.h"
 #include "bench.h"
 #include "cli_options.h"
 #include "gltf_loader.h"
@@ -62,12 +62,18 @@ const std::vector<OptionSpec> kRayBenchOptions = {
 
 const std::vector<OptionSpec> kDevicesOptions = {kValidateOption, kHelpOption};
 
-const std::vector<OptionSpec> kExplainOptions = {
-    {"--lights", "N", "4096", "the light count the plan is for"}, kCameraOption, kAllowOutsideOption, kHelpOption};
+// explain reads the render options the plan reads (--lights, --light-model, --pilot-lights, ...).
+const std::vector<OptionSpec> kExplainOptions = [] {
+  std::vector<OptionSpec> options = methodOptions();
+  for (const OptionSpec& o : {kCameraOption, kAllowOutsideOption, kDeviceOption, kValidateOption, kHelpOption})
+    options.push_back(o);
+  return options;
+}();
 
 const std::vector<OptionSpec> kBenchOptions = {
     {"--suite", "NAME", "standard", "which suite to run (see --list)"},
     {"--list", "", "", "list the suites and their cases"},
+    {"--cases", "A,B,...", "", "run only these cases of the suite"},
     {"--repeat", "N", "5", "timed runs of every case"},
     {"--warmup", "N", "1", "untimed runs first (pipeline compiles, first-touch memory)"},
     {"--json", "OUT.json", "", "write every measurement as JSON"},
@@ -94,7 +100,7 @@ void printUsage(FILE* out) {
   fprintf(out,
           "usage: manylight render SCENE.gltf -o OUT.exr [options]   render an image\n"
           "       manylight watch SCENE.gltf -o OUT.exr [options]    re-render when a shader or the scene changes\n"
-          "       manylight explain SCENE.gltf [--lights N]           the scene's facts and the automatic plan\n"
+          "       manylight explain SCENE.gltf [options]              the scene's facts, a pilot's and the automatic plan\n"
           "       manylight raybench SCENE.gltf [options]             measure BVH rays per second\n"
           "       manylight compare A.exr B.exr [--json] [--heatmap OUT.png]  error of A against reference B\n"
           "       manylight sweep SCENE.gltf --out DIR [options]      error against time for every method\n"
@@ -195,7 +201,7 @@ void writeRenderFiles(const ParsedOptions& options, const std::string& method, c
                       const GpuScene& gpuScene, const VulkanContext& ctx, const PipelineLibrary& pipelines,
                       const MethodRun& run) {
   writeExr(options.text("--output"), run.output.image,
-           {{"manylight.method", method},
+           {{"manylight.method", run.settings.value("method", method)},  // the planned one under --method auto
             {"manylight.spp", std::to_string(run.output.samplesPerPixel)},
             {"manylight.renderTimeMs", std::to_string(run.output.wallMs)},
             {"manylight.scene", scene.name},
@@ -210,7 +216,7 @@ void writeRenderFiles(const ParsedOptions& options, const std::string& method, c
   }
   if (options.has("--stats"))
     writeJsonFile(options.text("--stats"),
-                  renderStatsJson(ctx, sceneJson(scene.name, gpuScene.summary), run.settings, run.output, pipelines));
+                  renderStatsJson(ctx, sceneJson(scene.name, gpuScene), run.settings, run.output, pipelines));
 }
 
 int renderCommand(int argc, char** argv) {
@@ -261,17 +267,33 @@ int watchCommand(int argc, char** argv) {
   return validationExit(*ctx, watchLoop(session, std::move(scene)));
 }
 
-// explain: the scene's facts and the plan an automatic render would follow, without a device.
+// explain: the scene's facts, the pilot's and the plan a render with these options would follow, without
+// rendering. With --pilot-lights 0 the plan is the scene file's alone, and no device is opened.
 int explainCommand(int argc, char** argv) {
   ParsedOptions options;
-  if (!parseCommand(kExplainOptions, "manylight explain SCENE.gltf [--lights N]", argc, argv, options)) return 0;
+  if (!parseCommand(kExplainOptions, "manylight explain SCENE.gltf [render options]", argc, argv, options)) return 0;
   if (options.positional.size() != 1) throw UsageError("explain takes exactly one scene file");
+  validateMethodOptions("auto", options);
+  uint32_t width = options.integer("--width", 1, 16384), height = options.integer("--height", 1, 16384);
   Scene scene = loadGltf(options.positional[0], sceneLoadOptions(options));
   printWarnings(scene);
   SceneFeatures features = analyseScene(scene);
-  printf("%s: %s\n%s", scene.name.c_str(), describeFeatures(features).c_str(),
-         describeAutoPlan(planRender(features, options.integer("--lights", 1, 1u << 24))).c_str());
-  return 0;
+  printf("%s: %s\n", scene.name.c_str(), describeFeatures(features).c_str());
+  if (options.integer("--pilot-lights", 0, 1u << 20) == 0) {
+    PlanRequest request;
+    request.lights = options.integer("--lights", 1, 1u << 24);
+    printf("%s", describeAutoPlan(planRender(features, PilotFacts{}, request)).c_str());
+    return 0;
+  }
+  auto ctx = openDevice(options);
+  PipelineLibrary pipelines(*ctx);
+  GpuScene gpuScene = uploadScene(*ctx, scene);
+  PilotFacts pilot;
+  AutoPlan plan = decidePlan(options, *ctx, pipelines, gpuScene, width, height, pilot);
+  printf("pilot: %llu light-path vertices in %.0f ms\n%s", (unsigned long long)pilot.paths.vertices, pilot.wallMs,
+         describeAutoPlan(plan).c_str());
+  destroyGpuScene(*ctx, gpuScene);
+  return validationExit(*ctx, 0);
 }
 
 int rayBenchCommand(int argc, char** argv) {
@@ -331,7 +353,8 @@ int benchCommand(int argc, char** argv) {
     }
     return 0;
   }
-  const BenchSuite& suite = findBenchSuite(options.text("--suite"));
+  const BenchSuite suite = options.has("--cases") ? selectBenchCases(findBenchSuite(options.text("--suite")), options.text("--cases"))
+                                                   : findBenchSuite(options.text("--suite"));
   uint32_t repeat = options.integer("--repeat", 1, 1000), warmup = options.integer("--warmup", 0, 100);
   auto ctx = openDevice(options);
   PipelineLibrary pipelines(*ctx);

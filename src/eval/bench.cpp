@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "gltf_loader.h"
@@ -39,6 +40,23 @@ const BenchSuite& findBenchSuite(const std::string& name) {
   throw UsageError("--suite: unknown suite '" + name + "' (choose from: " + names + ")");
 }
 
+BenchSuite selectBenchCases(const BenchSuite& suite, const std::string& names) {
+  std::set<std::string> wanted;
+  std::stringstream list(names);
+  for (std::string name; std::getline(list, name, ',');)
+    if (!name.empty()) wanted.insert(name);
+  BenchSuite selected = suite;
+  selected.cases.clear();
+  std::string known;
+  for (const BenchCase& c : suite.cases) {
+    known += (known.empty() ? "" : ", ") + c.name;
+    if (wanted.erase(c.name)) selected.cases.push_back(c);
+  }
+  if (!wanted.empty())
+    throw UsageError("--cases: suite " + suite.name + " has no case '" + *wanted.begin() + "' (its cases: " + known + ")");
+  return selected;
+}
+
 std::string hashFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   // A benchmark must name the exact scene it ran: an unreadable file has no hash (FNV of nothing).
@@ -70,6 +88,8 @@ nlohmann::json runCase(VulkanContext& ctx, PipelineLibrary& pipelines, const Ben
   std::vector<std::string> passOrder;
   std::vector<double> wall, gpuTotal;
   nlohmann::json settings;
+  // Pipelines this case compiled first (a variant an earlier case built is reused): the LLVM JIT on lavapipe.
+  const size_t compilesBefore = pipelines.compileRecords().size();
   for (uint32_t run = 0; run < warmup + repeat; ++run) {
     MethodRun r = runMethod(method, options, ctx, pipelines, scene, width, height);
     settings = r.settings;
@@ -84,6 +104,8 @@ nlohmann::json runCase(VulkanContext& ctx, PipelineLibrary& pipelines, const Ben
     gpuTotal.push_back(total);
   }
   destroyGpuScene(ctx, scene);
+  double compileMs = 0;
+  for (size_t i = compilesBefore; i < pipelines.compileRecords().size(); ++i) compileMs += pipelines.compileRecords()[i].compileMs;
   nlohmann::json passes = nlohmann::json::array();
   for (const auto& name : passOrder) {
     nlohmann::json p = summarize(passMs[name]);
@@ -92,7 +114,8 @@ nlohmann::json runCase(VulkanContext& ctx, PipelineLibrary& pipelines, const Ben
   }
   return {{"name", c.name}, {"scene", c.scene}, {"scene_hash", hashFile(path)}, {"args", c.args},
           {"width", width}, {"height", height}, {"settings", settings}, {"passes", passes},
-          {"gpu_ms_total", summarize(gpuTotal)}, {"wall_ms", summarize(wall)}};
+          {"gpu_ms_total", summarize(gpuTotal)}, {"wall_ms", summarize(wall)},
+          {"pipeline_compile_ms", compileMs}, {"pipelines_compiled", pipelines.compileRecords().size() - compilesBefore}};
 }
 
 }  // namespace

@@ -2,9 +2,36 @@
 
 #include <fstream>
 
+#include "vpl_types.h"
+
 namespace manylight {
 
 namespace {
+
+// The specialization constants by name (scene_types.h, vpl_types.h): what the stats call a variant.
+const char* specConstantName(uint32_t id) {
+  switch (id) {
+    case gpu::SPEC_SCENE_FEATURES: return "scene_features";
+    case gpu::SPEC_VISIBILITY_MODE: return "visibility_mode";
+    case gpu::SPEC_VPL_EMISSION_DIFFUSE: return "vpl_emission_diffuse";
+    case gpu::SPEC_WEIGHTED_RECEIVERS: return "weighted_receivers";
+    case gpu::SPEC_SPHERICAL_LIGHTS: return "spherical_lights";
+    case gpu::SPEC_VSL_SAMPLES: return "vsl_samples";
+    default: return nullptr;
+  }
+}
+
+nlohmann::json variantJson(const std::vector<SpecConstant>& constants) {
+  nlohmann::json variant = nlohmann::json::object();
+  for (const SpecConstant& c : constants) {
+    const char* name = specConstantName(c.id);
+    const std::string key = name ? name : "constant_" + std::to_string(c.id);
+    if (c.id == gpu::SPEC_SCENE_FEATURES) variant[key] = describeFeatureBits(c.value);
+    else variant[key] = c.value;
+  }
+  return variant;
+}
+
 std::string versionString(uint32_t v) {
   return std::to_string(VK_API_VERSION_MAJOR(v)) + "." + std::to_string(VK_API_VERSION_MINOR(v)) + "." +
          std::to_string(VK_API_VERSION_PATCH(v));
@@ -20,8 +47,11 @@ nlohmann::json deviceJson(const DeviceInfo& d) {
           {"device_uuid", d.deviceUuid}, {"driver_uuid", d.driverUuid}};
 }
 
-nlohmann::json sceneJson(const std::string& name, const SceneSummary& s) {
+nlohmann::json sceneJson(const std::string& name, const GpuScene& scene) {
+  const SceneSummary& s = scene.summary;
   return {{"name", name},
+          {"features", describeFeatures(scene.features)},
+          {"shader_features", describeFeatureBits(scene.shaderFeatures)},
           {"triangles", s.triangles},
           {"vertices", s.vertices},
           {"materials", s.materials},
@@ -40,7 +70,8 @@ nlohmann::json renderStatsJson(const VulkanContext& ctx, const nlohmann::json& s
     gpuTotal += p.gpuMs;
   }
   nlohmann::json compiles = nlohmann::json::array();
-  for (const auto& r : pipelines.compileRecords()) compiles.push_back({{"pipeline", r.name}, {"ms", r.compileMs}});
+  for (const auto& r : pipelines.compileRecords())
+    compiles.push_back({{"pipeline", r.name}, {"pass", r.pass}, {"variant", variantJson(r.constants)}, {"ms", r.compileMs}});
   return {{"device", deviceJson(ctx.info)},
           {"scene", scene},
           {"settings", settings},

@@ -10,7 +10,7 @@
 namespace manylight {
 
 nlohmann::json deviceJson(const DeviceInfo& device);
-nlohmann::json sceneJson(const std::string& name, const SceneSummary& summary);
+nlohmann::json sceneJson(const std::string& name, const GpuScene& scene);
 
 // `settings` describes the method and its options; the rest is measured.
 nlohmann::json renderStatsJson(const VulkanContext& ctx, const nlohmann::json& scene, const nlohmann::json& settings,

@@ -209,7 +209,7 @@ Pipeline PipelineLibrary::makePipeline(const Program& prog, const std::vector<Sp
   auto start = std::chrono::steady_clock::now();
   VK_CHECK(vkCreateComputePipelines(ctx_.device, ctx_.pipelineCache, 1, &info, nullptr, &pipeline.pipeline));
   pipeline.compileMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  records_.push_back({key, pipeline.compileMs});
+  records_.push_back({key, prog.name, constants, pipeline.compileMs});
   return pipeline;
 }
 

@@ -57,7 +57,9 @@ struct Pipeline {
 };
 
 struct PipelineCompileRecord {
-  std::string name;
+  std::string name;  // the library's key: pass and constants, "gather_vpls:0=384:1=0"
+  std::string pass;  // "gather_vpls"
+  std::vector<SpecConstant> constants;  // the variant
   double compileMs;
 };
 

@@ -35,6 +35,13 @@ class ParsedOptions {
     for (const std::string& n : names) copy.values_.erase(n);
     return copy;
   }
+  // A copy with every option given in `other` set to its value there (the automatic plan's options,
+  // overridden by the user's).
+  ParsedOptions overriddenBy(const ParsedOptions& other) const {
+    ParsedOptions copy = *this;
+    for (const auto& [name, value] : other.values_) copy.values_[name] = value;
+    return copy;
+  }
   std::vector<std::string> positional;
 
  private:

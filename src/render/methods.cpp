@@ -6,7 +6,7 @@
 namespace manylight {
 
 const std::vector<const MethodEntry*>& methodRegistry() {
-  static const std::vector<const MethodEntry*> methods = {&pathTracerMethod(), &instantRadiosityMethod(),
+  static const std::vector<const MethodEntry*> methods = {&automaticMethod(), &pathTracerMethod(), &instantRadiosityMethod(),
                                                           &sphericalLightsMethod(), &rowColumnMethod()};
   return methods;
 }
@@ -37,6 +37,8 @@ const std::vector<OptionSpec>& sharedOptions() {
         {"--width", "W", "512", "image width in pixels"},
         {"--height", "H", "512", "image height in pixels"},
         {"--seed", "S", "1", "seed of the per-pixel random sequences"},
+        {"--shader-variants", "specialised|general", "specialised",
+         "pipelines compiled for the scene's features only, or with every feature (textures, anisotropy, ...)"},
     };
   }();
   return options;
@@ -100,6 +102,7 @@ MethodRun runMethod(const std::string& method, const ParsedOptions& options, Vul
                     PipelineLibrary& pipelines, GpuScene& scene, uint32_t width, uint32_t height,
                     const ProgressFn& progress) {
   const uint64_t submissionsBefore = ctx.submissions, waitsBefore = ctx.hostWaits;
+  specialiseShaders(scene, options.choice("--shader-variants", {"specialised", "general"}) == "specialised");
   MethodRun run = findMethod(method).run(options, ctx, pipelines, scene, width, height, progress);
   run.output.submissions = ctx.submissions - submissionsBefore;
   run.output.hostWaits = ctx.hostWaits - waitsBefore;

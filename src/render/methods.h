@@ -76,10 +76,11 @@ MethodRun runMethod(const std::string& method, const ParsedOptions& options, Vul
                     PipelineLibrary& pipelines, GpuScene& scene, uint32_t width, uint32_t height,
                     const ProgressFn& progress = {});
 
-// The entries, each defined beside its method (render/pt, render/vpl, render/mrcs).
+// The entries, each defined beside its method (render/pt, render/vpl, render/vsl, render/mrcs, render/auto).
 const MethodEntry& pathTracerMethod();
 const MethodEntry& instantRadiosityMethod();
 const MethodEntry& rowColumnMethod();
 const MethodEntry& sphericalLightsMethod();
+const MethodEntry& automaticMethod();  // render/auto: the default
 
 }  // namespace manylight

@@ -100,11 +100,17 @@ GpuScene uploadScene(VulkanContext& ctx, const Scene& scene) {
   for (const auto& t : g.ordered) g.summary.surfaceArea += 0.5 * glm::length(glm::cross(t.edge1, t.edge2));
   g.summary.bvhNodes = g.bvh.nodes.size();
   g.summary.bvhDepth = g.bvh.depth;
+  g.features = analyseScene(scene);
+  specialiseShaders(g, true);
   return g;
 }
 
 std::vector<SpecConstant> sceneFeatureConstants(const GpuScene& g) {
-  return {{gpu::SPEC_SCENE_HAS_TEXTURES, g.summary.textures > 0 ? 1u : 0u}};
+  return {{gpu::SPEC_SCENE_FEATURES, g.shaderFeatures}};
+}
+
+void specialiseShaders(GpuScene& g, bool specialise) {
+  g.shaderFeatures = specialise ? sceneFeatureBits(g.features) : gpu::SCENE_FEATURES_ALL;
 }
 
 void setCamera(VulkanContext& ctx, GpuScene& g, const gpu::Camera& camera) {

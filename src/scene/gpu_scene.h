@@ -5,6 +5,7 @@
 #include "bvh.h"
 #include "programs.h"
 #include "scene.h"
+#include "scene_features.h"
 
 namespace manylight {
 
@@ -28,6 +29,10 @@ struct GpuScene {
   SceneCamera camera;                           // the scene's camera; the aspect comes with each render
   Bvh bvh;                                      // kept for host-side queries (tests)
   std::vector<gpu::TriangleGeometry> ordered;   // triangles in BVH order
+  SceneFeatures features;                       // analyseScene of the scene uploaded
+  // The SPEC_SCENE_FEATURES the pipelines are specialised with: sceneFeatureBits(features), or every
+  // feature for the general pipelines (--shader-variants general).
+  uint32_t shaderFeatures = gpu::SCENE_FEATURES_ALL;
 };
 
 // Everything uploadScene puts on the device, built on the host (BVH, BVH-ordered triangles and shading,
@@ -43,8 +48,10 @@ struct HostSceneData {
 };
 HostSceneData prepareSceneData(const Scene& scene);
 
-// Specialization constants that compile out the features this scene does not use.
+// Specialization constants that compile out the features this scene does not use (shaderFeatures).
 std::vector<SpecConstant> sceneFeatureConstants(const GpuScene& gpuScene);
+// Pipelines specialised to the scene's features (the default) or general ones (every feature compiled in).
+void specialiseShaders(GpuScene& gpuScene, bool specialise);
 
 GpuScene uploadScene(VulkanContext& ctx, const Scene& scene);
 void setCamera(VulkanContext& ctx, GpuScene& gpuScene, const gpu::Camera& camera);

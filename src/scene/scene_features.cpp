@@ -6,6 +6,60 @@
 
 namespace manylight {
 
+namespace {
+
+struct TextureSlot {
+  uint32_t gpu::Material::*texture;
+  uint32_t feature;
+};
+constexpr TextureSlot kTextureSlots[] = {
+    {&gpu::Material::baseColorTexture, gpu::SCENE_FEATURE_BASE_COLOR_TEXTURE},
+    {&gpu::Material::metallicRoughnessTexture, gpu::SCENE_FEATURE_METALLIC_ROUGHNESS_TEXTURE},
+    {&gpu::Material::emissiveTexture, gpu::SCENE_FEATURE_EMISSIVE_TEXTURE},
+    {&gpu::Material::specularTexture, gpu::SCENE_FEATURE_SPECULAR_TEXTURE},
+    {&gpu::Material::specularColorTexture, gpu::SCENE_FEATURE_SPECULAR_COLOR_TEXTURE},
+    {&gpu::Material::anisotropyTexture, gpu::SCENE_FEATURE_ANISOTROPY_TEXTURE},
+};
+
+struct FeatureName {
+  uint32_t bit;
+  const char* name;
+};
+constexpr FeatureName kFeatureNames[] = {
+    {gpu::SCENE_FEATURE_BASE_COLOR_TEXTURE, "base colour textures"},
+    {gpu::SCENE_FEATURE_METALLIC_ROUGHNESS_TEXTURE, "metallic-roughness textures"},
+    {gpu::SCENE_FEATURE_EMISSIVE_TEXTURE, "emission textures"},
+    {gpu::SCENE_FEATURE_SPECULAR_TEXTURE, "specular textures"},
+    {gpu::SCENE_FEATURE_SPECULAR_COLOR_TEXTURE, "specular colour textures"},
+    {gpu::SCENE_FEATURE_ANISOTROPY_TEXTURE, "anisotropy textures"},
+    {gpu::SCENE_FEATURE_ANISOTROPY, "anisotropy"},
+    {gpu::SCENE_FEATURE_SPECULAR_LOBE, "specular lobe"},
+    {gpu::SCENE_FEATURE_TRIANGLE_LIGHTS, "triangle lights"},
+    {gpu::SCENE_FEATURE_POINT_LIGHTS, "point lights"},
+    {gpu::SCENE_FEATURE_SPOT_LIGHTS, "spot lights"},
+    {gpu::SCENE_FEATURE_DIRECTIONAL_LIGHTS, "directional lights"},
+};
+
+}  // namespace
+
+uint32_t sceneFeatureBits(const SceneFeatures& f) {
+  uint32_t bits = f.textureSlots;
+  if (f.anisotropic) bits |= gpu::SCENE_FEATURE_ANISOTROPY;
+  if (f.specularLobe) bits |= gpu::SCENE_FEATURE_SPECULAR_LOBE;
+  if (f.emissiveTriangles) bits |= gpu::SCENE_FEATURE_TRIANGLE_LIGHTS;
+  if (f.pointLights) bits |= gpu::SCENE_FEATURE_POINT_LIGHTS;
+  if (f.spotLights) bits |= gpu::SCENE_FEATURE_SPOT_LIGHTS;
+  if (f.directionalLights) bits |= gpu::SCENE_FEATURE_DIRECTIONAL_LIGHTS;
+  return bits;
+}
+
+std::string describeFeatureBits(uint32_t bits) {
+  std::string out;
+  for (const FeatureName& f : kFeatureNames)
+    if (bits & f.bit) out += (out.empty() ? "" : ", ") + std::string(f.name);
+  return out.empty() ? "none" : out;
+}
+
 SceneFeatures analyseScene(const Scene& scene) {
   SceneFeatures f;
   f.triangles = scene.triangles.size();
@@ -24,16 +78,16 @@ SceneFeatures analyseScene(const Scene& scene) {
     f.materials++;
     const bool specularLobe = mat.metallic > 0 || mat.specularFactor > 0;
     if (!specularLobe) f.lambert++;
+    else f.specularLobe++;
     if (specularLobe && mat.roughness <= kGlossyRoughness) f.glossy++;
     if (specularLobe && mat.roughness < kNearMirrorRoughness) f.nearMirror++;
     if (mat.metallic > 0.5f) f.metallic++;
     if (mat.anisotropyStrength > 0) f.anisotropic++;
-    for (uint32_t texture : {mat.baseColorTexture, mat.metallicRoughnessTexture, mat.emissiveTexture,
-                             mat.specularTexture, mat.specularColorTexture, mat.anisotropyTexture})
-      if (texture != gpu::NO_TEXTURE) {
-        f.textured++;
-        break;
-      }
+    uint32_t slots = 0;
+    for (const TextureSlot& slot : kTextureSlots)
+      if (mat.*slot.texture != gpu::NO_TEXTURE) slots |= slot.feature;
+    f.textured += slots != 0;
+    f.textureSlots |= slots;
     if (std::max({mat.emission.x, mat.emission.y, mat.emission.z}) > 0) f.emissive++;
   }
   for (const PunctualLight& light : scene.punctualLights) {

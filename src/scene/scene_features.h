@@ -28,12 +28,20 @@ struct SceneFeatures {
   uint32_t textures = 0;     // in the file (the shaders' texture code is specialised on this)
   uint64_t triangles = 0, emissiveTriangles = 0;
   uint32_t pointLights = 0, spotLights = 0, directionalLights = 0;
+  uint32_t specularLobe = 0;  // metallic > 0 or specularFactor > 0: materials - lambert
+  uint32_t textureSlots = 0;  // gpu::SCENE_FEATURE_*_TEXTURE bits of the slots some used material fills
   float scale = 1;           // sceneLengthScale
 
   uint32_t lights() const { return uint32_t(emissiveTriangles) + pointLights + spotLights + directionalLights; }
 };
 
 SceneFeatures analyseScene(const Scene& scene);
+
+// The SPEC_SCENE_FEATURES bits of the shaders this scene needs (scene_types.h): a feature's code is
+// compiled out of every pipeline when no triangle of the scene uses it.
+uint32_t sceneFeatureBits(const SceneFeatures& features);
+// "specular lobe, anisotropy, triangle lights" or "none": the bits by name, for stats and the plan.
+std::string describeFeatureBits(uint32_t bits);
 
 // "12 materials: 7 Lambert, 3 glossy (1 near-mirror), 2 metallic, 1 anisotropic, 0 textured, 1 emissive;
 // 2 emissive triangles, 0 point, 1 spot, 0 directional lights; scale 8"

@@ -19,6 +19,7 @@ class PrimaryHits {
     return hits_.address + VkDeviceAddress(sample) * pixels_ * sizeof(gpu::PrimaryHit);
   }
   uint32_t pixels() const { return pixels_; }
+  const Buffer& buffer() const { return hits_; }  // every sample's hits, sample after sample
 
  private:
   StageContext& stage_;

@@ -111,11 +111,16 @@ const MethodEntry& instantRadiosityMethod() {
       {{"vpl", clampLadder()}, {"vpl-compensated", compensatedLadder()}},
       {{"tiny", "cornell-vpl", "cornell-box.gltf", "--method vpl --lights 256 --shadow-map-size 16 --width 32 --height 32"},
        {"standard", "cornell-vpl-4k", "cornell-box.gltf", "--method vpl --lights 4096 --width 256 --height 256"},
+       // The same render with every feature compiled in: what specialising to a diffuse scene saves.
+       {"standard", "cornell-vpl-4k-general", "cornell-box.gltf",
+        "--method vpl --lights 4096 --width 256 --height 256 --shader-variants general"},
        {"standard", "corner-vpl-4k", "corner-light.gltf", "--method vpl --lights 4096 --width 256 --height 256"},
        {"standard", "corner-vpl-4k-diffuse", "corner-light.gltf",
         "--method vpl --lights 4096 --vpl-emission diffuse --width 256 --height 256"},
        {"gpu", "cornell-vpl-64k", "cornell-box.gltf",
         "--method vpl --lights 65536 --shadow-map-size 64 --width 1024 --height 1024"},
+       {"gpu", "cornell-vpl-64k-general", "cornell-box.gltf",
+        "--method vpl --lights 65536 --shadow-map-size 64 --width 1024 --height 1024 --shader-variants general"},
        {"gpu", "corner-vpl-64k", "corner-light.gltf",
         "--method vpl --lights 65536 --shadow-map-size 64 --width 1024 --height 1024"}},
   };

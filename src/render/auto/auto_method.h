@@ -1,0 +1,13 @@
+// --method auto: the plan with its pilot, for the method's run and for `manylight explain`.
+#pragma once
+#include "auto_plan.h"
+#include "methods.h"
+
+namespace manylight {
+
+// Runs the pilot (unless --pilot-lights 0 or the scene has no light) and plans the render of width x height
+// from the scene's facts, the pilot's and the options given; `pilot` gets what was measured.
+AutoPlan decidePlan(const ParsedOptions& options, VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
+                    uint32_t width, uint32_t height, PilotFacts& pilot);
+
+}  // namespace manylight

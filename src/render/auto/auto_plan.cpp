@@ -1,0 +1,151 @@
+#include "auto_plan.h"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace manylight {
+namespace {
+
+std::string ofMaterials(uint32_t count, const SceneFeatures& f, const std::string& what) {
+  return std::to_string(count) + " of " + std::to_string(f.materials) + " materials " + what;
+}
+
+std::string percent(double share) {
+  char text[32];
+  snprintf(text, sizeof text, "%.1f %%", 100 * share);
+  return text;
+}
+
+struct Planner {
+  const SceneFeatures& f;
+  const PilotFacts& pilot;
+  const PlanRequest& request;
+  AutoPlan plan;
+
+  void decide(std::string topic, std::string choice, std::string reason) {
+    plan.decisions.push_back({std::move(topic), std::move(choice), std::move(reason)});
+  }
+
+  // The path tracer instead of virtual lights: no light, no light-path vertex, or a small direct-lit scene.
+  bool pathTracerSuffices() {
+    std::string why;
+    if (f.lights() == 0) why = "the scene has no light: nothing to deposit virtual lights from";
+    else if (pilot.ran && pilot.paths.vertices == 0)
+      why = "the pilot's light paths hit no surface: the light leaves the scene";
+    else if (pilot.ran && pilot.paths.indirectToDirect < kDirectLitShare && f.triangles <= kSmallSceneTriangles)
+      why = "a small scene (" + std::to_string(f.triangles) + " triangles) lit directly: a bounce keeps " +
+            percent(pilot.paths.indirectToDirect) + " of the pilot's light (< " + percent(kDirectLitShare) + ")";
+    if (why.empty()) return false;
+    decide("method", "path tracer", why);
+    plan.method = "pt";
+    plan.args = "--method pt";
+    return true;
+  }
+
+  bool sphericalLights() {
+    if (!request.lightModel.empty()) {
+      const bool spherical = request.lightModel == "vsl";
+      decide("light model", spherical ? "spherical lights" : "point lights", "--light-model " + request.lightModel + " given");
+      return spherical;
+    }
+    const std::string glossyMaterials = ofMaterials(f.glossy, f, "are glossy (roughness <= 0.3)");
+    if (pilot.ran) {
+      const LightPathFacts& p = pilot.paths;
+      const bool glossyEmitters = p.glossyLitShare >= kGlossyLightShare;
+      const bool glossyReceivers = p.glossyPixelShare >= kGlossyPixelShare && p.glossyIndirectShare >= kGlossyIndirectShare;
+      const std::string measured = glossyMaterials + ": they fill " + percent(p.glossyPixelShare) +
+                                   " of the pilot's image, receive " + percent(p.glossyIndirectShare) +
+                                   " of its indirect light and hold " + percent(p.glossyLitShare) + " of its light-path flux";
+      if (glossyEmitters || glossyReceivers)
+        decide("light model", "spherical lights",
+               measured + ": " + (glossyEmitters ? "glossy VPLs" : "glossy receivers of VPLs") +
+                   " would spike and clamping lose their light");
+      else
+        decide("light model", "point lights, clamped", measured + ": diffuse transport, which clamped VPLs render");
+      return glossyEmitters || glossyReceivers;
+    }
+    // Without a pilot: any glossy or anisotropic material counts.
+    const bool spherical = std::max(f.glossy, f.anisotropic) > 0;
+    if (spherical)
+      decide("light model", "spherical lights",
+             glossyMaterials + " and " + ofMaterials(f.anisotropic, f, "anisotropic") +
+                 " (no pilot): point lights would spike and clamping lose their light");
+    else
+      decide("light model", "point lights, clamped",
+             "no material is glossy or anisotropic: diffuse transport, which clamped VPLs render with little loss");
+    return spherical;
+  }
+
+  bool compensation() {
+    if (request.clampOff) {
+      decide("compensation", "none", "--clamp off: nothing is clamped");
+      return false;
+    }
+    if (request.compensate) {
+      decide("compensation", "on", "--compensate given");
+      return true;
+    }
+    if (pilot.clampRemovedShare < 0) {
+      decide("compensation", "none", "clamping's loss was not measured (no pilot)");
+      return false;
+    }
+    const bool on = pilot.clampRemovedShare > request.compensationShare;
+    char clamp[64];
+    snprintf(clamp, sizeof clamp, "clamping at c = %g removes ", pilot.clamp);
+    decide("compensation", on ? "on" : "none",
+           clamp + percent(pilot.clampRemovedShare) + " of the pilot image's energy (" + (on ? "> " : "<= ") +
+               percent(request.compensationShare) + (on ? "): compensation paths add it back" : ")"));
+    return on;
+  }
+
+  void shaders() {
+    const uint32_t bits = sceneFeatureBits(f);
+    const std::string out = describeFeatureBits(gpu::SCENE_FEATURES_ALL & ~bits);
+    decide("shaders", "specialised to " + describeFeatureBits(bits),
+           out == "none" ? "the scene uses every feature" : "no triangle of the scene uses " + out + ": compiled out");
+  }
+
+  AutoPlan run() {
+    shaders();
+    if (pathTracerSuffices()) return plan;
+    const bool spherical = sphericalLights();
+    if (f.metallic > 0 && spherical)
+      decide("emission", "whole BRDF lobe",
+             ofMaterials(f.metallic, f, "are metallic") + ": diffuse-only emission would drop all their light");
+    const std::string model = spherical ? "vsl" : "vpl";
+    const std::string count = " --lights " + std::to_string(request.lights);
+    if (request.lights >= kRowColumnLights) {
+      decide("lights", "row-column sampling",
+             std::to_string(request.lights) + " lights >= " + std::to_string(kRowColumnLights) +
+                 ": clustering them from sampled rows costs far less than gathering every one");
+      if (f.nearMirror > 0)
+        decide("warning", "near-mirror receivers",
+               ofMaterials(f.nearMirror, f, "are near-mirrors (roughness < 0.05)") +
+                   ": row-column sampling leaves blotches on them (README)");
+      plan.method = "mrcs";
+      plan.args = "--method mrcs --light-model " + model + count;
+    } else {
+      decide("lights", "every light gathered",
+             std::to_string(request.lights) + " lights < " + std::to_string(kRowColumnLights));
+      plan.method = model;
+      plan.args = "--method " + model + count;
+    }
+    plan.clampedPointLights = !spherical && !request.clampOff;
+    if (!spherical && compensation()) plan.args += " --compensate";
+    return plan;
+  }
+};
+
+}  // namespace
+
+AutoPlan planRender(const SceneFeatures& features, const PilotFacts& pilot, const PlanRequest& request) {
+  return Planner{features, pilot, request, {}}.run();
+}
+
+std::string describeAutoPlan(const AutoPlan& plan) {
+  std::string out;
+  for (const PlanDecision& d : plan.decisions) out += d.topic + ": " + d.choice + ", because " + d.reason + "\n";
+  return out + "render options: " + plan.args + "\n";
+}
+
+}  // namespace manylight

@@ -1,0 +1,135 @@
+// --method auto and the specialised pipelines (issue 13) on the device: a diffuse scene is planned as
+// point lights with pipelines that hold no glossy, anisotropic or texture code, and its image matches the
+// general pipelines'; a glossy scene gets spherical lights; a small direct-lit scene the path tracer; every
+// bundled scene renders under the plan.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "gltf_loader.h"
+#include "image_compare.h"
+#include "methods.h"
+#include "scene_builder.h"
+#include "test_support.h"
+
+namespace manylight::test {
+namespace {
+
+class AutoMethod : public GpuTest {};
+
+struct Rendered {
+  MethodRun run;
+  std::vector<PipelineCompileRecord> compiles;  // the pipelines this render built (a library of its own)
+  uint32_t sceneFeatureBits = 0;
+};
+
+Rendered renderWith(const std::string& path, const std::string& args, uint32_t width, uint32_t height) {
+  ParsedOptions options = parseMethodArgs(args);
+  GpuScene gpuScene = uploadScene(context(), loadGltf(path));
+  PipelineLibrary library(context());
+  Rendered r{runMethod(options.text("--method"), options, context(), library, gpuScene, width, height),
+             library.compileRecords(), sceneFeatureBits(gpuScene.features)};
+  destroyGpuScene(context(), gpuScene);
+  expectCleanRender(r.run.output);
+  return r;
+}
+
+// The SPEC_SCENE_FEATURES every pipeline was built with (each pass that reads the scene has one).
+std::set<uint32_t> featureVariants(const Rendered& r) {
+  std::set<uint32_t> variants;
+  for (const PipelineCompileRecord& c : r.compiles)
+    for (const SpecConstant& s : c.constants)
+      if (s.id == gpu::SPEC_SCENE_FEATURES) variants.insert(s.value);
+  return variants;
+}
+
+// Every channel's mean within `tolerance` (relative) and the relative MSE below `relMse`.
+void expectSameImage(const Image& a, const Image& b, double tolerance, double relMse) {
+  ImageDifference d = compareImages(a, b);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(d.meanRatio[c], 1.0, tolerance) << "channel " << c;
+  EXPECT_LT(d.relMse, relMse);
+}
+
+TEST_F(AutoMethod, DiffuseScenePlansPointLightsWithSpecialisedPipelinesThatMatchTheGeneralOnes) {
+  const std::string options = " --lights 512 --pilot-lights 512 --seed 3";
+  Rendered planned = renderWith(kCornell, "--method auto" + options, 48, 48);
+  EXPECT_EQ(planned.run.settings["method"], "vpl");  // Lambert only: no spherical lights, no glossy pass
+  EXPECT_EQ(planned.run.settings["compensate"], false);  // the automatic clamp removes ~0.3 % here
+  ASSERT_FALSE(planned.run.output.methodStats["auto_plan"].empty());
+  ASSERT_FALSE(planned.run.output.passes.empty());
+  EXPECT_EQ(planned.run.output.passes.front().name, "auto_pilot");
+  // One variant, the Cornell box's: triangle lights, no texture, anisotropy, specular lobe or punctual light.
+  EXPECT_EQ(featureVariants(planned), std::set<uint32_t>{gpu::SCENE_FEATURE_TRIANGLE_LIGHTS});
+
+  Rendered specialised = renderWith(kCornell, "--method vpl" + options, 48, 48);
+  Rendered general = renderWith(kCornell, "--method vpl --shader-variants general" + options, 48, 48);
+  EXPECT_EQ(featureVariants(general), std::set<uint32_t>{gpu::SCENE_FEATURES_ALL});
+  // The same light paths and gather: equal up to float rounding, which may flip a few roulette choices.
+  expectSameImage(specialised.run.output.image, general.run.output.image, 2e-3, 1e-4);
+  expectSameImage(planned.run.output.image, specialised.run.output.image, 2e-3, 1e-4);
+}
+
+// A textured, anisotropic metal and a Lambert floor under a point light: the variant keeps exactly the
+// features used, and renders what the general pipelines render.
+std::string texturedAnisotropicScene() {
+  GltfBuilder b;
+  std::vector<uint8_t> texels;
+  for (int i = 0; i < 16; ++i) texels.insert(texels.end(), {uint8_t(40 + 12 * i), 200, uint8_t(250 - 10 * i), 255});
+  nlohmann::json floor = lambertMaterial(glm::vec3(0.7f, 0.5f, 0.3f));
+  floor["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", b.addTexture(4, 4, texels)}};
+  nlohmann::json brushed = {{"pbrMetallicRoughness", {{"baseColorFactor", {0.9, 0.6, 0.4, 1}}, {"metallicFactor", 1.0},
+                                                       {"roughnessFactor", 0.2}}},
+                            {"extensions", {{"KHR_materials_anisotropy", {{"anisotropyStrength", 0.8}, {"anisotropyRotation", 0.6}}}}}};
+  b.addMesh({{-4, 0, -4}, {-4, 0, 4}, {4, 0, 4}, {4, 0, -4}}, {0, 1, 2, 0, 2, 3}, b.addMaterial(floor));
+  b.addMesh({{-1, 0, -2}, {-1, 2, -2}, {1, 2, -2}, {1, 0, -2}}, {0, 1, 2, 0, 2, 3}, b.addMaterial(brushed));
+  b.addPointLight({0.5f, 1.5f, 1.0f}, {1, 1, 1}, 8.0f);
+  b.setCamera({0, 1.2f, 3}, 0.9f);
+  return b.write(tempDir("auto-textured") + "/textured.gltf");
+}
+
+TEST_F(AutoMethod, SpecialisedPipelinesKeepTheFeaturesUsedAndRenderAsTheGeneralOnes) {
+  const std::string scene = texturedAnisotropicScene();
+  for (const std::string method : {"pt --spp 4", "vpl --lights 256"}) {
+    Rendered specialised = renderWith(scene, "--method " + method, 32, 24);
+    Rendered general = renderWith(scene, "--method " + method + " --shader-variants general", 32, 24);
+    EXPECT_EQ(specialised.sceneFeatureBits, gpu::SCENE_FEATURE_BASE_COLOR_TEXTURE | gpu::SCENE_FEATURE_ANISOTROPY |
+                                                gpu::SCENE_FEATURE_SPECULAR_LOBE | gpu::SCENE_FEATURE_POINT_LIGHTS);
+    EXPECT_EQ(featureVariants(specialised), std::set<uint32_t>{specialised.sceneFeatureBits}) << method;
+    EXPECT_GT(imageMean(specialised.run.output.image), 0.0);
+    expectSameImage(specialised.run.output.image, general.run.output.image, 2e-3, 1e-4);
+  }
+}
+
+TEST_F(AutoMethod, GlossySceneGetsSphericalLights) {
+  Rendered kitchen = renderWith(scenePath("kitchen.gltf"), "--method auto --lights 256 --pilot-lights 1024", 24, 16);
+  EXPECT_EQ(kitchen.run.settings["method"], "vsl");
+  // The user's light model wins over the plan's.
+  Rendered points = renderWith(scenePath("kitchen.gltf"), "--method auto --lights 256 --pilot-lights 1024 --light-model vpl", 24, 16);
+  EXPECT_EQ(points.run.settings["method"], "vpl");
+}
+
+TEST_F(AutoMethod, SmallDirectLitSceneGetsThePathTracer) {
+  // A floor under a spot light and nothing else: every light path leaves the scene after its first hit.
+  GltfBuilder b;
+  b.addMesh({{-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}, {2, 0, -2}}, {0, 1, 2, 0, 2, 3}, b.addMaterial(lambertMaterial(glm::vec3(0.6f, 0.3f, 0.2f))));
+  b.addLight({{"type", "spot"}, {"intensity", 5.0}, {"spot", {{"outerConeAngle", 0.6}}}}, {0, 2, 0}, kLookDown);
+  b.setCamera({0, 3, 3}, 0.8f, glm::vec4(-0.3826834f, 0, 0, 0.9238795f));
+  Rendered floor = renderWith(b.write(tempDir("auto-direct") + "/floor.gltf"), "--method auto --spp 4 --pilot-lights 256", 16, 16);
+  EXPECT_EQ(floor.run.settings["method"], "pt");
+  EXPECT_EQ(floor.run.output.methodStats["auto_pilot"]["indirect_to_direct"], 0.0);
+  EXPECT_GT(imageMean(floor.run.output.image, 0), imageMean(floor.run.output.image, 2));  // the floor's red
+}
+
+TEST_F(AutoMethod, EveryBundledSceneRendersUnderThePlan) {
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(MANYLIGHT_SOURCE_DIR) + "/scenes")) {
+    if (entry.path().extension() != ".gltf") continue;
+    SCOPED_TRACE(entry.path().filename().string());
+    Rendered r = renderWith(entry.path().string(), "--method auto --lights 128 --pilot-lights 256", 16, 12);
+    EXPECT_GT(imageMean(r.run.output.image), 0.0);
+    EXPECT_NE(r.run.settings["method"], "auto");
+    EXPECT_GE(r.run.output.methodStats["auto_plan"].size(), 3u);  // shaders, light model, lights at least
+  }
+}
+
+}  // namespace
+}  // namespace manylight::test
