@@ -48,9 +48,9 @@ add_custom_target(manylight_build_info
   COMMENT "build info")
 
 # The layers, each a folder: gpu (Vulkan plumbing) -> scene (glTF, BVH, the scene on the device) ->
-# render (what every method shares; render/stages: the many-light stages the methods compose;
-# render/<method>) -> eval (images, comparisons, stats, sweep, bench)
-# -> app (the command line).
+# render (what every method shares, images and their comparison included; render/stages: the many-light
+# stages the methods compose; render/<method>, render/auto the plan that picks one) -> eval (stats, sweep,
+# bench) -> app (the command line).
 set(SOURCE_LAYERS gpu scene render render/stages render/pt render/vpl render/vsl render/mrcs render/auto eval)
 set(CORE_SOURCES "")
 foreach(layer ${SOURCE_LAYERS})

@@ -1,5 +1,5 @@
-// --method auto and the specialised pipelines (issue 13) on the device: a diffuse scene is planned as
-// point lights with pipelines that hold no glossy, anisotropic or texture code, and its image matches the
+// --method auto and the specialised pipelines (issue 13) on the device: a diffuse scene is planned without
+// a glossy pass, with pipelines that hold no glossy, anisotropic or texture code, whose image matches the
 // general pipelines'; a glossy scene gets spherical lights; a small direct-lit scene the path tracer; every
 // bundled scene renders under the plan.
 #include <gtest/gtest.h>
@@ -50,23 +50,32 @@ void expectSameImage(const Image& a, const Image& b, double tolerance, double re
   EXPECT_LT(d.relMse, relMse);
 }
 
-TEST_F(AutoMethod, DiffuseScenePlansPointLightsWithSpecialisedPipelinesThatMatchTheGeneralOnes) {
+bool isSceneVariant(const std::set<uint32_t>& variants, uint32_t bits) { return variants == std::set<uint32_t>{bits}; }
+
+TEST_F(AutoMethod, DiffuseScenePlansNoGlossyPassAndSpecialisedPipelinesThatMatchTheGeneralOnes) {
   const std::string options = " --lights 512 --pilot-lights 512 --seed 3";
   Rendered planned = renderWith(kCornell, "--method auto" + options, 48, 48);
-  EXPECT_EQ(planned.run.settings["method"], "vpl");  // Lambert only: no spherical lights, no glossy pass
-  EXPECT_EQ(planned.run.settings["compensate"], false);  // the automatic clamp removes ~0.3 % here
+  // Lambert only: no spherical lights. (The path tracer, which its pilot says converges here in the time
+  // the VPLs would take, or clamped VPLs.)
+  const std::string method = planned.run.settings["method"];
+  EXPECT_TRUE(method == "pt" || method == "vpl") << method;
   ASSERT_FALSE(planned.run.output.methodStats["auto_plan"].empty());
   ASSERT_FALSE(planned.run.output.passes.empty());
   EXPECT_EQ(planned.run.output.passes.front().name, "auto_pilot");
   // One variant, the Cornell box's: triangle lights, no texture, anisotropy, specular lobe or punctual light.
-  EXPECT_EQ(featureVariants(planned), std::set<uint32_t>{gpu::SCENE_FEATURE_TRIANGLE_LIGHTS});
+  EXPECT_TRUE(isSceneVariant(featureVariants(planned), gpu::SCENE_FEATURE_TRIANGLE_LIGHTS));
 
+  // Point lights asked for: the plan's VPLs are plain clamped VPLs, which render the same with the
+  // general pipelines.
+  Rendered points = renderWith(kCornell, "--method auto --light-model vpl" + options, 48, 48);
+  EXPECT_EQ(points.run.settings["method"], "vpl");
+  EXPECT_EQ(points.run.settings["compensate"], false);  // the automatic clamp removes ~0.3 % here
   Rendered specialised = renderWith(kCornell, "--method vpl" + options, 48, 48);
   Rendered general = renderWith(kCornell, "--method vpl --shader-variants general" + options, 48, 48);
-  EXPECT_EQ(featureVariants(general), std::set<uint32_t>{gpu::SCENE_FEATURES_ALL});
+  EXPECT_TRUE(isSceneVariant(featureVariants(general), gpu::SCENE_FEATURES_ALL));
   // The same light paths and gather: equal up to float rounding, which may flip a few roulette choices.
   expectSameImage(specialised.run.output.image, general.run.output.image, 2e-3, 1e-4);
-  expectSameImage(planned.run.output.image, specialised.run.output.image, 2e-3, 1e-4);
+  expectSameImage(points.run.output.image, specialised.run.output.image, 2e-3, 1e-4);
 }
 
 // A textured, anisotropic metal and a Lambert floor under a point light: the variant keeps exactly the
@@ -94,7 +103,7 @@ TEST_F(AutoMethod, SpecialisedPipelinesKeepTheFeaturesUsedAndRenderAsTheGeneralO
     Rendered general = renderWith(scene, "--method " + method + " --shader-variants general", 32, 24);
     EXPECT_EQ(specialised.sceneFeatureBits, gpu::SCENE_FEATURE_BASE_COLOR_TEXTURE | gpu::SCENE_FEATURE_ANISOTROPY |
                                                 gpu::SCENE_FEATURE_SPECULAR_LOBE | gpu::SCENE_FEATURE_POINT_LIGHTS);
-    EXPECT_EQ(featureVariants(specialised), std::set<uint32_t>{specialised.sceneFeatureBits}) << method;
+    EXPECT_TRUE(isSceneVariant(featureVariants(specialised), specialised.sceneFeatureBits)) << method;
     EXPECT_GT(imageMean(specialised.run.output.image), 0.0);
     expectSameImage(specialised.run.output.image, general.run.output.image, 2e-3, 1e-4);
   }
@@ -125,7 +134,9 @@ TEST_F(AutoMethod, EveryBundledSceneRendersUnderThePlan) {
     if (entry.path().extension() != ".gltf") continue;
     SCOPED_TRACE(entry.path().filename().string());
     Rendered r = renderWith(entry.path().string(), "--method auto --lights 128 --pilot-lights 256", 16, 12);
-    EXPECT_GT(imageMean(r.run.output.image), 0.0);
+    // The camera inside the closed box sees no light, which shadow maps would leak in: the plan must not.
+    if (entry.path().filename() == "closed-box.gltf") EXPECT_LT(imageMean(r.run.output.image), 1e-4);
+    else EXPECT_GT(imageMean(r.run.output.image), 0.0);
     EXPECT_NE(r.run.settings["method"], "auto");
     EXPECT_GE(r.run.output.methodStats["auto_plan"].size(), 3u);  // shaders, light model, lights at least
   }

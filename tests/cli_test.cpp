@@ -139,13 +139,14 @@ TEST(Cli, DefaultRenderFollowsTheAutomaticPlanAndSaysWhy) {
   ASSERT_EQ(r.exitCode, 0) << r.output;
   EXPECT_NE(r.output.find("light model: point lights, clamped, because 0 of 4 materials are glossy"), std::string::npos)
       << r.output;
+  nlohmann::json stats = nlohmann::json::parse(std::ifstream(dir + "/stats.json"));
+  const std::string method = stats["settings"]["method"];  // the path tracer or VPLs: the pilot decides
+  EXPECT_TRUE(method == "pt" || method == "vpl") << method;
   std::map<std::string, std::string> attributes;
   readExr(dir + "/auto.exr", &attributes);
-  EXPECT_EQ(attributes["manylight.method"], "vpl");
-  nlohmann::json stats = nlohmann::json::parse(std::ifstream(dir + "/stats.json"));
-  EXPECT_EQ(stats["settings"]["method"], "vpl");
-  const std::string plan = stats["settings"]["auto"]["plan"];  // compensated or not: 64 VPLs clamp hard
-  EXPECT_EQ(plan.rfind("--method vpl --lights 64", 0), 0u) << plan;
+  EXPECT_EQ(attributes["manylight.method"], method);
+  const std::string plan = stats["settings"]["auto"]["plan"];
+  EXPECT_EQ(plan.rfind("--method " + method, 0), 0u) << plan;
   EXPECT_NE(r.output.find("render options: " + plan + "\n"), std::string::npos) << r.output;
   EXPECT_EQ(stats["passes"][0]["name"], "auto_pilot");
   EXPECT_EQ(stats["scene"]["shader_features"], "triangle lights");
@@ -155,7 +156,7 @@ TEST(Cli, DefaultRenderFollowsTheAutomaticPlanAndSaysWhy) {
     EXPECT_EQ(p["variant"]["scene_features"], "triangle lights") << p;
     specialised++;
   }
-  EXPECT_GE(specialised, 4u);  // trace_primary, generate_vpls, render_shadow_maps, gather_vpls
+  EXPECT_GE(specialised, 4u);  // the pilot's: trace_primary, generate_vpls, render_shadow_maps, gather_vpls, trace_paths
 
   CliRun explain = manylight("explain " + kCornell + " --pilot-lights 0");  // the scene file alone, no device
   ASSERT_EQ(explain.exitCode, 0) << explain.output;

@@ -147,6 +147,44 @@ TEST(AutoPlan, ThePilotDecidesTheLightModelCompensationAndThePathTracer) {
   EXPECT_TRUE(hasDecision(planRender(f, empty, lights(4096)), "method", "path tracer"));
 }
 
+TEST(AutoPlan, ThePathTracerWhereItsPilotPredictsASmallErrorAtTheVirtualLightsTime) {
+  SceneFeatures f;
+  f.materials = f.lambert = 2;
+  f.emissiveTriangles = 2;
+  f.triangles = 1u << 20;
+  PilotFacts pilot = measured(0.0, 0.0, 0.6, 0.0);
+  pilot.cost = {1e-6, 1e-7, 1e-4};  // ms per light texel, per pair, per pixel
+  pilot.pathTracer.msPerPixelSample = 1e-4;
+  PlanRequest request = lights(4096);
+  request.width = request.height = 100;
+  // 4096 x 1024 texels x 1e-6 + 4096 x 1e4 pairs x 1e-7 + 1e4 x 1e-4 ms = 4.2 + 4.1 + 1 = 9.3 ms: 9.3 spp.
+  pilot.pathTracer.relMsePerSample = 0.05;  // 0.0054 at 9.3 spp
+  AutoPlan easy = planRender(f, pilot, request);
+  EXPECT_EQ(easy.args, "--method pt --spp 9");
+  EXPECT_TRUE(hasDecision(easy, "method", "path tracer, 9 spp"));
+  pilot.pathTracer.relMsePerSample = 0.5;  // 0.054
+  EXPECT_EQ(planRender(f, pilot, request).args, "--method vpl --lights 4096");
+  pilot.pathTracer.relMsePerSample = 0.05;
+  request.lightModel = "vpl";  // virtual lights asked for
+  request.methodGiven = true;
+  EXPECT_EQ(planRender(f, pilot, request).method, "vpl");
+}
+
+TEST(AutoPlan, VisibilityFollowsWhatTheShadowMapsGetWrong) {
+  SceneFeatures f;
+  f.materials = f.lambert = 2;
+  f.pointLights = 1;
+  f.triangles = 1u << 20;
+  PilotFacts pilot = measured(0.0, 0.0, 0.6, 0.0);
+  for (auto [share, args] : {std::pair{0.01, ""}, std::pair{0.1, " --visibility hybrid"}, std::pair{0.9, " --visibility ray"}}) {
+    pilot.shadowMapErrorShare = share;
+    EXPECT_EQ(planRender(f, pilot, lights(4096)).args, std::string("--method vpl --lights 4096") + args) << share;
+  }
+  PlanRequest given = lights(4096);
+  given.visibilityGiven = true;
+  EXPECT_EQ(planRender(f, pilot, given).args, "--method vpl --lights 4096");
+}
+
 TEST(AutoPlan, WhatTheUserGivesOverridesTheDecision) {
   SceneFeatures f;
   f.materials = f.lambert = 2;

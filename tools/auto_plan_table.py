@@ -9,15 +9,14 @@ automatic render's time, and a path-traced reference. Each render's wall time co
 (--stats: the automatic render's includes its pilot), its error (relMSE) from `manylight compare`
 against the reference. "Best fixed at equal time" is the lowest error among the fixed renders that took
 at most EQUAL_TIME_SLACK times the automatic render's time. Writes OUT_DIR/results.json and
-OUT_DIR/results.md (the README's table). --quick: small settings (a check that the tool works, not a
-measurement).
+OUT_DIR/results.md (the README's table); the renders and their stats go to OUT_DIR/renders (not kept in
+the repository). --quick: small settings (a check that the tool works, not a measurement).
 """
 import argparse
 import json
 import os
-import subprocess
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+from manylight_runs import compare, run_render, write_results
 SCENES = ["cornell-box", "closed-box", "colored-corner", "corner-light", "concert-hall", "kitchen",
           "anisotropic-tableau"]
 EQUAL_TIME_SLACK = 1.25
@@ -33,22 +32,16 @@ def fixed_methods(light_counts):
 
 
 def render(binary, out_dir, name, scene, args, size):
-    exr = os.path.join(out_dir, name + ".exr")
-    stats = os.path.join(out_dir, name + ".json")
-    command = [binary, "render", os.path.join(ROOT, "scenes", scene + ".gltf"), "-o", exr, "--stats", stats,
-               "--width", str(size[0]), "--height", str(size[1])] + args.split()
-    print("  " + " ".join(command[1:]), flush=True)
-    done = subprocess.run(command, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    with open(stats) as f:
-        s = json.load(f)
-    plan = [line for line in done.stderr.splitlines() if ", because " in line or line.startswith("render options:")]
-    return {"exr": exr, "args": args, "wall_ms": s["wall_ms"], "method": s["settings"]["method"], "plan": plan,
+    exr = os.path.join(out_dir, "renders", name + ".exr")
+    s = run_render(binary, scene + ".gltf", exr, exr[:-4] + ".json",
+                   args + " --width %d --height %d" % size, png=False)
+    return {"exr": exr, "args": args, "wall_ms": s["wall_ms"], "method": s["settings"]["method"],
+            "plan": s["settings"].get("auto", {}).get("plan"), "decisions": s["method_stats"].get("auto_plan"),
             "spp": s["samples_per_pixel"]}
 
 
-def compare(binary, image, reference):
-    out = subprocess.run([binary, "compare", image, reference, "--json"], check=True, capture_output=True, text=True)
-    return json.loads(out.stdout)["rel_mse"]
+def rel_mse(binary, image, reference):
+    return compare(binary, image, reference)["rel_mse"]
 
 
 def path_tracer_at(binary, out_dir, scene, size, seconds):
@@ -65,7 +58,7 @@ def main():
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--scenes", default=",".join(SCENES))
     a = parser.parse_args()
-    os.makedirs(a.out_dir, exist_ok=True)
+    os.makedirs(os.path.join(a.out_dir, "renders"), exist_ok=True)
     size, lights, spp = ((24, 18), [128, 256], 16) if a.quick else ((64, 48), [1024, 4096], 1024)
     results = {"size": size, "light_counts": lights, "reference_spp": spp, "equal_time_slack": EQUAL_TIME_SLACK,
                "scenes": {}}
@@ -75,33 +68,31 @@ def main():
         print(scene, flush=True)
         reference = render(a.binary, a.out_dir, scene + "-reference", scene, "--method pt --spp %d" % spp, size)
         auto = render(a.binary, a.out_dir, scene + "-auto", scene, "--method auto --lights %d" % lights[-1], size)
-        auto["rel_mse"] = compare(a.binary, auto["exr"], reference["exr"])
+        auto["rel_mse"] = rel_mse(a.binary, auto["exr"], reference["exr"])
         fixed = {}
         for key, title, args in fixed_methods(lights):
             run = render(a.binary, a.out_dir, scene + "-" + key, scene, args, size)
             run["title"] = title
-            run["rel_mse"] = compare(a.binary, run["exr"], reference["exr"])
+            run["rel_mse"] = rel_mse(a.binary, run["exr"], reference["exr"])
             fixed[key] = run
         pt = path_tracer_at(a.binary, a.out_dir, scene, size, auto["wall_ms"] / 1000)
         pt["title"] = "path tracer, %d spp" % pt["spp"]
-        pt["rel_mse"] = compare(a.binary, pt["exr"], reference["exr"])
+        pt["rel_mse"] = rel_mse(a.binary, pt["exr"], reference["exr"])
         fixed["pt-equal"] = pt
         in_time = [r for r in fixed.values() if r["wall_ms"] <= EQUAL_TIME_SLACK * auto["wall_ms"]]
         best = min(in_time, key=lambda r: r["rel_mse"]) if in_time else None
         results["scenes"][scene] = {"reference": reference, "auto": auto, "fixed": fixed,
                                     "best_fixed_at_equal_time": best["title"] if best else None}
-        plan = auto["plan"][-1].replace("render options: ", "") if auto["plan"] else auto["method"]
+        plan = auto["plan"]
         others = "; ".join("%s %.1f s %.4f" % (r["title"], r["wall_ms"] / 1000, r["rel_mse"]) for r in fixed.values()
                            if r is not pt)
         table.append("| %s | `%s` | %.1f s, %.4f | %s | %.1f s, %.4f | %s |" % (
             scene, plan, auto["wall_ms"] / 1000, auto["rel_mse"],
             "%s: %.1f s, %.4f" % (best["title"], best["wall_ms"] / 1000, best["rel_mse"]) if best else "none",
             pt["wall_ms"] / 1000, pt["rel_mse"], others))
-        with open(os.path.join(a.out_dir, "results.json"), "w") as f:
+        with open(os.path.join(a.out_dir, "results.json"), "w") as f:  # what is done so far
             json.dump(results, f, indent=1)
-    with open(os.path.join(a.out_dir, "results.md"), "w") as f:
-        f.write("\n".join(table) + "\n")
-    print("\n".join(table))
+    write_results(a.out_dir, results, table)
 
 
 if __name__ == "__main__":

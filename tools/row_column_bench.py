@@ -16,7 +16,6 @@ stats (--stats). --quick runs small settings (a check that the tool works, not a
 import argparse
 import json
 import os
-import subprocess
 import sys
 
 import matplotlib
@@ -24,31 +23,24 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+from manylight_runs import compare, run_render  # noqa: E402
 
 
 def render(binary, out_dir, name, scene, args, reuse=False):
     exr = os.path.join(out_dir, name + ".exr")
     stats = os.path.join(out_dir, name + ".json")
-    if not (reuse and os.path.exists(stats) and os.path.exists(exr)):
-        run_render(binary, scene, exr, stats, args)
-    with open(stats) as f:
-        s = json.load(f)
+    if reuse and os.path.exists(stats) and os.path.exists(exr):
+        with open(stats) as f:
+            s = json.load(f)
+    else:
+        s = run_render(binary, scene, exr, stats, args)
     passes = {p["name"]: p["gpu_ms"] for p in s["passes"]}
     return {"exr": exr, "args": args, "wall_ms": s["wall_ms"], "gpu_ms": s["gpu_ms_total"], "passes": passes,
             "method_stats": s["method_stats"], "peak_device_memory_bytes": s["peak_device_memory_bytes"]}
 
 
-def run_render(binary, scene, exr, stats, args):
-    command = [binary, "render", os.path.join(ROOT, "scenes", scene), "-o", exr, "--png", exr[:-4] + ".png",
-               "--stats", stats] + args.split()
-    print("  " + " ".join(command[1:]), flush=True)
-    subprocess.run(command, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-
-
 def rel_mse(binary, image, reference):
-    out = subprocess.run([binary, "compare", image, reference, "--json"], check=True, capture_output=True, text=True)
-    return json.loads(out.stdout)["rel_mse"]
+    return compare(binary, image, reference)["rel_mse"]
 
 
 def stage_times(run):

@@ -12,9 +12,7 @@ OUT_DIR/<scene>-<method>.png and OUT_DIR/<scene>-side-by-side.png. --quick: smal
 that the tool works, not a measurement).
 """
 import argparse
-import json
 import os
-import subprocess
 
 import matplotlib
 
@@ -22,7 +20,8 @@ matplotlib.use("Agg")
 import matplotlib.image as mpimg  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+from manylight_runs import compare, run_render, write_results  # noqa: E402
+
 SCENES = [("kitchen", "kitchen.gltf"), ("concert-hall", "concert-hall.gltf")]
 
 
@@ -39,20 +38,13 @@ def methods(lights, reference_spp):
 
 def render(binary, out_dir, name, scene, args, size):
     exr = os.path.join(out_dir, name + ".exr")
-    stats = os.path.join(out_dir, name + ".json")
-    command = [binary, "render", os.path.join(ROOT, "scenes", scene), "-o", exr, "--png", exr[:-4] + ".png",
-               "--stats", stats, "--width", str(size[0]), "--height", str(size[1])] + args.split()
-    print("  " + " ".join(command[1:]), flush=True)
-    subprocess.run(command, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    with open(stats) as f:
-        s = json.load(f)
+    s = run_render(binary, scene, exr, exr[:-4] + ".json", args + " --width %d --height %d" % size)
     return {"exr": exr, "png": exr[:-4] + ".png", "args": args, "wall_ms": s["wall_ms"],
             "method_stats": s["method_stats"]}
 
 
-def compare(binary, image, reference):
-    out = subprocess.run([binary, "compare", image, reference, "--json"], check=True, capture_output=True, text=True)
-    d = json.loads(out.stdout)
+def error_and_energy(binary, image, reference):
+    d = compare(binary, image, reference)
     return {"rel_mse": d["rel_mse"], "mean_ratio": d["mean_ratio"]}
 
 
@@ -88,7 +80,7 @@ def main():
             runs.append((key, title, render(a.binary, a.out_dir, scene_name + "-" + key, scene, args, size)))
         reference = runs[-1][2]
         for key, title, run in runs[:-1]:
-            run.update(compare(a.binary, run["exr"], reference["exr"]))
+            run.update(error_and_energy(a.binary, run["exr"], reference["exr"]))
         results["scenes"][scene_name] = {key: run for key, _, run in runs}
         for key, title, run in runs:
             error = "%.4f" % run["rel_mse"] if "rel_mse" in run else "(reference)"
@@ -96,11 +88,7 @@ def main():
             table.append("| %s | %s | %.1f s | %s | %s |" % (scene_name, title, run["wall_ms"] / 1000, error, energy))
         side_by_side(os.path.join(a.out_dir, scene_name + "-side-by-side.png"), scene_name,
                      [(title, run) for _, title, run in runs])
-    with open(os.path.join(a.out_dir, "results.json"), "w") as f:
-        json.dump(results, f, indent=1)
-    with open(os.path.join(a.out_dir, "results.md"), "w") as f:
-        f.write("\n".join(table) + "\n")
-    print("\n".join(table))
+    write_results(a.out_dir, results, table)
 
 
 if __name__ == "__main__":

@@ -3,6 +3,7 @@
 // renders. Every decision can be overridden: options given on the command line win over the plan's, and
 // --method NAME skips the plan altogether.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "auto_method.h"
@@ -11,8 +12,14 @@
 namespace manylight {
 namespace {
 
-PlanRequest planRequest(const ParsedOptions& options) {
+PlanRequest planRequest(const ParsedOptions& options, uint32_t width, uint32_t height) {
   PlanRequest request;
+  request.width = width;
+  request.height = height;
+  request.samplesPerPixel = options.has("--spp") ? options.integer("--spp", 1, 1024) : 1;
+  request.shadowMapSize = options.integer("--shadow-map-size", 2, 1024);
+  request.visibilityGiven = options.has("--visibility");
+  request.methodGiven = options.has("--light-model");
   request.lights = options.integer("--lights", 1, 1u << 24);
   if (options.has("--light-model")) request.lightModel = options.choice("--light-model", {"vpl", "vsl"});
   request.compensate = options.has("--compensate");
@@ -36,6 +43,9 @@ nlohmann::json pilotJson(const PilotFacts& pilot) {
           {"glossy_lit_share", pilot.paths.glossyLitShare},
           {"indirect_to_direct", pilot.paths.indirectToDirect},
           {"glossy_pixel_share", pilot.paths.glossyPixelShare},
+          {"path_tracer_rel_mse_per_sample", pilot.pathTracer.relMsePerSample},
+          {"path_tracer_ms_per_pixel_sample", pilot.pathTracer.msPerPixelSample},
+          {"shadow_map_error_share", pilot.shadowMapErrorShare < 0 ? nlohmann::json(nullptr) : nlohmann::json(pilot.shadowMapErrorShare)},
           {"clamp_removed_share", pilot.clampRemovedShare < 0 ? nlohmann::json(nullptr) : nlohmann::json(pilot.clampRemovedShare)},
           {"wall_ms", pilot.wallMs}};
 }
@@ -82,19 +92,19 @@ std::vector<std::string> everyOtherMethodsOptions() {
 
 AutoPlan decidePlan(const ParsedOptions& options, VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
                     uint32_t width, uint32_t height, PilotFacts& pilot) {
-  const PlanRequest request = planRequest(options);
+  const PlanRequest request = planRequest(options, width, height);
   const uint32_t lights = pilotLights(options), seed = options.integer("--seed", 0, UINT32_MAX);
-  if (lights > 0 && scene.features.lights() > 0) {
-    pilot.ran = true;
-    pilot.paths = measureTransport(ctx, pipelines, scene, lights, width, height, seed, pilot);
-  }
+  if (lights == 0 || scene.features.lights() == 0) return planRender(scene.features, pilot, request);
+  pilot.ran = true;
+  pilot.paths = measureTransport(ctx, pipelines, scene, lights, width, height, seed, pilot);
   AutoPlan plan = planRender(scene.features, pilot, request);
-  if (pilot.ran && plan.clampedPointLights && pilot.paths.vertices > 0) {
-    pilot.clamp = plannedClamp(options, scene);
-    pilot.clampRemovedShare = measureClampedShare(ctx, pipelines, scene, lights, pilot.clamp, width, height, seed, pilot);
-    plan = planRender(scene.features, pilot, request);
-  }
-  return plan;
+  if (pilot.paths.vertices == 0) return plan;
+  // Clamping is measured at the render's clamp where the plan clamps point lights, else unclamped.
+  const float clamp = plan.clampedPointLights ? plannedClamp(options, scene) : INFINITY;
+  measureVirtualLights(ctx, pipelines, scene, lights, clamp, request.shadowMapSize, width, height, seed, pilot);
+  if (!plan.clampedPointLights) pilot.clampRemovedShare = -1;  // not what the render would clamp
+  pilot.pathTracer = measurePathTracer(ctx, pipelines, scene, width, height, seed, pilot);
+  return planRender(scene.features, pilot, request);
 }
 
 const MethodEntry& automaticMethod() {
@@ -106,7 +116,7 @@ const MethodEntry& automaticMethod() {
        {"--compensation-share", "S", std::to_string(kDefaultCompensationShare).substr(0, 4),
         "compensate clamped VPLs when the pilot says clamping removes more than this share of the energy"}},
       [](const ParsedOptions& options) {
-        planRequest(options);
+        planRequest(options, 1, 1);
         return nlohmann::json{{"method", "auto"}, {"pilot_lights", pilotLights(options)}};
       },
       runAutomatic,

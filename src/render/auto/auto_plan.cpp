@@ -98,6 +98,51 @@ struct Planner {
     return on;
   }
 
+  // The many-light render's GPU time as the pilot's stage costs predict it.
+  double manyLightMs(bool spherical) const {
+    const VirtualLightCost& c = pilot.cost;
+    const double lights = request.lights, texels = double(request.shadowMapSize) * request.shadowMapSize;
+    const double samples = double(request.width) * request.height * request.samplesPerPixel;
+    return c.mapMsPerLightTexel * lights * texels +
+           c.gatherMsPerPair * lights * samples * (spherical ? kSphericalGatherCost : 1.0) + c.primaryMsPerPixel * samples;
+  }
+
+  // After the many-light plan: the path tracer instead where its pilot predicts a small error in the time
+  // that plan would take.
+  void pathTracerAtEqualTime(bool spherical) {
+    if (!pilot.ran || pilot.pathTracer.msPerPixelSample <= 0 || request.methodGiven || plan.method == "mrcs") return;
+    const double ms = manyLightMs(spherical);
+    const double spp = ms / (pilot.pathTracer.msPerPixelSample * request.width * request.height);
+    const double predicted = pilot.pathTracer.relMsePerSample / std::max(spp, 1.0);
+    char measured[160];
+    snprintf(measured, sizeof measured, "the path tracer's pilot predicts relMSE %.2g at %.0f spp, the %.1f s (GPU) %s would take",
+             predicted, spp, ms / 1000, spherical ? "spherical lights" : "the point lights");
+    if (predicted > kPathTracerEnoughRelMse) {
+      decide("method", plan.method, measured + std::string(" (> ") + percent(kPathTracerEnoughRelMse) + ")");
+      return;
+    }
+    const uint32_t samples = uint32_t(std::clamp(std::lround(spp), 1l, 65536l));
+    decide("method", "path tracer, " + std::to_string(samples) + " spp",
+           measured + std::string(" (<= ") + percent(kPathTracerEnoughRelMse) + "): virtual lights' bias would not pay");
+    plan.method = "pt";
+    plan.args = "--method pt --spp " + std::to_string(samples);
+  }
+
+  void visibility() {
+    if (request.visibilityGiven || pilot.shadowMapErrorShare < 0) return;
+    const double share = pilot.shadowMapErrorShare;
+    const std::string moved = "shadow maps move " + percent(share) + " of the pilot's VPL energy against shadow rays";
+    if (share <= kShadowMapErrorShare) {
+      decide("visibility", "shadow maps", moved + " (<= " + percent(kShadowMapErrorShare) + ")");
+      return;
+    }
+    const bool hybrid = share <= kHybridErrorShare;
+    decide("visibility", hybrid ? "hybrid" : "shadow rays",
+           moved + (hybrid ? " (<= " + percent(kHybridErrorShare) + "): rays where a map's footprint disagrees"
+                           : " (> " + percent(kHybridErrorShare) + "): light leaks through the maps"));
+    plan.args += hybrid ? " --visibility hybrid" : " --visibility ray";
+  }
+
   void shaders() {
     const uint32_t bits = sceneFeatureBits(f);
     const std::string out = describeFeatureBits(gpu::SCENE_FEATURES_ALL & ~bits);
@@ -132,6 +177,8 @@ struct Planner {
     }
     plan.clampedPointLights = !spherical && !request.clampOff;
     if (!spherical && compensation()) plan.args += " --compensate";
+    visibility();
+    pathTracerAtEqualTime(spherical);
     return plan;
   }
 };

@@ -28,6 +28,17 @@ constexpr double kDefaultCompensationShare = 0.05;
 // is then nearly all of the image, and next-event estimation renders it without any virtual light.
 constexpr double kDirectLitShare = 0.05;
 constexpr uint64_t kSmallSceneTriangles = 1u << 16;
+// The path tracer when its pilot predicts at most this relMSE in the time the many-light render would
+// take (it then renders for that time): a scene it converges on quickly (a large light in a closed room)
+// gains nothing from virtual lights' bias and fixed costs.
+constexpr double kPathTracerEnoughRelMse = 0.01;
+// The VSL gather's cost per pair over the VPL gather's (README, virtual spherical lights: 52.0 / 29.3 s).
+constexpr double kSphericalGatherCost = 1.8;
+// Visibility: shadow maps while they move at most kShadowMapErrorShare of the pilot's energy, hybrid
+// (rays where a map's footprint disagrees) up to kHybridErrorShare, shadow rays beyond (a camera in a
+// closed room lit from outside: the maps' leak is all the light there is).
+constexpr double kShadowMapErrorShare = 0.02;
+constexpr double kHybridErrorShare = 0.2;
 
 struct PlanDecision {
   std::string topic;   // "light model", "lights", "compensation", ...
@@ -37,6 +48,11 @@ struct PlanDecision {
 
 // What the user said on the command line, which the plan follows instead of deciding.
 struct PlanRequest {
+  uint32_t width = 512, height = 512;
+  uint32_t samplesPerPixel = 1;  // primary hits per pixel of a many-light render
+  uint32_t shadowMapSize = 32;
+  bool visibilityGiven = false;  // --visibility given
+  bool methodGiven = false;      // --light-model given: virtual lights asked for
   uint32_t lights = 4096;
   std::string lightModel;  // "vpl" or "vsl" (--light-model); empty: decide
   bool compensate = false;  // --compensate given

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <glm/gtc/packing.hpp>
 
+#include "image_compare.h"
 #include "instant_radiosity.h"
+#include "path_tracer.h"
 #include "light_set.h"
 #include "primary_hits.h"
 #include "scene_features.h"
@@ -98,26 +100,95 @@ LightPathFacts measureTransport(VulkanContext& ctx, PipelineLibrary& pipelines, 
   return facts;
 }
 
-double measureClampedShare(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, uint32_t lights, float c,
-                           uint32_t width, uint32_t height, uint32_t seed, PilotFacts& timing) {
+namespace {
+
+void addTiming(PilotFacts& pilot, const RenderOutput& out) {
+  for (const PassTiming& p : out.passes) {
+    pilot.gpuMs += p.gpuMs;
+    pilot.submissions += p.submissions;
+  }
+}
+
+double passMs(const RenderOutput& out, const std::string& name) {
+  for (const PassTiming& p : out.passes)
+    if (p.name == name) return p.gpuMs;
+  return 0;
+}
+
+}  // namespace
+
+namespace {
+
+// One image's relMSE (as `compare` measures it) from two independent images of the same pixels: E[(a - b)^2]
+// is twice one image's variance; their mean stands for the reference in the denominator (either image
+// alone there would inflate the estimate where the noise is large against the pixel).
+double relativeVariance(const Image& a, const Image& b) {
+  double sum = 0;
+  size_t terms = 0;
+  for (size_t i = 0; i < a.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      const double pa = a.pixels[i][c], pb = b.pixels[i][c], mean = 0.5 * (pa + pb);
+      if (!std::isfinite(pa) || !std::isfinite(pb)) continue;
+      sum += 0.5 * (pa - pb) * (pa - pb) / (mean * mean + kRelMseEpsilon);
+      terms++;
+    }
+  return terms ? sum / terms : 0.0;
+}
+
+}  // namespace
+
+PathTracerFacts measurePathTracer(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, uint32_t width,
+                                  uint32_t height, uint32_t seed, PilotFacts& timing) {
+  const auto start = std::chrono::steady_clock::now();
+  const glm::uvec2 size = pilotImageSize(width, height);
+  PathTracerSettings settings;
+  settings.samplesPerPixel = kPathTracerPilotSpp;
+  settings.seed = seed;
+  RenderOutput a = renderPathTraced(ctx, pipelines, scene, settings, size.x, size.y);
+  settings.seed = seed + 0x9e3779b9u;  // an independent image
+  RenderOutput b = renderPathTraced(ctx, pipelines, scene, settings, size.x, size.y);
+  addTiming(timing, a);
+  addTiming(timing, b);
+  timing.wallMs += elapsedMs(start);
+  PathTracerFacts facts;
+  facts.relMsePerSample = relativeVariance(a.image, b.image) * kPathTracerPilotSpp;
+  facts.msPerPixelSample = (passMs(a, "trace_paths") + passMs(b, "trace_paths")) /
+                           (2.0 * size.x * size.y * kPathTracerPilotSpp);
+  return facts;
+}
+
+void measureVirtualLights(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, uint32_t lights, float c,
+                          uint32_t mapSize, uint32_t width, uint32_t height, uint32_t seed, PilotFacts& pilot) {
   const auto start = std::chrono::steady_clock::now();
   const glm::uvec2 size = pilotImageSize(width, height);
   InstantRadiositySettings settings;
-  // Clamping does not need sharp shadows: small maps make the pilot's visibility 4x cheaper than a render's.
   settings.targetVpls = std::min(lights, kClampPilotLights);
-  settings.shadowMapSize = 16;
-  settings.clampMode = ClampMode::Fixed;
+  settings.shadowMapSize = kClampPilotMapSize;
+  settings.clampMode = std::isinf(c) ? ClampMode::Off : ClampMode::Fixed;
   settings.clampValue = c;
   settings.seed = seed;
-  RenderOutput out = renderInstantRadiosity(ctx, pipelines, scene, settings, size.x, size.y);
-  for (const PassTiming& p : out.passes) {
-    timing.gpuMs += p.gpuMs;
-    timing.submissions += p.submissions;
-  }
-  timing.wallMs += elapsedMs(start);
+  RenderOutput clamped = renderInstantRadiosity(ctx, pipelines, scene, settings, size.x, size.y);
+  addTiming(pilot, clamped);
   // Of the image with clamping's loss added back: the share of the unclamped energy that was removed.
-  const double removedOfClamped = out.methodStats.value("energy_removed_relative", 0.0);
-  return removedOfClamped / (1 + removedOfClamped);
+  const double removedOfClamped = clamped.methodStats.value("energy_removed_relative", 0.0);
+  pilot.clamp = c;
+  pilot.clampRemovedShare = removedOfClamped / (1 + removedOfClamped);
+  const double vpls = std::max(1.0, clamped.methodStats.value("vpl_count", 1.0)), pixels = double(size.x) * size.y;
+  pilot.cost.mapMsPerLightTexel = passMs(clamped, "render_shadow_maps") / (vpls * kClampPilotMapSize * kClampPilotMapSize);
+  pilot.cost.gatherMsPerPair = passMs(clamped, "gather_vpls") / (vpls * pixels);
+  pilot.cost.primaryMsPerPixel = passMs(clamped, "trace_primary") / pixels;
+
+  // Shadow maps of the render's size against shadow rays, pair by pair.
+  settings.targetVpls = std::min(lights, kVisibilityPilotLights);
+  settings.shadowMapSize = mapSize;
+  settings.clampMode = ClampMode::Off;
+  settings.visibility = VplVisibility::Compare;
+  RenderOutput compared = renderInstantRadiosity(ctx, pipelines, scene, settings, size.x, size.y);
+  addTiming(pilot, compared);
+  const double energy = sumRgb(compared.image.pixels);
+  const double moved = std::abs(compared.methodStats.value("visibility_energy_moved", 0.0));
+  pilot.shadowMapErrorShare = energy > 0 ? std::min(1.0, moved / energy) : 0.0;
+  pilot.wallMs += elapsedMs(start);
 }
 
 }  // namespace manylight

@@ -1,14 +1,17 @@
 // The automatic plan's pilot (issue 13): the facts about a scene that only light transport can tell, from
-// two cheap measurements on the device before the render.
+// cheap measurements on the device before the render, all over a small pilot image (at most
+// kPilotImageSide pixels a side, the render's aspect).
 //  - Light transport: a few thousand light-path vertices, exactly as instant radiosity deposits its VPLs,
 //    read back and classified by the material they landed on: how much of the light reaching surfaces
 //    after a bounce (indirect light) lands on glossy ones, how much light glossy surfaces would emit as
 //    VPLs, and how much light survives a bounce at all (a direct-lit scene leaves little); and the camera's
-//    first hits over a small image: how much of the image glossy surfaces fill.
-//  - Clamping: a small image (at most kPilotImageSide pixels a side, the render's aspect) of clamped VPLs
-//    at the clamp the render would use: the share of the image's energy that clamping removes. For a fixed
-//    c this share does not depend on the light count (each VPL's expected residual scales as 1/N), so a
-//    pilot with few lights measures the render's.
+//    first hits: how much of the image glossy surfaces fill.
+//  - The path tracer: two independent renders of a few samples per pixel; their difference estimates its
+//    noise per sample, and their time its cost, so the plan can predict its error at any time.
+//  - Virtual lights: clamped VPLs at the clamp the render would use, with small shadow maps: the share of
+//    the energy clamping removes (for a fixed c it does not depend on the light count: each VPL's expected
+//    residual scales as 1/N), and the time of each stage per light and per pair; and a few VPLs seen through
+//    shadow maps and shadow rays both: the share of the energy the maps get wrong (light leaks).
 #pragma once
 #include "gpu_scene.h"
 #include "programs.h"
@@ -18,7 +21,10 @@ namespace manylight {
 
 constexpr uint32_t kDefaultPilotLights = 2048;
 constexpr uint32_t kPilotImageSide = 48;
-constexpr uint32_t kClampPilotLights = 1024;  // the clamping image's VPLs at most
+constexpr uint32_t kClampPilotLights = 1024;        // the clamping image's VPLs at most
+constexpr uint32_t kClampPilotMapSize = 16;         // its shadow maps' side: clamping needs no sharp shadows
+constexpr uint32_t kVisibilityPilotLights = 256;    // VPLs compared between shadow maps and rays
+constexpr uint32_t kPathTracerPilotSpp = 16;        // each of the two path-traced pilot images
 
 struct LightPathFacts {
   uint64_t vertices = 0;           // light-path vertices deposited
@@ -28,11 +34,26 @@ struct LightPathFacts {
   double glossyPixelShare = 0;     // of the pilot image's pixels that hit the scene: on glossy surfaces
 };
 
+struct PathTracerFacts {
+  double relMsePerSample = 0;  // relMSE of a 1-spp image (that of an N-spp image is this / N)
+  double msPerPixelSample = 0;  // wall time of one sample of one pixel
+};
+
+// The many-light stages' cost, from the clamped pilot render: what a render of other sizes would take.
+struct VirtualLightCost {
+  double mapMsPerLightTexel = 0;  // render_shadow_maps per light and texel of its map
+  double gatherMsPerPair = 0;     // gather_vpls per (pixel sample, light) pair
+  double primaryMsPerPixel = 0;   // trace_primary per pixel sample
+};
+
 struct PilotFacts {
   bool ran = false;
   LightPathFacts paths;
+  PathTracerFacts pathTracer;
+  VirtualLightCost cost;
   double clampRemovedShare = -1;  // of the clamped pilot image's energy; < 0 when not measured
   float clamp = 0;                // the c it was measured at
+  double shadowMapErrorShare = -1;  // |maps - rays| energy over the image's; < 0 when not measured
   double gpuMs = 0, wallMs = 0;
   uint32_t submissions = 0;
 };
@@ -41,16 +62,21 @@ struct PilotFacts {
 // a specular lobe (metallic or specular > 0) with GGX alpha <= kGlossyRoughness^2 along some axis.
 bool glossyLobe(float metallic, float specular, glm::vec2 alpha);
 
-// The transport pilot: `lights` vertices from light paths of seed `seed`, and the camera's first hits of a
-// pilot image (pilotImageSize) of a width x height render.
-LightPathFacts measureTransport(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, uint32_t lights,
-                                uint32_t width, uint32_t height, uint32_t seed, PilotFacts& timing);
 // At most kPilotImageSide pixels a side, with the aspect of width x height.
 glm::uvec2 pilotImageSize(uint32_t width, uint32_t height);
 
-// The clamping pilot: a clamped VPL render of min(lights, kClampPilotLights) VPLs at clamp `c`, of
-// pilotImageSize(width, height). Returns the share of its energy clamping removed.
-double measureClampedShare(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, uint32_t lights, float c,
-                           uint32_t width, uint32_t height, uint32_t seed, PilotFacts& timing);
+// The transport pilot: `lights` vertices from light paths of seed `seed`, and the camera's first hits of
+// the pilot image of a width x height render.
+LightPathFacts measureTransport(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, uint32_t lights,
+                                uint32_t width, uint32_t height, uint32_t seed, PilotFacts& timing);
+
+PathTracerFacts measurePathTracer(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, uint32_t width,
+                                  uint32_t height, uint32_t seed, PilotFacts& timing);
+
+// The virtual-light pilot: min(lights, kClampPilotLights) VPLs clamped at `c` (+inf: unclamped) into
+// pilot.clampRemovedShare and pilot.cost; kVisibilityPilotLights VPLs through maps of `mapSize` and rays
+// into pilot.shadowMapErrorShare.
+void measureVirtualLights(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, uint32_t lights, float c,
+                          uint32_t mapSize, uint32_t width, uint32_t height, uint32_t seed, PilotFacts& pilot);
 
 }  // namespace manylight
