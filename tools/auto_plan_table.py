@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The automatic plan against the fixed methods on every bundled scene (issue 13).
 
-    tools/auto_plan_table.py BUILD/manylight OUT_DIR [--quick] [--scenes a,b]
+    tools/auto_plan_table.py BUILD/manylight OUT_DIR [--quick] [--scenes a,b] [--reference-spp N] [--merge]
 
 Per scene: `--method auto` (the pilot and the plan it prints, then the method it chose), the fixed
 methods at two light counts (clamped VPLs, compensated VPLs, spherical lights), the path tracer at the
@@ -9,7 +9,7 @@ automatic render's time, and a path-traced reference. Each render's wall time co
 (--stats: the automatic render's includes its pilot), its error (relMSE) from `manylight compare`
 against the reference. "Best fixed at equal time" is the lowest error among the fixed renders that took
 at most EQUAL_TIME_SLACK times the automatic render's time. Writes OUT_DIR/results.json and
-OUT_DIR/results.md (the README's table); the renders and their stats go to OUT_DIR/renders (not kept in
+OUT_DIR/results.md (the README's table, every scene measured so far with --merge); the renders and their stats go to OUT_DIR/renders (not kept in
 the repository). --quick: small settings (a check that the tool works, not a measurement).
 """
 import argparse
@@ -57,42 +57,57 @@ def main():
     parser.add_argument("out_dir")
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--scenes", default=",".join(SCENES))
+    parser.add_argument("--reference-spp", type=int, help="the reference's samples (default 1024, --quick 16)")
+    parser.add_argument("--merge", action="store_true",
+                        help="keep the other scenes of OUT_DIR/results.json (rerun some scenes only)")
     a = parser.parse_args()
     os.makedirs(os.path.join(a.out_dir, "renders"), exist_ok=True)
     size, lights, spp = ((24, 18), [128, 256], 16) if a.quick else ((64, 48), [1024, 4096], 1024)
-    results = {"size": size, "light_counts": lights, "reference_spp": spp, "equal_time_slack": EQUAL_TIME_SLACK,
-               "scenes": {}}
-    table = ["| scene | plan | auto: time, relMSE | best fixed at <= %.2fx its time | path tracer at its time |"
-             " fixed methods (time, relMSE) |" % EQUAL_TIME_SLACK, "|---|---|---|---|---|---|"]
+    results = {"size": size, "light_counts": lights, "equal_time_slack": EQUAL_TIME_SLACK, "scenes": {}}
+    path = os.path.join(a.out_dir, "results.json")
+    if a.merge and os.path.exists(path):
+        with open(path) as f:
+            results["scenes"] = json.load(f)["scenes"]
     for scene in a.scenes.split(","):
         print(scene, flush=True)
-        reference = render(a.binary, a.out_dir, scene + "-reference", scene, "--method pt --spp %d" % spp, size)
-        auto = render(a.binary, a.out_dir, scene + "-auto", scene, "--method auto --lights %d" % lights[-1], size)
-        auto["rel_mse"] = rel_mse(a.binary, auto["exr"], reference["exr"])
-        fixed = {}
-        for key, title, args in fixed_methods(lights):
-            run = render(a.binary, a.out_dir, scene + "-" + key, scene, args, size)
-            run["title"] = title
-            run["rel_mse"] = rel_mse(a.binary, run["exr"], reference["exr"])
-            fixed[key] = run
-        pt = path_tracer_at(a.binary, a.out_dir, scene, size, auto["wall_ms"] / 1000)
-        pt["title"] = "path tracer, %d spp" % pt["spp"]
-        pt["rel_mse"] = rel_mse(a.binary, pt["exr"], reference["exr"])
-        fixed["pt-equal"] = pt
-        in_time = [r for r in fixed.values() if r["wall_ms"] <= EQUAL_TIME_SLACK * auto["wall_ms"]]
-        best = min(in_time, key=lambda r: r["rel_mse"]) if in_time else None
-        results["scenes"][scene] = {"reference": reference, "auto": auto, "fixed": fixed,
-                                    "best_fixed_at_equal_time": best["title"] if best else None}
-        plan = auto["plan"]
-        others = "; ".join("%s %.1f s %.4f" % (r["title"], r["wall_ms"] / 1000, r["rel_mse"]) for r in fixed.values()
-                           if r is not pt)
-        table.append("| %s | `%s` | %.1f s, %.4f | %s | %.1f s, %.4f | %s |" % (
-            scene, plan, auto["wall_ms"] / 1000, auto["rel_mse"],
-            "%s: %.1f s, %.4f" % (best["title"], best["wall_ms"] / 1000, best["rel_mse"]) if best else "none",
-            pt["wall_ms"] / 1000, pt["rel_mse"], others))
-        with open(os.path.join(a.out_dir, "results.json"), "w") as f:  # what is done so far
+        results["scenes"][scene] = measure_scene(a.binary, a.out_dir, scene, size, lights, a.reference_spp or spp)
+        with open(path, "w") as f:  # what is done so far
             json.dump(results, f, indent=1)
+    table = ["| scene | plan | auto: time, relMSE | best fixed at <= %.2fx its time | path tracer at its time |"
+             " fixed methods (time, relMSE) | reference |" % EQUAL_TIME_SLACK, "|---|---|---|---|---|---|---|"]
+    for scene in SCENES:
+        if scene in results["scenes"]:
+            table.append(table_row(scene, results["scenes"][scene]))
     write_results(a.out_dir, results, table)
+
+
+def measure_scene(binary, out_dir, scene, size, lights, reference_spp):
+    reference = render(binary, out_dir, scene + "-reference", scene, "--method pt --spp %d" % reference_spp, size)
+    auto = render(binary, out_dir, scene + "-auto", scene, "--method auto --lights %d" % lights[-1], size)
+    auto["rel_mse"] = rel_mse(binary, auto["exr"], reference["exr"])
+    fixed = {}
+    for key, title, args in fixed_methods(lights):
+        run = render(binary, out_dir, scene + "-" + key, scene, args, size)
+        run["title"] = title
+        run["rel_mse"] = rel_mse(binary, run["exr"], reference["exr"])
+        fixed[key] = run
+    pt = path_tracer_at(binary, out_dir, scene, size, auto["wall_ms"] / 1000)
+    pt["title"] = "path tracer, %d spp" % pt["spp"]
+    pt["rel_mse"] = rel_mse(binary, pt["exr"], reference["exr"])
+    fixed["pt-equal"] = pt
+    in_time = [r for r in fixed.values() if r["wall_ms"] <= EQUAL_TIME_SLACK * auto["wall_ms"]]
+    best = min(in_time, key=lambda r: r["rel_mse"]) if in_time else None
+    return {"reference": reference, "auto": auto, "fixed": fixed, "best_fixed_at_equal_time": best}
+
+
+def table_row(scene, r):
+    auto, best, pt = r["auto"], r["best_fixed_at_equal_time"], r["fixed"]["pt-equal"]
+    others = "; ".join("%s %.1f s %.4f" % (f["title"], f["wall_ms"] / 1000, f["rel_mse"])
+                       for key, f in r["fixed"].items() if key != "pt-equal")
+    return "| %s | `%s` | %.1f s, %.4f | %s | %.1f s, %.4f | %s | %d spp |" % (
+        scene, auto["plan"], auto["wall_ms"] / 1000, auto["rel_mse"],
+        "%s: %.1f s, %.4f" % (best["title"], best["wall_ms"] / 1000, best["rel_mse"]) if best else "none",
+        pt["wall_ms"] / 1000, pt["rel_mse"], others, r["reference"]["spp"])
 
 
 if __name__ == "__main__":
