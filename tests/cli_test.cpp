@@ -9,6 +9,7 @@
 
 #include "bench.h"
 #include "image.h"
+#include "image_compare.h"
 #include "scene_builder.h"
 #include "methods.h"
 #include "test_support.h"
@@ -185,6 +186,50 @@ TEST(Cli, VplRenderReportsItsMethodStats) {
   CliRun badClamp = manylight("render " + kCornell + " --method vpl --clamp -3 -o x.exr");
   EXPECT_EQ(badClamp.exitCode, 2);
   EXPECT_NE(badClamp.output.find("--clamp"), std::string::npos) << badClamp.output;
+}
+
+// Two 8-spp path-traced renders with other seeds merge into one 16-spp estimate: the sample-weighted
+// mean, pixel for pixel, as far from a converged reference as a 16-spp render; inputs that are not
+// estimates of the same image are refused with the file and what differs.
+TEST(Cli, MergeCombinesIndependentRendersAndRefusesOthers) {
+  const std::string dir = tempDir("cli-merge");
+  auto render = [&](const std::string& name, const std::string& args) {
+    CliRun r = manylight("render " + kCornell + " --method pt --width 24 --height 24 -o " + dir + "/" + name + ".exr " + args);
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    return dir + "/" + name + ".exr";
+  };
+  const std::string a = render("a", "--spp 8 --seed 1"), b = render("b", "--spp 8 --seed 2");
+  const std::string c = render("c", "--spp 16 --seed 3"), reference = render("ref", "--spp 1024 --seed 4");
+  CliRun merged = manylight("merge " + a + " " + b + " -o " + dir + "/ab.exr");
+  ASSERT_EQ(merged.exitCode, 0) << merged.output;
+  std::map<std::string, std::string> header;
+  Image ab = readExr(dir + "/ab.exr", &header), ia = readExr(a), ib = readExr(b), ic = readExr(c), ref = readExr(reference);
+  EXPECT_EQ(header["manylight.spp"], "16");
+  EXPECT_EQ(header["manylight.merged"], "2");
+  EXPECT_EQ(nlohmann::json::parse(header["manylight.settings"])["seed"], nlohmann::json::parse("[1, 2]"));
+  for (size_t i = 0; i < ab.pixels.size(); i += 37)
+    for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(ab.pixels[i][ch], 0.5f * (ia.pixels[i][ch] + ib.pixels[i][ch]), 1e-5f);
+  const double mergedError = compareImages(ab, ref).relMse, fullError = compareImages(ic, ref).relMse;
+  EXPECT_LT(mergedError, 1.5 * fullError);
+  EXPECT_GT(mergedError, fullError / 1.5);
+  EXPECT_LT(mergedError, 0.75 * compareImages(ia, ref).relMse);  // half the samples: about twice the error
+
+  // An unequal pair weights by samples.
+  CliRun weighted = manylight("merge " + a + " " + c + " -o " + dir + "/ac.exr");
+  ASSERT_EQ(weighted.exitCode, 0) << weighted.output;
+  Image ac = readExr(dir + "/ac.exr");
+  EXPECT_NEAR(ac.pixels[300].x, (8 * ia.pixels[300].x + 16 * ic.pixels[300].x) / 24, 1e-5f);
+
+  const std::string small = dir + "/small.exr";
+  ASSERT_EQ(manylight("render " + kCornell + " --method pt --spp 8 --seed 5 --width 16 --height 24 -o " + small).exitCode, 0);
+  const std::string otherDepth = render("depth", "--spp 8 --seed 6 --max-depth 2");
+  expectExit("merge " + a + " " + small + " -o " + dir + "/x.exr", 2, "is 16x24, not the size of");
+  expectExit("merge " + a + " " + otherDepth + " -o " + dir + "/x.exr", 2, "has max_depth 2, not the 0 of");
+  expectExit("merge " + a + " " + a + " -o " + dir + "/x.exr", 2, "has seed 1, as an earlier input: not independent");
+  expectExit("merge " + a + " -o " + dir + "/x.exr", 2, "at least two renders");
+  CliRun otherScene = manylight("render " + kColoredCorner + " --method pt --spp 8 --width 24 --height 24 -o " + dir + "/corner.exr");
+  ASSERT_EQ(otherScene.exitCode, 0) << otherScene.output;
+  expectExit("merge " + a + " " + dir + "/corner.exr -o " + dir + "/x.exr", 2, "has manylight.scene 'colored-corner.gltf'");
 }
 
 TEST(Cli, CompareReportsKnownDifferences) {

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "auto_method.h"
+#include "merge.h"
 #include "bench.h"
 #include "cli_options.h"
 #include "gltf_loader.h"
@@ -96,6 +97,11 @@ const std::vector<OptionSpec> kCompareOptions = {
     {"--heatmap-scale", "X", "", "difference that maps to white (default: the largest)"},
     kHelpOption};
 
+const std::vector<OptionSpec> kMergeOptions = {
+    {"--output", "OUT.exr", "", "the merged image", "-o"},
+    {"--png", "PREVIEW.png", "", "also write an sRGB tone-mapped preview"},
+    kHelpOption};
+
 void printUsage(FILE* out) {
   fprintf(out,
           "usage: manylight render SCENE.gltf -o OUT.exr [options]   render an image\n"
@@ -103,6 +109,7 @@ void printUsage(FILE* out) {
           "       manylight explain SCENE.gltf [options]              the scene's facts, a pilot's and the automatic plan\n"
           "       manylight raybench SCENE.gltf [options]             measure BVH rays per second\n"
           "       manylight compare A.exr B.exr [--json] [--heatmap OUT.png]  error of A against reference B\n"
+          "       manylight merge A.exr B.exr ... -o OUT.exr           one image from independent renders (other seeds)\n"
           "       manylight sweep SCENE.gltf --out DIR [options]      error against time for every method\n"
           "       manylight bench [--suite NAME] [--list] [options]   the GPU-vendor benchmark\n"
           "       manylight devices                                   list Vulkan devices\n"
@@ -343,6 +350,24 @@ int compareCommand(int argc, char** argv) {
   return 0;
 }
 
+// merge: the sample-weighted mean of independent renders of the same image (merge.h).
+int mergeCommand(int argc, char** argv) {
+  ParsedOptions options;
+  if (!parseCommand(kMergeOptions, "manylight merge A.exr B.exr ... -o OUT.exr [--png PREVIEW.png]", argc, argv, options))
+    return 0;
+  if (!options.has("--output")) throw UsageError("merge needs -o OUT.exr");
+  checkOutputFile(options.text("--output"), ".exr", "-o");
+  if (options.has("--png")) checkOutputFile(options.text("--png"), ".png", "--png");
+  std::vector<RenderFile> inputs;
+  for (const std::string& path : options.positional) inputs.push_back(readRenderFile(path));
+  RenderFile merged = mergeRenders(inputs);
+  writeExr(options.text("--output"), merged.image, merged.attributes);
+  if (options.has("--png")) writePng(options.text("--png"), merged.image);
+  printf("merged %zu renders: %s spp, %s ms of rendering\n", inputs.size(), merged.attributes["manylight.spp"].c_str(),
+         merged.attributes["manylight.renderTimeMs"].c_str());
+  return 0;
+}
+
 int benchCommand(int argc, char** argv) {
   ParsedOptions options;
   if (!parseCommand(kBenchOptions, "manylight bench [options]", argc, argv, options)) return 0;
@@ -463,6 +488,7 @@ int main(int argc, char** argv) {
     if (command == "raybench") return rayBenchCommand(argc, argv);
     if (command == "devices") return devicesCommand(argc, argv);
     if (command == "compare") return compareCommand(argc, argv);
+    if (command == "merge") return mergeCommand(argc, argv);
     if (command == "bench") return benchCommand(argc, argv);
     if (command == "sweep") return sweepCommand(argc, argv);
     if (command == "--help" || command == "-h" || command == "help") {

@@ -1,0 +1,108 @@
+#include "merge.h"
+
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "cli_options.h"
+
+namespace manylight {
+namespace {
+
+// What must agree between the inputs: the settings without what differs from one independent render
+// to the next (the seeds, the sample count, which is each input's weight, and the automatic plan's exact
+// options, which its timing pilot may round differently).
+nlohmann::json comparableSettings(const RenderFile& file) {
+  auto it = file.attributes.find("manylight.settings");
+  if (it == file.attributes.end()) throw UsageError(file.path + ": no manylight.settings in its header: not a manylight render");
+  nlohmann::json settings = nlohmann::json::parse(it->second, nullptr, false);
+  if (settings.is_discarded() || !settings.is_object())
+    throw UsageError(file.path + ": manylight.settings in its header is not a JSON object");
+  for (const char* varying : {"seed", "choice_seed", "spp", "auto"}) settings.erase(varying);
+  return settings;
+}
+
+std::string attribute(const RenderFile& file, const std::string& name) {
+  auto it = file.attributes.find(name);
+  return it == file.attributes.end() ? "" : it->second;
+}
+
+uint64_t samplesOf(const RenderFile& file) {
+  const std::string spp = attribute(file, "manylight.spp");
+  try {
+    size_t used = 0;
+    const unsigned long long n = std::stoull(spp, &used);
+    if (used == spp.size() && n > 0) return n;
+  } catch (const std::exception&) {
+  }
+  throw UsageError(file.path + ": manylight.spp '" + spp + "' in its header is not a positive sample count");
+}
+
+std::string seedOf(const RenderFile& file) {
+  nlohmann::json settings = nlohmann::json::parse(attribute(file, "manylight.settings"), nullptr, false);
+  return settings.is_object() && settings.contains("seed") ? settings["seed"].dump() : "";
+}
+
+void checkAgrees(const RenderFile& first, const RenderFile& other) {
+  auto refuse = [&](const std::string& what) {
+    throw UsageError("merge: " + other.path + " " + what + " " + first.path + ": not estimates of the same image");
+  };
+  if (other.image.width != first.image.width || other.image.height != first.image.height)
+    refuse("is " + std::to_string(other.image.width) + "x" + std::to_string(other.image.height) + ", not the size of");
+  for (const char* name : {"manylight.scene", "manylight.method"})
+    if (attribute(other, name) != attribute(first, name))
+      refuse(std::string("has ") + name + " '" + attribute(other, name) + "', not that of");
+  const nlohmann::json a = comparableSettings(first), b = comparableSettings(other);
+  if (a != b) {
+    for (auto it = a.begin(); it != a.end(); ++it)
+      if (!b.contains(it.key()) || b[it.key()] != it.value())
+        refuse("has " + it.key() + " " + (b.contains(it.key()) ? b[it.key()].dump() : "unset") + ", not the " +
+               it.value().dump() + " of");
+    refuse("has settings other than those of");
+  }
+}
+
+}  // namespace
+
+RenderFile readRenderFile(const std::string& path) {
+  RenderFile file;
+  file.path = path;
+  file.image = readExr(path, &file.attributes);
+  return file;
+}
+
+RenderFile mergeRenders(const std::vector<RenderFile>& inputs) {
+  if (inputs.size() < 2) throw UsageError("merge takes at least two renders");
+  const RenderFile& first = inputs.front();
+  std::set<std::string> seeds;
+  uint64_t samples = 0;
+  double renderMs = 0;
+  nlohmann::json seedList = nlohmann::json::array();
+  for (const RenderFile& input : inputs) {
+    checkAgrees(first, input);
+    const std::string seed = seedOf(input);
+    if (!seeds.insert(seed).second)
+      throw UsageError("merge: " + input.path + " has seed " + seed + ", as an earlier input: not independent");
+    seedList.push_back(nlohmann::json::parse(seed.empty() ? "null" : seed));
+    samples += samplesOf(input);
+    renderMs += std::atof(attribute(input, "manylight.renderTimeMs").c_str());
+  }
+  RenderFile merged;
+  merged.path = "merged";
+  merged.image = first.image;
+  for (glm::vec4& p : merged.image.pixels) p = glm::vec4(0);
+  for (const RenderFile& input : inputs) {
+    const float weight = float(double(samplesOf(input)) / double(samples));
+    for (size_t i = 0; i < merged.image.pixels.size(); ++i) merged.image.pixels[i] += weight * input.image.pixels[i];
+  }
+  nlohmann::json settings = nlohmann::json::parse(attribute(first, "manylight.settings"));
+  settings["seed"] = seedList;
+  if (settings.contains("spp")) settings["spp"] = samples;
+  merged.attributes = first.attributes;
+  merged.attributes["manylight.spp"] = std::to_string(samples);
+  merged.attributes["manylight.renderTimeMs"] = std::to_string(renderMs);
+  merged.attributes["manylight.merged"] = std::to_string(inputs.size());
+  merged.attributes["manylight.settings"] = settings.dump();
+  return merged;
+}
+
+}  // namespace manylight
