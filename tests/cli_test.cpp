@@ -278,6 +278,46 @@ TEST(Cli, SweepWritesResultsAndPlots) {
     EXPECT_GT(std::filesystem::file_size(dir + plot), 100u) << plot;
 }
 
+// A sweep keeps what it measured: --resume renders only the settings its results.json lacks, refuses
+// another sweep's folder, and Ctrl-C leaves the rows measured so far (and their plot), exit 130.
+TEST(Cli, SweepResumesFromTheRowsItWroteAndKeepsThemWhenInterrupted) {
+  const std::string dir = tempDir("cli-sweep-resume");
+  const std::string sweep = "sweep " + kCornell + " --out " + dir + " --methods pt --width 8 --height 8 --budget 1e6 --reference-spp 8";
+  CliRun first = manylight(sweep + " --validate");
+  ASSERT_EQ(first.exitCode, 0) << first.output;
+  nlohmann::json all = nlohmann::json::parse(std::ifstream(dir + "/results.json"));
+  ASSERT_EQ(all["results"].size(), 13u);  // 1 to 4096 spp
+  // Drop the last two rows, as an interrupted sweep would have left them: --resume renders those two only.
+  nlohmann::json partial = all;
+  partial["results"].erase(partial["results"].end() - 2, partial["results"].end());
+  std::ofstream(dir + "/results.json") << partial.dump();
+  CliRun resumed = manylight(sweep + " --resume --validate");
+  ASSERT_EQ(resumed.exitCode, 0) << resumed.output;
+  size_t kept = 0;
+  for (size_t at = 0; (at = resumed.output.find("(measured before)", at)) != std::string::npos; ++at) kept++;
+  EXPECT_EQ(kept, 11u) << resumed.output;
+  EXPECT_EQ(resumed.output.find("rendering one with the path tracer"), std::string::npos) << "the reference is reused";
+  nlohmann::json after = nlohmann::json::parse(std::ifstream(dir + "/results.json"));
+  ASSERT_EQ(after["results"].size(), 13u);
+  EXPECT_EQ(after["results"][3]["wall_ms"], all["results"][3]["wall_ms"]);  // kept, not rendered again
+  expectExit("sweep " + kCornell + " --out " + dir + " --methods pt --width 16 --height 8 --resume", 2, "another size");
+
+  // Interrupted at its first slow setting (4096 spp at 64x64 takes seconds): exit 130, the rows before kept.
+  const std::string big = tempDir("cli-sweep-interrupt");
+  CliRun interrupted = manylight("sweep " + kCornell + " --out " + big +
+                                 " --methods pt --width 64 --height 64 --budget 1e6 --reference-spp 8 > " + big +
+                                 "/sweep.log 2>&1 & pid=$!; "
+                                 "while [ ! -s " + big + "/results.json ]; do sleep 0.1; done; sleep 0.5; kill -INT $pid; wait $pid; exit $?");
+  EXPECT_EQ(interrupted.exitCode, 130) << interrupted.output;
+  std::ifstream logFile(big + "/sweep.log");
+  const std::string log((std::istreambuf_iterator<char>(logFile)), {});
+  EXPECT_NE(log.find("interrupted"), std::string::npos) << log;
+  nlohmann::json kept2 = nlohmann::json::parse(std::ifstream(big + "/results.json"));
+  EXPECT_GE(kept2["results"].size(), 1u);
+  EXPECT_LT(kept2["results"].size(), 13u);
+  EXPECT_GT(std::filesystem::file_size(big + "/sweep.png"), 100u);
+}
+
 TEST(Cli, BenchTinyNamesTheDeviceAndHasAMedianForEveryPass) {
   std::string dir = tempDir("cli-bench");
   CliRun r = manylight("bench --suite tiny --repeat 2 --warmup 1 --validate --json " + dir + "/bench.json");

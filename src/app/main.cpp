@@ -5,7 +5,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "auto_method.h"
@@ -86,6 +88,7 @@ const std::vector<OptionSpec> kSweepOptions = {
     {"--reference-spp", "N", "1024", "samples per pixel of that reference"},
     {"--methods", "LIST", "pt,vpl,vpl-compensated", "comma-separated methods to sweep"},
     {"--budget", "SECONDS", "60", "a method's ladder stops after its first render slower than this"},
+    {"--resume", "", "", "keep the rows DIR/results.json already has (same scene, size and reference)"},
     {"--width", "W", "128", "image width"},
     {"--height", "H", "128", "image height"},
     kCameraOption, kAllowOutsideOption,
@@ -400,6 +403,32 @@ std::vector<std::string> splitList(const std::string& text) {
   return items;
 }
 
+namespace {
+
+volatile std::sig_atomic_t sweepInterrupted = 0;
+void onSweepInterrupt(int) { sweepInterrupted = 1; }
+struct SweepInterrupted {};
+
+// The rows of a sweep to resume: DIR/results.json, which must be of the same scene, size and reference.
+nlohmann::json resumedRows(const std::string& dir, const std::string& scene, const SweepOptions& sweep,
+                           const std::string& referencePath) {
+  const std::string path = dir + "/results.json";
+  std::ifstream in(path);
+  if (!in) return nlohmann::json::array();
+  nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
+  if (doc.is_discarded() || !doc.contains("results") || !doc["results"].is_array())
+    throw UsageError("--resume: " + path + " is not a sweep's results.json");
+  auto mismatch = [&](const std::string& what) {
+    throw UsageError("--resume: " + path + " is of " + what + ": another sweep (use another --out)");
+  };
+  if (doc.value("scene", "") != scene) mismatch("scene " + doc.value("scene", std::string("?")));
+  if (doc.value("width", 0u) != sweep.width || doc.value("height", 0u) != sweep.height) mismatch("another size");
+  if (doc.value("reference", "") != referencePath) mismatch("reference " + doc.value("reference", std::string("?")));
+  return doc["results"];
+}
+
+}  // namespace
+
 int sweepCommand(int argc, char** argv) {
   ParsedOptions options;
   if (!parseCommand(kSweepOptions, "manylight sweep SCENE.gltf --out DIR [options]", argc, argv, options)) return 0;
@@ -416,13 +445,14 @@ int sweepCommand(int argc, char** argv) {
 
   Scene scene = loadGltf(options.positional[0], sceneLoadOptions(options));
   printWarnings(scene);
+  std::string referencePath = options.has("--reference") ? options.text("--reference") : dir + "/reference.exr";
+  const bool resume = options.has("--resume");
+  const nlohmann::json done = resume ? resumedRows(dir, scene.name, sweep, referencePath) : nlohmann::json::array();
   auto ctx = openDevice(options);
   PipelineLibrary pipelines(*ctx);
   GpuScene gpuScene = uploadScene(*ctx, scene);
   Image reference;
-  std::string referencePath = options.text("--reference");
-  if (referencePath.empty()) {
-    referencePath = dir + "/reference.exr";
+  if (!options.has("--reference") && !(resume && std::filesystem::exists(referencePath))) {
     fprintf(stderr, "sweep: no --reference given: rendering one with the path tracer, %u spp, into %s\n", referenceSpp,
             referencePath.c_str());
     PathTracerSettings pt;
@@ -437,20 +467,40 @@ int sweepCommand(int argc, char** argv) {
                        std::to_string(reference.height) + ", the sweep renders " + std::to_string(sweep.width) + "x" +
                        std::to_string(sweep.height) + " (set --width/--height)");
   }
-  nlohmann::json rows = runSweep(*ctx, pipelines, gpuScene, reference, ladder, sweep, [](const std::string& s) {
-    fprintf(stderr, "sweep: %s\n", s.c_str());
-  });
-  destroyGpuScene(*ctx, gpuScene);
-  nlohmann::json doc = {{"scene", scene.name}, {"width", sweep.width}, {"height", sweep.height},
-                        {"reference", referencePath}, {"rel_mse_epsilon", kRelMseEpsilon},
-                        {"device", deviceJson(ctx->info)}, {"build", {{"commit", buildCommit()}}}, {"results", rows}};
-  writeJsonFile(dir + "/results.json", doc);
-  writeSweepCsv(dir + "/results.csv", rows);
+  auto writeResults = [&](const nlohmann::json& rows) {
+    nlohmann::json doc = {{"scene", scene.name}, {"width", sweep.width}, {"height", sweep.height},
+                          {"reference", referencePath}, {"rel_mse_epsilon", kRelMseEpsilon},
+                          {"device", deviceJson(ctx->info)}, {"build", {{"commit", buildCommit()}}}, {"results", rows}};
+    writeJsonFile(dir + "/results.json", doc);
+    writeSweepCsv(dir + "/results.csv", rows);
+  };
   // Debian's interpreter, where tools/install-deps.sh installs python3-matplotlib (another python3 earlier
   // on PATH, a pyenv one say, lacks it); MANYLIGHT_PYTHON overrides.
   const char* python = getenv("MANYLIGHT_PYTHON") ? getenv("MANYLIGHT_PYTHON") : "/usr/bin/python3";
   std::vector<std::string> plot = {python, std::string(MANYLIGHT_SOURCE_DIR) + "/tools/plot_sweep.py",
                                    dir + "/results.json", dir + "/sweep"};
+  // Ctrl-C abandons the render in progress at its next submission; the rows measured are written already,
+  // and are plotted before the sweep exits (130).
+  std::signal(SIGINT, onSweepInterrupt);
+  std::signal(SIGTERM, onSweepInterrupt);
+  PassRunner::setInterruptCheck([] {
+    if (sweepInterrupted) throw SweepInterrupted{};
+  });
+  nlohmann::json rows;
+  try {
+    rows = runSweep(*ctx, pipelines, gpuScene, reference, ladder, sweep,
+                    [](const std::string& s) { fprintf(stderr, "sweep: %s\n", s.c_str()); }, done,
+                    [&](const nlohmann::json& soFar) { writeResults(soFar); });
+  } catch (const SweepInterrupted&) {
+    PassRunner::setInterruptCheck({});
+    destroyGpuScene(*ctx, gpuScene);
+    fprintf(stderr, "sweep: interrupted; the rows measured are in %s/results.json (--resume goes on from them)\n", dir.c_str());
+    if (std::filesystem::exists(dir + "/results.json")) runProgram(plot);
+    return 130;
+  }
+  PassRunner::setInterruptCheck({});
+  destroyGpuScene(*ctx, gpuScene);
+  writeResults(rows);
   if (runProgram(plot) != 0)
     throw std::runtime_error("plotting failed (" + plot[0] + " " + plot[1] + "); results.csv and results.json are written");
   printf("| curve | setting | wall s | GPU s | relMSE | RMSE |\n|---|---|---:|---:|---:|---:|\n");

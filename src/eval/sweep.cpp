@@ -29,11 +29,21 @@ std::vector<SweepSetting> sweepLadder(const std::vector<std::string>& names) {
 
 nlohmann::json runSweep(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, const Image& reference,
                         const std::vector<SweepSetting>& ladder, const SweepOptions& options,
-                        const std::function<void(const std::string&)>& log) {
+                        const std::function<void(const std::string&)>& log, const nlohmann::json& done,
+                        const std::function<void(const nlohmann::json&)>& onRow) {
   nlohmann::json rows = nlohmann::json::array();
   std::set<std::string> finishedCurves;
   for (const SweepSetting& s : ladder) {
     if (finishedCurves.count(s.curve)) continue;
+    auto measured = std::find_if(done.begin(), done.end(), [&](const nlohmann::json& row) {
+      return row.value("curve", "") == s.curve && row.value("label", "") == s.label && row.value("args", "") == s.args;
+    });
+    if (measured != done.end()) {
+      if (log) log(s.curve + ": " + s.label + " (measured before)");
+      rows.push_back(*measured);
+      if ((*measured)["wall_ms"].get<double>() > options.budgetSeconds * 1000) finishedCurves.insert(s.curve);
+      continue;
+    }
     if (log) log(s.curve + ": " + s.label);
     ParsedOptions parsed = parseMethodArgs(s.args + " --width " + std::to_string(options.width) + " --height " +
                                            std::to_string(options.height));
@@ -52,6 +62,7 @@ nlohmann::json runSweep(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene
                     {"settings", run.settings}, {"method_stats", run.output.methodStats},
                     {"non_finite_samples", run.output.nonFiniteSamples}});
     if (run.output.wallMs > options.budgetSeconds * 1000) finishedCurves.insert(s.curve);
+    if (onRow) onRow(rows);
   }
   return rows;
 }
