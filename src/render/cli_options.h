@@ -35,6 +35,7 @@ class ParsedOptions {
     for (const std::string& n : names) copy.values_.erase(n);
     return copy;
   }
+  void set(const std::string& name, const std::string& value) { values_[name] = value; }
   // A copy with every option given in `other` set to its value there (the automatic plan's options,
   // overridden by the user's).
   ParsedOptions overriddenBy(const ParsedOptions& other) const {

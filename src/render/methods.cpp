@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <sstream>
 
+#include "progressive.h"
+
 namespace manylight {
 
 const std::vector<const MethodEntry*>& methodRegistry() {
@@ -37,6 +39,9 @@ const std::vector<OptionSpec>& sharedOptions() {
         {"--width", "W", "512", "image width in pixels"},
         {"--height", "H", "512", "image height in pixels"},
         {"--seed", "S", "1", "seed of the per-pixel random sequences"},
+        {"--iterations", "N", "1", "progressive: renders of their own seeds, averaged (see --time, --target-error)"},
+        {"--time", "SECONDS", "", "progressive: stop after the iteration that crosses this wall time"},
+        {"--target-error", "E", "", "progressive: stop once the relMSE estimated from two halves of the iterations is below E"},
         {"--shader-variants", "specialised|general", "specialised",
          "pipelines compiled for the scene's features only, or with every feature (textures, anisotropy, ...)"},
     };
@@ -103,7 +108,10 @@ MethodRun runMethod(const std::string& method, const ParsedOptions& options, Vul
                     const ProgressFn& progress) {
   const uint64_t submissionsBefore = ctx.submissions, waitsBefore = ctx.hostWaits;
   specialiseShaders(scene, options.choice("--shader-variants", {"specialised", "general"}) == "specialised");
-  MethodRun run = findMethod(method).run(options, ctx, pipelines, scene, width, height, progress);
+  // The automatic plan runs its pilot once, then its method under the budget (runIterations there).
+  const MethodEntry& entry = findMethod(method);
+  MethodRun run = entry.name == "auto" ? entry.run(options, ctx, pipelines, scene, width, height, progress)
+                                       : runIterations(entry, options, ctx, pipelines, scene, width, height, progress);
   run.output.submissions = ctx.submissions - submissionsBefore;
   run.output.hostWaits = ctx.hostWaits - waitsBefore;
   return run;

@@ -8,6 +8,7 @@
 
 #include "auto_method.h"
 #include "instant_radiosity.h"
+#include "progressive.h"
 
 namespace manylight {
 namespace {
@@ -68,7 +69,7 @@ MethodRun runAutomatic(const ParsedOptions& options, VulkanContext& ctx, Pipelin
   ParsedOptions planned = parseMethodArgs(plan.args).overriddenBy(options.without(consumed));
   for (const std::string& warning : validateMethodOptions(plan.method, planned))
     fprintf(stderr, "manylight: warning: %s\n", warning.c_str());
-  MethodRun run = findMethod(plan.method).run(planned, ctx, pipelines, scene, width, height, progress);
+  MethodRun run = runIterations(findMethod(plan.method), planned, ctx, pipelines, scene, width, height, progress);
   if (pilot.ran) {
     run.output.passes.insert(run.output.passes.begin(), PassTiming{"auto_pilot", pilot.gpuMs, pilot.submissions, 1});
     run.output.wallMs += pilot.wallMs;

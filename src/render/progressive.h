@@ -1,0 +1,41 @@
+// Progressive rendering (issue 16, its first part): a method's render repeated as iterations, each with
+// its own seed (new primary samples and, for the many-light methods, a new light set and clustering),
+// accumulated into their mean, until an iteration count, a wall-time budget or an estimated error is
+// reached. The mean of unbiased iterations (the path tracer, compensated VPLs) is unbiased; that of
+// clamped or spherical lights converges to their biased limit, which no iteration count removes.
+//
+// The error estimate comes from the render itself: the iterations are split into two halves (even and
+// odd), whose difference estimates the variance of their mean per pixel and channel, relative as
+// `compare` measures relMSE (epsilon 1e-2). It is the relMSE against the method's own limit: the true
+// error for unbiased methods, and for biased ones their noise only.
+#pragma once
+#include "methods.h"
+
+namespace manylight {
+
+struct ProgressiveBudget {
+  uint32_t iterations = 1;      // at most (the default, 1, is a plain render)
+  double seconds = 0;           // > 0: stop after the iteration that crosses this much wall time
+  double targetRelMse = 0;      // > 0: stop once the estimate falls below it (after kMinEstimateIterations)
+  bool progressive() const { return iterations > 1 || seconds > 0 || targetRelMse > 0; }
+};
+
+// An estimate from two halves of 2 iterations each is too noisy to stop on.
+constexpr uint32_t kMinEstimateIterations = 4;
+
+// --iterations, --time, --target-error (UsageError on a bad value).
+ProgressiveBudget progressiveBudget(const ParsedOptions& options);
+
+// The seed of iteration i: the render's own for i = 0, so one iteration is the plain render.
+uint32_t iterationSeed(uint32_t seed, uint32_t iteration);
+
+// The relMSE of the mean of `even` and `odd` halves' iterations (their sums over nEven and nOdd
+// iterations), estimated from their difference.
+double estimatedRelMse(const Image& evenSum, uint32_t nEven, const Image& oddSum, uint32_t nOdd);
+
+// Runs `entry` under the budget the options give; a plain render when they give none.
+MethodRun runIterations(const MethodEntry& entry, const ParsedOptions& options, VulkanContext& ctx,
+                        PipelineLibrary& pipelines, GpuScene& scene, uint32_t width, uint32_t height,
+                        const ProgressFn& progress);
+
+}  // namespace manylight

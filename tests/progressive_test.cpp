@@ -1,0 +1,88 @@
+// Progressive rendering (issue 16, its first part): iterations of their own seeds averaged, the budgets
+// that stop them, and the error they estimate from two halves checked against the true error.
+#include <gtest/gtest.h>
+
+#include "gltf_loader.h"
+#include "image_compare.h"
+#include "methods.h"
+#include "progressive.h"
+#include "test_support.h"
+
+namespace manylight::test {
+namespace {
+
+class Progressive : public GpuTest {
+ protected:
+  static void SetUpTestSuite() { scene_ = new GpuScene(uploadScene(context(), loadGltf(kCornell))); }
+  static void TearDownTestSuite() {
+    destroyGpuScene(context(), *scene_);
+    delete scene_;
+  }
+  static MethodRun render(const std::string& args, uint32_t size = 32) {
+    ParsedOptions options = parseMethodArgs(args);
+    MethodRun run = runMethod(options.text("--method"), options, context(), pipelines(), *scene_, size, size);
+    expectCleanRender(run.output);
+    return run;
+  }
+  static const Image& reference() {  // 2048 spp: its own relMSE is ~1e-4, against errors of 1e-3 and more
+    static const Image image = render("--method pt --spp 2048 --seed 77").output.image;
+    return image;
+  }
+  static GpuScene* scene_;
+};
+GpuScene* Progressive::scene_ = nullptr;
+
+TEST_F(Progressive, IterationsAreTheMeanOfRendersWithTheirOwnSeeds) {
+  MethodRun two = render("--method pt --spp 2 --seed 5 --iterations 2");
+  Image a = render("--method pt --spp 2 --seed 5").output.image;
+  Image b = render("--method pt --spp 2 --seed " + std::to_string(iterationSeed(5, 1))).output.image;
+  for (size_t i = 0; i < a.pixels.size(); i += 17)
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(two.output.image.pixels[i][c], 0.5f * (a.pixels[i][c] + b.pixels[i][c]), 1e-5f);
+  EXPECT_EQ(two.output.samplesPerPixel, 4u);
+  EXPECT_EQ(two.output.methodStats["progressive"]["iterations"], 2);
+  EXPECT_EQ(iterationSeed(5, 0), 5u);  // one iteration is the plain render
+}
+
+TEST_F(Progressive, TheEstimatedErrorMatchesTheTrueError) {
+  for (uint32_t iterations : {8u, 32u}) {
+    MethodRun run = render("--method pt --spp 2 --seed 9 --iterations " + std::to_string(iterations));
+    const double estimated = run.output.methodStats["progressive"]["estimated_rel_mse"];
+    const double truth = compareImages(run.output.image, reference()).relMse;
+    EXPECT_GT(estimated, 0.5 * truth) << iterations << " iterations";
+    EXPECT_LT(estimated, 2.0 * truth) << iterations << " iterations";
+  }
+}
+
+TEST_F(Progressive, TimeBudgetStopsWithinOneIterationOfIt) {
+  MethodRun run = render("--method pt --spp 16 --time 0.5");
+  const nlohmann::json& p = run.output.methodStats["progressive"];
+  EXPECT_EQ(p["stopped_by"], "time");
+  const double iterations = p["iterations"], wall = run.output.wallMs;
+  ASSERT_GE(iterations, 2);
+  EXPECT_GE(wall, 500.0);
+  EXPECT_LT(wall - 500.0, 2.0 * wall / iterations + 50.0) << "past the budget by more than an iteration";
+}
+
+TEST_F(Progressive, TargetErrorStopsWhenTheEstimateCrossesItAndTheTrueErrorIsNear) {
+  const double target = 0.01;
+  MethodRun run = render("--method pt --spp 2 --seed 11 --target-error 0.01");
+  const nlohmann::json& p = run.output.methodStats["progressive"];
+  EXPECT_EQ(p["stopped_by"], "target error");
+  EXPECT_LE(p["estimated_rel_mse"].get<double>(), target);
+  EXPECT_GE(p["iterations"].get<uint32_t>(), kMinEstimateIterations);
+  const double truth = compareImages(run.output.image, reference()).relMse;
+  EXPECT_LT(truth, 2.0 * target);
+  EXPECT_GT(truth, 0.25 * target);  // it stopped when it got there, not long after
+}
+
+// Compensated VPLs are unbiased: with a new light set every iteration their error keeps falling (about as
+// 1 / iterations), where one light set's error would stay.
+TEST_F(Progressive, CompensatedIterationsKeepConverging) {
+  const std::string vpl = "--method vpl --lights 256 --compensate --seed 3";
+  const double one = compareImages(render(vpl).output.image, reference()).relMse;
+  const double sixteen = compareImages(render(vpl + " --iterations 16").output.image, reference()).relMse;
+  EXPECT_LT(sixteen, 0.25 * one) << one << " -> " << sixteen;
+}
+
+}  // namespace
+}  // namespace manylight::test
