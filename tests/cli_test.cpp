@@ -232,6 +232,28 @@ TEST(Cli, MergeCombinesIndependentRendersAndRefusesOthers) {
   expectExit("merge " + a + " " + dir + "/corner.exr -o " + dir + "/x.exr", 2, "has manylight.scene 'colored-corner.gltf'");
 }
 
+// `reference` writes its estimated error into its header; compare warns when a reference that noisy is
+// used to measure an error as small as its own, and not for a larger one.
+TEST(Cli, ReferenceRecordsItsOwnErrorAndCompareWarnsWhenItIsNotWellBelow) {
+  const std::string dir = tempDir("cli-reference");
+  CliRun r = manylight("reference " + kCornell + " -o " + dir + "/ref.exr --time 2 --width 16 --height 16 --validate");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  std::map<std::string, std::string> header;
+  readExr(dir + "/ref.exr", &header);
+  const double own = std::atof(header["manylight.estimatedRelMse"].c_str());
+  EXPECT_GT(own, 0.0);
+  EXPECT_LT(own, 0.05);
+  nlohmann::json settings = nlohmann::json::parse(header["manylight.settings"]);
+  EXPECT_EQ(settings["candidates"].size(), 2u);  // the path tracer and compensated VPLs tried
+  EXPECT_GE(settings["iterations"].get<int>(), 2);
+  CliRun noisy = manylight("render " + kCornell + " --method pt --spp 1 --width 16 --height 16 -o " + dir + "/one.exr");
+  ASSERT_EQ(noisy.exitCode, 0) << noisy.output;
+  CliRun far = manylight("compare " + dir + "/one.exr " + dir + "/ref.exr");
+  EXPECT_EQ(far.output.find("not well below"), std::string::npos) << far.output;
+  CliRun self = manylight("compare " + dir + "/ref.exr " + dir + "/ref.exr");
+  EXPECT_NE(self.output.find("the reference's own estimated relMSE"), std::string::npos) << self.output;
+}
+
 TEST(Cli, CompareReportsKnownDifferences) {
   std::string dir = tempDir("cli-compare");
   Image a{2, 1, {glm::vec4(1, 1, 1, 1), glm::vec4(1, 1, 1, 1)}}, b{2, 1, {glm::vec4(1, 1, 1, 1), glm::vec4(3, 1, 1, 1)}};

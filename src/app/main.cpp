@@ -12,6 +12,7 @@
 
 #include "auto_method.h"
 #include "merge.h"
+#include "reference.h"
 #include "bench.h"
 #include "cli_options.h"
 #include "gltf_loader.h"
@@ -100,6 +101,15 @@ const std::vector<OptionSpec> kCompareOptions = {
     {"--heatmap-scale", "X", "", "difference that maps to white (default: the largest)"},
     kHelpOption};
 
+const std::vector<OptionSpec> kReferenceOptions = {
+    {"--output", "REF.exr", "", "the reference image, its estimated relMSE in its header", "-o"},
+    {"--time", "SECONDS", "60", "wall time to spend"},
+    {"--width", "W", "128", "image width"},
+    {"--height", "H", "128", "image height"},
+    {"--seed", "S", "1", "seed of its first iteration"},
+    {"--png", "PREVIEW.png", "", "also write an sRGB tone-mapped preview"},
+    kCameraOption, kAllowOutsideOption, kDeviceOption, kValidateOption, kHelpOption};
+
 const std::vector<OptionSpec> kMergeOptions = {
     {"--output", "OUT.exr", "", "the merged image", "-o"},
     {"--png", "PREVIEW.png", "", "also write an sRGB tone-mapped preview"},
@@ -113,6 +123,7 @@ void printUsage(FILE* out) {
           "       manylight raybench SCENE.gltf [options]             measure BVH rays per second\n"
           "       manylight compare A.exr B.exr [--json] [--heatmap OUT.png]  error of A against reference B\n"
           "       manylight merge A.exr B.exr ... -o OUT.exr           one image from independent renders (other seeds)\n"
+          "       manylight reference SCENE.gltf -o REF.exr --time S   the best reference in S seconds, its error in its header\n"
           "       manylight sweep SCENE.gltf --out DIR [options]      error against time for every method\n"
           "       manylight bench [--suite NAME] [--list] [options]   the GPU-vendor benchmark\n"
           "       manylight devices                                   list Vulkan devices\n"
@@ -329,8 +340,11 @@ int compareCommand(int argc, char** argv) {
   ParsedOptions options;
   if (!parseCommand(kCompareOptions, "manylight compare A.exr B.exr [options]   (B is the reference)", argc, argv, options)) return 0;
   if (options.positional.size() != 2) throw UsageError("compare takes two EXR files: A and the reference B");
-  Image a = readExr(options.positional[0]), b = readExr(options.positional[1]);
+  std::map<std::string, std::string> referenceHeader;
+  Image a = readExr(options.positional[0]), b = readExr(options.positional[1], &referenceHeader);
   ImageDifference d = compareImages(a, b);
+  const std::string weakReference = referenceWarning(referenceHeader, d.relMse);
+  if (!weakReference.empty()) fprintf(stderr, "warning: %s\n", weakReference.c_str());
   if (options.has("--heatmap"))
     writeDifferenceHeatmap(options.text("--heatmap"), a, b,
                            options.has("--heatmap-scale") ? options.number("--heatmap-scale", 1e-30, 1e30) : 0.0);
@@ -351,6 +365,43 @@ int compareCommand(int argc, char** argv) {
     if (d.nonFinitePixels) printf("warning: %zu non-finite pixels left out\n", d.nonFinitePixels);
   }
   return 0;
+}
+
+// reference: the best unbiased image in the time given, with its estimated error (reference.h).
+int referenceCommand(int argc, char** argv) {
+  ParsedOptions options;
+  if (!parseCommand(kReferenceOptions, "manylight reference SCENE.gltf -o REF.exr [--time SECONDS] [options]", argc, argv, options))
+    return 0;
+  if (options.positional.size() != 1) throw UsageError("reference takes exactly one scene file");
+  if (!options.has("--output")) throw UsageError("reference needs -o REF.exr");
+  checkOutputFile(options.text("--output"), ".exr", "-o");
+  if (options.has("--png")) checkOutputFile(options.text("--png"), ".png", "--png");
+  const double seconds = options.number("--time", 0.01, 1e7);
+  const uint32_t width = options.integer("--width", 1, 16384), height = options.integer("--height", 1, 16384);
+  Scene scene = loadGltf(options.positional[0], sceneLoadOptions(options));
+  printWarnings(scene);
+  auto ctx = openDevice(options);
+  PipelineLibrary pipelines(*ctx);
+  GpuScene gpuScene = uploadScene(*ctx, scene);
+  ReferenceRender ref = renderReference(*ctx, pipelines, gpuScene, width, height, seconds,
+                                        options.integer("--seed", 0, UINT32_MAX),
+                                        [](const std::string& s) { fprintf(stderr, "reference: %s\n", s.c_str()); });
+  destroyGpuScene(*ctx, gpuScene);
+  char estimate[32];
+  snprintf(estimate, sizeof estimate, "%.6g", ref.estimatedRelMse);
+  writeExr(options.text("--output"), ref.image,
+           {{"manylight.method", ref.args},
+            {"manylight.spp", std::to_string(ref.samplesPerPixel)},
+            {"manylight.renderTimeMs", std::to_string(ref.wallMs)},
+            {"manylight.scene", scene.name},
+            {"manylight.device", ctx->info.name},
+            {"manylight.estimatedRelMse", estimate},
+            {"manylight.settings", nlohmann::json({{"reference", ref.args}, {"iterations", ref.iterations},
+                                                   {"candidates", ref.candidates}}).dump()}});
+  if (options.has("--png")) writePng(options.text("--png"), ref.image);
+  printf("reference: %s, %u iterations, %llu spp, %.1f s, estimated relMSE %s\n", ref.args.c_str(), ref.iterations,
+         (unsigned long long)ref.samplesPerPixel, ref.wallMs / 1000, estimate);
+  return validationExit(*ctx, 0);
 }
 
 // merge: the sample-weighted mean of independent renders of the same image (merge.h).
@@ -452,6 +503,7 @@ int sweepCommand(int argc, char** argv) {
   PipelineLibrary pipelines(*ctx);
   GpuScene gpuScene = uploadScene(*ctx, scene);
   Image reference;
+  std::map<std::string, std::string> referenceHeader;
   if (!options.has("--reference") && !(resume && std::filesystem::exists(referencePath))) {
     fprintf(stderr, "sweep: no --reference given: rendering one with the path tracer, %u spp, into %s\n", referenceSpp,
             referencePath.c_str());
@@ -461,7 +513,7 @@ int sweepCommand(int argc, char** argv) {
     reference = renderPathTraced(*ctx, pipelines, gpuScene, pt, sweep.width, sweep.height, progressBar()).image;
     writeExr(referencePath, reference, {{"manylight.method", "pt"}, {"manylight.spp", std::to_string(referenceSpp)}});
   } else {
-    reference = readExr(referencePath);
+    reference = readExr(referencePath, &referenceHeader);
     if (reference.width != sweep.width || reference.height != sweep.height)
       throw UsageError("--reference " + referencePath + " is " + std::to_string(reference.width) + "x" +
                        std::to_string(reference.height) + ", the sweep renders " + std::to_string(sweep.width) + "x" +
@@ -503,6 +555,12 @@ int sweepCommand(int argc, char** argv) {
   writeResults(rows);
   if (runProgram(plot) != 0)
     throw std::runtime_error("plotting failed (" + plot[0] + " " + plot[1] + "); results.csv and results.json are written");
+  for (const auto& r : rows) {
+    const std::string weak = referenceWarning(referenceHeader, r["rel_mse"].get<double>());
+    if (!weak.empty())
+      fprintf(stderr, "sweep: warning: %s: %s\n", (r["curve"].get<std::string>() + " " + r["label"].get<std::string>()).c_str(),
+              weak.c_str());
+  }
   printf("| curve | setting | wall s | GPU s | relMSE | RMSE |\n|---|---|---:|---:|---:|---:|\n");
   for (const auto& r : rows)
     printf("| %s | %s | %.2f | %.2f | %.4g | %.4g |\n", r["curve"].get<std::string>().c_str(),
@@ -539,6 +597,7 @@ int main(int argc, char** argv) {
     if (command == "devices") return devicesCommand(argc, argv);
     if (command == "compare") return compareCommand(argc, argv);
     if (command == "merge") return mergeCommand(argc, argv);
+    if (command == "reference") return referenceCommand(argc, argv);
     if (command == "bench") return benchCommand(argc, argv);
     if (command == "sweep") return sweepCommand(argc, argv);
     if (command == "--help" || command == "-h" || command == "help") {

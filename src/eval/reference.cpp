@@ -1,0 +1,98 @@
+#include "reference.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "methods.h"
+#include "progressive.h"
+
+namespace manylight {
+namespace {
+
+struct Trial {
+  std::string args;
+  MethodRun run;
+  uint32_t iterations = 0;
+  double seconds = 0, estimate = INFINITY;
+  double cost() const { return estimate * seconds; }  // relMSE x time: lower converges faster
+};
+
+Trial runCandidate(const std::string& args, VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
+                   uint32_t width, uint32_t height, double seconds, uint32_t seed) {
+  Trial trial;
+  trial.args = args;
+  char budget[96];
+  snprintf(budget, sizeof budget, " --time %g --seed %u --iterations %u", seconds, seed, 1u << 20);
+  ParsedOptions options = parseMethodArgs(args + budget);
+  trial.run = runMethod(options.text("--method"), options, ctx, pipelines, scene, width, height);
+  const nlohmann::json& p = trial.run.output.methodStats["progressive"];
+  trial.iterations = p["iterations"];
+  trial.seconds = trial.run.output.wallMs / 1000;
+  if (p["estimated_rel_mse"].is_number()) trial.estimate = p["estimated_rel_mse"];
+  return trial;
+}
+
+}  // namespace
+
+ReferenceRender renderReference(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, uint32_t width,
+                                uint32_t height, double seconds, uint32_t seed,
+                                const std::function<void(const std::string&)>& log) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::string> candidates = {"--method pt --spp 16"};
+  if (scene.features.lights() > 0) candidates.push_back("--method vpl --compensate --lights 256");
+  std::vector<Trial> trials;
+  for (const std::string& args : candidates) {
+    if (log) log("trying " + args);
+    trials.push_back(runCandidate(args, ctx, pipelines, scene, width, height, 0.1 * seconds, seed));
+  }
+  ReferenceRender ref;
+  for (const Trial& t : trials)
+    ref.candidates.push_back({{"args", t.args}, {"iterations", t.iterations}, {"seconds", t.seconds},
+                              {"estimated_rel_mse", std::isfinite(t.estimate) ? nlohmann::json(t.estimate) : nlohmann::json(nullptr)}});
+  const Trial& best = *std::min_element(trials.begin(), trials.end(), [](const Trial& a, const Trial& b) {
+    return a.cost() < b.cost();
+  });
+  ref.args = best.args;
+  const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  MethodRun rest;
+  uint32_t restIterations = 0;
+  if (seconds > spent) {
+    if (log) log("rendering " + best.args + " for the remaining time");
+    // Its seeds follow the trial's (iterationSeed is linear in the iteration), so no iteration repeats one.
+    Trial more = runCandidate(best.args, ctx, pipelines, scene, width, height, seconds - spent,
+                              iterationSeed(seed, best.iterations));
+    rest = std::move(more.run);
+    restIterations = more.iterations;
+  }
+  const uint32_t n = best.iterations + restIterations;
+  ref.image = best.run.output.image;
+  for (size_t i = 0; i < ref.image.pixels.size(); ++i) {
+    glm::vec4 sum = best.run.output.image.pixels[i] * float(best.iterations);
+    if (restIterations) sum += rest.output.image.pixels[i] * float(restIterations);
+    ref.image.pixels[i] = sum / float(n);
+  }
+  ref.iterations = n;
+  ref.samplesPerPixel = best.run.output.samplesPerPixel + (restIterations ? rest.output.samplesPerPixel : 0);
+  // The mean's variance falls as 1 / iterations: the later run's estimate, scaled to all of them.
+  const double restEstimate =
+      restIterations ? rest.output.methodStats["progressive"].value("estimated_rel_mse", best.estimate) : best.estimate;
+  ref.estimatedRelMse = restIterations ? restEstimate * restIterations / n : best.estimate;
+  ref.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return ref;
+}
+
+std::string referenceWarning(const std::map<std::string, std::string>& header, double measuredRelMse) {
+  auto it = header.find("manylight.estimatedRelMse");
+  if (it == header.end()) return "";
+  const double own = std::atof(it->second.c_str());
+  if (own <= kReferenceErrorShare * measuredRelMse) return "";
+  char text[256];
+  snprintf(text, sizeof text,
+           "the reference's own estimated relMSE (%.3g) is not well below the error measured (%.3g): it cannot "
+           "tell that error from its own noise (render a longer reference)",
+           own, measuredRelMse);
+  return text;
+}
+
+}  // namespace manylight
