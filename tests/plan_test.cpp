@@ -147,11 +147,17 @@ TEST(AutoPlan, ThePilotDecidesTheLightModelCompensationAndThePathTracer) {
   EXPECT_TRUE(hasDecision(planRender(f, empty, lights(4096)), "method", "path tracer"));
 }
 
-TEST(AutoPlan, ThePathTracerWhereItsPilotPredictsASmallErrorAtTheVirtualLightsTime) {
+// Two Lambert materials over `triangles` triangles, lit by an area light of two triangles.
+SceneFeatures lambertRoom(uint64_t triangles) {
   SceneFeatures f;
   f.materials = f.lambert = 2;
   f.emissiveTriangles = 2;
-  f.triangles = 1u << 20;
+  f.triangles = triangles;
+  return f;
+}
+
+TEST(AutoPlan, ThePathTracerWhereItsPilotPredictsASmallErrorAtTheVirtualLightsTime) {
+  const SceneFeatures f = lambertRoom(1u << 20);
   PilotFacts pilot = measured(0.0, 0.0, 0.6, 0.0);
   pilot.cost = {1e-6, 1e-7, 1e-4};  // ms per light texel, per pair, per pixel
   pilot.pathTracer.msPerPixelSample = 1e-4;
@@ -171,10 +177,7 @@ TEST(AutoPlan, ThePathTracerWhereItsPilotPredictsASmallErrorAtTheVirtualLightsTi
 }
 
 TEST(AutoPlan, VisibilityFollowsWhatTheShadowMapsGetWrong) {
-  SceneFeatures f;
-  f.materials = f.lambert = 2;
-  f.pointLights = 1;
-  f.triangles = 1u << 20;
+  const SceneFeatures f = lambertRoom(1u << 20);
   PilotFacts pilot = measured(0.0, 0.0, 0.6, 0.0);
   for (auto [share, args] : {std::pair{0.01, ""}, std::pair{0.1, " --visibility hybrid"}, std::pair{0.9, " --visibility ray"}}) {
     pilot.shadowMapErrorShare = share;
@@ -186,10 +189,7 @@ TEST(AutoPlan, VisibilityFollowsWhatTheShadowMapsGetWrong) {
 }
 
 TEST(AutoPlan, WhatTheUserGivesOverridesTheDecision) {
-  SceneFeatures f;
-  f.materials = f.lambert = 2;
-  f.emissiveTriangles = 2;
-  f.triangles = 100;
+  const SceneFeatures f = lambertRoom(100);
   const PilotFacts lossy = measured(0.0, 0.0, 0.6, 0.2);
   PlanRequest request = lights(4096);
   request.lightModel = "vsl";
