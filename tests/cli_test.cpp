@@ -340,6 +340,26 @@ TEST(Cli, SweepResumesFromTheRowsItWroteAndKeepsThemWhenInterrupted) {
   EXPECT_GT(std::filesystem::file_size(big + "/sweep.png"), 100u);
 }
 
+// --progressive: one run per method, its first setting iterated, a row at growing times.
+TEST(Cli, SweepProgressiveCurveIsOneRunSampledAtGrowingTimes) {
+  const std::string dir = tempDir("cli-sweep-progressive");
+  CliRun r = manylight("sweep " + kCornell + " --out " + dir +
+                       " --methods pt --width 8 --height 8 --budget 0 --reference-spp 64 --progressive 0.5 --validate");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  nlohmann::json doc = nlohmann::json::parse(std::ifstream(dir + "/results.json"));
+  std::vector<nlohmann::json> curve;
+  for (const auto& row : doc["results"])
+    if (row["curve"] == "pt progressive") curve.push_back(row);
+  ASSERT_GE(curve.size(), 3u);
+  for (size_t i = 1; i < curve.size(); ++i) {
+    // 1.25x apart, but the last row, which is the run's last iteration whenever it came.
+    const double spacing = i + 1 < curve.size() ? 1.2 : 1.0;
+    EXPECT_GT(curve[i]["wall_ms"].get<double>(), spacing * curve[i - 1]["wall_ms"].get<double>());
+    EXPECT_GT(curve[i]["iterations"].get<int>(), curve[i - 1]["iterations"].get<int>());
+  }
+  EXPECT_LT(curve.back()["rel_mse"].get<double>(), curve.front()["rel_mse"].get<double>());
+}
+
 TEST(Cli, BenchTinyNamesTheDeviceAndHasAMedianForEveryPass) {
   std::string dir = tempDir("cli-bench");
   CliRun r = manylight("bench --suite tiny --repeat 2 --warmup 1 --validate --json " + dir + "/bench.json");

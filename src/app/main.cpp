@@ -90,6 +90,7 @@ const std::vector<OptionSpec> kSweepOptions = {
     {"--methods", "LIST", "pt,vpl,vpl-compensated", "comma-separated methods to sweep"},
     {"--budget", "SECONDS", "60", "a method's ladder stops after its first render slower than this"},
     {"--resume", "", "", "keep the rows DIR/results.json already has (same scene, size and reference)"},
+    {"--progressive", "SECONDS", "", "also one progressive run per method, its first setting iterated this long"},
     {"--width", "W", "128", "image width"},
     {"--height", "H", "128", "image height"},
     kCameraOption, kAllowOutsideOption,
@@ -489,7 +490,9 @@ int sweepCommand(int argc, char** argv) {
   sweep.width = options.integer("--width", 1, 16384);
   sweep.height = options.integer("--height", 1, 16384);
   sweep.budgetSeconds = options.number("--budget", 0, 1e7);  // 0: every ladder stops after its first render
-  std::vector<SweepSetting> ladder = sweepLadder(splitList(options.text("--methods")));
+  if (options.has("--progressive")) sweep.progressiveSeconds = options.number("--progressive", 1e-3, 1e7);
+  const std::vector<std::string> ladderNames = splitList(options.text("--methods"));
+  std::vector<SweepSetting> ladder = sweepLadder(ladderNames);
   uint32_t referenceSpp = options.integer("--reference-spp", 1, 1u << 20);
   std::string dir = options.text("--out");
   std::filesystem::create_directories(dir);
@@ -540,9 +543,12 @@ int sweepCommand(int argc, char** argv) {
   });
   nlohmann::json rows;
   try {
-    rows = runSweep(*ctx, pipelines, gpuScene, reference, ladder, sweep,
-                    [](const std::string& s) { fprintf(stderr, "sweep: %s\n", s.c_str()); }, done,
+    auto log = [](const std::string& s) { fprintf(stderr, "sweep: %s\n", s.c_str()); };
+    rows = runSweep(*ctx, pipelines, gpuScene, reference, ladder, sweep, log, done,
                     [&](const nlohmann::json& soFar) { writeResults(soFar); });
+    if (sweep.progressiveSeconds > 0)
+      runProgressiveCurves(*ctx, pipelines, gpuScene, reference, ladderNames, sweep, rows, log,
+                           [&](const nlohmann::json& soFar) { writeResults(soFar); });
   } catch (const SweepInterrupted&) {
     PassRunner::setInterruptCheck({});
     destroyGpuScene(*ctx, gpuScene);

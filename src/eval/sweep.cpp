@@ -7,6 +7,7 @@
 
 #include "image_compare.h"
 #include "methods.h"
+#include "progressive.h"
 
 namespace manylight {
 
@@ -65,6 +66,48 @@ nlohmann::json runSweep(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene
     if (onRow) onRow(rows);
   }
   return rows;
+}
+
+// The progressive curves' rows are at least this factor apart in time.
+constexpr double kProgressiveRowSpacing = 1.25;
+
+void runProgressiveCurves(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, const Image& reference,
+                          const std::vector<std::string>& ladderNames, const SweepOptions& options, nlohmann::json& rows,
+                          const std::function<void(const std::string&)>& log,
+                          const std::function<void(const nlohmann::json&)>& onRow) {
+  char budget[64];
+  snprintf(budget, sizeof budget, " --time %g", options.progressiveSeconds);
+  for (const std::string& name : ladderNames) {
+    const SweepSetting first = sweepLadder({name}).front();
+    const std::string curve = name + " progressive";
+    if (log) log(curve + ": " + first.args + budget);
+    ParsedOptions parsed = parseMethodArgs(first.args + budget);
+    const MethodEntry& entry = findMethod(parsed.choice("--method", methodNames()));
+    specialiseShaders(scene, true);
+    auto record = [&](const Image& mean, double seconds, uint32_t iterations) {
+      ImageDifference d = compareImages(mean, reference);
+      rows.push_back({{"curve", curve}, {"label", std::to_string(iterations) + " x " + first.label},
+                      {"args", first.args + budget}, {"wall_ms", seconds * 1000}, {"gpu_ms", 0.0}, {"rmse", d.rmse},
+                      {"rel_mse", d.relMse}, {"mean_ratio", {d.meanRatio[0], d.meanRatio[1], d.meanRatio[2]}},
+                      {"passes", nlohmann::json::object()}, {"iterations", iterations}});
+      if (onRow) onRow(rows);
+    };
+    // A row at times growing by kProgressiveRowSpacing at least (log-spaced, as the plot's axis), and the last.
+    double recordedAt = 0;
+    Image last;
+    double lastSeconds = 0;
+    uint32_t lastIterations = 0;
+    runIterations(entry, parsed, ctx, pipelines, scene, options.width, options.height, {},
+                  [&](const Image& mean, double seconds, uint32_t iterations) {
+                    last = mean;
+                    lastSeconds = seconds;
+                    lastIterations = iterations;
+                    if (recordedAt > 0 && seconds < kProgressiveRowSpacing * recordedAt) return;
+                    record(mean, seconds, iterations);
+                    recordedAt = seconds;
+                  });
+    if (lastSeconds > recordedAt) record(last, lastSeconds, lastIterations);
+  }
 }
 
 void writeSweepCsv(const std::string& path, const nlohmann::json& results) {

@@ -23,7 +23,16 @@ std::vector<SweepSetting> sweepLadder(const std::vector<std::string>& names);
 struct SweepOptions {
   uint32_t width = 128, height = 128;
   double budgetSeconds = 60;  // a curve stops after its first render slower than this (wall)
+  // > 0: for every ladder, one progressive run of its first (cheapest) setting for this long, a row after
+  // each iteration: the curve "NAME progressive", one render per method instead of one per point.
+  double progressiveSeconds = 0;
 };
+
+// The progressive curves' runs (options.progressiveSeconds), one row per iteration, appended to `rows`.
+void runProgressiveCurves(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, const Image& reference,
+                          const std::vector<std::string>& ladderNames, const SweepOptions& options, nlohmann::json& rows,
+                          const std::function<void(const std::string&)>& log,
+                          const std::function<void(const nlohmann::json&)>& onRow = {});
 
 // Renders every setting (respecting the budget) and returns the results (one row per rendered setting).
 // Rows of `done` (a resumed sweep's) whose curve, label and args a setting has are kept instead of

@@ -79,7 +79,7 @@ double estimatedRelMse(const Image& evenSum, uint32_t nEven, const Image& oddSum
 
 MethodRun runIterations(const MethodEntry& entry, const ParsedOptions& options, VulkanContext& ctx,
                         PipelineLibrary& pipelines, GpuScene& scene, uint32_t width, uint32_t height,
-                        const ProgressFn& progress) {
+                        const ProgressFn& progress, const IterationObserver& observe) {
   const ProgressiveBudget budget = progressiveBudget(options);
   if (!budget.progressive()) return entry.run(options, ctx, pipelines, scene, width, height, progress);
   const auto start = std::chrono::steady_clock::now();
@@ -112,6 +112,11 @@ MethodRun runIterations(const MethodEntry& entry, const ParsedOptions& options, 
     total.output.methodStats = run.output.methodStats;  // the last iteration's
     ++n;
     estimate = estimatedRelMse(halves[0], counts[0], halves[1], counts[1]);
+    if (observe) {
+      Image sum = halves[0];
+      addInto(sum, halves[1]);
+      observe(scaled(sum, 1.0 / n), elapsedSeconds(), n);
+    }
     if (progress) progress(budget.seconds > 0 ? std::min(1.0, elapsedSeconds() / budget.seconds) : double(n) / budget.iterations);
     if (budget.seconds > 0 && elapsedSeconds() >= budget.seconds) {
       stopped = "time";

@@ -33,9 +33,13 @@ uint32_t iterationSeed(uint32_t seed, uint32_t iteration);
 // iterations), estimated from their difference.
 double estimatedRelMse(const Image& evenSum, uint32_t nEven, const Image& oddSum, uint32_t nOdd);
 
+// Called after every iteration with the mean so far, the wall seconds since the first began and the
+// iterations in it (the sweep's progressive curves).
+using IterationObserver = std::function<void(const Image& mean, double seconds, uint32_t iterations)>;
+
 // Runs `entry` under the budget the options give; a plain render when they give none.
 MethodRun runIterations(const MethodEntry& entry, const ParsedOptions& options, VulkanContext& ctx,
                         PipelineLibrary& pipelines, GpuScene& scene, uint32_t width, uint32_t height,
-                        const ProgressFn& progress);
+                        const ProgressFn& progress, const IterationObserver& observe = {});
 
 }  // namespace manylight
