@@ -140,3 +140,22 @@ TEST(Methods, InstantRadiosityPlansTheStagesItsSettingsCallFor) {
 
 }  // namespace
 }  // namespace manylight
+
+namespace manylight {
+namespace {
+
+// --clamp progressive: iteration I clamps as a render of (I + 1) times the lights, so c grows with the
+// lights traced so far; outside a progressive render (iteration 0) it is the automatic clamp.
+TEST(Methods, ProgressiveClampGrowsWithTheIteration) {
+  SceneSummary summary;
+  summary.surfaceArea = 10;
+  auto clampAt = [&](const std::string& args) {
+    return effectiveClampValue(instantRadiositySettings(parseMethodArgs("--method vpl --lights 256 " + args)), summary);
+  };
+  EXPECT_FLOAT_EQ(clampAt("--clamp progressive"), clampAt("--clamp auto"));
+  EXPECT_FLOAT_EQ(clampAt("--clamp progressive --iteration-index 3"), automaticClampValue(1024, 10));
+  EXPECT_FLOAT_EQ(clampAt("--clamp auto --iteration-index 3"), automaticClampValue(256, 10));  // auto stays
+}
+
+}  // namespace
+}  // namespace manylight

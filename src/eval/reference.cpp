@@ -40,7 +40,7 @@ ReferenceRender renderReference(VulkanContext& ctx, PipelineLibrary& pipelines, 
                                 const std::function<void(const std::string&)>& log) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::string> candidates = {"--method pt --spp 16"};
-  if (scene.features.lights() > 0) candidates.push_back("--method vpl --compensate --lights 256");
+  if (scene.features.lights() > 0) candidates.push_back("--method vpl --compensate --lights 256 --visibility ray");
   std::vector<Trial> trials;
   for (const std::string& args : candidates) {
     if (log) log("trying " + args);

@@ -41,6 +41,7 @@ const std::vector<OptionSpec>& sharedOptions() {
         {"--seed", "S", "1", "seed of the per-pixel random sequences"},
         {"--iterations", "N", "1", "progressive: renders of their own seeds, averaged (see --time, --target-error)"},
         {"--time", "SECONDS", "", "progressive: stop after the iteration that crosses this wall time"},
+        {"--iteration-index", "I", "0", "progressive (set by it): this render's iteration; --clamp progressive reads it"},
         {"--target-error", "E", "", "progressive: stop once the relMSE estimated from two halves of the iterations is below E"},
         {"--shader-variants", "specialised|general", "specialised",
          "pipelines compiled for the scene's features only, or with every feature (textures, anisotropy, ...)"},

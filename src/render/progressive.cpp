@@ -43,6 +43,7 @@ ParsedOptions iterationOptions(const ParsedOptions& options, uint32_t i) {
   ParsedOptions it = options;
   it.set("--seed", std::to_string(iterationSeed(options.integer("--seed", 0, UINT32_MAX), i)));
   it.set("--choice-seed", std::to_string(iterationSeed(options.integer("--choice-seed", 0, UINT32_MAX), i)));
+  it.set("--iteration-index", std::to_string(i));
   return it;
 }
 

@@ -178,8 +178,8 @@ std::string describePlan(const InstantRadiosityPlan& plan) {
          std::to_string(ShadowMaps::kBatch) + " lights: " + names(plan.perMapBatch) + "; then resolve_image";
 }
 
-float automaticClampValue(uint32_t targetVpls, double surfaceArea) {
-  return float(targetVpls / (M_PI * std::max(surfaceArea, 1e-12)));
+float automaticClampValue(double lights, double surfaceArea) {
+  return float(lights / (M_PI * std::max(surfaceArea, 1e-12)));
 }
 
 nlohmann::json clampJson(float clampValue) {
@@ -190,7 +190,7 @@ float effectiveClampValue(const InstantRadiositySettings& settings, const SceneS
   switch (settings.clampMode) {
     case ClampMode::Off: return std::numeric_limits<float>::infinity();
     case ClampMode::Fixed: return settings.clampValue;
-    default: return automaticClampValue(settings.targetVpls, summary.surfaceArea);
+    default: return automaticClampValue(double(settings.targetVpls) * settings.clampLightMultiple, summary.surfaceArea);
   }
 }
 

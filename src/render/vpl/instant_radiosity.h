@@ -20,6 +20,7 @@ struct InstantRadiositySettings {
   uint32_t targetVpls = 4096;     // light paths are traced until at least this many VPLs exist
   ClampMode clampMode = ClampMode::Automatic;
   float clampValue = 0;           // ClampMode::Fixed: c of min{c, f_r G}
+  uint32_t clampLightMultiple = 1;  // ClampMode::Automatic: c for this many times targetVpls (--clamp progressive)
   bool diffuseEmission = false;   // VPLs emit through their Lambertian lobe only
   // Virtual spherical lights (--method vsl, mrcs --light-model vsl): the whole light set resident, each
   // light's radius the distance to its vslNeighbours-th nearest light, its contribution a cone integral
@@ -75,7 +76,7 @@ InstantRadiositySettings instantRadiositySettings(const ParsedOptions& options);
 // mean VPL spacing s = sqrt(A / N), A the scene's surface area: c = 1 / (pi s^2) = N / (pi A). Closer VPLs
 // than one spacing are where a single VPL stands for much more than its share of the light, so they are
 // the spikes; as N grows, s shrinks and the clamp fades away, so the estimate converges.
-float automaticClampValue(uint32_t targetVpls, double surfaceArea);
+float automaticClampValue(double lights, double surfaceArea);
 
 // The c a render will use (+inf when clamping is off).
 float effectiveClampValue(const InstantRadiositySettings& settings, const SceneSummary& summary);

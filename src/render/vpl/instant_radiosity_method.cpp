@@ -14,6 +14,10 @@ InstantRadiositySettings instantRadiositySettings(const ParsedOptions& options) 
   std::string clamp = options.text("--clamp");
   if (clamp == "off") {
     settings.clampMode = ClampMode::Off;
+  } else if (clamp == "progressive") {
+    // Iteration I of a progressive render clamps as a render of (I + 1) times its lights would: the
+    // automatic c grows with the lights traced so far, so the mean of the iterations converges (README).
+    settings.clampLightMultiple = options.integer("--iteration-index", 0, UINT32_MAX - 1) + 1;
   } else if (clamp != "auto") {
     settings.clampMode = ClampMode::Fixed;
     settings.clampValue = float(options.number("--clamp", 1e-6, 1e30));
@@ -97,7 +101,8 @@ const MethodEntry& instantRadiosityMethod() {
       "vpl",
       "instant radiosity with clamping",
       {{"--lights", "N", "4096", "number of VPLs to aim for"},
-       {"--clamp", "C|off|auto", "auto", "c of min{c, f_r G}; auto = N / (pi * scene area), see README"},
+       {"--clamp", "C|off|auto|progressive", "auto",
+        "c of min{c, f_r G}; auto = N / (pi * scene area); progressive: auto for all the iterations' lights so far (README)"},
        {"--vpl-emission", "brdf|diffuse", "brdf", "VPLs emit through their whole BRDF lobe or its diffuse part"},
        {"--visibility", "shadow-map|hybrid|ray|compare", "shadow-map",
         "VPL visibility; hybrid = shadow maps, shadow rays where a map's 2x2 footprint disagrees; compare = "
