@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """The automatic plan against the fixed methods on every bundled scene (issue 13).
 
-    tools/auto_plan_table.py BUILD/manylight OUT_DIR [--quick] [--scenes a,b] [--reference-spp N] [--merge]
+    tools/auto_plan_table.py BUILD/manylight OUT_DIR [--quick] [--scenes a,b] [--reference-spp N]
+                             [--reference-time SECONDS] [--merge]
 
 Per scene: `--method auto` (the pilot and the plan it prints, then the method it chose), the fixed
 methods at two light counts (clamped VPLs, compensated VPLs, spherical lights), the path tracer at the
@@ -15,8 +16,9 @@ the repository). --quick: small settings (a check that the tool works, not a mea
 import argparse
 import json
 import os
+import subprocess
 
-from manylight_runs import compare, run_render, write_results
+from manylight_runs import ROOT, compare, run_render, write_results
 SCENES = ["cornell-box", "closed-box", "colored-corner", "corner-light", "concert-hall", "kitchen",
           "anisotropic-tableau"]
 EQUAL_TIME_SLACK = 1.25
@@ -58,6 +60,8 @@ def main():
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--scenes", default=",".join(SCENES))
     parser.add_argument("--reference-spp", type=int, help="the reference's samples (default 1024, --quick 16)")
+    parser.add_argument("--reference-time", type=float,
+                        help="instead: `manylight reference` for this many seconds (its estimated error recorded)")
     parser.add_argument("--merge", action="store_true",
                         help="keep the other scenes of OUT_DIR/results.json (rerun some scenes only)")
     a = parser.parse_args()
@@ -70,7 +74,8 @@ def main():
             results["scenes"] = json.load(f)["scenes"]
     for scene in a.scenes.split(","):
         print(scene, flush=True)
-        results["scenes"][scene] = measure_scene(a.binary, a.out_dir, scene, size, lights, a.reference_spp or spp)
+        results["scenes"][scene] = measure_scene(a.binary, a.out_dir, scene, size, lights, a.reference_spp or spp,
+                                                 a.reference_time)
         with open(path, "w") as f:  # what is done so far
             json.dump(results, f, indent=1)
     table = ["| scene | plan | auto: time, relMSE | best fixed at <= %.2fx its time | path tracer at its time |"
@@ -81,8 +86,21 @@ def main():
     write_results(a.out_dir, results, table)
 
 
-def measure_scene(binary, out_dir, scene, size, lights, reference_spp):
-    reference = render(binary, out_dir, scene + "-reference", scene, "--method pt --spp %d" % reference_spp, size)
+def trusted_reference(binary, out_dir, scene, size, seconds):
+    """`manylight reference`: the path tracer or compensated VPLs, whichever converges faster there."""
+    exr = os.path.join(out_dir, "renders", scene + "-reference.exr")
+    command = [binary, "reference", os.path.join(ROOT, "scenes", scene + ".gltf"), "-o", exr, "--time", str(seconds),
+               "--width", str(size[0]), "--height", str(size[1])]
+    print("  " + " ".join(command[1:]), flush=True)
+    out = subprocess.run(command, check=True, capture_output=True, text=True).stdout.strip()
+    return {"exr": exr, "args": "reference --time %g" % seconds, "summary": out, "spp": 0, "wall_ms": seconds * 1000}
+
+
+def measure_scene(binary, out_dir, scene, size, lights, reference_spp, reference_time=None):
+    if reference_time:
+        reference = trusted_reference(binary, out_dir, scene, size, reference_time)
+    else:
+        reference = render(binary, out_dir, scene + "-reference", scene, "--method pt --spp %d" % reference_spp, size)
     auto = render(binary, out_dir, scene + "-auto", scene, "--method auto --lights %d" % lights[-1], size)
     auto["rel_mse"] = rel_mse(binary, auto["exr"], reference["exr"])
     fixed = {}
@@ -104,10 +122,12 @@ def table_row(scene, r):
     auto, best, pt = r["auto"], r["best_fixed_at_equal_time"], r["fixed"]["pt-equal"]
     others = "; ".join("%s %.1f s %.4f" % (f["title"], f["wall_ms"] / 1000, f["rel_mse"])
                        for key, f in r["fixed"].items() if key != "pt-equal")
-    return "| %s | `%s` | %.1f s, %.4f | %s | %.1f s, %.4f | %s | %d spp |" % (
+    ref = r["reference"]
+    ref_text = ref["summary"].replace("reference: ", "") if "summary" in ref else "path tracer, %d spp" % ref["spp"]
+    return "| %s | `%s` | %.1f s, %.4f | %s | %.1f s, %.4f | %s | %s |" % (
         scene, auto["plan"], auto["wall_ms"] / 1000, auto["rel_mse"],
         "%s: %.1f s, %.4f" % (best["title"], best["wall_ms"] / 1000, best["rel_mse"]) if best else "none",
-        pt["wall_ms"] / 1000, pt["rel_mse"], others, r["reference"]["spp"])
+        pt["wall_ms"] / 1000, pt["rel_mse"], others, ref_text)
 
 
 if __name__ == "__main__":
