@@ -205,6 +205,12 @@ void checkOutputFile(const std::string& path, const std::string& extension, cons
   if (access(dir.c_str(), W_OK) != 0) throw UsageError(option + " " + path + ": folder " + dir.string() + " is not writable");
 }
 
+// The image -o names and its --png preview, checked before any work.
+void checkImageOutputs(const ParsedOptions& options) {
+  checkOutputFile(options.text("--output"), ".exr", "-o");
+  if (options.has("--png")) checkOutputFile(options.text("--png"), ".png", "--png");
+}
+
 // What render and watch check before any work: one scene, an output, the method's options, the files.
 std::string checkRenderOptions(const ParsedOptions& options, const char* command) {
   if (options.positional.size() != 1) throw UsageError(std::string(command) + " takes exactly one scene file");
@@ -212,8 +218,7 @@ std::string checkRenderOptions(const ParsedOptions& options, const char* command
   std::string method = options.choice("--method", methodNames());
   // Before the (slow) scene load and device start.
   for (const std::string& warning : validateMethodOptions(method, options)) fprintf(stderr, "manylight: warning: %s\n", warning.c_str());
-  checkOutputFile(options.text("--output"), ".exr", "-o");
-  if (options.has("--png")) checkOutputFile(options.text("--png"), ".png", "--png");
+  checkImageOutputs(options);
   if (options.has("--stats")) checkOutputFile(options.text("--stats"), ".json", "--stats");
   return method;
 }
@@ -375,8 +380,7 @@ int referenceCommand(int argc, char** argv) {
     return 0;
   if (options.positional.size() != 1) throw UsageError("reference takes exactly one scene file");
   if (!options.has("--output")) throw UsageError("reference needs -o REF.exr");
-  checkOutputFile(options.text("--output"), ".exr", "-o");
-  if (options.has("--png")) checkOutputFile(options.text("--png"), ".png", "--png");
+  checkImageOutputs(options);
   const double seconds = options.number("--time", 0.01, 1e7);
   const uint32_t width = options.integer("--width", 1, 16384), height = options.integer("--height", 1, 16384);
   Scene scene = loadGltf(options.positional[0], sceneLoadOptions(options));
@@ -411,8 +415,7 @@ int mergeCommand(int argc, char** argv) {
   if (!parseCommand(kMergeOptions, "manylight merge A.exr B.exr ... -o OUT.exr [--png PREVIEW.png]", argc, argv, options))
     return 0;
   if (!options.has("--output")) throw UsageError("merge needs -o OUT.exr");
-  checkOutputFile(options.text("--output"), ".exr", "-o");
-  if (options.has("--png")) checkOutputFile(options.text("--png"), ".png", "--png");
+  checkImageOutputs(options);
   std::vector<RenderFile> inputs;
   for (const std::string& path : options.positional) inputs.push_back(readRenderFile(path));
   RenderFile merged = mergeRenders(inputs);

@@ -1,4 +1,5 @@
 #include "watch.h"
+#include "stopwatch.h"
 
 #include <atomic>
 #include <chrono>
@@ -24,10 +25,6 @@ struct RenderAbandoned {};
 
 constexpr int kQuietMs = 150;
 const std::string kFirstRender = "first render";  // an editor's burst of writes within this is one change
-
-double msSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
 
 bool isShaderFile(const fs::path& p) {
   const std::string ext = p.extension().string();
@@ -140,7 +137,7 @@ class Watcher {
       // The first render compiles its passes as it goes: their glslang time is inside its render time.
       std::string compile = what == kFirstRender ? "" : "compile " + std::to_string(int(compileMs_ + 0.5)) + " ms, ";
       printf("watch: %s: %spipelines %.0f ms, render %.0f ms, %.0f ms from the change to the image\n", what.c_str(),
-             compile.c_str(), pipelineMs, run.output.wallMs, msSince(changeSeen));
+             compile.c_str(), pipelineMs, run.output.wallMs, millisecondsSince(changeSeen));
       fflush(stdout);
     } catch (const RenderAbandoned&) {
       PassRunner::setInterruptCheck({});

@@ -74,6 +74,7 @@ RenderFile mergeRenders(const std::vector<RenderFile>& inputs) {
   if (inputs.size() < 2) throw UsageError("merge takes at least two renders");
   const RenderFile& first = inputs.front();
   std::set<std::string> seeds;
+  std::vector<uint64_t> inputSamples;
   uint64_t samples = 0;
   double renderMs = 0;
   nlohmann::json seedList = nlohmann::json::array();
@@ -83,17 +84,15 @@ RenderFile mergeRenders(const std::vector<RenderFile>& inputs) {
     if (!seeds.insert(seed).second)
       throw UsageError("merge: " + input.path + " has seed " + seed + ", as an earlier input: not independent");
     seedList.push_back(nlohmann::json::parse(seed.empty() ? "null" : seed));
-    samples += samplesOf(input);
+    inputSamples.push_back(samplesOf(input));
+    samples += inputSamples.back();
     renderMs += std::atof(attribute(input, "manylight.renderTimeMs").c_str());
   }
   RenderFile merged;
   merged.path = "merged";
-  merged.image = first.image;
-  for (glm::vec4& p : merged.image.pixels) p = glm::vec4(0);
-  for (const RenderFile& input : inputs) {
-    const float weight = float(double(samplesOf(input)) / double(samples));
-    for (size_t i = 0; i < merged.image.pixels.size(); ++i) merged.image.pixels[i] += weight * input.image.pixels[i];
-  }
+  merged.image = blackImage(first.image.width, first.image.height);
+  for (size_t i = 0; i < inputs.size(); ++i)
+    addScaled(merged.image, inputs[i].image, double(inputSamples[i]) / double(samples));
   nlohmann::json settings = nlohmann::json::parse(attribute(first, "manylight.settings"));
   settings["seed"] = seedList;
   if (settings.contains("spp")) settings["spp"] = samples;

@@ -1,4 +1,5 @@
 #include "reference.h"
+#include "stopwatch.h"
 
 #include <chrono>
 #include <cmath>
@@ -54,7 +55,7 @@ ReferenceRender renderReference(VulkanContext& ctx, PipelineLibrary& pipelines, 
     return a.cost() < b.cost();
   });
   ref.args = best.args;
-  const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double spent = millisecondsSince(start) / 1000;
   MethodRun rest;
   uint32_t restIterations = 0;
   if (seconds > spent) {
@@ -66,19 +67,17 @@ ReferenceRender renderReference(VulkanContext& ctx, PipelineLibrary& pipelines, 
     restIterations = more.iterations;
   }
   const uint32_t n = best.iterations + restIterations;
-  ref.image = best.run.output.image;
-  for (size_t i = 0; i < ref.image.pixels.size(); ++i) {
-    glm::vec4 sum = best.run.output.image.pixels[i] * float(best.iterations);
-    if (restIterations) sum += rest.output.image.pixels[i] * float(restIterations);
-    ref.image.pixels[i] = sum / float(n);
-  }
+  // The trial's mean and the rest's, weighted by their iterations.
+  ref.image = blackImage(best.run.output.image.width, best.run.output.image.height);
+  addScaled(ref.image, best.run.output.image, double(best.iterations) / n);
+  if (restIterations) addScaled(ref.image, rest.output.image, double(restIterations) / n);
   ref.iterations = n;
   ref.samplesPerPixel = best.run.output.samplesPerPixel + (restIterations ? rest.output.samplesPerPixel : 0);
   // The mean's variance falls as 1 / iterations: the later run's estimate, scaled to all of them.
   const double restEstimate =
       restIterations ? rest.output.methodStats["progressive"].value("estimated_rel_mse", best.estimate) : best.estimate;
   ref.estimatedRelMse = restIterations ? restEstimate * restIterations / n : best.estimate;
-  ref.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  ref.wallMs = millisecondsSince(start);
   return ref;
 }
 

@@ -1,4 +1,5 @@
 #include "programs.h"
+#include "stopwatch.h"
 
 #include <unistd.h>
 
@@ -144,7 +145,7 @@ double PipelineLibrary::reloadPasses(const std::set<std::string>& names) {
   auto start = std::chrono::steady_clock::now();
   std::map<std::string, std::vector<uint32_t>> fresh;
   for (const std::string& name : names) fresh[name] = source_->spirv(name);  // ShaderError: nothing changed
-  const double compileMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const double compileMs = millisecondsSince(start);
   std::map<std::string, std::vector<uint32_t>> before;
   for (const std::string& name : names)
     if (auto old = spirv_.find(name); old != spirv_.end()) before[name] = old->second;
@@ -208,7 +209,7 @@ Pipeline PipelineLibrary::makePipeline(const Program& prog, const std::vector<Sp
   pipeline.constants = constants;
   auto start = std::chrono::steady_clock::now();
   VK_CHECK(vkCreateComputePipelines(ctx_.device, ctx_.pipelineCache, 1, &info, nullptr, &pipeline.pipeline));
-  pipeline.compileMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  pipeline.compileMs = millisecondsSince(start);
   records_.push_back({key, prog.name, constants, pipeline.compileMs});
   return pipeline;
 }

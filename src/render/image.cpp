@@ -96,4 +96,15 @@ double sumRgb(const std::vector<glm::vec4>& pixels) {
   return sum;
 }
 
+Image blackImage(uint32_t width, uint32_t height) {
+  return {width, height, std::vector<glm::vec4>(size_t(width) * height, glm::vec4(0))};
+}
+
+void addScaled(Image& sum, const Image& image, double weight) {
+  if (image.width != sum.width || image.height != sum.height)
+    throw std::logic_error("addScaled: images of different sizes");
+  const float w = float(weight);
+  for (size_t i = 0; i < sum.pixels.size(); ++i) sum.pixels[i] += w * image.pixels[i];
+}
+
 }  // namespace manylight

@@ -28,4 +28,9 @@ void writePng(const std::string& path, const Image& image, bool toneMap = true);
 // The sum of r + g + b over the pixels, in double: an image's (or a per-pixel buffer's) energy.
 double sumRgb(const std::vector<glm::vec4>& pixels);
 
+// Weighted sums of images of one size (progressive iterations, merged renders): start from
+// blackImage(width, height), add each image times its weight.
+Image blackImage(uint32_t width, uint32_t height);
+void addScaled(Image& sum, const Image& image, double weight = 1);
+
 }  // namespace manylight

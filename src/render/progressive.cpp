@@ -1,4 +1,5 @@
 #include "progressive.h"
+#include "stopwatch.h"
 
 #include <chrono>
 #include <cmath>
@@ -8,20 +9,11 @@
 namespace manylight {
 namespace {
 
-Image blackLike(const Image& image) {
-  Image black = image;
-  for (glm::vec4& p : black.pixels) p = glm::vec4(0);
-  return black;
-}
-
-void addInto(Image& sum, const Image& image) {
-  for (size_t i = 0; i < sum.pixels.size(); ++i) sum.pixels[i] += image.pixels[i];
-}
-
-Image scaled(const Image& image, double factor) {
-  Image out = image;
-  for (glm::vec4& p : out.pixels) p *= float(factor);
-  return out;
+// The mean of the iterations summed into `halves` (even and odd).
+Image meanOfHalves(const Image (&halves)[2], uint32_t iterations) {
+  Image mean = blackImage(halves[0].width, halves[0].height);
+  for (const Image& half : halves) addScaled(mean, half, 1.0 / iterations);
+  return mean;
 }
 
 // The passes of every iteration, summed by name, in the order of first use.
@@ -84,7 +76,7 @@ MethodRun runIterations(const MethodEntry& entry, const ParsedOptions& options, 
   const ProgressiveBudget budget = progressiveBudget(options);
   if (!budget.progressive()) return entry.run(options, ctx, pipelines, scene, width, height, progress);
   const auto start = std::chrono::steady_clock::now();
-  auto elapsedSeconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  auto elapsedSeconds = [&] { return millisecondsSince(start) / 1000; };
   MethodRun total;
   Image halves[2];
   uint32_t counts[2] = {0, 0};
@@ -95,16 +87,16 @@ MethodRun runIterations(const MethodEntry& entry, const ParsedOptions& options, 
   while (n < budget.iterations) {
     MethodRun run = entry.run(iterationOptions(options, n), ctx, pipelines, scene, width, height, {});
     if (n == 0) {
-      halves[0] = halves[1] = blackLike(run.output.image);
+      halves[0] = halves[1] = blackImage(run.output.image.width, run.output.image.height);
       total = run;
       total.output.passes.clear();
       total.output.samplesPerPixel = total.output.nonFiniteSamples = total.output.negativeSamples = 0;
       total.output.raysTraced = 0;
-      for (const auto& [name, layer] : run.output.layers) layerSums[name] = blackLike(layer);
+      for (const auto& [name, layer] : run.output.layers) layerSums[name] = blackImage(layer.width, layer.height);
     }
-    addInto(halves[n % 2], run.output.image);
+    addScaled(halves[n % 2], run.output.image);
     counts[n % 2]++;
-    for (const auto& [name, layer] : run.output.layers) addInto(layerSums[name], layer);
+    for (const auto& [name, layer] : run.output.layers) addScaled(layerSums[name], layer);
     addPasses(total.output.passes, run.output.passes);
     total.output.samplesPerPixel += run.output.samplesPerPixel;
     total.output.nonFiniteSamples += run.output.nonFiniteSamples;
@@ -113,11 +105,7 @@ MethodRun runIterations(const MethodEntry& entry, const ParsedOptions& options, 
     total.output.methodStats = run.output.methodStats;  // the last iteration's
     ++n;
     estimate = estimatedRelMse(halves[0], counts[0], halves[1], counts[1]);
-    if (observe) {
-      Image sum = halves[0];
-      addInto(sum, halves[1]);
-      observe(scaled(sum, 1.0 / n), elapsedSeconds(), n);
-    }
+    if (observe) observe(meanOfHalves(halves, n), elapsedSeconds(), n);
     if (progress) progress(budget.seconds > 0 ? std::min(1.0, elapsedSeconds() / budget.seconds) : double(n) / budget.iterations);
     if (budget.seconds > 0 && elapsedSeconds() >= budget.seconds) {
       stopped = "time";
@@ -128,10 +116,11 @@ MethodRun runIterations(const MethodEntry& entry, const ParsedOptions& options, 
       break;
     }
   }
-  Image sum = halves[0];
-  addInto(sum, halves[1]);
-  total.output.image = scaled(sum, 1.0 / n);
-  for (auto& [name, layer] : layerSums) total.output.layers[name] = scaled(layer, 1.0 / n);
+  total.output.image = meanOfHalves(halves, n);
+  for (auto& [name, sum] : layerSums) {
+    total.output.layers[name] = blackImage(sum.width, sum.height);
+    addScaled(total.output.layers[name], sum, 1.0 / n);
+  }
   total.output.wallMs = elapsedSeconds() * 1000;
   total.output.methodStats["progressive"] = {
       {"iterations", n},

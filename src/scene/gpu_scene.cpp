@@ -1,4 +1,5 @@
 #include "gpu_scene.h"
+#include "stopwatch.h"
 
 #include <chrono>
 
@@ -16,7 +17,7 @@ HostSceneData prepareSceneData(const Scene& scene) {
                                             scene.vertices[t.z].position));
   auto start = std::chrono::steady_clock::now();
   h.bvh = buildBvh(geometry);
-  h.bvhBuildMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  h.bvhBuildMs = millisecondsSince(start);
   h.ordered = reorderTriangles(h.bvh, geometry);
 
   h.shading.reserve(scene.triangles.size());

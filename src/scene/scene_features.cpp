@@ -8,30 +8,19 @@ namespace manylight {
 
 namespace {
 
-struct TextureSlot {
-  uint32_t gpu::Material::*texture;
-  uint32_t feature;
-};
-constexpr TextureSlot kTextureSlots[] = {
-    {&gpu::Material::baseColorTexture, gpu::SCENE_FEATURE_BASE_COLOR_TEXTURE},
-    {&gpu::Material::metallicRoughnessTexture, gpu::SCENE_FEATURE_METALLIC_ROUGHNESS_TEXTURE},
-    {&gpu::Material::emissiveTexture, gpu::SCENE_FEATURE_EMISSIVE_TEXTURE},
-    {&gpu::Material::specularTexture, gpu::SCENE_FEATURE_SPECULAR_TEXTURE},
-    {&gpu::Material::specularColorTexture, gpu::SCENE_FEATURE_SPECULAR_COLOR_TEXTURE},
-    {&gpu::Material::anisotropyTexture, gpu::SCENE_FEATURE_ANISOTROPY_TEXTURE},
-};
-
-struct FeatureName {
+// Every shader feature bit once: its name, and for a texture slot the material's field that fills it.
+struct ShaderFeature {
   uint32_t bit;
   const char* name;
+  uint32_t gpu::Material::*texture = nullptr;
 };
-constexpr FeatureName kFeatureNames[] = {
-    {gpu::SCENE_FEATURE_BASE_COLOR_TEXTURE, "base colour textures"},
-    {gpu::SCENE_FEATURE_METALLIC_ROUGHNESS_TEXTURE, "metallic-roughness textures"},
-    {gpu::SCENE_FEATURE_EMISSIVE_TEXTURE, "emission textures"},
-    {gpu::SCENE_FEATURE_SPECULAR_TEXTURE, "specular textures"},
-    {gpu::SCENE_FEATURE_SPECULAR_COLOR_TEXTURE, "specular colour textures"},
-    {gpu::SCENE_FEATURE_ANISOTROPY_TEXTURE, "anisotropy textures"},
+constexpr ShaderFeature kShaderFeatures[] = {
+    {gpu::SCENE_FEATURE_BASE_COLOR_TEXTURE, "base colour textures", &gpu::Material::baseColorTexture},
+    {gpu::SCENE_FEATURE_METALLIC_ROUGHNESS_TEXTURE, "metallic-roughness textures", &gpu::Material::metallicRoughnessTexture},
+    {gpu::SCENE_FEATURE_EMISSIVE_TEXTURE, "emission textures", &gpu::Material::emissiveTexture},
+    {gpu::SCENE_FEATURE_SPECULAR_TEXTURE, "specular textures", &gpu::Material::specularTexture},
+    {gpu::SCENE_FEATURE_SPECULAR_COLOR_TEXTURE, "specular colour textures", &gpu::Material::specularColorTexture},
+    {gpu::SCENE_FEATURE_ANISOTROPY_TEXTURE, "anisotropy textures", &gpu::Material::anisotropyTexture},
     {gpu::SCENE_FEATURE_ANISOTROPY, "anisotropy"},
     {gpu::SCENE_FEATURE_SPECULAR_LOBE, "specular lobe"},
     {gpu::SCENE_FEATURE_TRIANGLE_LIGHTS, "triangle lights"},
@@ -55,7 +44,7 @@ uint32_t sceneFeatureBits(const SceneFeatures& f) {
 
 std::string describeFeatureBits(uint32_t bits) {
   std::string out;
-  for (const FeatureName& f : kFeatureNames)
+  for (const ShaderFeature& f : kShaderFeatures)
     if (bits & f.bit) out += (out.empty() ? "" : ", ") + std::string(f.name);
   return out.empty() ? "none" : out;
 }
@@ -84,8 +73,8 @@ SceneFeatures analyseScene(const Scene& scene) {
     if (mat.metallic > 0.5f) f.metallic++;
     if (mat.anisotropyStrength > 0) f.anisotropic++;
     uint32_t slots = 0;
-    for (const TextureSlot& slot : kTextureSlots)
-      if (mat.*slot.texture != gpu::NO_TEXTURE) slots |= slot.feature;
+    for (const ShaderFeature& slot : kShaderFeatures)
+      if (slot.texture && mat.*slot.texture != gpu::NO_TEXTURE) slots |= slot.bit;
     f.textured += slots != 0;
     f.textureSlots |= slots;
     if (std::max({mat.emission.x, mat.emission.y, mat.emission.z}) > 0) f.emissive++;

@@ -1,15 +1,16 @@
 #include "pilot.h"
+#include "stopwatch.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <glm/gtc/packing.hpp>
 
-#include "image_compare.h"
 #include "instant_radiosity.h"
 #include "path_tracer.h"
 #include "light_set.h"
 #include "primary_hits.h"
+#include "progressive.h"
 #include "scene_features.h"
 #include "stage_context.h"
 
@@ -22,8 +23,18 @@ bool glossyLobe(float metallic, float specular, glm::vec2 alpha) {
 
 namespace {
 
-double elapsedMs(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+// The pilot's passes count toward its time (the render's first pass, auto_pilot).
+void addTiming(PilotFacts& pilot, const std::vector<PassTiming>& passes) {
+  for (const PassTiming& p : passes) {
+    pilot.gpuMs += p.gpuMs;
+    pilot.submissions += p.submissions;
+  }
+}
+
+double passMs(const RenderOutput& out, const std::string& name) {
+  for (const PassTiming& p : out.passes)
+    if (p.name == name) return p.gpuMs;
+  return 0;
 }
 
 // The record's lobe as packLight (vpl.glsl) wrote it.
@@ -33,14 +44,6 @@ bool glossyRecord(const gpu::LightRecord& r) {
   return glossyLobe(metallic, specular, glm::unpackHalf2x16(r.alpha));
 }
 
-}  // namespace
-
-glm::uvec2 pilotImageSize(uint32_t width, uint32_t height) {
-  const double scale = std::min(1.0, double(kPilotImageSide) / std::max(width, height));
-  return {std::max(1u, uint32_t(std::lround(scale * width))), std::max(1u, uint32_t(std::lround(scale * height)))};
-}
-
-namespace {
 
 // Of the pixels whose camera ray hits the scene: those on a glossy lobe.
 double glossyPixelShare(StageContext& stage, glm::uvec2 size, uint32_t seed) {
@@ -60,6 +63,11 @@ double glossyPixelShare(StageContext& stage, glm::uvec2 size, uint32_t seed) {
 }
 
 }  // namespace
+
+glm::uvec2 pilotImageSize(uint32_t width, uint32_t height) {
+  const double scale = std::min(1.0, double(kPilotImageSide) / std::max(width, height));
+  return {std::max(1u, uint32_t(std::lround(scale * width))), std::max(1u, uint32_t(std::lround(scale * height)))};
+}
 
 LightPathFacts measureTransport(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, uint32_t lights,
                                 uint32_t width, uint32_t height, uint32_t seed, PilotFacts& timing) {
@@ -92,50 +100,10 @@ LightPathFacts measureTransport(VulkanContext& ctx, PipelineLibrary& pipelines, 
   facts.glossyLitShare = direct + indirect > 0 ? glossy / (direct + indirect) : 0;
   facts.indirectToDirect = direct > 0 ? indirect / direct : 0;
   facts.glossyPixelShare = glossyPixelShare(stage, pilotImageSize(width, height), seed);
-  for (const PassTiming& p : runner.timings()) {
-    timing.gpuMs += p.gpuMs;
-    timing.submissions += p.submissions;
-  }
-  timing.wallMs += elapsedMs(start);
+  addTiming(timing, runner.timings());
+  timing.wallMs += millisecondsSince(start);
   return facts;
 }
-
-namespace {
-
-void addTiming(PilotFacts& pilot, const RenderOutput& out) {
-  for (const PassTiming& p : out.passes) {
-    pilot.gpuMs += p.gpuMs;
-    pilot.submissions += p.submissions;
-  }
-}
-
-double passMs(const RenderOutput& out, const std::string& name) {
-  for (const PassTiming& p : out.passes)
-    if (p.name == name) return p.gpuMs;
-  return 0;
-}
-
-}  // namespace
-
-namespace {
-
-// One image's relMSE (as `compare` measures it) from two independent images of the same pixels: E[(a - b)^2]
-// is twice one image's variance; their mean stands for the reference in the denominator (either image
-// alone there would inflate the estimate where the noise is large against the pixel).
-double relativeVariance(const Image& a, const Image& b) {
-  double sum = 0;
-  size_t terms = 0;
-  for (size_t i = 0; i < a.pixels.size(); ++i)
-    for (int c = 0; c < 3; ++c) {
-      const double pa = a.pixels[i][c], pb = b.pixels[i][c], mean = 0.5 * (pa + pb);
-      if (!std::isfinite(pa) || !std::isfinite(pb)) continue;
-      sum += 0.5 * (pa - pb) * (pa - pb) / (mean * mean + kRelMseEpsilon);
-      terms++;
-    }
-  return terms ? sum / terms : 0.0;
-}
-
-}  // namespace
 
 PathTracerFacts measurePathTracer(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, uint32_t width,
                                   uint32_t height, uint32_t seed, PilotFacts& timing) {
@@ -145,13 +113,14 @@ PathTracerFacts measurePathTracer(VulkanContext& ctx, PipelineLibrary& pipelines
   settings.samplesPerPixel = kPathTracerPilotSpp;
   settings.seed = seed;
   RenderOutput a = renderPathTraced(ctx, pipelines, scene, settings, size.x, size.y);
-  settings.seed = seed + 0x9e3779b9u;  // an independent image
+  settings.seed = iterationSeed(seed, 1);  // an independent image, as a progressive render's second
   RenderOutput b = renderPathTraced(ctx, pipelines, scene, settings, size.x, size.y);
-  addTiming(timing, a);
-  addTiming(timing, b);
-  timing.wallMs += elapsedMs(start);
+  addTiming(timing, a.passes);
+  addTiming(timing, b.passes);
+  timing.wallMs += millisecondsSince(start);
   PathTracerFacts facts;
-  facts.relMsePerSample = relativeVariance(a.image, b.image) * kPathTracerPilotSpp;
+  // One image's relMSE is twice that of the mean of the two (progressive.h's estimate from two halves).
+  facts.relMsePerSample = 2 * estimatedRelMse(a.image, 1, b.image, 1) * kPathTracerPilotSpp;
   facts.msPerPixelSample = (passMs(a, "trace_paths") + passMs(b, "trace_paths")) /
                            (2.0 * size.x * size.y * kPathTracerPilotSpp);
   return facts;
@@ -168,7 +137,7 @@ void measureVirtualLights(VulkanContext& ctx, PipelineLibrary& pipelines, GpuSce
   settings.clampValue = c;
   settings.seed = seed;
   RenderOutput clamped = renderInstantRadiosity(ctx, pipelines, scene, settings, size.x, size.y);
-  addTiming(pilot, clamped);
+  addTiming(pilot, clamped.passes);
   // Of the image with clamping's loss added back: the share of the unclamped energy that was removed.
   const double removedOfClamped = clamped.methodStats.value("energy_removed_relative", 0.0);
   pilot.clamp = c;
@@ -184,11 +153,11 @@ void measureVirtualLights(VulkanContext& ctx, PipelineLibrary& pipelines, GpuSce
   settings.clampMode = ClampMode::Off;
   settings.visibility = VplVisibility::Compare;
   RenderOutput compared = renderInstantRadiosity(ctx, pipelines, scene, settings, size.x, size.y);
-  addTiming(pilot, compared);
+  addTiming(pilot, compared.passes);
   const double energy = sumRgb(compared.image.pixels);
   const double moved = std::abs(compared.methodStats.value("visibility_energy_moved", 0.0));
   pilot.shadowMapErrorShare = energy > 0 ? std::min(1.0, moved / energy) : 0.0;
-  pilot.wallMs += elapsedMs(start);
+  pilot.wallMs += millisecondsSince(start);
 }
 
 }  // namespace manylight

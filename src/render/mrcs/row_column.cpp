@@ -1,4 +1,5 @@
 #include "row_column.h"
+#include "stopwatch.h"
 
 #include <algorithm>
 #include <chrono>
@@ -20,10 +21,6 @@ namespace {
 // faster (16k lights, 256 rows: 653 ms against 744 ms).
 constexpr uint32_t kRowsPerDispatchWithRays = 16;
 constexpr uint32_t kRowsPerDispatchWithMaps = 64;
-
-double milliseconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
-}
 
 // A Gaussian matrix scaled by 1 / sqrt(dims): |P rho|^2 estimates |rho|^2, and distances are kept
 // (Johnson-Lindenstrauss). Laid out [row][channel][dim] as gather_rows reads it.
@@ -62,7 +59,7 @@ class RowColumnRenderer {
     if (progress) progress(0.6);
     auto clusteringStart = std::chrono::steady_clock::now();
     std::vector<gpu::LightEntry> entries = chooseColumns(columns);
-    clusteringMs_ = milliseconds(clusteringStart);
+    clusteringMs_ = millisecondsSince(clusteringStart);
     gatherColumns(entries);
     return finish(start, entries);
   }
@@ -209,7 +206,7 @@ class RowColumnRenderer {
     };
     if (settings_.lights.sphericalLights) addSphereRadii(out.methodStats, settings_.lights, radii_);
     if (compensation_) compensation_->addTo(out, std::move(compensation));
-    out.wallMs = milliseconds(start);
+    out.wallMs = millisecondsSince(start);
     return out;
   }
 

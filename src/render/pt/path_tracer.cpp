@@ -1,4 +1,5 @@
 #include "path_tracer.h"
+#include "stopwatch.h"
 
 #include <algorithm>
 #include <chrono>
@@ -68,7 +69,7 @@ RenderOutput renderPathTraced(VulkanContext& ctx, PipelineLibrary& pipelines, Gp
   out.negativeSamples = counters.totals().negativeSamples;
   out.raysTraced = counters.totals().rays;
   out.counters = countersJson(counters.totals());
-  out.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  out.wallMs = millisecondsSince(start);
   return out;
 }
 

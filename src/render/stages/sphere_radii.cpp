@@ -1,4 +1,5 @@
 #include "sphere_radii.h"
+#include "stopwatch.h"
 
 #include <algorithm>
 #include <chrono>
@@ -30,7 +31,7 @@ SphereRadiiStats assignSphereRadii(StageContext& stage, LightSet& lights, uint32
     double diagonal = glm::length(stage.scene.data.boundsMax - stage.scene.data.boundsMin);
     stats.medianRadiusRelative = diagonal > 0 ? stats.medianRadius / diagonal : 0.0;
   }
-  stats.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  stats.milliseconds = millisecondsSince(start);
   return stats;
 }
 

@@ -1,4 +1,5 @@
 #include "instant_radiosity.h"
+#include "stopwatch.h"
 
 #include <algorithm>
 #include <chrono>
@@ -117,7 +118,7 @@ class InstantRadiosityRenderer {
     if (settings_.sphericalLights) addSphereRadii(out.methodStats, settings_, radii_);
     if (compensation_) compensation_->addTo(out, std::move(compensation));
     if (settings_.visibility == VplVisibility::Compare) addVisibilityComparison(out, fluxScale);
-    out.wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    out.wallMs = millisecondsSince(start);
     return out;
   }
 
