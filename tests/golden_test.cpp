@@ -1,5 +1,7 @@
 // Images rendered before the restructure of issue 9 (tests/golden/*.exr, written by the binary of commit
-// 3bd87cb with the arguments below): every method must still render them. Refactoring must not change
+// 3bd87cb with the arguments below), regenerated once since, when issue 16 made the camera's jitter
+// points stratified (integrator.glsl's pixelJitter: every pixel sample moved): every method must still
+// render them. Refactoring must not change
 // what a method computes; a change that is meant to (a fix, a new estimator) regenerates these files
 // with `manylight render SCENE -o tests/golden/NAME.exr ARGS` in the same commit, and says why.
 #include "gltf_loader.h"

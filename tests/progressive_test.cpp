@@ -35,12 +35,31 @@ GpuScene* Progressive::scene_ = nullptr;
 TEST_F(Progressive, IterationsAreTheMeanOfRendersWithTheirOwnSeeds) {
   MethodRun two = render("--method pt --spp 2 --seed 5 --iterations 2");
   Image a = render("--method pt --spp 2 --seed 5").output.image;
-  Image b = render("--method pt --spp 2 --seed " + std::to_string(iterationSeed(5, 1))).output.image;
+  // Iteration 1: its own seed, and the run's pixel jitter after the 2 points iteration 0 took.
+  Image b = render("--method pt --spp 2 --pixel-seed 5 --iteration-index 1 --seed " + std::to_string(iterationSeed(5, 1)))
+                .output.image;
   for (size_t i = 0; i < a.pixels.size(); i += 17)
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(two.output.image.pixels[i][c], 0.5f * (a.pixels[i][c] + b.pixels[i][c]), 1e-5f);
   EXPECT_EQ(two.output.samplesPerPixel, 4u);
   EXPECT_EQ(two.output.methodStats["progressive"]["iterations"], 2);
   EXPECT_EQ(iterationSeed(5, 0), 5u);  // one iteration is the plain render
+}
+
+// The iterations' pixel samples together are stratified: where only the jitter varies (emission seen
+// directly, --max-depth 1: the light's edge pixels), 64 iterations of 1 spp are far closer to the
+// converged image than the mean of 64 independent renders (their own pixel seeds, as merged renders
+// have). RMSE, not relMSE: relMSE is ruled by the pixels the light barely covers, which 64 samples hit
+// once or not at all, stratified or not.
+TEST_F(Progressive, IterationsStratifyTheirPixelSamples) {
+  const std::string emission = "--method pt --max-depth 1 --spp 1";
+  const Image converged = render("--method pt --max-depth 1 --spp 4096 --seed 99").output.image;
+  const double stratified = compareImages(render(emission + " --iterations 64").output.image, converged).rmse;
+  Image independent = blackImage(32, 32);
+  for (uint32_t seed = 1; seed <= 64; ++seed)
+    addScaled(independent, render(emission + " --seed " + std::to_string(seed)).output.image, 1.0 / 64);
+  const double unstratified = compareImages(independent, converged).rmse;
+  EXPECT_GT(unstratified, 0) << "the light's edges must vary with the jitter";
+  EXPECT_LT(stratified, 0.6 * unstratified) << stratified << " against " << unstratified;
 }
 
 TEST_F(Progressive, TheEstimatedErrorMatchesTheTrueError) {

@@ -45,7 +45,7 @@ TEST_F(Stages, AGatherOfWeightedListsSumsWhatTheRangesSum) {
   PrimaryHits primary(stage_, kSize, kSize, 1);
   Buffer direct = createBuffer(context(), sizeof(glm::vec4) * kPixels, "direct light");
   clearBuffer(context(), direct);
-  primary.trace(0, 7, 1, direct.address);
+  primary.trace(0, 7, {7, 0}, 1, direct.address);
 
   const uint32_t chunkCapacity = 64;
   LightSet lights(stage_, LightSetSettings{300, 7, chunkCapacity, LightResidency::Resident});

@@ -4,7 +4,18 @@
 #include "lights.glsl"
 #include "random.glsl"
 
-// Camera ray through a uniformly jittered point of the pixel (box filter).
+// The jitter of a pixel's sample `index` (counted over a progressive run's iterations): point `index` of
+// the R2 sequence (Roberts' lattice on the plastic number, whose every prefix covers the pixel evenly),
+// shifted per pixel by a hash of `seed` (a Cranley-Patterson rotation: each point alone is uniform, so
+// every estimate stays unbiased). In 32-bit fixed point, so it is exact at any index.
+vec2 pixelJitter(uint pixelIndex, uint index, uint seed) {
+  Rng hash = rngCreate(pixelIndex, 0x2a5e11edu, seed ^ 0x6a09e667u);  // apart from the samples' streams
+  uvec2 rotation = uvec2(rngNextUint(hash), rngNextUint(hash));
+  uvec2 point = rotation + index * uvec2(3242174889u, 2447445414u);  // 2^32 / g, 2^32 / g^2, g = 1.32471...
+  return vec2(unitFloat(point.x), unitFloat(point.y));
+}
+
+// Camera ray through a jittered point of the pixel (box filter).
 void cameraRay(Camera cam, uvec2 imageSize, uvec2 pixel, vec2 jitter, out vec3 origin, out vec3 dir) {
   vec2 ndc = (vec2(pixel) + jitter) / vec2(imageSize) * 2.0 - 1.0;
   vec2 screen = vec2(ndc.x * cam.tanHalfFovY * cam.aspect, -ndc.y * cam.tanHalfFovY);

@@ -15,13 +15,17 @@ Rng rngCreate(uint stream, uint sampleIndex, uint seed) {
   return Rng(pcgHash(stream ^ pcgHash(sampleIndex ^ pcgHash(seed + 0x9e3779b9u))));
 }
 
-float rngNext(inout Rng rng) {
+uint rngNextUint(inout Rng rng) {
   rng.state = rng.state * 747796405u + 2891336453u;
   uint s = rng.state;
   uint word = ((s >> ((s >> 28u) + 4u)) ^ s) * 277803737u;
-  word = (word >> 22u) ^ word;
-  return float(word >> 8u) * (1.0 / 16777216.0);  // 24 bits: exactly representable, always < 1
+  return (word >> 22u) ^ word;
 }
+
+// The top 24 bits of a 32-bit fraction: exactly representable, always < 1.
+float unitFloat(uint bits) { return float(bits >> 8u) * (1.0 / 16777216.0); }
+
+float rngNext(inout Rng rng) { return unitFloat(rngNextUint(rng)); }
 
 vec2 rngNext2(inout Rng rng) { return vec2(rngNext(rng), rngNext(rng)); }
 #endif

@@ -40,6 +40,17 @@ struct RenderCounters {
 #undef GPU_COUNTER_FIELD
 GPU_SIZE(RenderCounters, 68)
 
+// Which jitter points a render's camera rays take (issue 16): pixel sample k of a render is point
+// first + k of one low-discrepancy sequence per pixel, rotated by a hash of `seed` (integrator.glsl's
+// pixelJitter). A progressive run keeps one seed for all its iterations and counts their samples on, so
+// the pixel samples of all its iterations together are stratified; another seed (an independent render,
+// a merge input) rotates every pixel's sequence independently.
+struct PixelSamples {
+  uint seed;
+  uint first;
+};
+GPU_SIZE(PixelSamples, 8)
+
 // resolve_image.comp: (accumulation + secondary * secondaryScale) / count -> linear RGBA float image.
 struct ResolvePush {
   DeviceAddress accumulation;  // vec4[]: rgb sum, w = sample count

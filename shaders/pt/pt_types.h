@@ -2,7 +2,7 @@
 #ifndef MANYLIGHT_PT_TYPES_H
 #define MANYLIGHT_PT_TYPES_H
 
-#include "shared_prelude.h"
+#include "render_types.h"
 
 GPU_NAMESPACE_BEGIN
 
@@ -18,8 +18,9 @@ struct PathTracePush {
   uint seed;
   uint maxDepth;       // 0 = unlimited (Russian roulette ends paths)
   uint rouletteDepth;  // bounces before Russian roulette starts
+  PixelSamples pixelSamples;  // sample sampleIndex is their point first + sampleIndex
 };
-GPU_SIZE(PathTracePush, 56)
+GPU_SIZE(PathTracePush, 64)
 
 GPU_NAMESPACE_END
 #endif

@@ -19,7 +19,8 @@ void main() {
     uvec2 pixel = uvec2(pixelIndex % pc.imageSize.x, pixelIndex / pc.imageSize.x);
     Rng rng = rngCreate(pixelIndex, pc.sampleIndex, pc.seed);
     vec3 origin, dir;
-    cameraRay(scene.camera, pc.imageSize, pixel, rngNext2(rng), origin, dir);
+    vec2 jitter = pixelJitter(pixelIndex, pc.pixelSamples.first + pc.sampleIndex, pc.pixelSamples.seed);
+    cameraRay(scene.camera, pc.imageSize, pixel, jitter, origin, dir);
     PrimaryHit record;
     record.valid = 0u;
     vec3 L = vec3(0.0);

@@ -2,7 +2,7 @@
 #ifndef MANYLIGHT_VPL_TYPES_H
 #define MANYLIGHT_VPL_TYPES_H
 
-#include "shared_prelude.h"
+#include "render_types.h"
 #include "scene_types.h"
 
 GPU_NAMESPACE_BEGIN
@@ -99,9 +99,10 @@ struct TracePrimaryPush {
   uint sampleIndex;
   uint seed;
   uint directSamples;      // light samples per hit
+  PixelSamples pixelSamples;  // sample sampleIndex is their point first + sampleIndex
   uint pad;
 };
-GPU_SIZE(TracePrimaryPush, 64)
+GPU_SIZE(TracePrimaryPush, 72)
 
 // generate_vpls.comp: light paths [pathOffset, pathOffset + pathCount), a VPL at every surface hit.
 struct GenerateVplsPush {

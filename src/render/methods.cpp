@@ -42,6 +42,7 @@ const std::vector<OptionSpec>& sharedOptions() {
         {"--iterations", "N", "1", "progressive: renders of their own seeds, averaged (see --time, --target-error)"},
         {"--time", "SECONDS", "", "progressive: stop after the iteration that crosses this wall time"},
         {"--iteration-index", "I", "0", "progressive (set by it): this render's iteration; --clamp progressive reads it"},
+        {"--pixel-seed", "S", "", "progressive (set by it): the seed of its pixel jitter, the first iteration's --seed"},
         {"--target-error", "E", "", "progressive: stop once the relMSE estimated from two halves of the iterations is below E"},
         {"--shader-variants", "specialised|general", "specialised",
          "pipelines compiled for the scene's features only, or with every feature (textures, anisotropy, ...)"},

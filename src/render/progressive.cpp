@@ -36,6 +36,7 @@ ParsedOptions iterationOptions(const ParsedOptions& options, uint32_t i) {
   it.set("--seed", std::to_string(iterationSeed(options.integer("--seed", 0, UINT32_MAX), i)));
   it.set("--choice-seed", std::to_string(iterationSeed(options.integer("--choice-seed", 0, UINT32_MAX), i)));
   it.set("--iteration-index", std::to_string(i));
+  it.set("--pixel-seed", options.text("--seed"));
   return it;
 }
 
@@ -52,6 +53,13 @@ ProgressiveBudget progressiveBudget(const ParsedOptions& options) {
 }
 
 uint32_t iterationSeed(uint32_t seed, uint32_t iteration) { return seed + iteration * 0x9e3779b9u; }
+
+std::optional<gpu::PixelSamples> iterationPixelSamples(const ParsedOptions& options, uint32_t samplesPerRender) {
+  if (!options.has("--pixel-seed")) return std::nullopt;
+  const uint32_t seed = options.integer("--pixel-seed", 0, UINT32_MAX);
+  const uint32_t iteration = options.integer("--iteration-index", 0, UINT32_MAX);
+  return gpu::PixelSamples{seed, iteration * samplesPerRender};  // wraps after 2^32 samples, as the sequence does
+}
 
 double estimatedRelMse(const Image& evenSum, uint32_t nEven, const Image& oddSum, uint32_t nOdd) {
   if (nEven == 0 || nOdd == 0) return INFINITY;

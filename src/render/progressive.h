@@ -9,7 +9,10 @@
 // `compare` measures relMSE (epsilon 1e-2). It is the relMSE against the method's own limit: the true
 // error for unbiased methods, and for biased ones their noise only.
 #pragma once
+#include <optional>
+
 #include "methods.h"
+#include "render_types.h"
 
 namespace manylight {
 
@@ -28,6 +31,11 @@ ProgressiveBudget progressiveBudget(const ParsedOptions& options);
 
 // The seed of iteration i: the render's own for i = 0, so one iteration is the plain render.
 uint32_t iterationSeed(uint32_t seed, uint32_t iteration);
+
+// The pixel samples of a progressive iteration of `samplesPerRender` per pixel: iteration I takes the
+// points after the I x samplesPerRender of the iterations before it, rotated by the run's seed, so the
+// run's pixel samples are stratified as one render's would be. None for a plain render (its own seed's).
+std::optional<gpu::PixelSamples> iterationPixelSamples(const ParsedOptions& options, uint32_t samplesPerRender);
 
 // The relMSE of the mean of `even` and `odd` halves' iterations (their sums over nEven and nOdd
 // iterations), estimated from their difference.

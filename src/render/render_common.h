@@ -2,6 +2,7 @@
 // bounded pixel ranges, and the resolve into the output image.
 #pragma once
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <type_traits>
 
 #include "buffers.h"
@@ -53,6 +54,13 @@ template <class Fn>
 void forEachPixelRange(uint32_t pixelCount, Fn&& fn) {
   for (uint32_t first = 0; first < pixelCount; first += kMaxPixelsPerDispatch)
     fn(first, std::min(kMaxPixelsPerDispatch, pixelCount - first));
+}
+
+// The jitter points of a render's camera rays: a progressive iteration's, where progressive.h set them
+// (the run's seed, after the points of the iterations before); else the render's own seed's from the
+// first point, so that renders of other seeds (independent estimates) jitter independently.
+inline gpu::PixelSamples renderPixelSamples(const std::optional<gpu::PixelSamples>& iteration, uint32_t seed) {
+  return iteration.value_or(gpu::PixelSamples{seed, 0});
 }
 
 // Runs the "resolve_image" pass: (accumulation + secondary * secondaryScale) / count per pixel, written

@@ -51,7 +51,7 @@ double glossyPixelShare(StageContext& stage, glm::uvec2 size, uint32_t seed) {
   PrimaryHits primary(stage, size.x, size.y, 1);
   Buffer direct = createBuffer(stage.ctx, sizeof(glm::vec4) * primary.pixels(), "pilot direct light");
   stage.runner.recordSetup([&](VkCommandBuffer cmd) { vkCmdFillBuffer(cmd, direct.buffer, 0, VK_WHOLE_SIZE, 0); });
-  primary.trace(0, seed, 1, direct.address);
+  primary.trace(0, seed, {seed, 0}, 1, direct.address);
   stage.runner.flush();
   uint32_t hits = 0, glossy = 0;
   for (const gpu::PrimaryHit& hit : downloadAll<gpu::PrimaryHit>(stage.ctx, primary.buffer(), primary.pixels())) {

@@ -49,7 +49,8 @@ class RowColumnRenderer {
 
   RenderOutput render(const ProgressFn& progress) {
     auto start = std::chrono::steady_clock::now();
-    frame_.primary.trace(0, settings_.lights.seed, settings_.lights.directSamples, frame_.direct.address);
+    frame_.primary.trace(0, settings_.lights.seed, renderPixelSamples(settings_.lights.iterationPixels, settings_.lights.seed),
+                         settings_.lights.directSamples, frame_.direct.address);
     if (compensation_) compensation_->tracePaths(0);
     frame_.lights.generate([](const LightChunk&) {});  // resident: the rows need every light at once
     if (settings_.lights.sphericalLights)

@@ -51,6 +51,7 @@ RenderOutput renderPathTraced(VulkanContext& ctx, PipelineLibrary& pipelines, Gp
           push.seed = settings.seed;
           push.maxDepth = settings.maxDepth;
           push.rouletteDepth = settings.rouletteDepth;
+          push.pixelSamples = renderPixelSamples(settings.iterationPixels, settings.seed);
           dispatch(cmd, trace, count, push);
         });
         computeBarrier(cmd);  // sample s + 1 adds to the same accumulation texels

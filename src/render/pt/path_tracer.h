@@ -1,7 +1,10 @@
 // --method pt: the reference path tracer (shaders/pt/trace_paths.comp), the ground truth of this project.
 #pragma once
+#include <optional>
+
 #include "gpu_scene.h"
 #include "programs.h"
+#include "render_types.h"
 #include "render_output.h"
 
 namespace manylight {
@@ -11,6 +14,7 @@ struct PathTracerSettings {
   uint32_t seed = 1;
   uint32_t maxDepth = 0;       // path segments from the camera; 0 = unlimited (Russian roulette decides)
   uint32_t rouletteDepth = 3;  // bounces traced before Russian roulette may end a path
+  std::optional<gpu::PixelSamples> iterationPixels;  // a progressive iteration's jitter (render_common.h)
 };
 
 // Passes: "trace_paths" (one submission per bounded chunk of samples), "resolve_image".

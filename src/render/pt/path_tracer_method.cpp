@@ -1,6 +1,7 @@
 // --method pt in the method table: its options, settings, sweep ladder and bench cases.
 #include "methods.h"
 #include "path_tracer.h"
+#include "progressive.h"
 
 namespace manylight {
 namespace {
@@ -10,6 +11,7 @@ PathTracerSettings pathTracerSettings(const ParsedOptions& options) {
   settings.samplesPerPixel = options.has("--spp") ? options.integer("--spp", 1, 1u << 20) : 64;
   settings.seed = options.integer("--seed", 0, UINT32_MAX);
   settings.maxDepth = options.integer("--max-depth", 0, 1024);
+  settings.iterationPixels = iterationPixelSamples(options, settings.samplesPerPixel);
   return settings;
 }
 

@@ -6,7 +6,8 @@ PrimaryHits::PrimaryHits(StageContext& stage, uint32_t width, uint32_t height, u
     : stage_(stage), width_(width), height_(height), pixels_(width * height),
       hits_(createBuffer(stage.ctx, sizeof(gpu::PrimaryHit) * pixels_ * samplesPerPixel, "primary hits")) {}
 
-void PrimaryHits::trace(uint32_t sample, uint32_t seed, uint32_t directSamples, VkDeviceAddress direct) {
+void PrimaryHits::trace(uint32_t sample, uint32_t seed, gpu::PixelSamples pixels, uint32_t directSamples,
+                        VkDeviceAddress direct) {
   const Pipeline& pipeline = stage_.pipelines.get("trace_primary", sceneFeatureConstants(stage_.scene));
   // Each pixel sample traces up to 1 + 2 x directSamples rays (counted work: the runner waits before the
   // ray counter could wrap).
@@ -24,6 +25,7 @@ void PrimaryHits::trace(uint32_t sample, uint32_t seed, uint32_t directSamples, 
       push.sampleIndex = sample;
       push.seed = seed;
       push.directSamples = directSamples;
+      push.pixelSamples = pixels;
       dispatch(cmd, pipeline, count, push);
     });
   });

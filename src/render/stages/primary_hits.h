@@ -11,9 +11,9 @@ class PrimaryHits {
  public:
   PrimaryHits(StageContext& stage, uint32_t width, uint32_t height, uint32_t samplesPerPixel);
 
-  // Traces sample `sample` of every pixel: hits into hits(sample), direct light into `direct` (a vec4 per
-  // pixel, w = the pixel's sample count).
-  void trace(uint32_t sample, uint32_t seed, uint32_t directSamples, VkDeviceAddress direct);
+  // Traces sample `sample` of every pixel (its jitter point pixels.first + sample): hits into
+  // hits(sample), direct light into `direct` (a vec4 per pixel, w = the pixel's sample count).
+  void trace(uint32_t sample, uint32_t seed, gpu::PixelSamples pixels, uint32_t directSamples, VkDeviceAddress direct);
 
   VkDeviceAddress hits(uint32_t sample) const {
     return hits_.address + VkDeviceAddress(sample) * pixels_ * sizeof(gpu::PrimaryHit);

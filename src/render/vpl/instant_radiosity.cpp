@@ -58,7 +58,8 @@ class InstantRadiosityRenderer {
   void runSampleStage(IrStage stage, uint32_t sample) {
     switch (stage) {
       case IrStage::PrimaryHits:
-        frame_.primary.trace(sample, settings_.seed, settings_.directSamples, frame_.direct.address);
+        frame_.primary.trace(sample, settings_.seed, renderPixelSamples(settings_.iterationPixels, settings_.seed),
+                             settings_.directSamples, frame_.direct.address);
         break;
       case IrStage::CompensationPaths: compensation_->tracePaths(sample); break;
       default: throw std::logic_error(std::string(stageName(stage)) + " is not a per-sample stage");

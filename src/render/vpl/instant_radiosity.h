@@ -2,6 +2,7 @@
 // tracer; indirect light from virtual point lights deposited along light paths, seen through
 // compute-rendered shadow maps (or exact shadow rays), each contribution clamped as the seed writes it.
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,7 @@ struct InstantRadiositySettings {
   uint32_t samplesPerPixel = 1;   // primary hits per pixel, each gathering every VPL
   uint32_t directSamples = 16;    // light samples per primary hit for the direct light
   uint32_t seed = 1;
+  std::optional<gpu::PixelSamples> iterationPixels;  // a progressive iteration's jitter (render_common.h)
   bool compensate = false;        // add back what clamping removed (Kollig & Keller 2004): unbiased
   uint32_t compensateSpp = 4;     // compensation paths per primary hit
   uint32_t lightChunkCapacity = kDefaultLightChunkCapacity;  // VPLs per chunk of the streamed light set

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "instant_radiosity_entry.h"
+#include "progressive.h"
 
 namespace manylight {
 
@@ -10,6 +11,7 @@ InstantRadiositySettings instantRadiositySettings(const ParsedOptions& options) 
   InstantRadiositySettings settings;
   settings.samplesPerPixel = options.has("--spp") ? options.integer("--spp", 1, 1024) : 1;
   settings.seed = options.integer("--seed", 0, UINT32_MAX);
+  settings.iterationPixels = iterationPixelSamples(options, settings.samplesPerPixel);
   settings.targetVpls = options.integer("--lights", 1, 1u << 24);
   std::string clamp = options.text("--clamp");
   if (clamp == "off") {
