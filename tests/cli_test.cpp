@@ -232,6 +232,34 @@ TEST(Cli, MergeCombinesIndependentRendersAndRefusesOthers) {
   expectExit("merge " + a + " " + dir + "/corner.exr -o " + dir + "/x.exr", 2, "has manylight.scene 'colored-corner.gltf'");
 }
 
+// A render's layers (the compensation term of compensated VPLs) are merged as its image is; inputs with
+// other layers are refused.
+TEST(Cli, MergeAveragesTheLayersToo) {
+  const std::string dir = tempDir("cli-merge-layers");
+  auto render = [&](const std::string& name, const std::string& args) {
+    CliRun r = manylight("render " + kCornell + " --method vpl --lights 64 --width 16 --height 16 -o " + dir + "/" +
+                         name + ".exr " + args);
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    return dir + "/" + name + ".exr";
+  };
+  const std::string a = render("a", "--compensate --seed 1"), b = render("b", "--compensate --seed 2");
+  ASSERT_EQ(manylight("merge " + a + " " + b + " -o " + dir + "/ab.exr").exitCode, 0);
+  std::map<std::string, Image> la, lb, lab;
+  readExr(a, nullptr, &la);
+  readExr(b, nullptr, &lb);
+  readExr(dir + "/ab.exr", nullptr, &lab);
+  ASSERT_EQ(lab.count("compensation"), 1u);
+  const Image &ca = la["compensation"], &cb = lb["compensation"], &cab = lab["compensation"];
+  double sum = 0;
+  for (size_t i = 0; i < cab.pixels.size(); ++i)
+    for (int ch = 0; ch < 3; ++ch) {
+      EXPECT_NEAR(cab.pixels[i][ch], 0.5f * (ca.pixels[i][ch] + cb.pixels[i][ch]), 1e-5f);
+      sum += cab.pixels[i][ch];
+    }
+  EXPECT_GT(sum, 0) << "the compensation layer must hold light";
+  expectExit("merge " + a + " " + render("plain", "--seed 3") + " -o " + dir + "/x.exr", 2, "has no layer 'compensation', unlike");
+}
+
 // `reference` writes its estimated error into its header; compare warns when a reference that noisy is
 // used to measure an error as small as its own, and not for a larger one.
 TEST(Cli, ReferenceRecordsItsOwnErrorAndCompareWarnsWhenItIsNotWellBelow) {

@@ -419,7 +419,7 @@ int mergeCommand(int argc, char** argv) {
   std::vector<RenderFile> inputs;
   for (const std::string& path : options.positional) inputs.push_back(readRenderFile(path));
   RenderFile merged = mergeRenders(inputs);
-  writeExr(options.text("--output"), merged.image, merged.attributes);
+  writeExr(options.text("--output"), merged.image, merged.attributes, merged.layers);
   if (options.has("--png")) writePng(options.text("--png"), merged.image);
   printf("merged %zu renders: %s spp, %s ms of rendering\n", inputs.size(), merged.attributes["manylight.spp"].c_str(),
          merged.attributes["manylight.renderTimeMs"].c_str());
@@ -525,9 +525,14 @@ int sweepCommand(int argc, char** argv) {
                        std::to_string(reference.height) + ", the sweep renders " + std::to_string(sweep.width) + "x" +
                        std::to_string(sweep.height) + " (set --width/--height)");
   }
+  // The reference's own estimated relMSE (manylight reference writes it), for the plot and the crossings.
+  const nlohmann::json referenceError = referenceHeader.count("manylight.estimatedRelMse")
+                                            ? nlohmann::json(std::atof(referenceHeader["manylight.estimatedRelMse"].c_str()))
+                                            : nlohmann::json(nullptr);
   auto writeResults = [&](const nlohmann::json& rows) {
     nlohmann::json doc = {{"scene", scene.name}, {"width", sweep.width}, {"height", sweep.height},
-                          {"reference", referencePath}, {"rel_mse_epsilon", kRelMseEpsilon},
+                          {"reference", referencePath}, {"reference_estimated_rel_mse", referenceError},
+                          {"rel_mse_epsilon", kRelMseEpsilon},
                           {"device", deviceJson(ctx->info)}, {"build", {{"commit", buildCommit()}}}, {"results", rows}};
     writeJsonFile(dir + "/results.json", doc);
     writeSweepCsv(dir + "/results.csv", rows);

@@ -51,6 +51,10 @@ void checkAgrees(const RenderFile& first, const RenderFile& other) {
   for (const char* name : {"manylight.scene", "manylight.method"})
     if (attribute(other, name) != attribute(first, name))
       refuse(std::string("has ") + name + " '" + attribute(other, name) + "', not that of");
+  for (const auto& [name, layer] : first.layers)
+    if (!other.layers.count(name)) refuse("has no layer '" + name + "', unlike");
+  for (const auto& [name, layer] : other.layers)
+    if (!first.layers.count(name)) refuse("has a layer '" + name + "', unlike");
   const nlohmann::json a = comparableSettings(first), b = comparableSettings(other);
   if (a != b) {
     for (auto it = a.begin(); it != a.end(); ++it)
@@ -66,7 +70,7 @@ void checkAgrees(const RenderFile& first, const RenderFile& other) {
 RenderFile readRenderFile(const std::string& path) {
   RenderFile file;
   file.path = path;
-  file.image = readExr(path, &file.attributes);
+  file.image = readExr(path, &file.attributes, &file.layers);
   return file;
 }
 
@@ -91,8 +95,12 @@ RenderFile mergeRenders(const std::vector<RenderFile>& inputs) {
   RenderFile merged;
   merged.path = "merged";
   merged.image = blackImage(first.image.width, first.image.height);
-  for (size_t i = 0; i < inputs.size(); ++i)
-    addScaled(merged.image, inputs[i].image, double(inputSamples[i]) / double(samples));
+  for (const auto& [name, layer] : first.layers) merged.layers[name] = blackImage(layer.width, layer.height);
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    const double weight = double(inputSamples[i]) / double(samples);
+    addScaled(merged.image, inputs[i].image, weight);
+    for (auto& [name, layer] : merged.layers) addScaled(layer, inputs[i].layers.at(name), weight);
+  }
   nlohmann::json settings = nlohmann::json::parse(attribute(first, "manylight.settings"));
   settings["seed"] = seedList;
   if (settings.contains("spp")) settings["spp"] = samples;

@@ -16,11 +16,12 @@ struct RenderFile {
   std::string path;
   Image image;
   std::map<std::string, std::string> attributes;  // the EXR header (manylight.*)
+  std::map<std::string, Image> layers;            // the named parts of the image (compensation)
 };
 
 RenderFile readRenderFile(const std::string& path);
 
-// The weighted mean, with a header that records the sum of the samples and of the render times, every
+// The weighted mean of the images and of each layer, with a header that records the sum of the samples and of the render times, every
 // input's seed and their count. UsageError naming the file and what differs from the first input.
 RenderFile mergeRenders(const std::vector<RenderFile>& inputs);
 

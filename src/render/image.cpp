@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <stdexcept>
 
 namespace manylight {
@@ -42,21 +43,31 @@ void writeExr(const std::string& path, const Image& image, const std::map<std::s
   }
 }
 
-Image readExr(const std::string& path, std::map<std::string, std::string>* attributes) {
+Image readExr(const std::string& path, std::map<std::string, std::string>* attributes,
+              std::map<std::string, Image>* layers) {
   try {
     Imf::InputFile file(path.c_str());
     Imath::Box2i window = file.header().dataWindow();
-    Image image;
-    image.width = uint32_t(window.max.x - window.min.x + 1);
-    image.height = uint32_t(window.max.y - window.min.y + 1);
-    image.pixels.assign(size_t(image.width) * image.height, glm::vec4(0, 0, 0, 1));
+    const uint32_t width = uint32_t(window.max.x - window.min.x + 1), height = uint32_t(window.max.y - window.min.y + 1);
     Imf::FrameBuffer fb;
-    const size_t xStride = sizeof(glm::vec4), yStride = xStride * image.width;
-    char* base = reinterpret_cast<char*>(image.pixels.data()) -
-                 (ptrdiff_t(window.min.x) * xStride + ptrdiff_t(window.min.y) * yStride);
-    fb.insert("R", Imf::Slice(Imf::FLOAT, base + 0, xStride, yStride));
-    fb.insert("G", Imf::Slice(Imf::FLOAT, base + 4, xStride, yStride));
-    fb.insert("B", Imf::Slice(Imf::FLOAT, base + 8, xStride, yStride));
+    auto addChannels = [&](const std::string& prefix, Image& target) {
+      target = Image{width, height, std::vector<glm::vec4>(size_t(width) * height, glm::vec4(0, 0, 0, 1))};
+      const size_t xStride = sizeof(glm::vec4), yStride = xStride * width;
+      char* base = reinterpret_cast<char*>(target.pixels.data()) -
+                   (ptrdiff_t(window.min.x) * xStride + ptrdiff_t(window.min.y) * yStride);
+      const char* names[] = {"R", "G", "B"};
+      for (int c = 0; c < 3; ++c) fb.insert(prefix + names[c], Imf::Slice(Imf::FLOAT, base + 4 * c, xStride, yStride));
+    };
+    Image image;
+    addChannels("", image);
+    if (layers) {
+      const Imf::ChannelList& channels = file.header().channels();
+      std::set<std::string> names;
+      channels.layers(names);
+      for (const std::string& name : names)
+        if (channels.findChannel(name + ".R") && channels.findChannel(name + ".G") && channels.findChannel(name + ".B"))
+          addChannels(name + ".", (*layers)[name]);
+    }
     file.setFrameBuffer(fb);
     file.readPixels(window.min.y, window.max.y);
     if (attributes)

@@ -18,7 +18,9 @@ struct Image {
 // same size is written as the channels NAME.R, NAME.G, NAME.B beside R, G, B.
 void writeExr(const std::string& path, const Image& image, const std::map<std::string, std::string>& attributes,
               const std::map<std::string, Image>& layers = {});
-Image readExr(const std::string& path, std::map<std::string, std::string>* attributes = nullptr);
+// `layers`, when given, receives every NAME whose NAME.R, NAME.G and NAME.B channels the file has.
+Image readExr(const std::string& path, std::map<std::string, std::string>* attributes = nullptr,
+              std::map<std::string, Image>* layers = nullptr);
 
 // Tone map for the preview: extended Reinhard per channel with white point 4 (values >= 4 map to 1),
 // then the sRGB transfer function. The EXR holds the real values. toneMap = false writes [0, 1] values
