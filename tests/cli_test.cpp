@@ -232,6 +232,29 @@ TEST(Cli, MergeCombinesIndependentRendersAndRefusesOthers) {
   expectExit("merge " + a + " " + dir + "/corner.exr -o " + dir + "/x.exr", 2, "has manylight.scene 'colored-corner.gltf'");
 }
 
+// Progressive renders of other lengths (as a time budget gives on machines of other speeds) merge, weighted
+// by their samples, and the merged header's error estimate is theirs combined: sum of w^2 e.
+TEST(Cli, MergeCombinesProgressiveRendersOfOtherLengthsAndTheirErrorEstimates) {
+  const std::string dir = tempDir("cli-merge-progressive");
+  auto render = [&](const std::string& name, const std::string& args) {
+    CliRun r = manylight("render " + kCornell + " --method pt --spp 2 --width 24 --height 24 -o " + dir + "/" + name + ".exr " + args);
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    std::map<std::string, std::string> header;
+    readExr(dir + "/" + name + ".exr", &header);
+    EXPECT_TRUE(header.count("manylight.estimatedRelMse")) << name;
+    return std::make_pair(dir + "/" + name + ".exr", std::atof(header["manylight.estimatedRelMse"].c_str()));
+  };
+  const auto [a, ea] = render("a", "--iterations 4 --seed 1");
+  const auto [b, eb] = render("b", "--iterations 8 --seed 2");
+  CliRun merged = manylight("merge " + a + " " + b + " -o " + dir + "/ab.exr");
+  ASSERT_EQ(merged.exitCode, 0) << merged.output;
+  std::map<std::string, std::string> header;
+  readExr(dir + "/ab.exr", &header);
+  EXPECT_EQ(header["manylight.spp"], "24");
+  EXPECT_GT(ea, 0);
+  EXPECT_NEAR(std::atof(header["manylight.estimatedRelMse"].c_str()), ea / 9 + eb * 4 / 9, 1e-4 * (ea + eb));
+}
+
 // A render's layers (the compensation term of compensated VPLs) are merged as its image is; inputs with
 // other layers are refused.
 TEST(Cli, MergeAveragesTheLayersToo) {

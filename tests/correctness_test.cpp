@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "auto_method.h"
 #include "gltf_loader.h"
 #include "gpu_scene.h"
 #include "instant_radiosity.h"
@@ -153,6 +154,50 @@ void checkInvariance(const json& doc, const std::string& name, int camera, uint3
       expectSameImage(render(path, method, size, 1, camera).image, base, what);
     }
   }
+}
+
+// The automatic plan's facts are shares and relative errors, its clamp N / (pi A): moving or scaling the
+// scene must change none of them, nor the plan made from them. The pilot's timings differ from run to
+// run whatever the scene, so the moved scene is planned again with the first one's timings: what is left
+// to differ is only what the scene's position and units could change.
+void expectSamePlan(const std::string& path, const json& doc, const std::string& name) {
+  const std::string dir = tempDir("correctness-plan-" + name);
+  ParsedOptions options = parseMethodArgs("--method auto --lights 1024");
+  auto pilotOf = [&](const std::string& gltf, AutoPlan& plan, SceneFeatures& features) {
+    GpuScene scene = uploadScene(context(), loadGltf(gltf));
+    PilotFacts pilot;
+    plan = decidePlan(options, context(), pipelines(), scene, 32, 32, pilot);
+    features = scene.features;
+    destroyGpuScene(context(), scene);
+    return pilot;
+  };
+  AutoPlan basePlan;
+  SceneFeatures baseFeatures;
+  const PilotFacts base = pilotOf(path, basePlan, baseFeatures);
+  ASSERT_TRUE(base.ran) << name;
+  for (const Placement& p : kPlacements) {
+    SCOPED_TRACE(name + " translated by (" + std::to_string(p.translation.x) + ", ...), scaled by " + std::to_string(p.scale));
+    AutoPlan movedPlan;
+    SceneFeatures movedFeatures;
+    PilotFacts moved = pilotOf(GltfBuilder::write(transformed(doc, p.translation, p.scale), dir + "/moved.gltf"),
+                               movedPlan, movedFeatures);
+    auto expectShare = [](double a, double b, const char* what) { EXPECT_NEAR(a, b, 0.02 + 0.05 * std::abs(b)) << what; };
+    expectShare(moved.paths.glossyIndirectShare, base.paths.glossyIndirectShare, "glossy indirect share");
+    expectShare(moved.paths.glossyLitShare, base.paths.glossyLitShare, "glossy lit share");
+    expectShare(moved.paths.indirectToDirect, base.paths.indirectToDirect, "indirect to direct");
+    expectShare(moved.paths.glossyPixelShare, base.paths.glossyPixelShare, "glossy pixel share");
+    expectShare(moved.clampRemovedShare, base.clampRemovedShare, "share clamping removes");
+    expectShare(moved.shadowMapErrorShare, base.shadowMapErrorShare, "share shadow maps get wrong");
+    expectShare(moved.pathTracer.relMsePerSample, base.pathTracer.relMsePerSample, "path tracer relMSE per sample");
+    moved.pathTracer.msPerPixelSample = base.pathTracer.msPerPixelSample;
+    moved.cost = base.cost;
+    EXPECT_EQ(planRender(movedFeatures, moved, planRequest(options, 32, 32)).args, basePlan.args);
+  }
+}
+
+TEST_F(Correctness, TheAutomaticPlanIsTheSameAnywhereAndAtAnyScale) {
+  expectSamePlan(kCornerLight, readJson(kCornerLight), "corner-light");  // glossy, a point light: VSLs
+  expectSamePlan(kCornell, readJson(kCornell), "cornell");
 }
 
 TEST_F(Correctness, AreaLitCornellBoxIsTheSameAnywhereAndAtAnyScale) {

@@ -227,14 +227,21 @@ std::string checkRenderOptions(const ParsedOptions& options, const char* command
 void writeRenderFiles(const ParsedOptions& options, const std::string& method, const Scene& scene,
                       const GpuScene& gpuScene, const VulkanContext& ctx, const PipelineLibrary& pipelines,
                       const MethodRun& run) {
-  writeExr(options.text("--output"), run.output.image,
-           {{"manylight.method", run.settings.value("method", method)},  // the planned one under --method auto
-            {"manylight.spp", std::to_string(run.output.samplesPerPixel)},
-            {"manylight.renderTimeMs", std::to_string(run.output.wallMs)},
-            {"manylight.scene", scene.name},
-            {"manylight.device", ctx.info.name},
-            {"manylight.settings", run.settings.dump()}},
-           run.output.layers);
+  std::map<std::string, std::string> header = {
+      {"manylight.method", run.settings.value("method", method)},  // the planned one under --method auto
+      {"manylight.spp", std::to_string(run.output.samplesPerPixel)},
+      {"manylight.renderTimeMs", std::to_string(run.output.wallMs)},
+      {"manylight.scene", scene.name},
+      {"manylight.device", ctx.info.name},
+      {"manylight.settings", run.settings.dump()}};
+  // A progressive render's own error estimate (two halves), which merge combines and compare reads.
+  const nlohmann::json& progressive = run.output.methodStats.value("progressive", nlohmann::json::object());
+  if (progressive.contains("estimated_rel_mse") && progressive["estimated_rel_mse"].is_number()) {
+    char estimate[32];
+    snprintf(estimate, sizeof estimate, "%.6g", progressive["estimated_rel_mse"].get<double>());
+    header["manylight.estimatedRelMse"] = estimate;
+  }
+  writeExr(options.text("--output"), run.output.image, header, run.output.layers);
   if (options.has("--png")) {
     std::string png = options.text("--png");
     writePng(png, run.output.image);

@@ -1,5 +1,6 @@
 #include "merge.h"
 
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -9,15 +10,16 @@ namespace manylight {
 namespace {
 
 // What must agree between the inputs: the settings without what differs from one independent render
-// to the next (the seeds, the sample count, which is each input's weight, and the automatic plan's exact
-// options, which its timing pilot may round differently).
+// to the next (the seeds; the sample and iteration counts, which make each input's weight, and differ
+// between progressive renders under a time budget; a reference's trial figures; and the automatic plan's
+// exact options, which its timing pilot may round differently).
 nlohmann::json comparableSettings(const RenderFile& file) {
   auto it = file.attributes.find("manylight.settings");
   if (it == file.attributes.end()) throw UsageError(file.path + ": no manylight.settings in its header: not a manylight render");
   nlohmann::json settings = nlohmann::json::parse(it->second, nullptr, false);
   if (settings.is_discarded() || !settings.is_object())
     throw UsageError(file.path + ": manylight.settings in its header is not a JSON object");
-  for (const char* varying : {"seed", "choice_seed", "spp", "auto"}) settings.erase(varying);
+  for (const char* varying : {"seed", "choice_seed", "spp", "iterations", "candidates", "auto"}) settings.erase(varying);
   return settings;
 }
 
@@ -109,6 +111,22 @@ RenderFile mergeRenders(const std::vector<RenderFile>& inputs) {
   merged.attributes["manylight.renderTimeMs"] = std::to_string(renderMs);
   merged.attributes["manylight.merged"] = std::to_string(inputs.size());
   merged.attributes["manylight.settings"] = settings.dump();
+  // Independent estimates weighted by w_i: the mean's variance is the sum of w_i^2 times theirs.
+  double estimate = 0;
+  bool estimated = true;
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    const std::string own = attribute(inputs[i], "manylight.estimatedRelMse");
+    const double w = double(inputSamples[i]) / double(samples);
+    estimated = estimated && !own.empty();
+    estimate += w * w * std::atof(own.c_str());
+  }
+  if (estimated) {
+    char text[32];
+    snprintf(text, sizeof text, "%.6g", estimate);
+    merged.attributes["manylight.estimatedRelMse"] = text;
+  } else {
+    merged.attributes.erase("manylight.estimatedRelMse");
+  }
   return merged;
 }
 

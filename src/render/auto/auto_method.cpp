@@ -11,7 +11,6 @@
 #include "progressive.h"
 
 namespace manylight {
-namespace {
 
 PlanRequest planRequest(const ParsedOptions& options, uint32_t width, uint32_t height) {
   PlanRequest request;
@@ -28,6 +27,8 @@ PlanRequest planRequest(const ParsedOptions& options, uint32_t width, uint32_t h
   request.compensationShare = options.number("--compensation-share", 0, 1);
   return request;
 }
+
+namespace {
 
 uint32_t pilotLights(const ParsedOptions& options) { return options.integer("--pilot-lights", 0, 1u << 20); }
 
