@@ -297,6 +297,7 @@ TEST(Cli, ReferenceRecordsItsOwnErrorAndCompareWarnsWhenItIsNotWellBelow) {
   nlohmann::json settings = nlohmann::json::parse(header["manylight.settings"]);
   EXPECT_EQ(settings["candidates"].size(), 2u);  // the path tracer and compensated VPLs tried
   EXPECT_GE(settings["iterations"].get<int>(), 2);
+  EXPECT_EQ(settings["seed"], 1);  // references of other seeds are independent: merge combines them
   CliRun noisy = manylight("render " + kCornell + " --method pt --spp 1 --width 16 --height 16 -o " + dir + "/one.exr");
   ASSERT_EQ(noisy.exitCode, 0) << noisy.output;
   CliRun far = manylight("compare " + dir + "/one.exr " + dir + "/ref.exr");

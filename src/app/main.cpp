@@ -408,8 +408,8 @@ int referenceCommand(int argc, char** argv) {
             {"manylight.scene", scene.name},
             {"manylight.device", ctx->info.name},
             {"manylight.estimatedRelMse", estimate},
-            {"manylight.settings", nlohmann::json({{"reference", ref.args}, {"iterations", ref.iterations},
-                                                   {"candidates", ref.candidates}}).dump()}});
+            {"manylight.settings", nlohmann::json({{"reference", ref.args}, {"seed", options.integer("--seed", 0, UINT32_MAX)},
+                                                   {"iterations", ref.iterations}, {"candidates", ref.candidates}}).dump()}});
   if (options.has("--png")) writePng(options.text("--png"), ref.image);
   printf("reference: %s, %u iterations, %llu spp, %.1f s, estimated relMSE %s\n", ref.args.c_str(), ref.iterations,
          (unsigned long long)ref.samplesPerPixel, ref.wallMs / 1000, estimate);
