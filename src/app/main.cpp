@@ -236,11 +236,8 @@ void writeRenderFiles(const ParsedOptions& options, const std::string& method, c
       {"manylight.settings", run.settings.dump()}};
   // A progressive render's own error estimate (two halves), which merge combines and compare reads.
   const nlohmann::json& progressive = run.output.methodStats.value("progressive", nlohmann::json::object());
-  if (progressive.contains("estimated_rel_mse") && progressive["estimated_rel_mse"].is_number()) {
-    char estimate[32];
-    snprintf(estimate, sizeof estimate, "%.6g", progressive["estimated_rel_mse"].get<double>());
-    header["manylight.estimatedRelMse"] = estimate;
-  }
+  if (progressive.contains("estimated_rel_mse") && progressive["estimated_rel_mse"].is_number())
+    header[kEstimatedRelMseAttribute] = formatEstimatedRelMse(progressive["estimated_rel_mse"].get<double>());
   writeExr(options.text("--output"), run.output.image, header, run.output.layers);
   if (options.has("--png")) {
     std::string png = options.text("--png");
@@ -399,20 +396,19 @@ int referenceCommand(int argc, char** argv) {
                                         options.integer("--seed", 0, UINT32_MAX),
                                         [](const std::string& s) { fprintf(stderr, "reference: %s\n", s.c_str()); });
   destroyGpuScene(*ctx, gpuScene);
-  char estimate[32];
-  snprintf(estimate, sizeof estimate, "%.6g", ref.estimatedRelMse);
+  const std::string estimate = formatEstimatedRelMse(ref.estimatedRelMse);
   writeExr(options.text("--output"), ref.image,
            {{"manylight.method", ref.args},
             {"manylight.spp", std::to_string(ref.samplesPerPixel)},
             {"manylight.renderTimeMs", std::to_string(ref.wallMs)},
             {"manylight.scene", scene.name},
             {"manylight.device", ctx->info.name},
-            {"manylight.estimatedRelMse", estimate},
+            {kEstimatedRelMseAttribute, estimate},
             {"manylight.settings", nlohmann::json({{"reference", ref.args}, {"seed", options.integer("--seed", 0, UINT32_MAX)},
                                                    {"iterations", ref.iterations}, {"candidates", ref.candidates}}).dump()}});
   if (options.has("--png")) writePng(options.text("--png"), ref.image);
   printf("reference: %s, %u iterations, %llu spp, %.1f s, estimated relMSE %s\n", ref.args.c_str(), ref.iterations,
-         (unsigned long long)ref.samplesPerPixel, ref.wallMs / 1000, estimate);
+         (unsigned long long)ref.samplesPerPixel, ref.wallMs / 1000, estimate.c_str());
   return validationExit(*ctx, 0);
 }
 
@@ -533,9 +529,8 @@ int sweepCommand(int argc, char** argv) {
                        std::to_string(sweep.height) + " (set --width/--height)");
   }
   // The reference's own estimated relMSE (manylight reference writes it), for the plot and the crossings.
-  const nlohmann::json referenceError = referenceHeader.count("manylight.estimatedRelMse")
-                                            ? nlohmann::json(std::atof(referenceHeader["manylight.estimatedRelMse"].c_str()))
-                                            : nlohmann::json(nullptr);
+  const std::optional<double> ownError = estimatedRelMseOf(referenceHeader);
+  const nlohmann::json referenceError = ownError ? nlohmann::json(*ownError) : nlohmann::json(nullptr);
   auto writeResults = [&](const nlohmann::json& rows) {
     nlohmann::json doc = {{"scene", scene.name}, {"width", sweep.width}, {"height", sweep.height},
                           {"reference", referencePath}, {"reference_estimated_rel_mse", referenceError},

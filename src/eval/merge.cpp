@@ -1,10 +1,10 @@
 #include "merge.h"
 
-#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <set>
 
 #include "cli_options.h"
+#include "reference.h"
 
 namespace manylight {
 namespace {
@@ -115,17 +115,15 @@ RenderFile mergeRenders(const std::vector<RenderFile>& inputs) {
   double estimate = 0;
   bool estimated = true;
   for (size_t i = 0; i < inputs.size(); ++i) {
-    const std::string own = attribute(inputs[i], "manylight.estimatedRelMse");
+    const std::optional<double> own = estimatedRelMseOf(inputs[i].attributes);
     const double w = double(inputSamples[i]) / double(samples);
-    estimated = estimated && !own.empty();
-    estimate += w * w * std::atof(own.c_str());
+    estimated = estimated && own;
+    estimate += w * w * own.value_or(0);
   }
   if (estimated) {
-    char text[32];
-    snprintf(text, sizeof text, "%.6g", estimate);
-    merged.attributes["manylight.estimatedRelMse"] = text;
+    merged.attributes[kEstimatedRelMseAttribute] = formatEstimatedRelMse(estimate);
   } else {
-    merged.attributes.erase("manylight.estimatedRelMse");
+    merged.attributes.erase(kEstimatedRelMseAttribute);
   }
   return merged;
 }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "methods.h"
 #include "progressive.h"
@@ -81,16 +82,26 @@ ReferenceRender renderReference(VulkanContext& ctx, PipelineLibrary& pipelines, 
   return ref;
 }
 
+std::string formatEstimatedRelMse(double relMse) {
+  char text[32];
+  snprintf(text, sizeof text, "%.6g", relMse);
+  return text;
+}
+
+std::optional<double> estimatedRelMseOf(const std::map<std::string, std::string>& header) {
+  auto it = header.find(kEstimatedRelMseAttribute);
+  if (it == header.end()) return std::nullopt;
+  return std::atof(it->second.c_str());
+}
+
 std::string referenceWarning(const std::map<std::string, std::string>& header, double measuredRelMse) {
-  auto it = header.find("manylight.estimatedRelMse");
-  if (it == header.end()) return "";
-  const double own = std::atof(it->second.c_str());
-  if (own <= kReferenceErrorShare * measuredRelMse) return "";
+  const std::optional<double> own = estimatedRelMseOf(header);
+  if (!own || *own <= kReferenceErrorShare * measuredRelMse) return "";
   char text[256];
   snprintf(text, sizeof text,
            "the reference's own estimated relMSE (%.3g) is not well below the error measured (%.3g): it cannot "
            "tell that error from its own noise (render a longer reference)",
-           own, measuredRelMse);
+           *own, measuredRelMse);
   return text;
 }
 

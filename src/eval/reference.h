@@ -6,7 +6,9 @@
 // each other through shadow rays: shadow maps would bias the reference by their own visibility errors.
 #pragma once
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "gpu_scene.h"
@@ -31,6 +33,12 @@ struct ReferenceRender {
 ReferenceRender renderReference(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, uint32_t width,
                                 uint32_t height, double seconds, uint32_t seed,
                                 const std::function<void(const std::string&)>& log);
+
+// An image's own estimated relMSE in its EXR header (references, progressive renders, merges), written
+// and read only through these.
+inline constexpr const char* kEstimatedRelMseAttribute = "manylight.estimatedRelMse";
+std::string formatEstimatedRelMse(double relMse);
+std::optional<double> estimatedRelMseOf(const std::map<std::string, std::string>& header);
 
 // The warning `compare` and `sweep` print when a reference's own estimated error (its EXR header's
 // manylight.estimatedRelMse) is not well below an error it was used to measure; empty when it is, or when
