@@ -159,8 +159,10 @@ class GltfLoader {
   // What tinygltf reports without saying where: required extensions, files behind URIs, the node graph.
   void checkDocument() {
     const json& asset = doc_.value("asset", json::object());
-    std::string version = asset.is_object() ? asset.value("version", "") : "";
-    if (version.rfind("2.", 0) != 0) fail("/asset/version", "glTF version '" + version + "' is not 2.x");
+    const json version = asset.is_object() ? asset.value("version", json()) : json();
+    if (!version.is_string()) fail("/asset/version", "glTF version " + version.dump() + " is not a string \"2.x\"");
+    if (version.get<std::string>().rfind("2.", 0) != 0)
+      fail("/asset/version", "glTF version '" + version.get<std::string>() + "' is not 2.x");
     const json& required = array("extensionsRequired");
     for (size_t i = 0; i < required.size(); ++i) {
       std::string name = required[i].is_string() ? required[i].get<std::string>() : "";
