@@ -78,7 +78,8 @@ TEST(Bvh, DegenerateInputsStayWithinDepthLimit) {
   Bvh bvh = buildBvh(same);
   EXPECT_LE(bvh.depth, kMaxBvhDepth);
   size_t covered = 0;
-  for (auto& n : bvh.nodes) covered += n.triangleCount;
+  for (auto& n : bvh.nodes)
+    for (uint32_t reference : {n.children.x, n.children.y}) covered += isLeafReference(reference) ? leafCount(reference) : 0;
   EXPECT_EQ(covered, same.size());
 }
 
@@ -163,6 +164,11 @@ TEST(Bvh, BvhBuilderSurvivesHugeAndFlatInput) {
   Bvh bvh = buildBvh(tris);
   EXPECT_GT(bvh.nodes.size(), 1u);
   EXPECT_EQ(bvh.triangleOrder.size(), tris.size());
+  for (const auto& n : bvh.nodes)
+    for (int child = 0; child < 2; ++child) {
+      ChildBox box = decodeChildBox(n, child);
+      EXPECT_FALSE(glm::any(glm::isnan(box.lo)) || glm::any(glm::isnan(box.hi)));
+    }
 }
 
 }  // namespace

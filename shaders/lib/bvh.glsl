@@ -1,6 +1,7 @@
 // BVH traversal for closest hits and any-hit shadow rays. No ray queries on lavapipe, so this is ours.
-// Near child first, a short fixed stack (the builder bounds the tree depth), slab tests against a
-// precomputed inverse direction so there is no division in the loop.
+// Each step fetches one node holding both children's quantized boxes (scene_types.h: BvhNode), tests
+// both, and goes to the nearer child first; a fixed stack (the builder bounds the tree depth); slab tests
+// against a precomputed inverse direction, so there is no division in the loop.
 #ifndef BVH_GLSL
 #define BVH_GLSL
 #include "common.glsl"
@@ -58,10 +59,47 @@ bool intersectTriangle(TriangleGeometry tri, vec3 origin, vec3 dir, float tMax, 
   return t > 0.0 && t < tMax;
 }
 
+// The traversal reads its nodes and triangles as 64-bit words, not as structs: lavapipe loads a buffer
+// one component at a time, lane by lane, so a 64-bit component halves the loads of 32-bit ones (a node
+// or a triangle is five loads, not nine or ten).
+layout(buffer_reference, scalar) readonly buffer Words64 { uint64_t v[]; };
+
+// Five 64-bit words from index * 40 bytes, as ten 32-bit ones.
+void fetchTenWords(uint64_t address, uint index, out uvec4 a, out uvec4 b, out uvec2 c) {
+  Words64 words = Words64(address);
+  uint base = index * 5u;
+  a = uvec4(unpack32(words.v[base]), unpack32(words.v[base + 1u]));
+  b = uvec4(unpack32(words.v[base + 2u]), unpack32(words.v[base + 3u]));
+  c = unpack32(words.v[base + 4u]);
+}
+
+BvhNode fetchNode(uint64_t nodes, uint index) {
+  uvec4 a, b;
+  uvec2 c;
+  fetchTenWords(nodes, index, a, b, c);
+  return BvhNode(uintBitsToFloat(a.xyz), a.w, b.xyz, uvec2(b.w, c.x), c.y);
+}
+
+TriangleGeometry fetchTriangle(uint64_t triangles, uint index) {
+  uvec4 a, b;
+  uvec2 c;
+  fetchTenWords(triangles, index, a, b, c);
+  return TriangleGeometry(uintBitsToFloat(a.xyz), uintBitsToFloat(uvec3(a.w, b.xy)), uintBitsToFloat(uvec3(b.zw, c.x)), c.y);
+}
+
+// Both children's boxes of a node, decoded from its grid: origin + q * step, exact but for one rounding
+// (step is a power of two), as the host's decodeChildBox; rounded outward by the builder.
+void decodeChildBoxes(BvhNode node, out vec3 lo0, out vec3 hi0, out vec3 lo1, out vec3 hi1) {
+  vec3 step = uintBitsToFloat(((uvec3(node.stepExponents) >> uvec3(0u, 8u, 16u)) & 0xffu) << 23u);
+  uvec3 q = node.quantizedBounds;
+  lo0 = node.origin + vec3(q & 0xffu) * step;
+  hi0 = node.origin + vec3((q >> 8u) & 0xffu) * step;
+  lo1 = node.origin + vec3((q >> 16u) & 0xffu) * step;
+  hi1 = node.origin + vec3(q >> 24u) * step;
+}
+
 // Closest hit in (0, tMax) or, with anyHit, the first hit found. Returns whether anything was hit.
 bool traceRay(SceneData scene, vec3 origin, vec3 dir, float tMax, bool anyHit, out Hit hit) {
-  BvhNodes nodes = BvhNodes(scene.nodes);
-  TriangleGeometries triangles = TriangleGeometries(scene.triangles);
   // A zero component would give 0 * inf = NaN in the slab test; a tiny one gives huge but finite slabs.
   vec3 safeDir = mix(dir, vec3(1e-30), lessThan(abs(dir), vec3(1e-30)));
   vec3 invDir = 1.0 / safeDir;
@@ -70,19 +108,17 @@ bool traceRay(SceneData scene, vec3 origin, vec3 dir, float tMax, bool anyHit, o
   hit.t = tMax;
   hit.triangle = NO_LIGHT;
   hit.barycentric = vec2(0.0);
-  BvhNode root = nodes.v[0];
-  if (intersectBox(root.boundsMin, root.boundsMax, invDir, originTimesInvDir, tMax) == INF) return false;
-
   uint stack[BVH_STACK_SIZE];
   uint stackSize = 0u;
-  uint nodeIndex = 0u;
+  uint reference = 0u;  // the root
   while (true) {
-    BvhNode node = nodes.v[nodeIndex];
-    if (node.triangleCount > 0u) {
-      for (uint i = node.leftOrFirst; i < node.leftOrFirst + node.triangleCount; ++i) {
+    if ((reference & BVH_LEAF) != 0u) {
+      uint first = reference & BVH_LEAF_FIRST_MASK;
+      uint end = first + ((reference & ~BVH_LEAF) >> BVH_LEAF_COUNT_SHIFT);
+      for (uint i = first; i < end; ++i) {
         float t;
         vec2 uv;
-        if (intersectTriangle(triangles.v[i], origin, dir, hit.t, t, uv)) {
+        if (intersectTriangle(fetchTriangle(scene.triangles, i), origin, dir, hit.t, t, uv)) {
           hit.t = t;
           hit.triangle = i;
           hit.barycentric = uv;
@@ -90,24 +126,25 @@ bool traceRay(SceneData scene, vec3 origin, vec3 dir, float tMax, bool anyHit, o
         }
       }
     } else {
-      uint near = node.leftOrFirst;
-      uint far = near + 1u;
-      BvhNode a = nodes.v[near];
-      BvhNode b = nodes.v[far];
-      float tNear = intersectBox(a.boundsMin, a.boundsMax, invDir, originTimesInvDir, hit.t);
-      float tFar = intersectBox(b.boundsMin, b.boundsMax, invDir, originTimesInvDir, hit.t);
+      BvhNode node = fetchNode(scene.nodes, reference);
+      vec3 lo0, hi0, lo1, hi1;
+      decodeChildBoxes(node, lo0, hi0, lo1, hi1);
+      float tNear = intersectBox(lo0, hi0, invDir, originTimesInvDir, hit.t);
+      float tFar = intersectBox(lo1, hi1, invDir, originTimesInvDir, hit.t);
+      uint near = node.children.x;
+      uint far = node.children.y;
       if (tFar < tNear) {
         float ts = tNear; tNear = tFar; tFar = ts;
         uint ns = near; near = far; far = ns;
       }
       if (tNear != INF) {
         if (tFar != INF) stack[stackSize++] = far;
-        nodeIndex = near;
+        reference = near;
         continue;
       }
     }
     if (stackSize == 0u) break;
-    nodeIndex = stack[--stackSize];
+    reference = stack[--stackSize];
   }
   return hit.triangle != NO_LIGHT;
 }

@@ -9,23 +9,35 @@ GPU_NAMESPACE_BEGIN
 
 // ---- scene ---------------------------------------------------------------------------------------
 
-// Flattened BVH node. Interior: children at leftOrFirst and leftOrFirst + 1. Leaf: triangleCount > 0
-// triangles starting at leftOrFirst (in BVH order).
+// BVH node as the shaders traverse it (bvh.glsl): an interior node of the binary tree holding both
+// children's boxes, quantized to 8 bits per coordinate on a grid over the node's own box (the compression
+// of Ylitie, Karras & Laine 2017, for a 2-wide tree). One step of the traversal fetches these 9 words
+// instead of the node and its two children's float boxes (24 words): lavapipe loads a buffer word at a
+// time, lane by lane, so the words fetched are most of a step's cost. The grid step per axis is a power of
+// two, so a corner decodes exactly (origin + q * step, one rounding) on the host and in GLSL alike, and the
+// builder rounds every box outward: a ray that hits a child's true box hits its quantized one.
 struct BvhNode {
-  vec3 boundsMin;
-  uint leftOrFirst;
-  vec3 boundsMax;
-  uint triangleCount;
+  vec3 origin;           // the grid's corner: the minimum of the node's box
+  uint stepExponents;    // per axis, bits 0-7, 8-15, 16-23: the biased float exponent of the grid step
+  uvec3 quantizedBounds; // per axis, a byte each from the low end: child 0 min, child 0 max, child 1 min, child 1 max
+  uvec2 children;        // child references: an interior node's index, or BVH_LEAF | count << shift | first
+  uint pad;              // to 40 bytes: the shaders fetch a node as five 64-bit words (bvh.glsl)
 };
-GPU_SIZE(BvhNode, 32)
+GPU_SIZE(BvhNode, 40)
+
+// A child reference with BVH_LEAF set is a leaf: `count` triangles (BVH order) from `first`.
+GPU_CONST BVH_LEAF = 0x80000000u;
+GPU_CONST BVH_LEAF_COUNT_SHIFT = 27u;  // count in bits 27-30 (at most 15; the builder's leaves hold <= 8)
+GPU_CONST BVH_LEAF_FIRST_MASK = 0x07ffffffu;  // first triangle in bits 0-26: scenes of < 2^27 triangles
 
 // Möller–Trumbore wants v0 and two edges; stored in BVH order so a leaf reads contiguous memory.
 struct TriangleGeometry {
   vec3 v0;
   vec3 edge1;
   vec3 edge2;
+  uint pad;  // to 40 bytes: the traversal fetches a triangle as five 64-bit words (bvh.glsl)
 };
-GPU_SIZE(TriangleGeometry, 36)
+GPU_SIZE(TriangleGeometry, 40)
 
 GPU_CONST NO_LIGHT = 0xffffffffu;
 
@@ -116,7 +128,7 @@ GPU_SIZE(Camera, 64)
 
 // The scene as the shaders see it: device addresses of every array, read through buffer references.
 struct SceneData {
-  DeviceAddress nodes;       // BvhNode[]
+  DeviceAddress nodes;       // BvhNode[]: nodes[0] is the root
   DeviceAddress triangles;   // TriangleGeometry[]
   DeviceAddress shading;     // TriangleShading[]
   DeviceAddress vertices;    // Vertex[]

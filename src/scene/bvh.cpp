@@ -3,12 +3,17 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 
 namespace manylight {
 namespace {
 
 constexpr int kBins = 16;
 constexpr uint32_t kMaxLeafSize = 8;     // forced split above this, whatever SAH says
+constexpr uint32_t kMaxSahDepth = kMaxBvhDepth - 24;  // then halving: 2^24 leaves of 8 hold 2^27 triangles
+static_assert(gpu::BVH_LEAF_FIRST_MASK + 1 == 8u << 24, "the halving depth must match the triangle limit");
+static_assert(kMaxLeafSize < (1u << (31 - gpu::BVH_LEAF_COUNT_SHIFT)), "a leaf's count must fit its reference");
 constexpr float kTraversalCost = 1.0f;   // relative to one triangle test
 
 struct Box {
@@ -21,11 +26,51 @@ struct Box {
   }
 };
 
+// A node of the tree as built, before quantization. Interior: children at leftOrFirst and leftOrFirst + 1.
+// Leaf: triangleCount > 0 triangles from leftOrFirst (BVH order); an empty tree is one leaf of none.
+struct BuildNode {
+  Box bounds;
+  uint32_t leftOrFirst = 0;
+  uint32_t triangleCount = 0;
+};
+
 struct Split {
   int axis = -1;
   float position = 0;
   float cost = INFINITY;
 };
+
+// A grid coordinate decoded as the shaders decode it: the product is exact (a byte times a power of two),
+// so there is one rounding, whether or not the compiler fuses it into an fma.
+float gridCoordinate(uint32_t q, float origin, float step) { return origin + float(q) * step; }
+
+// The least exponent e (a normal float's, -126..127) whose grid of 255 steps of 2^e from lo reaches hi in
+// float arithmetic. An infinite extent (coordinates near FLT_MAX) takes 2^127: 255 steps overflow to inf.
+int gridExponent(float lo, float hi) {
+  float extent = hi - lo;
+  if (!(extent > 0)) return -126;
+  int e = 127;
+  if (std::isfinite(extent)) {
+    std::frexp(extent / 255.0f, &e);  // extent / 255 < 2^e
+    e = std::clamp(e - 1, -126, 127);
+  }
+  while (e < 127 && !(gridCoordinate(255, lo, std::ldexp(1.0f, e)) >= hi)) ++e;
+  return e;
+}
+
+// The largest grid byte at or below `value`, and the least at or above it (the node's grid holds both).
+uint32_t quantizeDown(float value, float origin, float step) {
+  float q = std::floor((value - origin) / step);
+  uint32_t byte = q > 0 ? uint32_t(std::min(q, 255.0f)) : 0;
+  while (byte > 0 && gridCoordinate(byte, origin, step) > value) --byte;
+  return byte;
+}
+uint32_t quantizeUp(float value, float origin, float step) {
+  float q = std::ceil((value - origin) / step);
+  uint32_t byte = q > 0 ? uint32_t(std::min(q, 255.0f)) : 0;
+  while (byte < 255 && gridCoordinate(byte, origin, step) < value) ++byte;
+  return byte;
+}
 
 class Builder {
  public:
@@ -43,9 +88,10 @@ class Builder {
   }
 
   Bvh build() {
-    bvh_.nodes.reserve(2 * boxes_.size());
-    bvh_.nodes.push_back({});
+    nodes_.reserve(2 * boxes_.size());
+    nodes_.push_back({});
     buildNode(0, 0, uint32_t(boxes_.size()), 1);
+    quantizeTree();
     return std::move(bvh_);
   }
 
@@ -89,7 +135,7 @@ class Builder {
     return best;
   }
 
-  void makeLeaf(gpu::BvhNode& node, uint32_t first, uint32_t count) {
+  void makeLeaf(BuildNode& node, uint32_t first, uint32_t count) {
     node.leftOrFirst = first;
     node.triangleCount = count;
   }
@@ -100,12 +146,12 @@ class Builder {
       bounds.grow(boxes_[bvh_.triangleOrder[i]]);
       centroidBox.grow(centroids_[bvh_.triangleOrder[i]]);
     }
-    bvh_.nodes[nodeIndex].boundsMin = bounds.lo;
-    bvh_.nodes[nodeIndex].boundsMax = bounds.hi;
+    nodes_[nodeIndex].bounds = bounds;
     bvh_.depth = std::max(bvh_.depth, depth);
-    if (count <= 1 || depth >= kMaxBvhDepth) return makeLeaf(bvh_.nodes[nodeIndex], first, count);
+    if (count <= 1 || (depth >= kMaxSahDepth && count <= kMaxLeafSize)) return makeLeaf(nodes_[nodeIndex], first, count);
 
-    Split split = bestSplit(first, count, centroidBox);
+    // Below kMaxSahDepth, halving: fewer than 2^27 triangles reach leaves of <= 8 within kMaxBvhDepth.
+    Split split = depth < kMaxSahDepth ? bestSplit(first, count, centroidBox) : Split{};
     float leafCost = float(count);
     float splitCost = kTraversalCost + split.cost / std::max(bounds.area(), 1e-30f);
     uint32_t mid;
@@ -115,28 +161,81 @@ class Builder {
                                     [&](uint32_t t) { return centroids_[t][split.axis] < split.position; }) -
                      bvh_.triangleOrder.begin());
     } else if (count > kMaxLeafSize) {
-      mid = first + count / 2;  // all centroids coincide: any halving is as good as another
+      mid = first + count / 2;  // all centroids coincide, or too deep for SAH: any halving will do
     } else {
-      return makeLeaf(bvh_.nodes[nodeIndex], first, count);
+      return makeLeaf(nodes_[nodeIndex], first, count);
     }
     if (mid == first || mid == first + count) mid = first + count / 2;  // float edge case at a bin boundary
 
-    uint32_t left = uint32_t(bvh_.nodes.size());
-    bvh_.nodes.push_back({});
-    bvh_.nodes.push_back({});
-    bvh_.nodes[nodeIndex].leftOrFirst = left;
-    bvh_.nodes[nodeIndex].triangleCount = 0;
+    uint32_t left = uint32_t(nodes_.size());
+    nodes_.push_back({});
+    nodes_.push_back({});
+    nodes_[nodeIndex].leftOrFirst = left;
+    nodes_[nodeIndex].triangleCount = 0;
     buildNode(left, first, mid - first, depth + 1);
     buildNode(left + 1, mid, first + count - mid, depth + 1);
   }
 
+  // The traversal's nodes: one per interior node of the built tree, in depth-first order from the root,
+  // each holding its children's quantized boxes. A tree that is a single leaf gets a root whose second
+  // child is an empty leaf.
+  void quantizeTree() {
+    const BuildNode& root = nodes_[0];
+    if (root.triangleCount > 0 || root.leftOrFirst == 0) {
+      BuildNode empty{root.bounds, 0, 0};
+      bvh_.nodes.push_back(quantizeNode(root.bounds, root, empty, leafReference(root), leafReference(empty)));
+      return;
+    }
+    quantizeInterior(0);
+  }
+
+  static uint32_t leafReference(const BuildNode& leaf) {
+    return gpu::BVH_LEAF | leaf.triangleCount << gpu::BVH_LEAF_COUNT_SHIFT | leaf.leftOrFirst;
+  }
+
+  // Appends the node for interior build node `index` and those below it; returns its index.
+  uint32_t quantizeInterior(uint32_t index) {
+    uint32_t self = uint32_t(bvh_.nodes.size());
+    bvh_.nodes.push_back({});
+    const BuildNode& node = nodes_[index];
+    const BuildNode& a = nodes_[node.leftOrFirst];
+    const BuildNode& b = nodes_[node.leftOrFirst + 1];
+    uint32_t refA = a.triangleCount > 0 ? leafReference(a) : quantizeInterior(node.leftOrFirst);
+    uint32_t refB = b.triangleCount > 0 ? leafReference(b) : quantizeInterior(node.leftOrFirst + 1);
+    bvh_.nodes[self] = quantizeNode(node.bounds, a, b, refA, refB);
+    return self;
+  }
+
+  static gpu::BvhNode quantizeNode(const Box& bounds, const BuildNode& a, const BuildNode& b, uint32_t refA,
+                                   uint32_t refB) {
+    gpu::BvhNode out{};
+    bool empty = !(bounds.lo.x <= bounds.hi.x);  // a tree of no triangles: any grid will do
+    out.origin = empty ? glm::vec3(0) : bounds.lo;
+    out.children = {refA, refB};
+    for (int axis = 0; axis < 3; ++axis) {
+      int exponent = empty ? -126 : gridExponent(bounds.lo[axis], bounds.hi[axis]);
+      out.stepExponents |= uint32_t(exponent + 127) << (8 * axis);
+      float origin = out.origin[axis], step = std::ldexp(1.0f, exponent);
+      uint32_t bytes[4] = {255, 0, 255, 0};
+      if (!empty)
+        for (int child = 0; child < 2; ++child) {
+          const Box& box = (child == 0 ? a : b).bounds;
+          bytes[2 * child] = quantizeDown(box.lo[axis], origin, step);
+          bytes[2 * child + 1] = quantizeUp(box.hi[axis], origin, step);
+        }
+      out.quantizedBounds[axis] = bytes[0] | bytes[1] << 8 | bytes[2] << 16 | bytes[3] << 24;
+    }
+    return out;
+  }
+
   std::vector<Box> boxes_;
   std::vector<glm::vec3> centroids_;
+  std::vector<BuildNode> nodes_;
   Bvh bvh_;
 };
 
-float intersectBox(const gpu::BvhNode& n, glm::vec3 invDir, glm::vec3 originTimesInv, float tMax) {
-  glm::vec3 t0 = n.boundsMin * invDir - originTimesInv, t1 = n.boundsMax * invDir - originTimesInv;
+float intersectBox(const ChildBox& box, glm::vec3 invDir, glm::vec3 originTimesInv, float tMax) {
+  glm::vec3 t0 = box.lo * invDir - originTimesInv, t1 = box.hi * invDir - originTimesInv;
   glm::vec3 near = glm::min(t0, t1), far = glm::max(t0, t1);
   float enter = std::max(std::max(near.x, near.y), std::max(near.z, 0.0f));
   float leave = std::min(std::min(far.x, far.y), std::min(far.z, tMax));
@@ -147,7 +246,23 @@ float intersectBox(const gpu::BvhNode& n, glm::vec3 invDir, glm::vec3 originTime
 
 gpu::TriangleGeometry makeTriangleGeometry(glm::vec3 a, glm::vec3 b, glm::vec3 c) { return {a, b - a, c - a}; }
 
-Bvh buildBvh(std::span<const gpu::TriangleGeometry> triangles) { return Builder(triangles).build(); }
+ChildBox decodeChildBox(const gpu::BvhNode& node, int child) {
+  ChildBox box;
+  for (int axis = 0; axis < 3; ++axis) {
+    float step = std::ldexp(1.0f, int((node.stepExponents >> (8 * axis)) & 0xff) - 127);
+    uint32_t bytes = node.quantizedBounds[axis] >> (16 * child);
+    box.lo[axis] = gridCoordinate(bytes & 0xff, node.origin[axis], step);
+    box.hi[axis] = gridCoordinate((bytes >> 8) & 0xff, node.origin[axis], step);
+  }
+  return box;
+}
+
+Bvh buildBvh(std::span<const gpu::TriangleGeometry> triangles) {
+  if (triangles.size() >= kMaxBvhTriangles)
+    throw std::length_error(std::to_string(triangles.size()) + " triangles: the BVH addresses fewer than " +
+                            std::to_string(kMaxBvhTriangles));
+  return Builder(triangles).build();
+}
 
 std::vector<gpu::TriangleGeometry> reorderTriangles(const Bvh& bvh, std::span<const gpu::TriangleGeometry> triangles) {
   std::vector<gpu::TriangleGeometry> ordered;
@@ -177,12 +292,10 @@ bool traceHost(const Bvh& bvh, std::span<const gpu::TriangleGeometry> ordered, g
   float closest = tMax;
   uint32_t stack[kMaxBvhDepth + 4];
   uint32_t size = 0;
-  if (intersectBox(bvh.nodes[0], invDir, originTimesInv, tMax) == INFINITY) return false;
-  uint32_t node = 0;
+  uint32_t reference = 0;  // the root
   while (true) {
-    const gpu::BvhNode& n = bvh.nodes[node];
-    if (n.triangleCount > 0) {
-      for (uint32_t i = n.leftOrFirst; i < n.leftOrFirst + n.triangleCount; ++i) {
+    if (isLeafReference(reference)) {
+      for (uint32_t i = leafFirst(reference); i < leafFirst(reference) + leafCount(reference); ++i) {
         float t;
         if (intersectTriangle(ordered[i], origin, dir, closest, t)) {
           closest = t;
@@ -191,18 +304,19 @@ bool traceHost(const Bvh& bvh, std::span<const gpu::TriangleGeometry> ordered, g
         }
       }
     } else {
-      uint32_t near = n.leftOrFirst, far = near + 1;
-      float tn = intersectBox(bvh.nodes[near], invDir, originTimesInv, closest);
-      float tf = intersectBox(bvh.nodes[far], invDir, originTimesInv, closest);
+      const gpu::BvhNode& n = bvh.nodes[reference];
+      uint32_t near = n.children.x, far = n.children.y;
+      float tn = intersectBox(decodeChildBox(n, 0), invDir, originTimesInv, closest);
+      float tf = intersectBox(decodeChildBox(n, 1), invDir, originTimesInv, closest);
       if (tf < tn) std::swap(tn, tf), std::swap(near, far);
       if (tn != INFINITY) {
         if (tf != INFINITY) stack[size++] = far;
-        node = near;
+        reference = near;
         continue;
       }
     }
     if (size == 0) break;
-    node = stack[--size];
+    reference = stack[--size];
   }
   return hit.triangle != gpu::NO_LIGHT;
 }

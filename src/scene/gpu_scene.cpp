@@ -43,6 +43,9 @@ void checkSceneFitsDevice(const VulkanContext& ctx, const Scene& scene) {
       {"triangle shading", uint64_t(scene.triangles.size()) * sizeof(gpu::TriangleShading)},
       {"vertices", uint64_t(scene.vertices.size()) * sizeof(gpu::Vertex)},
       {"texels", uint64_t(texels) * sizeof(uint32_t)}};
+  if (scene.triangles.size() >= kMaxBvhTriangles)
+    throw DeviceCapacityError(scene.path + ": " + std::to_string(scene.triangles.size()) +
+                              " triangles, more than the BVH addresses (" + std::to_string(kMaxBvhTriangles - 1) + ")");
   uint64_t total = 0;
   for (auto [name, bytes] : buffers) {
     total += bytes;
