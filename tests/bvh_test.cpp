@@ -1,4 +1,6 @@
 // The BVH (host build, host and GLSL traversal) against brute force on random triangle soups.
+#include <algorithm>
+#include <functional>
 #include <random>
 
 #include "bvh.h"
@@ -52,6 +54,45 @@ HostHit bruteForce(const std::vector<gpu::TriangleGeometry>& ordered, const gpu:
 
 bool sameHit(float a, float b) { return (a < 0 && b < 0) || std::abs(a - b) <= 1e-4f * std::max(1.0f, std::abs(b)); }
 
+// Axis-aligned triangles: a third flat in z (all at z = 0.5: every box of their subtrees is flat), a
+// third in x, the rest in y at a few levels; rays parallel to the axes, and rays along triangles' edges
+// (from beyond one vertex through the other). All moved by `offset` after scaling by `scale`.
+Soup makeDegenerateSoup(uint32_t seed, size_t triangleCount, size_t rayCount, glm::vec3 offset, float scale) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0, 1);
+  auto place = [&](glm::vec3 p) { return p * scale + offset; };
+  Soup soup;
+  for (size_t i = 0; i < triangleCount; ++i) {
+    int axis = int(i % 3);
+    float level = axis == 0 ? 0.5f : float(int(u(rng) * 4)) / 4;
+    glm::vec3 c(u(rng), u(rng), u(rng));
+    c[2 - axis] = level;
+    glm::vec3 a = c, b = c, d = c;
+    int s = (2 - axis + 1) % 3, t = (2 - axis + 2) % 3;  // the two axes in the triangle's plane
+    b[s] += 0.05f;
+    d[t] += 0.05f;
+    soup.triangles.push_back(makeTriangleGeometry(place(a), place(b), place(d)));
+  }
+  for (size_t i = 0; i < rayCount; ++i) {
+    glm::vec3 from, to;
+    if (i % 2 == 0) {  // axis-parallel, through the unit cube
+      from = glm::vec3(u(rng), u(rng), u(rng));
+      int axis = int(i / 2 % 3);
+      from[axis] = -0.5f;
+      to = from;
+      to[axis] = 1.5f;
+    } else {  // along an edge of a triangle, from beyond its first vertex
+      const gpu::TriangleGeometry& tri = soup.triangles[i % soup.triangles.size()];
+      glm::vec3 v0 = (tri.v0 - offset) / scale, v1 = (tri.v0 + tri.edge1 - offset) / scale;
+      from = v0 - (v1 - v0) * 2.0f;
+      to = v1 + (v1 - v0) * 2.0f;
+    }
+    glm::vec3 a = place(from), b = place(to);
+    soup.rays.push_back({a, i % 3 == 0 ? INFINITY : glm::length(b - a), glm::normalize(b - a), 0});
+  }
+  return soup;
+}
+
 TEST(Bvh, HostTraversalMatchesBruteForce) {
   for (uint32_t seed : {1u, 2u, 3u}) {
     Soup soup = makeSoup(seed, 2000, 3000);
@@ -72,47 +113,142 @@ TEST(Bvh, HostTraversalMatchesBruteForce) {
   }
 }
 
+// Every child's quantized box contains the triangles under it, and a leaf's triangles are those of its
+// reference: the quantization rounds outward and the implicit child references (scene_types.h) add up.
+TEST(Bvh, QuantizedChildBoxesContainTheirTriangles) {
+  for (auto [offset, scale] : {std::pair{glm::vec3(0), 1.0f}, {glm::vec3(1e5f, -3e4f, 7e4f), 1.0f}, {glm::vec3(0), 1e-3f}}) {
+    Soup soup = makeDegenerateSoup(4, 3000, 1, offset, scale);
+    for (const auto& t : makeSoup(6, 1000, 1).triangles)
+      soup.triangles.push_back({t.v0 * scale + offset, t.edge1 * scale, t.edge2 * scale});
+    Bvh bvh = buildBvh(soup.triangles);
+    auto ordered = reorderTriangles(bvh, soup.triangles);
+    std::vector<bool> seen(ordered.size());
+    size_t outside = 0;
+    // Walks the subtree of `reference` inside `box`, marking its triangles.
+    std::function<void(uint32_t, const ChildBox&)> walk = [&](uint32_t reference, const ChildBox& box) {
+      auto inside = [&](glm::vec3 p) { return glm::all(glm::greaterThanEqual(p, box.lo)) && glm::all(glm::lessThanEqual(p, box.hi)); };
+      if (isLeafReference(reference)) {
+        for (uint32_t i = leafFirst(reference); i < leafFirst(reference) + leafCount(reference); ++i) {
+          const auto& t = ordered[i];
+          outside += !inside(t.v0) || !inside(t.v0 + t.edge1) || !inside(t.v0 + t.edge2);
+          EXPECT_FALSE(seen[i]) << "triangle " << i << " in two leaves";
+          seen[i] = true;
+        }
+        return;
+      }
+      for (int child = 0; child < 2; ++child) {
+        ChildBox inner = decodeChildBox(bvh.nodes[reference], child);
+        walk(childReference(bvh.nodes[reference], reference, child), inner);
+      }
+    };
+    walk(0, ChildBox{glm::vec3(-INFINITY), glm::vec3(INFINITY)});
+    EXPECT_EQ(outside, 0u) << "offset " << offset.x << ", scale " << scale;
+    EXPECT_EQ(size_t(std::count(seen.begin(), seen.end(), true)), ordered.size());
+  }
+}
+
+// No triangles, one, and a few: a root that is a single leaf gets an empty second child (scene_types.h).
+TEST(Bvh, TreesOfOneLeafAreTraversed) {
+  for (size_t count : {0, 1, 3}) {
+    Soup soup = makeSoup(7, count, 500);
+    for (auto& t : soup.triangles) t = makeTriangleGeometry({0.5f, -1, -1}, {0.5f, 3, -1}, {0.5f, -1, 3});  // big, x = 0.5
+    Bvh bvh = buildBvh(soup.triangles);
+    ASSERT_EQ(bvh.nodes.size(), 1u) << count << " triangles";
+    auto ordered = reorderTriangles(bvh, soup.triangles);
+    size_t hits = 0;
+    for (const auto& ray : soup.rays) {
+      HostHit expected = bruteForce(ordered, ray), closest;
+      bool hit = traceHost(bvh, ordered, ray.origin, ray.direction, ray.tMax, false, closest);
+      ASSERT_EQ(hit, expected.triangle != gpu::NO_LIGHT) << count << " triangles";
+      hits += hit;
+    }
+    EXPECT_EQ(hits > 0, count > 0) << count << " triangles";
+  }
+}
+
 TEST(Bvh, DegenerateInputsStayWithinDepthLimit) {
   // Thousands of identical triangles: SAH finds no split, the builder must still terminate shallowly.
   std::vector<gpu::TriangleGeometry> same(5000, makeTriangleGeometry({0, 0, 0}, {1, 0, 0}, {0, 1, 0}));
   Bvh bvh = buildBvh(same);
   EXPECT_LE(bvh.depth, kMaxBvhDepth);
   size_t covered = 0;
-  for (auto& n : bvh.nodes)
-    for (uint32_t reference : {n.children.x, n.children.y}) covered += isLeafReference(reference) ? leafCount(reference) : 0;
+  for (uint32_t i = 0; i < bvh.nodes.size(); ++i)
+    for (int child = 0; child < 2; ++child)
+      if (uint32_t reference = childReference(bvh.nodes[i], i, child); isLeafReference(reference)) covered += leafCount(reference);
   EXPECT_EQ(covered, same.size());
 }
 
-class DeviceBvh : public GpuTest {};
+struct DeviceAgreement {
+  size_t hits = 0;        // rays brute force says hit something
+  size_t mismatches = 0;  // rays whose device closest hit or any-hit answer differs from brute force
+};
+
+class DeviceBvh : public GpuTest {
+ protected:
+  // The soup as a scene on the device, its rays traced there (closest and any hit) and checked against
+  // brute force on the host.
+  DeviceAgreement traceOnDevice(const Soup& soup) {
+    Scene scene;
+    scene.boundsMin = glm::vec3(INFINITY);
+    scene.boundsMax = glm::vec3(-INFINITY);
+    for (const auto& t : soup.triangles) {
+      uint32_t base = uint32_t(scene.vertices.size());
+      for (glm::vec3 p : {t.v0, t.v0 + t.edge1, t.v0 + t.edge2}) {
+        scene.vertices.push_back({p, {}, {}, {}});
+        scene.boundsMin = glm::min(scene.boundsMin, p);
+        scene.boundsMax = glm::max(scene.boundsMax, p);
+      }
+      scene.triangles.push_back({base, base + 1, base + 2});
+      scene.triangleMaterials.push_back(0);
+    }
+    scene.materials.push_back(defaultMaterial());
+    GpuScene gpuScene = uploadScene(context(), scene);
+    auto result = traceRayBatch(context(), pipelines(), gpuScene, soup.rays, gpu::RAY_MODE_CLOSEST | gpu::RAY_MODE_ANY);
+    DeviceAgreement agreement;
+    for (size_t i = 0; i < soup.rays.size(); ++i) {
+      HostHit expected = bruteForce(gpuScene.ordered, soup.rays[i]);
+      const gpu::RayResult& r = result.results[i];
+      bool expectHit = expected.triangle != gpu::NO_LIGHT;
+      agreement.hits += expectHit;
+      if (expectHit != (r.triangle != gpu::NO_LIGHT) || expectHit != (r.occluded == 1) || !sameHit(r.t, expected.t))
+        agreement.mismatches++;
+    }
+    destroyGpuScene(context(), gpuScene);
+    return agreement;
+  }
+};
 
 // The GLSL traversal (trace_rays.comp) agrees with brute force on the host.
 TEST_F(DeviceBvh, ClosestAndAnyHitMatchBruteForce) {
   Soup soup = makeSoup(5, 3000, 4000);
-  Scene scene;
-  for (const auto& t : soup.triangles) {
-    uint32_t base = uint32_t(scene.vertices.size());
-    for (glm::vec3 p : {t.v0, t.v0 + t.edge1, t.v0 + t.edge2}) scene.vertices.push_back({p, {}, {}, {}});
-    scene.triangles.push_back({base, base + 1, base + 2});
-    scene.triangleMaterials.push_back(0);
+  DeviceAgreement agreement = traceOnDevice(soup);
+  EXPECT_GT(agreement.hits, soup.rays.size() / 10);
+  // The device may round differently (fma): a ray through an edge can flip. Allow 1 in 1000.
+  EXPECT_LE(agreement.mismatches, soup.rays.size() / 1000)
+      << agreement.mismatches << " of " << soup.rays.size() << " rays disagree";
+}
+
+// The quantized boxes (8-bit grids of a node's box, bvh.h) where quantization is hardest: boxes flat on an
+// axis (a triangle soup in a plane, walls of a room), a scene 1e5 from the origin and one 1e-3 across,
+// axis-parallel rays and rays along the triangles' edges. Every hit brute force finds, the traversal must
+// find: on the host exactly, on the device within a few flips of rays that graze an edge.
+TEST_F(DeviceBvh, DegenerateInputsMatchBruteForce) {
+  for (auto [offset, scale] : {std::pair{glm::vec3(0), 1.0f}, {glm::vec3(1e5f, -3e4f, 7e4f), 1.0f}, {glm::vec3(0), 1e-3f}}) {
+    Soup soup = makeDegenerateSoup(11, 1500, 3000, offset, scale);
+    Bvh bvh = buildBvh(soup.triangles);
+    auto ordered = reorderTriangles(bvh, soup.triangles);
+    size_t hostMismatches = 0;
+    for (const auto& ray : soup.rays) {
+      HostHit expected = bruteForce(ordered, ray), closest;
+      bool hit = traceHost(bvh, ordered, ray.origin, ray.direction, ray.tMax, false, closest);
+      hostMismatches += hit != (expected.triangle != gpu::NO_LIGHT) || !sameHit(closest.t, expected.t);
+    }
+    EXPECT_EQ(hostMismatches, 0u) << "offset " << offset.x << ", scale " << scale;
+    DeviceAgreement agreement = traceOnDevice(soup);
+    EXPECT_GT(agreement.hits, soup.rays.size() / 10) << "offset " << offset.x << ", scale " << scale;
+    EXPECT_LE(agreement.mismatches, soup.rays.size() / 200)
+        << agreement.mismatches << " of " << soup.rays.size() << " rays disagree; offset " << offset.x << ", scale " << scale;
   }
-  scene.materials.push_back(defaultMaterial());
-  scene.boundsMin = glm::vec3(0);
-  scene.boundsMax = glm::vec3(1);
-  GpuScene gpuScene = uploadScene(context(), scene);
-  auto result = traceRayBatch(context(), pipelines(), gpuScene, soup.rays, gpu::RAY_MODE_CLOSEST | gpu::RAY_MODE_ANY);
-  size_t mismatches = 0, hits = 0;
-  for (size_t i = 0; i < soup.rays.size(); ++i) {
-    HostHit expected = bruteForce(gpuScene.ordered, soup.rays[i]);
-    const gpu::RayResult& r = result.results[i];
-    bool expectHit = expected.triangle != gpu::NO_LIGHT;
-    hits += expectHit;
-    // The device may round differently (fma): a ray through an edge can flip. Allow 1 in 1000.
-    if (expectHit != (r.triangle != gpu::NO_LIGHT) || expectHit != (r.occluded == 1) || !sameHit(r.t, expected.t))
-      mismatches++;
-  }
-  destroyGpuScene(context(), gpuScene);
-  EXPECT_GT(hits, soup.rays.size() / 10);
-  EXPECT_LE(mismatches, soup.rays.size() / 1000) << mismatches << " of " << soup.rays.size() << " rays disagree";
 }
 
 // Rays leaving a surface by the robust offset (bvh.glsl: offsetRayOrigin) must not hit the surface they

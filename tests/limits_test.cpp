@@ -67,15 +67,15 @@ std::string denseMesh(const std::string& dir, int triangles) {
   return path;
 }
 
-// 4.4M triangles: the triangle and BVH buffers pass 128 MiB (the scene stopped at 3.7M triangles when
-// that limit was applied). The same heightfield with 2k triangles must look the same.
+// 4.4M triangles: the triangle buffer passes 128 MiB (the scene stopped at 3.7M triangles when that
+// limit was applied; the BVH's 32-byte nodes stay below it). The same heightfield with 2k triangles must
+// look the same.
 TEST_F(Limits, AScenePastTheDescriptorLimitRendersAsItsCoarseVersion) {
   std::string dir = tempDir("limits-dense");
   Scene dense = loadGltf(denseMesh(dir, 4'400'000));
   Scene coarse = loadGltf(denseMesh(dir, 2'000));
   GpuScene g = uploadScene(context(), dense);
   EXPECT_GT(g.triangles.size, kDescriptorLimit);
-  EXPECT_GT(g.nodes.size, kDescriptorLimit);
   RenderOutput denseImage = renderPathTraced(context(), pipelines(), g, directOnly(64), 48, 48);
   destroyGpuScene(context(), g);
   g = uploadScene(context(), coarse);
@@ -126,7 +126,7 @@ TEST_F(Limits, AnImageTooBigForTheDeviceIsRefusedWithTheNumbers) {
 // A scene too big for the device is refused before its BVH is built. The device is made smaller for the
 // test (its limits are the context's): lavapipe's 2 GiB would need a 20M-triangle scene.
 TEST_F(Limits, ASceneTooBigForTheDeviceIsRefusedBeforeItsBvh) {
-  Scene scene = loadGltf(denseMesh(tempDir("limits-refused"), 200'000));  // 11 MiB of triangles
+  Scene scene = loadGltf(denseMesh(tempDir("limits-refused"), 200'000));  // 9.2 MiB of triangles
   DeviceInfo& info = context().info;
   const DeviceInfo saved = info;
   info.deviceLocalHeapBytes = context().memory.current + (8u << 20);
@@ -140,9 +140,9 @@ TEST_F(Limits, ASceneTooBigForTheDeviceIsRefusedBeforeItsBvh) {
   info.maxBufferBytes = 4u << 20;
   try {
     uploadScene(context(), scene);
-    ADD_FAILURE() << "7 MiB of triangles went into a 4 MiB buffer";
+    ADD_FAILURE() << "10 MiB of triangles went into a 4 MiB buffer";
   } catch (const DeviceCapacityError& e) {
-    EXPECT_NE(std::string(e.what()).find("'triangles' needs 7 MiB, more than the largest buffer"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("'triangles' needs 10 MiB, more than the largest buffer"), std::string::npos)
         << e.what();
   }
   info = saved;

@@ -33,12 +33,30 @@ vec3 offsetRayOrigin(SceneData scene, vec3 p, vec3 n) {
               abs(p.z) < originEpsilon ? p.z + floatScale * n.z : pInt.z);
 }
 
+// A ray as the slab test wants it. Along an axis it does not move (a direction component of 0, or too
+// small to invert) a slab holds the whole ray or none of it: 1/0 would give 0 * inf = NaN for an origin on
+// the slab's plane, and a tiny stand-in for 0 would give a slab [-huge, 0] there, missing boxes the ray
+// grazes (an axis-parallel ray along a wall's edge).
+struct SlabRay {
+  vec3 origin;
+  vec3 invDir;             // 0 on a parallel axis
+  vec3 originTimesInvDir;
+  bvec3 parallel;
+};
+
+SlabRay makeSlabRay(vec3 origin, vec3 dir) {
+  bvec3 parallel = lessThan(abs(dir), vec3(1e-30));
+  vec3 invDir = mix(1.0 / dir, vec3(0.0), parallel);
+  return SlabRay(origin, invDir, origin * invDir, parallel);
+}
+
 // Entry distance into the box, or INF when the ray misses it within [0, tMax].
-float intersectBox(vec3 boundsMin, vec3 boundsMax, vec3 invDir, vec3 originTimesInvDir, float tMax) {
-  vec3 t0 = fma(boundsMin, invDir, -originTimesInvDir);
-  vec3 t1 = fma(boundsMax, invDir, -originTimesInvDir);
-  vec3 tNear = min(t0, t1);
-  vec3 tFar = max(t0, t1);
+float intersectBox(vec3 boundsMin, vec3 boundsMax, SlabRay ray, float tMax) {
+  vec3 t0 = fma(boundsMin, ray.invDir, -ray.originTimesInvDir);
+  vec3 t1 = fma(boundsMax, ray.invDir, -ray.originTimesInvDir);
+  bvec3 outside = bvec3(uvec3(lessThan(ray.origin, boundsMin)) | uvec3(greaterThan(ray.origin, boundsMax)));
+  vec3 tNear = mix(min(t0, t1), mix(vec3(-INF), vec3(INF), outside), ray.parallel);
+  vec3 tFar = mix(max(t0, t1), vec3(INF), ray.parallel);
   float enter = max(max(tNear.x, tNear.y), max(tNear.z, 0.0));
   float leave = min(min(tFar.x, tFar.y), min(tFar.z, tMax));
   return enter <= leave ? enter : INF;
@@ -59,38 +77,40 @@ bool intersectTriangle(TriangleGeometry tri, vec3 origin, vec3 dir, float tMax, 
   return t > 0.0 && t < tMax;
 }
 
-// The traversal reads its nodes and triangles as 64-bit words, not as structs: lavapipe loads a buffer
-// one component at a time, lane by lane, so a 64-bit component halves the loads of 32-bit ones (a node
-// or a triangle is five loads, not nine or ten).
-layout(buffer_reference, scalar) readonly buffer Words64 { uint64_t v[]; };
+// The nodes and triangles are also bound as texel buffers (set 0, the same buffers): lavapipe fetches a
+// texel with vector loads, where its buffer loads go a 32-bit word at a time, lane by lane, with a branch
+// each (that way one node cost more than the rest of a traversal step). On a GPU a texel fetch is as
+// good a way to read them as any.
+layout(set = 0, binding = 0) uniform usamplerBuffer bvhNodeTexels;   // RGBA32UI: two texels a node
+layout(set = 0, binding = 1) uniform usamplerBuffer triangleTexels;  // RGBA32UI: three texels a triangle
 
-// Five 64-bit words from index * 40 bytes, as ten 32-bit ones.
-void fetchTenWords(uint64_t address, uint index, out uvec4 a, out uvec4 b, out uvec2 c) {
-  Words64 words = Words64(address);
-  uint base = index * 5u;
-  a = uvec4(unpack32(words.v[base]), unpack32(words.v[base + 1u]));
-  b = uvec4(unpack32(words.v[base + 2u]), unpack32(words.v[base + 3u]));
-  c = unpack32(words.v[base + 4u]);
+BvhNode fetchNode(uint index) {
+  uvec4 a = texelFetch(bvhNodeTexels, int(2u * index));
+  uvec4 b = texelFetch(bvhNodeTexels, int(2u * index + 1u));
+  return BvhNode(uintBitsToFloat(a.xyz), a.w, b.xyz, b.w);
 }
 
-BvhNode fetchNode(uint64_t nodes, uint index) {
-  uvec4 a, b;
-  uvec2 c;
-  fetchTenWords(nodes, index, a, b, c);
-  return BvhNode(uintBitsToFloat(a.xyz), a.w, b.xyz, uvec2(b.w, c.x), c.y);
+TriangleGeometry fetchTriangle(uint index) {
+  int base = int(3u * index);
+  uvec4 a = texelFetch(triangleTexels, base), b = texelFetch(triangleTexels, base + 1), c = texelFetch(triangleTexels, base + 2);
+  return TriangleGeometry(uintBitsToFloat(a.xyz), uintBitsToFloat(uvec3(a.w, b.xy)), uintBitsToFloat(uvec3(b.zw, c.x)), 0u, uvec2(0u));
 }
 
-TriangleGeometry fetchTriangle(uint64_t triangles, uint index) {
-  uvec4 a, b;
-  uvec2 c;
-  fetchTenWords(triangles, index, a, b, c);
-  return TriangleGeometry(uintBitsToFloat(a.xyz), uintBitsToFloat(uvec3(a.w, b.xy)), uintBitsToFloat(uvec3(b.zw, c.x)), c.y);
+// The traversal's reference to child 0 or 1 of node `index` (scene_types.h: BvhNode), as the host's
+// childReference.
+uint childReference(BvhNode node, uint index, uint child) {
+  uint kind0 = (node.grid >> 24u) & 15u;
+  uint kind = child == 0u ? kind0 : node.grid >> 28u;
+  if (kind == BVH_CHILD_INTERIOR) return child == 0u || kind0 != BVH_CHILD_INTERIOR ? index + 1u : node.childWord;
+  uint first = child == 1u && kind0 != BVH_CHILD_INTERIOR ? node.childWord + kind0 : node.childWord;
+  uint count = kind == BVH_CHILD_EMPTY_LEAF ? 0u : kind;
+  return BVH_LEAF | (count << BVH_LEAF_COUNT_SHIFT) | (first & BVH_LEAF_FIRST_MASK);
 }
 
 // Both children's boxes of a node, decoded from its grid: origin + q * step, exact but for one rounding
 // (step is a power of two), as the host's decodeChildBox; rounded outward by the builder.
 void decodeChildBoxes(BvhNode node, out vec3 lo0, out vec3 hi0, out vec3 lo1, out vec3 hi1) {
-  vec3 step = uintBitsToFloat(((uvec3(node.stepExponents) >> uvec3(0u, 8u, 16u)) & 0xffu) << 23u);
+  vec3 step = uintBitsToFloat(((uvec3(node.grid) >> uvec3(0u, 8u, 16u)) & 0xffu) << 23u);
   uvec3 q = node.quantizedBounds;
   lo0 = node.origin + vec3(q & 0xffu) * step;
   hi0 = node.origin + vec3((q >> 8u) & 0xffu) * step;
@@ -100,10 +120,7 @@ void decodeChildBoxes(BvhNode node, out vec3 lo0, out vec3 hi0, out vec3 lo1, ou
 
 // Closest hit in (0, tMax) or, with anyHit, the first hit found. Returns whether anything was hit.
 bool traceRay(SceneData scene, vec3 origin, vec3 dir, float tMax, bool anyHit, out Hit hit) {
-  // A zero component would give 0 * inf = NaN in the slab test; a tiny one gives huge but finite slabs.
-  vec3 safeDir = mix(dir, vec3(1e-30), lessThan(abs(dir), vec3(1e-30)));
-  vec3 invDir = 1.0 / safeDir;
-  vec3 originTimesInvDir = origin * invDir;
+  SlabRay slabRay = makeSlabRay(origin, dir);
 
   hit.t = tMax;
   hit.triangle = NO_LIGHT;
@@ -118,7 +135,7 @@ bool traceRay(SceneData scene, vec3 origin, vec3 dir, float tMax, bool anyHit, o
       for (uint i = first; i < end; ++i) {
         float t;
         vec2 uv;
-        if (intersectTriangle(fetchTriangle(scene.triangles, i), origin, dir, hit.t, t, uv)) {
+        if (intersectTriangle(fetchTriangle(i), origin, dir, hit.t, t, uv)) {
           hit.t = t;
           hit.triangle = i;
           hit.barycentric = uv;
@@ -126,13 +143,13 @@ bool traceRay(SceneData scene, vec3 origin, vec3 dir, float tMax, bool anyHit, o
         }
       }
     } else {
-      BvhNode node = fetchNode(scene.nodes, reference);
+      BvhNode node = fetchNode(reference);
       vec3 lo0, hi0, lo1, hi1;
       decodeChildBoxes(node, lo0, hi0, lo1, hi1);
-      float tNear = intersectBox(lo0, hi0, invDir, originTimesInvDir, hit.t);
-      float tFar = intersectBox(lo1, hi1, invDir, originTimesInvDir, hit.t);
-      uint near = node.children.x;
-      uint far = node.children.y;
+      float tNear = intersectBox(lo0, hi0, slabRay, hit.t);
+      float tFar = intersectBox(lo1, hi1, slabRay, hit.t);
+      uint near = childReference(node, reference, 0u);
+      uint far = childReference(node, reference, 1u);
       if (tFar < tNear) {
         float ts = tNear; tNear = tFar; tFar = ts;
         uint ns = near; near = far; far = ns;

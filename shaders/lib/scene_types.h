@@ -11,23 +11,31 @@ GPU_NAMESPACE_BEGIN
 
 // BVH node as the shaders traverse it (bvh.glsl): an interior node of the binary tree holding both
 // children's boxes, quantized to 8 bits per coordinate on a grid over the node's own box (the compression
-// of Ylitie, Karras & Laine 2017, for a 2-wide tree). One step of the traversal fetches these 9 words
-// instead of the node and its two children's float boxes (24 words): lavapipe loads a buffer word at a
-// time, lane by lane, so the words fetched are most of a step's cost. The grid step per axis is a power of
-// two, so a corner decodes exactly (origin + q * step, one rounding) on the host and in GLSL alike, and the
-// builder rounds every box outward: a ray that hits a child's true box hits its quantized one.
+// of Ylitie, Karras & Laine 2017, for a 2-wide tree), in 32 bytes: two RGBA32UI texels, which lavapipe
+// fetches with vector loads (its buffer loads go a word at a time, lane by lane: a node read that way
+// cost more than the rest of a traversal step). The grid step per axis is a power of two, so a corner
+// decodes exactly (origin + q * step, one rounding) on the host and in GLSL alike, and the builder rounds
+// every box outward: a ray that hits a child's true box hits its quantized one.
+// Nodes are in depth-first order, so an interior child 0 is the next node, and one index or triangle
+// suffices for both children (childWord):
+//   both interior: child 1's node index;
+//   one leaf: its first triangle (the interior child is the next node);
+//   both leaves: child 0's first triangle (child 1's triangles follow child 0's).
 struct BvhNode {
-  vec3 origin;           // the grid's corner: the minimum of the node's box
-  uint stepExponents;    // per axis, bits 0-7, 8-15, 16-23: the biased float exponent of the grid step
-  uvec3 quantizedBounds; // per axis, a byte each from the low end: child 0 min, child 0 max, child 1 min, child 1 max
-  uvec2 children;        // child references: an interior node's index, or BVH_LEAF | count << shift | first
-  uint pad;              // to 40 bytes: the shaders fetch a node as five 64-bit words (bvh.glsl)
+  vec3 origin;            // the grid's corner: the minimum of the node's box
+  uint grid;              // bits 0-7, 8-15, 16-23: the biased float exponent of the grid step per axis;
+                          // bits 24-27, 28-31: child 0's and child 1's BVH_CHILD_* kind or leaf triangle count
+  uvec3 quantizedBounds;  // per axis, a byte each from the low end: child 0 min, child 0 max, child 1 min, child 1 max
+  uint childWord;
 };
-GPU_SIZE(BvhNode, 40)
+GPU_SIZE(BvhNode, 32)
 
-// A child reference with BVH_LEAF set is a leaf: `count` triangles (BVH order) from `first`.
+GPU_CONST BVH_CHILD_INTERIOR = 0u;     // else a leaf of that many triangles (1..8)
+GPU_CONST BVH_CHILD_EMPTY_LEAF = 15u;  // no triangles: the second child of a root that is a single leaf
+
+// The traversal's reference to a node: an interior node's index, or BVH_LEAF | count << shift | first.
 GPU_CONST BVH_LEAF = 0x80000000u;
-GPU_CONST BVH_LEAF_COUNT_SHIFT = 27u;  // count in bits 27-30 (at most 15; the builder's leaves hold <= 8)
+GPU_CONST BVH_LEAF_COUNT_SHIFT = 27u;  // count in bits 27-30
 GPU_CONST BVH_LEAF_FIRST_MASK = 0x07ffffffu;  // first triangle in bits 0-26: scenes of < 2^27 triangles
 
 // Möller–Trumbore wants v0 and two edges; stored in BVH order so a leaf reads contiguous memory.
@@ -35,9 +43,10 @@ struct TriangleGeometry {
   vec3 v0;
   vec3 edge1;
   vec3 edge2;
-  uint pad;  // to 40 bytes: the traversal fetches a triangle as five 64-bit words (bvh.glsl)
+  uint pad0;   // to 48 bytes: three RGBA32UI texels (bvh.glsl fetches a triangle as such)
+  uvec2 pad1;
 };
-GPU_SIZE(TriangleGeometry, 40)
+GPU_SIZE(TriangleGeometry, 48)
 
 GPU_CONST NO_LIGHT = 0xffffffffu;
 

@@ -590,9 +590,10 @@ int devicesCommand(int argc, char** argv) {
   if (!parseCommand(kDevicesOptions, "manylight devices", argc, argv, options)) return 0;
   for (const DeviceInfo& d : listDevices(options.has("--validate")))
     printf("[%u] %s (%s, vendor 0x%04x, device 0x%04x, driver %s %s; largest buffer %llu MiB, device-local heap %llu "
-           "MiB)%s%s\n",
+           "MiB, largest texel buffer %u texels)%s%s\n",
            d.index, d.name.c_str(), d.type.c_str(), d.vendorId, d.deviceId, d.driverName.c_str(), d.driverInfo.c_str(),
            (unsigned long long)(d.maxBufferBytes >> 20), (unsigned long long)(d.deviceLocalHeapBytes >> 20),
+           d.maxTexelBufferElements,
            d.usable ? "" : ": passed over, ", d.unusableReason.c_str());
   return 0;
 }

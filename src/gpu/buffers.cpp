@@ -100,7 +100,8 @@ Buffer createBuffer(VulkanContext& ctx, VkDeviceSize bytes, const std::string& n
                              " already allocated more than the " + mib(ctx.info.deviceLocalHeapBytes) +
                              " device-local heap of " + ctx.info.name + ": the scene or image is too big for this device");
   const VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT |
-                                   VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+                                   VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
+                                   VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
   return withAddress(ctx, allocate(ctx, bytes, usage, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, name), bytes, name);
 }
 

@@ -171,6 +171,8 @@ std::unique_ptr<Program> PipelineLibrary::makeProgram(const std::string& name, c
   VkPipelineLayoutCreateInfo layoutInfo{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
   layoutInfo.pushConstantRangeCount = range.size ? 1 : 0;
   layoutInfo.pPushConstantRanges = &range;
+  layoutInfo.setLayoutCount = 1;
+  layoutInfo.pSetLayouts = &ctx_.bvhSetLayout;
   if (VkResult r = vkCreatePipelineLayout(ctx_.device, &layoutInfo, nullptr, &p->layout); r != VK_SUCCESS) {
     vkDestroyShaderModule(ctx_.device, p->module, nullptr);
     VK_CHECK(r);
@@ -221,7 +223,8 @@ const Pipeline& PipelineLibrary::get(const std::string& name, const std::vector<
   return pipelines_[key] = makePipeline(program(name), constants, key);
 }
 
-void dispatchRaw(VkCommandBuffer cmd, const Pipeline& pipeline, uint32_t threadCount, const void* push, uint32_t pushBytes) {
+void dispatchRaw(VkCommandBuffer cmd, const Pipeline& pipeline, uint32_t threadCount, const void* push, uint32_t pushBytes,
+                 VkDescriptorSet bvhSet) {
   const Program& prog = *pipeline.program;
   if (pushBytes != prog.reflection.pushConstantBytes)
     throw ShaderError("shader '" + prog.name + "' declares " + std::to_string(prog.reflection.pushConstantBytes) +
@@ -234,6 +237,8 @@ void dispatchRaw(VkCommandBuffer cmd, const Pipeline& pipeline, uint32_t threadC
     throw std::logic_error("dispatch of '" + prog.name + "' needs " + std::to_string(groups) + " groups, more than the " +
                            std::to_string(pipeline.maxGroupCount) + " the device allows: split it");
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
+  // Bound at every dispatch: layouts whose push-constant ranges differ are not compatible for set 0.
+  if (bvhSet) vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, prog.layout, 0, 1, &bvhSet, 0, nullptr);
   if (pushBytes) vkCmdPushConstants(cmd, prog.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, pushBytes, push);
   vkCmdDispatch(cmd, groups, 1, 1);
 }

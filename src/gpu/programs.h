@@ -1,5 +1,6 @@
-// Program = shader module + pipeline layout (push constants only: every buffer is reached through a
-// device address). Pipeline = program + specialization constants, cached by the library.
+// Program = shader module + pipeline layout (push constants, and set 0: the BVH's texel buffers; every
+// other buffer is reached through a device address). Pipeline = program + specialization constants,
+// cached by the library.
 #pragma once
 #include <vulkan/vulkan.h>
 
@@ -108,13 +109,17 @@ class PipelineLibrary {
   std::vector<PipelineCompileRecord> records_;
 };
 
-void dispatchRaw(VkCommandBuffer cmd, const Pipeline& pipeline, uint32_t threadCount, const void* push, uint32_t pushBytes);
+void dispatchRaw(VkCommandBuffer cmd, const Pipeline& pipeline, uint32_t threadCount, const void* push, uint32_t pushBytes,
+                 VkDescriptorSet bvhSet);
 
 // Dispatches ceil(threadCount / localSize.x) groups. The push-constant struct must be exactly the
 // block the shader declares (reflected), which catches a shader and host struct drifting apart.
+// bvhSet: the scene's BVH texel buffers (GpuScene::bvhSet), for a shader that traces rays (every
+// shader that includes bvh.glsl declares them; the validation layer reports one that reads them unbound).
 template <class Push>
-void dispatch(VkCommandBuffer cmd, const Pipeline& pipeline, uint32_t threadCount, const Push& push) {
-  dispatchRaw(cmd, pipeline, threadCount, &push, sizeof(Push));
+void dispatch(VkCommandBuffer cmd, const Pipeline& pipeline, uint32_t threadCount, const Push& push,
+              VkDescriptorSet bvhSet = VK_NULL_HANDLE) {
+  dispatchRaw(cmd, pipeline, threadCount, &push, sizeof(Push), bvhSet);
 }
 
 }  // namespace manylight

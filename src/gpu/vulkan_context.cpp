@@ -172,6 +172,7 @@ DeviceInfo describeDevice(VkPhysicalDevice physical, uint32_t index) {
   info.driverUuid = hex(ids.driverUUID, VK_UUID_SIZE);
   info.maxBufferBytes = maintenance3.maxMemoryAllocationSize;
   if (maintenance4.maxBufferSize) info.maxBufferBytes = std::min<uint64_t>(info.maxBufferBytes, maintenance4.maxBufferSize);
+  info.maxTexelBufferElements = props.properties.limits.maxTexelBufferElements;
   for (uint32_t h = 0; h < memory.memoryHeapCount; ++h)
     if (memory.memoryHeaps[h].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT)
       info.deviceLocalHeapBytes = std::max<uint64_t>(info.deviceLocalHeapBytes, memory.memoryHeaps[h].size);
@@ -254,6 +255,29 @@ void createPipelineCache(VulkanContext& ctx, const std::string& configuredDir) {
   }
 }
 
+// kMaxScenes scenes may be uploaded at once (each holds one set until destroyGpuScene frees it).
+void createBvhSetLayout(VulkanContext& ctx) {
+  constexpr uint32_t kMaxScenes = 64;
+  VkDescriptorSetLayoutBinding bindings[2] = {};
+  for (uint32_t i = 0; i < 2; ++i) {
+    bindings[i].binding = i;
+    bindings[i].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+    bindings[i].descriptorCount = 1;
+    bindings[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
+  }
+  VkDescriptorSetLayoutCreateInfo layoutInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+  layoutInfo.bindingCount = 2;
+  layoutInfo.pBindings = bindings;
+  VK_CHECK(vkCreateDescriptorSetLayout(ctx.device, &layoutInfo, nullptr, &ctx.bvhSetLayout));
+  VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 2 * kMaxScenes};
+  VkDescriptorPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  poolInfo.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
+  poolInfo.maxSets = kMaxScenes;
+  poolInfo.poolSizeCount = 1;
+  poolInfo.pPoolSizes = &size;
+  VK_CHECK(vkCreateDescriptorPool(ctx.device, &poolInfo, nullptr, &ctx.bvhSetPool));
+}
+
 void createDevice(VulkanContext& ctx) {
   ctx.queueFamily = findComputeQueue(ctx.physicalDevice);
   float priority = 1.0f;
@@ -284,6 +308,8 @@ void createDevice(VulkanContext& ctx) {
   poolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
   poolInfo.queueFamilyIndex = ctx.queueFamily;
   VK_CHECK(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &ctx.commandPool));
+
+  createBvhSetLayout(ctx);
 }
 
 }  // namespace
@@ -359,6 +385,8 @@ VulkanContext::~VulkanContext() {
     savePipelineCache(*this);
     if (pipelineCache) vkDestroyPipelineCache(device, pipelineCache, nullptr);
     if (commandPool) vkDestroyCommandPool(device, commandPool, nullptr);
+    if (bvhSetPool) vkDestroyDescriptorPool(device, bvhSetPool, nullptr);
+    if (bvhSetLayout) vkDestroyDescriptorSetLayout(device, bvhSetLayout, nullptr);
     vkDestroyDevice(device, nullptr);
   }
   if (messenger) {

@@ -29,6 +29,7 @@ struct DeviceInfo {
   // limit maxStorageBufferRange does not apply; maxBufferSize (Vulkan 1.3) and maxMemoryAllocationSize do.
   uint64_t maxBufferBytes = 0;
   uint64_t deviceLocalHeapBytes = 0;  // the largest device-local heap
+  uint32_t maxTexelBufferElements = 0;  // the BVH's texel buffers hold 3 texels a triangle (bvh.glsl)
   bool usable = false;
   std::string unusableReason;  // empty when usable
 };
@@ -65,6 +66,10 @@ struct VulkanContext {
   PFN_vkCmdBeginDebugUtilsLabelEXT cmdBeginLabel = nullptr;
   PFN_vkCmdEndDebugUtilsLabelEXT cmdEndLabel = nullptr;
   DeviceMemoryCounter memory;
+  // Set 0 of every pipeline layout: the BVH's nodes and triangles as texel buffers (bvh.glsl), one set
+  // per uploaded scene, allocated from the pool.
+  VkDescriptorSetLayout bvhSetLayout = VK_NULL_HANDLE;
+  VkDescriptorPool bvhSetPool = VK_NULL_HANDLE;
   // Every queue submission, and every time the host waited for the device (a fence): what a render costs
   // in round trips (the stats report both).
   uint64_t submissions = 0;

@@ -13,7 +13,7 @@ constexpr int kBins = 16;
 constexpr uint32_t kMaxLeafSize = 8;     // forced split above this, whatever SAH says
 constexpr uint32_t kMaxSahDepth = kMaxBvhDepth - 24;  // then halving: 2^24 leaves of 8 hold 2^27 triangles
 static_assert(gpu::BVH_LEAF_FIRST_MASK + 1 == 8u << 24, "the halving depth must match the triangle limit");
-static_assert(kMaxLeafSize < (1u << (31 - gpu::BVH_LEAF_COUNT_SHIFT)), "a leaf's count must fit its reference");
+static_assert(kMaxLeafSize < gpu::BVH_CHILD_EMPTY_LEAF, "a leaf's count must fit its node's 4 bits");
 constexpr float kTraversalCost = 1.0f;   // relative to one triangle test
 
 struct Box {
@@ -176,50 +176,60 @@ class Builder {
     buildNode(left + 1, mid, first + count - mid, depth + 1);
   }
 
-  // The traversal's nodes: one per interior node of the built tree, in depth-first order from the root,
-  // each holding its children's quantized boxes. A tree that is a single leaf gets a root whose second
-  // child is an empty leaf.
+  // The traversal's nodes: one per interior node of the built tree, in depth-first order from the root
+  // (an interior child 0 is the next node), each holding its children's quantized boxes. A tree that is a
+  // single leaf gets a root whose second child is an empty leaf.
   void quantizeTree() {
     const BuildNode& root = nodes_[0];
     if (root.triangleCount > 0 || root.leftOrFirst == 0) {
-      BuildNode empty{root.bounds, 0, 0};
-      bvh_.nodes.push_back(quantizeNode(root.bounds, root, empty, leafReference(root), leafReference(empty)));
+      uint32_t kind = root.triangleCount > 0 ? root.triangleCount : gpu::BVH_CHILD_EMPTY_LEAF;
+      bvh_.nodes.push_back(quantizeNode(root.bounds, root.bounds, root.bounds, kind, gpu::BVH_CHILD_EMPTY_LEAF,
+                                        root.leftOrFirst));
       return;
     }
     quantizeInterior(0);
-  }
-
-  static uint32_t leafReference(const BuildNode& leaf) {
-    return gpu::BVH_LEAF | leaf.triangleCount << gpu::BVH_LEAF_COUNT_SHIFT | leaf.leftOrFirst;
   }
 
   // Appends the node for interior build node `index` and those below it; returns its index.
   uint32_t quantizeInterior(uint32_t index) {
     uint32_t self = uint32_t(bvh_.nodes.size());
     bvh_.nodes.push_back({});
-    const BuildNode& node = nodes_[index];
-    const BuildNode& a = nodes_[node.leftOrFirst];
-    const BuildNode& b = nodes_[node.leftOrFirst + 1];
-    uint32_t refA = a.triangleCount > 0 ? leafReference(a) : quantizeInterior(node.leftOrFirst);
-    uint32_t refB = b.triangleCount > 0 ? leafReference(b) : quantizeInterior(node.leftOrFirst + 1);
-    bvh_.nodes[self] = quantizeNode(node.bounds, a, b, refA, refB);
+    const uint32_t left = nodes_[index].leftOrFirst;
+    const BuildNode& a = nodes_[left];
+    const BuildNode& b = nodes_[left + 1];
+    uint32_t childWord;
+    if (a.triangleCount > 0 && b.triangleCount > 0) {
+      childWord = a.leftOrFirst;  // b's triangles follow a's: the builder split one range at `mid`
+    } else if (a.triangleCount > 0) {
+      quantizeInterior(left + 1);
+      childWord = a.leftOrFirst;
+    } else if (b.triangleCount > 0) {
+      quantizeInterior(left);
+      childWord = b.leftOrFirst;
+    } else {
+      quantizeInterior(left);
+      childWord = quantizeInterior(left + 1);
+    }
+    bvh_.nodes[self] = quantizeNode(nodes_[index].bounds, a.bounds, b.bounds, a.triangleCount, b.triangleCount, childWord);
     return self;
   }
 
-  static gpu::BvhNode quantizeNode(const Box& bounds, const BuildNode& a, const BuildNode& b, uint32_t refA,
-                                   uint32_t refB) {
+  // kindA and kindB: BVH_CHILD_INTERIOR (0), a leaf's triangle count, or BVH_CHILD_EMPTY_LEAF.
+  static gpu::BvhNode quantizeNode(const Box& bounds, const Box& a, const Box& b, uint32_t kindA, uint32_t kindB,
+                                   uint32_t childWord) {
     gpu::BvhNode out{};
     bool empty = !(bounds.lo.x <= bounds.hi.x);  // a tree of no triangles: any grid will do
     out.origin = empty ? glm::vec3(0) : bounds.lo;
-    out.children = {refA, refB};
+    out.grid = kindA << 24 | kindB << 28;
+    out.childWord = childWord;
     for (int axis = 0; axis < 3; ++axis) {
       int exponent = empty ? -126 : gridExponent(bounds.lo[axis], bounds.hi[axis]);
-      out.stepExponents |= uint32_t(exponent + 127) << (8 * axis);
+      out.grid |= uint32_t(exponent + 127) << (8 * axis);
       float origin = out.origin[axis], step = std::ldexp(1.0f, exponent);
-      uint32_t bytes[4] = {255, 0, 255, 0};
+      uint32_t bytes[4] = {0, 0, 0, 0};
       if (!empty)
         for (int child = 0; child < 2; ++child) {
-          const Box& box = (child == 0 ? a : b).bounds;
+          const Box& box = child == 0 ? a : b;
           bytes[2 * child] = quantizeDown(box.lo[axis], origin, step);
           bytes[2 * child + 1] = quantizeUp(box.hi[axis], origin, step);
         }
@@ -234,9 +244,27 @@ class Builder {
   Bvh bvh_;
 };
 
-float intersectBox(const ChildBox& box, glm::vec3 invDir, glm::vec3 originTimesInv, float tMax) {
-  glm::vec3 t0 = box.lo * invDir - originTimesInv, t1 = box.hi * invDir - originTimesInv;
+// As bvh.glsl's SlabRay: on an axis the ray does not move along, the slab holds all of it or none.
+struct SlabRay {
+  glm::vec3 origin, invDir, originTimesInv;
+  glm::bvec3 parallel;
+};
+
+SlabRay makeSlabRay(glm::vec3 origin, glm::vec3 dir) {
+  glm::bvec3 parallel = glm::lessThan(glm::abs(dir), glm::vec3(1e-30f));
+  glm::vec3 invDir = glm::mix(1.0f / dir, glm::vec3(0), parallel);
+  return {origin, invDir, origin * invDir, parallel};
+}
+
+float intersectBox(const ChildBox& box, const SlabRay& ray, float tMax) {
+  glm::vec3 t0 = box.lo * ray.invDir - ray.originTimesInv, t1 = box.hi * ray.invDir - ray.originTimesInv;
   glm::vec3 near = glm::min(t0, t1), far = glm::max(t0, t1);
+  for (int axis = 0; axis < 3; ++axis)
+    if (ray.parallel[axis]) {
+      bool outside = ray.origin[axis] < box.lo[axis] || ray.origin[axis] > box.hi[axis];
+      near[axis] = outside ? INFINITY : -INFINITY;
+      far[axis] = INFINITY;
+    }
   float enter = std::max(std::max(near.x, near.y), std::max(near.z, 0.0f));
   float leave = std::min(std::min(far.x, far.y), std::min(far.z, tMax));
   return enter <= leave ? enter : INFINITY;
@@ -249,12 +277,20 @@ gpu::TriangleGeometry makeTriangleGeometry(glm::vec3 a, glm::vec3 b, glm::vec3 c
 ChildBox decodeChildBox(const gpu::BvhNode& node, int child) {
   ChildBox box;
   for (int axis = 0; axis < 3; ++axis) {
-    float step = std::ldexp(1.0f, int((node.stepExponents >> (8 * axis)) & 0xff) - 127);
+    float step = std::ldexp(1.0f, int((node.grid >> (8 * axis)) & 0xff) - 127);
     uint32_t bytes = node.quantizedBounds[axis] >> (16 * child);
     box.lo[axis] = gridCoordinate(bytes & 0xff, node.origin[axis], step);
     box.hi[axis] = gridCoordinate((bytes >> 8) & 0xff, node.origin[axis], step);
   }
   return box;
+}
+
+uint32_t childReference(const gpu::BvhNode& node, uint32_t index, int child) {
+  uint32_t kind0 = (node.grid >> 24) & 15, kind = child == 0 ? kind0 : node.grid >> 28;
+  if (kind == gpu::BVH_CHILD_INTERIOR) return child == 0 || kind0 != gpu::BVH_CHILD_INTERIOR ? index + 1 : node.childWord;
+  uint32_t first = child == 1 && kind0 != gpu::BVH_CHILD_INTERIOR ? node.childWord + kind0 : node.childWord;
+  uint32_t count = kind == gpu::BVH_CHILD_EMPTY_LEAF ? 0 : kind;
+  return gpu::BVH_LEAF | count << gpu::BVH_LEAF_COUNT_SHIFT | (first & gpu::BVH_LEAF_FIRST_MASK);
 }
 
 Bvh buildBvh(std::span<const gpu::TriangleGeometry> triangles) {
@@ -286,8 +322,7 @@ bool intersectTriangle(const gpu::TriangleGeometry& tri, glm::vec3 origin, glm::
 
 bool traceHost(const Bvh& bvh, std::span<const gpu::TriangleGeometry> ordered, glm::vec3 origin, glm::vec3 dir,
                float tMax, bool anyHit, HostHit& hit) {
-  glm::vec3 safe = glm::mix(dir, glm::vec3(1e-30f), glm::lessThan(glm::abs(dir), glm::vec3(1e-30f)));
-  glm::vec3 invDir = 1.0f / safe, originTimesInv = origin * invDir;
+  SlabRay slabRay = makeSlabRay(origin, dir);
   hit = HostHit{};
   float closest = tMax;
   uint32_t stack[kMaxBvhDepth + 4];
@@ -305,9 +340,9 @@ bool traceHost(const Bvh& bvh, std::span<const gpu::TriangleGeometry> ordered, g
       }
     } else {
       const gpu::BvhNode& n = bvh.nodes[reference];
-      uint32_t near = n.children.x, far = n.children.y;
-      float tn = intersectBox(decodeChildBox(n, 0), invDir, originTimesInv, closest);
-      float tf = intersectBox(decodeChildBox(n, 1), invDir, originTimesInv, closest);
+      uint32_t near = childReference(n, reference, 0), far = childReference(n, reference, 1);
+      float tn = intersectBox(decodeChildBox(n, 0), slabRay, closest);
+      float tf = intersectBox(decodeChildBox(n, 1), slabRay, closest);
       if (tf < tn) std::swap(tn, tf), std::swap(near, far);
       if (tn != INFINITY) {
         if (tf != INFINITY) stack[size++] = far;

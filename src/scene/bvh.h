@@ -30,6 +30,9 @@ struct ChildBox {
 };
 ChildBox decodeChildBox(const gpu::BvhNode& node, int child);
 
+// The traversal's reference to child 0 or 1 of node `index`: a node index, or a leaf (BVH_LEAF set).
+uint32_t childReference(const gpu::BvhNode& node, uint32_t index, int child);
+
 inline bool isLeafReference(uint32_t reference) { return (reference & gpu::BVH_LEAF) != 0; }
 inline uint32_t leafFirst(uint32_t reference) { return reference & gpu::BVH_LEAF_FIRST_MASK; }
 inline uint32_t leafCount(uint32_t reference) { return (reference & ~gpu::BVH_LEAF) >> gpu::BVH_LEAF_COUNT_SHIFT; }

@@ -43,6 +43,12 @@ void checkSceneFitsDevice(const VulkanContext& ctx, const Scene& scene) {
       {"triangle shading", uint64_t(scene.triangles.size()) * sizeof(gpu::TriangleShading)},
       {"vertices", uint64_t(scene.vertices.size()) * sizeof(gpu::Vertex)},
       {"texels", uint64_t(texels) * sizeof(uint32_t)}};
+  // Three texels a triangle, and two a node (at most one node a triangle), in the BVH's texel buffers.
+  if (3 * uint64_t(scene.triangles.size()) > ctx.info.maxTexelBufferElements)
+    throw DeviceCapacityError(scene.path + ": " + std::to_string(scene.triangles.size()) + " triangles need " +
+                              std::to_string(3 * uint64_t(scene.triangles.size())) + " texels, more than the " +
+                              std::to_string(ctx.info.maxTexelBufferElements) + " of a texel buffer on " +
+                              ctx.info.name + ": the scene is too big for this device");
   if (scene.triangles.size() >= kMaxBvhTriangles)
     throw DeviceCapacityError(scene.path + ": " + std::to_string(scene.triangles.size()) +
                               " triangles, more than the BVH addresses (" + std::to_string(kMaxBvhTriangles - 1) + ")");
@@ -56,6 +62,39 @@ void checkSceneFitsDevice(const VulkanContext& ctx, const Scene& scene) {
                               std::to_string(scene.vertices.size()) + " vertices need " + mib(total) +
                               " before their BVH, more than the " + mib(ctx.info.deviceLocalHeapBytes) +
                               " device-local heap of " + ctx.info.name + ": the scene is too big for this device");
+}
+
+VkBufferView createTexelView(VulkanContext& ctx, const Buffer& buffer, VkFormat format) {
+  VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+  info.buffer = buffer.buffer;
+  info.format = format;
+  info.range = VK_WHOLE_SIZE;
+  VkBufferView view = VK_NULL_HANDLE;
+  VK_CHECK(vkCreateBufferView(ctx.device, &info, nullptr, &view));
+  return view;
+}
+
+// Set 0 of every pipeline (bvh.glsl): the nodes as RGBA32UI texels (two a node), the triangles likewise
+// (three a triangle).
+void createBvhSet(VulkanContext& ctx, GpuScene& g) {
+  g.nodeTexels = createTexelView(ctx, g.nodes, VK_FORMAT_R32G32B32A32_UINT);
+  g.triangleTexels = createTexelView(ctx, g.triangles, VK_FORMAT_R32G32B32A32_UINT);
+  VkDescriptorSetAllocateInfo allocateInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+  allocateInfo.descriptorPool = ctx.bvhSetPool;
+  allocateInfo.descriptorSetCount = 1;
+  allocateInfo.pSetLayouts = &ctx.bvhSetLayout;
+  VK_CHECK(vkAllocateDescriptorSets(ctx.device, &allocateInfo, &g.bvhSet));
+  const VkBufferView views[2] = {g.nodeTexels, g.triangleTexels};
+  VkWriteDescriptorSet writes[2] = {};
+  for (uint32_t i = 0; i < 2; ++i) {
+    writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    writes[i].dstSet = g.bvhSet;
+    writes[i].dstBinding = i;
+    writes[i].descriptorCount = 1;
+    writes[i].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+    writes[i].pTexelBufferView = &views[i];
+  }
+  vkUpdateDescriptorSets(ctx.device, 2, writes, 0, nullptr);
 }
 
 }  // namespace
@@ -76,6 +115,7 @@ GpuScene uploadScene(VulkanContext& ctx, const Scene& scene) {
   g.lights = createBufferWith<gpu::Light>(ctx, h.lights, "lights");
   g.sceneData = createBuffer(ctx, sizeof(gpu::SceneData), "scene data");
   g.bvh = std::move(h.bvh);
+  createBvhSet(ctx, g);
   g.ordered = std::move(h.ordered);
   const std::vector<gpu::Light>& lights = h.lights;
 
@@ -126,7 +166,12 @@ void setImageSize(VulkanContext& ctx, GpuScene& g, uint32_t width, uint32_t heig
   setCamera(ctx, g, makeCamera(g.camera, width, height));
 }
 
-void destroyGpuScene(VulkanContext&, GpuScene& g) {
+void destroyGpuScene(VulkanContext& ctx, GpuScene& g) {
+  if (g.bvhSet) vkFreeDescriptorSets(ctx.device, ctx.bvhSetPool, 1, &g.bvhSet);
+  for (VkBufferView view : {g.nodeTexels, g.triangleTexels})
+    if (view) vkDestroyBufferView(ctx.device, view, nullptr);
+  g.bvhSet = VK_NULL_HANDLE;
+  g.nodeTexels = g.triangleTexels = VK_NULL_HANDLE;
   for (Buffer* b : {&g.nodes, &g.triangles, &g.shading, &g.vertices, &g.materials, &g.textures, &g.texels, &g.lights,
                     &g.sceneData})
     b->reset();

@@ -24,6 +24,10 @@ struct SceneSummary {
 
 struct GpuScene {
   Buffer nodes, triangles, shading, vertices, materials, textures, texels, lights, sceneData;
+  // `nodes` and `triangles` again as texel buffers, in the descriptor set every pass that traces rays
+  // binds (bvh.glsl; dispatch's bvhSet).
+  VkBufferView nodeTexels = VK_NULL_HANDLE, triangleTexels = VK_NULL_HANDLE;
+  VkDescriptorSet bvhSet = VK_NULL_HANDLE;
   gpu::SceneData data{};
   SceneSummary summary;
   SceneCamera camera;                           // the scene's camera; the aspect comes with each render
