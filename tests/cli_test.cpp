@@ -434,9 +434,28 @@ TEST(Cli, BenchTinyNamesTheDeviceAndHasAMedianForEveryPass) {
       EXPECT_GT(p["median_ms"].get<double>(), 0.0) << c["name"] << " " << p["name"];
       EXPECT_LE(p["min_ms"].get<double>(), p["median_ms"].get<double>());
       EXPECT_LE(p["median_ms"].get<double>(), p["max_ms"].get<double>());
+      if (p.contains("per_second"))  // the rate is the work over the median time
+        EXPECT_NEAR(p["per_second"].get<double>() * p["median_ms"].get<double>() * 1e-3,
+                    p["work"]["count"].get<double>(), 1e-6 * p["work"]["count"].get<double>());
     }
   }
+  // The rates of the passes whose work the settings give: samples, (pixel, VPL) pairs, shadow-map texels.
+  auto pass = [&](const std::string& caseName, const std::string& passName) {
+    for (const auto& c : j["cases"])
+      if (c["name"] == caseName)
+        for (const auto& p : c["passes"])
+          if (p["name"] == passName) return p;
+    return nlohmann::json();
+  };
+  nlohmann::json gather = pass("cornell-vpl", "gather_vpls"), paths = pass("cornell-pt", "trace_paths");
+  ASSERT_TRUE(gather.contains("work")) << j.dump();
+  EXPECT_EQ(gather["work"]["unit"], "pairs");
+  ASSERT_TRUE(paths.contains("work")) << j.dump();
+  EXPECT_EQ(paths["work"]["unit"], "samples");
+  EXPECT_EQ(pass("cornell-vpl", "render_shadow_maps")["work"]["unit"], "texels");
+  EXPECT_GT(j["fma_peak_gflops"].get<double>(), 0.1);
   EXPECT_NE(r.output.find("| cornell-vpl | gather_vpls |"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" pairs/s |"), std::string::npos) << r.output;
 }
 
 // tools/make_fuzz_corpus.py's malformed files (offsets, counts, strides, indices, URIs, node graphs, huge

@@ -40,6 +40,18 @@ struct TraceRaysPush {
 };
 GPU_SIZE(TraceRaysPush, 40)
 
+// fma_peak.comp: the device's fused multiply-add throughput, the limit a kernel's arithmetic is held
+// against (`manylight raybench`, `bench`).
+struct FmaPeakPush {
+  DeviceAddress results;  // float per invocation, so the arithmetic is not dead code
+  uint invocations;
+  uint iterations;        // each does FMA_PEAK_FMAS_PER_ITERATION fmas per invocation
+  float multiplier;       // not known when the pipeline is compiled: the loop cannot fold
+  uint pad;
+};
+GPU_SIZE(FmaPeakPush, 24)
+GPU_CONST FMA_PEAK_FMAS_PER_ITERATION = 32u;  // eight independent vec4 chains
+
 // brdf_probe.comp: Monte Carlo moments of the BRDF for one (material, outgoing direction) per thread.
 struct BrdfProbeInput {
   vec3 wo;            // outgoing direction in the shading frame (z = normal)

@@ -22,6 +22,7 @@
 #include "instant_radiosity.h"
 #include "methods.h"
 #include "path_tracer.h"
+#include "fma_peak.h"
 #include "ray_queries.h"
 #include "scene_features.h"
 #include "stats.h"
@@ -339,8 +340,12 @@ int rayBenchCommand(int argc, char** argv) {
   GpuScene gpuScene = uploadScene(*ctx, scene);
   printf("%s on %s (%zu triangles, BVH depth %u)\n", scene.name.c_str(), ctx->info.name.c_str(),
          gpuScene.summary.triangles, gpuScene.summary.bvhDepth);
+  const double peakGflops = measureFmaPeakGflops(*ctx, pipelines);
+  printf("  FMA peak %.1f GFLOP/s (fma_peak)\n", peakGflops);
   for (const auto& line : runRayBench(*ctx, pipelines, gpuScene, width, height, repeat))
-    printf("  %-30s %9zu rays %9.1f ms  %8.2f Mrays/s\n", line.kind.c_str(), line.rays, line.gpuMs, line.raysPerSecond * 1e-6);
+    printf("  %-30s %9zu rays %9.1f ms  %8.2f Mrays/s  (%.1f nodes + %.1f triangles a ray: %.1f%% of the FMA peak)\n",
+           line.kind.c_str(), line.rays, line.gpuMs, line.raysPerSecond * 1e-6, line.nodesPerRay, line.trianglesPerRay,
+           100 * line.raysPerSecond * line.flopsPerRay / (peakGflops * 1e9));
   for (const auto& r : pipelines.compileRecords()) printf("  pipeline %-20s compiled in %.0f ms\n", r.name.c_str(), r.compileMs);
   destroyGpuScene(*ctx, gpuScene);
   return validationExit(*ctx, 0);

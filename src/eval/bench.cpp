@@ -1,11 +1,14 @@
 #include "bench.h"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
+#include "fma_peak.h"
 #include "gltf_loader.h"
 #include "methods.h"
 #include "stats.h"
@@ -77,6 +80,24 @@ nlohmann::json summarize(std::vector<double> values) {
   return {{"median_ms", median}, {"min_ms", values.front()}, {"max_ms", values.back()}};
 }
 
+// The work a pass did in one run, in the unit its speed is quoted in: camera samples for the path
+// tracer and the primary hits, shadow-map texels (one ray each) and (pixel, light) pairs for instant
+// radiosity's stages. Passes whose work the settings do not say (the row-column method's maps, which
+// serve rows and columns at once) have none.
+std::optional<std::pair<std::string, double>> passWork(const std::string& pass, const MethodRun& run, uint32_t width,
+                                                       uint32_t height) {
+  const nlohmann::json& s = run.settings;
+  const double pixelSamples = double(width) * height * s.value("spp", 1);
+  const std::string method = s.value("method", "");
+  const bool manyLights = method == "vpl" || method == "vsl";
+  const double lights = run.output.counters.contains("vpl") ? run.output.counters["vpl"].value("vpl_count", 0.0) : 0.0;
+  if (pass == "trace_paths" || pass == "trace_primary") return std::pair{std::string("samples"), pixelSamples};
+  if (pass == "render_shadow_maps" && manyLights && s.contains("shadow_map_size"))
+    return std::pair{std::string("texels"), lights * std::pow(s["shadow_map_size"].get<double>(), 2)};
+  if (pass == "gather_vpls" && manyLights) return std::pair{std::string("pairs"), pixelSamples * lights};
+  return std::nullopt;
+}
+
 nlohmann::json runCase(VulkanContext& ctx, PipelineLibrary& pipelines, const BenchCase& c, uint32_t repeat,
                        uint32_t warmup) {
   ParsedOptions options = parseMethodArgs(c.args);
@@ -85,6 +106,7 @@ nlohmann::json runCase(VulkanContext& ctx, PipelineLibrary& pipelines, const Ben
   std::string path = std::string(MANYLIGHT_SOURCE_DIR) + "/scenes/" + c.scene;
   GpuScene scene = uploadScene(ctx, loadGltf(path));
   std::map<std::string, std::vector<double>> passMs;
+  std::map<std::string, std::pair<std::string, double>> work;  // of the last run: every run does the same
   std::vector<std::string> passOrder;
   std::vector<double> wall, gpuTotal;
   nlohmann::json settings;
@@ -98,6 +120,7 @@ nlohmann::json runCase(VulkanContext& ctx, PipelineLibrary& pipelines, const Ben
     for (const PassTiming& p : r.output.passes) {
       if (!passMs.count(p.name)) passOrder.push_back(p.name);
       passMs[p.name].push_back(p.gpuMs);
+      if (auto w = passWork(p.name, r, width, height)) work[p.name] = *w;
       total += p.gpuMs;
     }
     wall.push_back(r.output.wallMs);
@@ -110,6 +133,10 @@ nlohmann::json runCase(VulkanContext& ctx, PipelineLibrary& pipelines, const Ben
   for (const auto& name : passOrder) {
     nlohmann::json p = summarize(passMs[name]);
     p["name"] = name;
+    if (auto w = work.find(name); w != work.end() && p["median_ms"].get<double>() > 0) {
+      p["work"] = {{"unit", w->second.first}, {"count", w->second.second}};
+      p["per_second"] = w->second.second / (p["median_ms"].get<double>() * 1e-3);  // at the median time
+    }
     passes.push_back(p);
   }
   return {{"name", c.name}, {"scene", c.scene}, {"scene_hash", hashFile(path)}, {"args", c.args},
@@ -129,21 +156,33 @@ nlohmann::json runBench(VulkanContext& ctx, PipelineLibrary& pipelines, const Be
   }
   nlohmann::json device = deviceJson(ctx.info);
   return {{"suite", suite.name}, {"device", device}, {"build", {{"commit", buildCommit()}}},
-          {"repeat", repeat}, {"warmup", warmup}, {"cases", cases}};
+          {"repeat", repeat}, {"warmup", warmup}, {"fma_peak_gflops", measureFmaPeakGflops(ctx, pipelines)},
+          {"cases", cases}};
 }
+
+namespace {
+std::string formatRate(double perSecond) {
+  char text[32];
+  snprintf(text, sizeof(text), perSecond >= 1e6 ? "%.2f M" : "%.0f k", perSecond >= 1e6 ? perSecond * 1e-6 : perSecond * 1e-3);
+  return text;
+}
+}  // namespace
 
 std::string benchMarkdown(const nlohmann::json& results) {
   std::ostringstream out;
-  out << "| case | pass | median ms | min ms | max ms |\n|---|---|---:|---:|---:|\n";
+  out << "| case | pass | median ms | min ms | max ms | rate |\n|---|---|---:|---:|---:|---:|\n";
   char line[256];
   for (const auto& c : results["cases"]) {
     for (const auto& p : c["passes"]) {
-      snprintf(line, sizeof(line), "| %s | %s | %.2f | %.2f | %.2f |\n", c["name"].get<std::string>().c_str(),
+      std::string rate;
+      if (p.contains("per_second"))
+        rate = formatRate(p["per_second"].get<double>()) + " " + p["work"]["unit"].get<std::string>() + "/s";
+      snprintf(line, sizeof(line), "| %s | %s | %.2f | %.2f | %.2f | %s |\n", c["name"].get<std::string>().c_str(),
                p["name"].get<std::string>().c_str(), p["median_ms"].get<double>(), p["min_ms"].get<double>(),
-               p["max_ms"].get<double>());
+               p["max_ms"].get<double>(), rate.c_str());
       out << line;
     }
-    snprintf(line, sizeof(line), "| %s | **wall** | %.2f | %.2f | %.2f |\n", c["name"].get<std::string>().c_str(),
+    snprintf(line, sizeof(line), "| %s | **wall** | %.2f | %.2f | %.2f | |\n", c["name"].get<std::string>().c_str(),
              c["wall_ms"]["median_ms"].get<double>(), c["wall_ms"]["min_ms"].get<double>(),
              c["wall_ms"]["max_ms"].get<double>());
     out << line;

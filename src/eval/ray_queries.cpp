@@ -71,7 +71,19 @@ std::vector<RayBenchLine> runRayBench(VulkanContext& ctx, PipelineLibrary& pipel
                  Case{"random segments, any hit", &segments, gpu::RAY_MODE_ANY}}) {
     RayBatchResult r = traceRayBatch(ctx, pipelines, scene, *c.rays, c.mode, repeat);
     double rays = double(c.rays->size()) * repeat;
-    lines.push_back({c.kind, c.rays->size() * repeat, r.gpuMs, rays / (r.gpuMs * 1e-3)});
+    RayBenchLine line{c.kind, c.rays->size() * repeat, r.gpuMs, rays / (r.gpuMs * 1e-3)};
+    // The work per ray from the host traversal of a sample of the same rays.
+    const size_t sampled = std::min<size_t>(c.rays->size(), 16384);
+    TraversalCounts counts;
+    for (size_t i = 0; i < sampled; ++i) {
+      const gpu::RayQuery& ray = (*c.rays)[i * (c.rays->size() / sampled)];
+      HostHit hit;
+      traceHost(scene.bvh, scene.ordered, ray.origin, ray.direction, ray.tMax, c.mode == gpu::RAY_MODE_ANY, hit, &counts);
+    }
+    line.nodesPerRay = double(counts.nodes) / double(sampled);
+    line.trianglesPerRay = double(counts.triangles) / double(sampled);
+    line.flopsPerRay = line.nodesPerRay * kTraversalFlopsPerNode + line.trianglesPerRay * kTraversalFlopsPerTriangle;
+    lines.push_back(line);
   }
   return lines;
 }

@@ -23,7 +23,18 @@ struct RayBenchLine {
   size_t rays = 0;
   double gpuMs = 0;
   double raysPerSecond = 0;
+  // The traversal's work per ray (the host traversal of the same rays, bvh.h: the same steps), and the
+  // arithmetic it takes: kTraversalFlopsPerNode and kTraversalFlopsPerTriangle.
+  double nodesPerRay = 0;
+  double trianglesPerRay = 0;
+  double flopsPerRay = 0;
 };
+
+// Floating-point operations (an fma is two) of one traversal step and one triangle test in bvh.glsl,
+// counted from the code: a node's two boxes decoded (12 fmas), their slab tests (6 fmas and 12 min/max
+// each); Möller-Trumbore's two cross products, four dots, a reciprocal and its scalings.
+constexpr double kTraversalFlopsPerNode = 72;
+constexpr double kTraversalFlopsPerTriangle = 45;
 
 // Coherent camera rays, incoherent rays between random points inside the scene bounds (closest hit), and
 // the same as shadow rays (any hit).

@@ -321,7 +321,7 @@ bool intersectTriangle(const gpu::TriangleGeometry& tri, glm::vec3 origin, glm::
 }
 
 bool traceHost(const Bvh& bvh, std::span<const gpu::TriangleGeometry> ordered, glm::vec3 origin, glm::vec3 dir,
-               float tMax, bool anyHit, HostHit& hit) {
+               float tMax, bool anyHit, HostHit& hit, TraversalCounts* counts) {
   SlabRay slabRay = makeSlabRay(origin, dir);
   hit = HostHit{};
   float closest = tMax;
@@ -331,6 +331,7 @@ bool traceHost(const Bvh& bvh, std::span<const gpu::TriangleGeometry> ordered, g
   while (true) {
     if (isLeafReference(reference)) {
       for (uint32_t i = leafFirst(reference); i < leafFirst(reference) + leafCount(reference); ++i) {
+        if (counts) counts->triangles++;
         float t;
         if (intersectTriangle(ordered[i], origin, dir, closest, t)) {
           closest = t;
@@ -340,6 +341,7 @@ bool traceHost(const Bvh& bvh, std::span<const gpu::TriangleGeometry> ordered, g
       }
     } else {
       const gpu::BvhNode& n = bvh.nodes[reference];
+      if (counts) counts->nodes++;
       uint32_t near = childReference(n, reference, 0), far = childReference(n, reference, 1);
       float tn = intersectBox(decodeChildBox(n, 0), slabRay, closest);
       float tf = intersectBox(decodeChildBox(n, 1), slabRay, closest);

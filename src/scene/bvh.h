@@ -53,8 +53,14 @@ struct HostHit {
 // Möller–Trumbore, the same test as bvh.glsl.
 bool intersectTriangle(const gpu::TriangleGeometry& tri, glm::vec3 origin, glm::vec3 dir, float tMax, float& t);
 
-// Closest hit in (0, tMax), or any hit when anyHit is set.
+// The work of a traversal: nodes fetched (each tests both children's boxes) and triangles tested.
+struct TraversalCounts {
+  uint64_t nodes = 0;
+  uint64_t triangles = 0;
+};
+
+// Closest hit in (0, tMax), or any hit when anyHit is set; adds its work to `counts` when given.
 bool traceHost(const Bvh& bvh, std::span<const gpu::TriangleGeometry> ordered, glm::vec3 origin, glm::vec3 dir,
-               float tMax, bool anyHit, HostHit& hit);
+               float tMax, bool anyHit, HostHit& hit, TraversalCounts* counts = nullptr);
 
 }  // namespace manylight
