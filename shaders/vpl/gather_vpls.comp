@@ -57,10 +57,14 @@ void main() {
   SceneData scene = SceneRef(pc.scene).data;
   SampleCounts counts = noCounts();
   PairCounts pairs = PairCounts(0u, 0u, 0u, 0u, 0.0, 0.0, 0.0);
-  if (local < pc.pixelCount) {
-    PrimaryHit x;
-    uint target = pixel;
-    vec3 weight = vec3(1.0);
+  // Every invocation walks the whole selection, an invocation past the pixels or without a hit too, so
+  // the loop is uniform and the subgroup shares each light's load (loadEntryLightForSubgroup).
+  const bool inRange = local < pc.pixelCount;
+  PrimaryHit x;
+  x.valid = 0u;
+  uint target = pixel;
+  vec3 weight = vec3(1.0);
+  if (inRange) {
     if (WEIGHTED_RECEIVERS) {
       Receiver r = ReceiverList(pc.hits).v[pixel];
       x = r.hit;
@@ -69,64 +73,64 @@ void main() {
     } else {
       x = PrimaryHits(pc.hits).v[pixel];
     }
-    vec3 sum = vec3(0.0), removed = vec3(0.0);
-    VplReceiver receiver = vplReceiver(scene, x);
-    LightSelection lights = pc.lights;
-    for (uint i = lights.entryOffset; x.valid != 0u && i < lights.entryOffset + lights.entryCount; ++i) {
-      LightEntry entry = selectedEntry(lights, i);
-      Vpl vpl = loadLight(lights, entry.light);
-      vpl.flux *= entry.weight;
-      LightModel model = LightModel(VPL_EMISSION_DIFFUSE, SPHERICAL_LIGHTS, VSL_SAMPLES);
-      LightPair pair = lightPair(scene, vpl, x, receiver, model, vslPairSeed(pixel, vpl, pc.seed));
-      counts.nonFinite += pair.nonFinite;
-      if (!pair.valid) continue;
-      vec3 vplOrigin = pair.vplOrigin;
-      float w1 = min(1.0, pc.clampValue / pair.receiverPeak);  // clampValue = +inf: w1 = 1
-      float v;
-      if (VISIBILITY_MODE == VISIBILITY_RAY) {
+  }
+  vec3 sum = vec3(0.0), removed = vec3(0.0);
+  VplReceiver receiver;
+  if (x.valid != 0u) receiver = vplReceiver(scene, x);
+  LightSelection lights = pc.lights;
+  for (uint i = lights.entryOffset; i < lights.entryOffset + lights.entryCount; ++i) {
+    Vpl vpl = loadEntryLightForSubgroup(lights, i);
+    if (x.valid == 0u) continue;
+    LightModel model = LightModel(VPL_EMISSION_DIFFUSE, SPHERICAL_LIGHTS, VSL_SAMPLES);
+    LightPair pair = lightPair(scene, vpl, x, receiver, model, vslPairSeed(pixel, vpl, pc.seed));
+    counts.nonFinite += pair.nonFinite;
+    if (!pair.valid) continue;
+    vec3 vplOrigin = pair.vplOrigin;
+    float w1 = min(1.0, pc.clampValue / pair.receiverPeak);  // clampValue = +inf: w1 = 1
+    float v;
+    if (VISIBILITY_MODE == VISIBILITY_RAY) {
+      counts.rays++;
+      v = rayVisibility(scene, vpl.surface, x.surface);
+    } else {
+      v = shadowVisibility(vpl, vplOrigin, i, x);
+      // Texels that disagree mark an edge of a shadow, where a map cannot tell an occluder grazed by
+      // the receiver's own direction from one its neighbours miss (a closed box seen past its edges).
+      if (VISIBILITY_MODE == VISIBILITY_HYBRID && v > 0.0 && v < 1.0) {
         counts.rays++;
         v = rayVisibility(scene, vpl.surface, x.surface);
-      } else {
-        v = shadowVisibility(vpl, vplOrigin, i, x);
-        // Texels that disagree mark an edge of a shadow, where a map cannot tell an occluder grazed by
-        // the receiver's own direction from one its neighbours miss (a closed box seen past its edges).
-        if (VISIBILITY_MODE == VISIBILITY_HYBRID && v > 0.0 && v < 1.0) {
-          counts.rays++;
-          v = rayVisibility(scene, vpl.surface, x.surface);
-        }
       }
-      if (VISIBILITY_MODE == VISIBILITY_COMPARE) {
-        counts.rays++;
-        float exact = rayVisibility(scene, vpl.surface, x.surface);
-        float energy = dot(pair.full * w1 * weight, vec3(1.0));  // receivers: as they add to the image
-        pairs.compared++;
-        if ((v >= 0.5) != (exact > 0.5)) pairs.mismatches++;
-        pairs.absDifference += abs(v - exact);
-        pairs.energyDifference += (v - exact) * energy;
-        pairs.rayEnergy += exact * energy;
-      }
-      if (v <= 0.0) continue;
-      vec3 full = pair.full * v;
-      if (!isFinite(full)) {
-        counts.nonFinite++;
-        continue;
-      }
-      pairs.contributing++;
-      if (w1 < 1.0) pairs.clamped++;
-      sum += full * w1;
-      removed += full * (1.0 - w1);
     }
-    if (WEIGHTED_RECEIVERS) {
-      if (isFinite(sum * weight)) {
-        atomicAddRgb(pc.indirect, target, sum * weight);
-        atomicAddRgb(pc.removed, target, sum * weight);
-      } else {
-        counts.nonFinite++;
-      }
+    if (VISIBILITY_MODE == VISIBILITY_COMPARE) {
+      counts.rays++;
+      float exact = rayVisibility(scene, vpl.surface, x.surface);
+      float energy = dot(pair.full * w1 * weight, vec3(1.0));  // receivers: as they add to the image
+      pairs.compared++;
+      if ((v >= 0.5) != (exact > 0.5)) pairs.mismatches++;
+      pairs.absDifference += abs(v - exact);
+      pairs.energyDifference += (v - exact) * energy;
+      pairs.rayEnergy += exact * energy;
+    }
+    if (v <= 0.0) continue;
+    vec3 full = pair.full * v;
+    if (!isFinite(full)) {
+      counts.nonFinite++;
+      continue;
+    }
+    pairs.contributing++;
+    if (w1 < 1.0) pairs.clamped++;
+    sum += full * w1;
+    removed += full * (1.0 - w1);
+  }
+  if (inRange && WEIGHTED_RECEIVERS) {
+    if (isFinite(sum * weight)) {
+      atomicAddRgb(pc.indirect, target, sum * weight);
+      atomicAddRgb(pc.removed, target, sum * weight);
     } else {
-      Vec4s(pc.indirect).v[pixel] += vec4(sum, 0.0);
-      Vec4s(pc.removed).v[pixel] += vec4(removed, 0.0);
+      counts.nonFinite++;
     }
+  } else if (inRange) {
+    Vec4s(pc.indirect).v[pixel] += vec4(sum, 0.0);
+    Vec4s(pc.removed).v[pixel] += vec4(removed, 0.0);
   }
   flushCounts(pc.counters, counts);
   uint contributing = subgroupAdd(pairs.contributing), clamped = subgroupAdd(pairs.clamped);

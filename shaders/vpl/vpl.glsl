@@ -2,6 +2,8 @@
 // the shadow-map lookup.
 #ifndef VPL_GLSL
 #define VPL_GLSL
+#extension GL_KHR_shader_subgroup_basic : require
+#extension GL_KHR_shader_subgroup_ballot : require
 #include "lights.glsl"
 #include "vpl_types.h"
 #include "packing.glsl"
@@ -59,9 +61,34 @@ LightEntry selectedEntry(LightSelection selection, uint e) {
   return entry;
 }
 
-Vpl loadLight(LightSelection selection, uint light) {
+LightRecord loadLightRecord(LightSelection selection, uint light) {
   uint64_t chunk = LightChunks(selection.chunks).v[light >> selection.chunkShift];
-  return unpackLight(LightRecords(chunk).v[light & ((1u << selection.chunkShift) - 1u)]);
+  return LightRecords(chunk).v[light & ((1u << selection.chunkShift) - 1u)];
+}
+
+Vpl loadLight(LightSelection selection, uint light) { return unpackLight(loadLightRecord(selection, light)); }
+
+// Entry e's light, its flux times the entry's weight, for a subgroup that reads the same entry together
+// (the gather: every invocation walks the whole selection; call from uniform control flow). One
+// invocation loads it and the others take it by broadcast: lavapipe loads a buffer a word at a time
+// for every active invocation, so a record loaded by all eight costs eight times one loaded by one.
+Vpl loadEntryLightForSubgroup(LightSelection selection, uint e) {
+  LightRecord r;
+  float weight;
+  if (subgroupElect()) {
+    LightEntry entry = selectedEntry(selection, e);
+    r = loadLightRecord(selection, entry.light);
+    weight = entry.weight;
+  }
+  r = LightRecord(subgroupBroadcastFirst(r.position), subgroupBroadcastFirst(r.normal), subgroupBroadcastFirst(r.flux),
+                  subgroupBroadcastFirst(r.geometricNormal), subgroupBroadcastFirst(r.tangent),
+                  subgroupBroadcastFirst(r.incident), subgroupBroadcastFirst(r.baseColorRG),
+                  subgroupBroadcastFirst(r.baseColorBMetallic), subgroupBroadcastFirst(r.specularColorRG),
+                  subgroupBroadcastFirst(r.specularColorBSpecular), subgroupBroadcastFirst(r.alpha),
+                  subgroupBroadcastFirst(r.radius), subgroupBroadcastFirst(r.key));
+  Vpl vpl = unpackLight(r);
+  vpl.flux *= subgroupBroadcastFirst(weight);
+  return vpl;
 }
 
 // ---- light emission: the first segment of a light path ------------------------------------------

@@ -182,9 +182,10 @@ DeviceInfo describeDevice(VkPhysicalDevice physical, uint32_t index) {
   if (!features.features.shaderInt64) missing.push_back("shaderInt64");
   if (!features12.bufferDeviceAddress) missing.push_back("bufferDeviceAddress");
   if (!features12.scalarBlockLayout) missing.push_back("scalarBlockLayout");
-  const VkSubgroupFeatureFlags needed = VK_SUBGROUP_FEATURE_BASIC_BIT | VK_SUBGROUP_FEATURE_ARITHMETIC_BIT;
+  const VkSubgroupFeatureFlags needed =
+      VK_SUBGROUP_FEATURE_BASIC_BIT | VK_SUBGROUP_FEATURE_ARITHMETIC_BIT | VK_SUBGROUP_FEATURE_BALLOT_BIT;
   if (!(subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) || (subgroup.supportedOperations & needed) != needed)
-    missing.push_back("subgroup arithmetic in compute");
+    missing.push_back("subgroup arithmetic and ballot in compute");
   if (!atomicFloat.shaderBufferFloat32AtomicAdd) missing.push_back("float atomic add (VK_EXT_shader_atomic_float)");
   if (findComputeQueue(physical) == UINT32_MAX) missing.push_back("a compute queue with timestamps");
   info.usable = missing.empty();
