@@ -9,22 +9,25 @@
 namespace manylight::test {
 
 namespace {
+// Made in the static's constructor, so that its destructor is registered after (and runs before) the
+// exit handler Mesa registers while the device is created, which stops lavapipe's threads: destroying a
+// buffer after that crashed (the pipeline library holds one).
 struct Shared {
-  std::unique_ptr<VulkanContext> ctx;
-  std::unique_ptr<PipelineLibrary> pipelines;
+  Shared() {
+    ContextOptions options;
+    options.validation = true;
+    ctx = createContext(options);
+    pipelines = std::make_unique<PipelineLibrary>(*ctx);
+  }
   ~Shared() {
     pipelines.reset();  // pipelines before the device they belong to
     ctx.reset();
   }
+  std::unique_ptr<VulkanContext> ctx;
+  std::unique_ptr<PipelineLibrary> pipelines;
 };
 Shared& shared() {
   static Shared s;
-  if (!s.ctx) {
-    ContextOptions options;
-    options.validation = true;
-    s.ctx = createContext(options);
-    s.pipelines = std::make_unique<PipelineLibrary>(*s.ctx);
-  }
   return s;
 }
 }  // namespace

@@ -22,7 +22,7 @@ float rowMapVisibility(Vpl vpl, PrimaryHit x, vec3 rowOrigin, uint row) {
   vec3 t, b;
   shadowFrame(x.surface.normal, t, b);
   vec3 z = x.surface.normal;
-  return shadowMapVisibility(Floats(pc.rowMaps), (row - pc.rowMapBase) * pc.mapSize * pc.mapSize, pc.mapSize,
+  return shadowMapVisibility((row - pc.rowMapBase) * pc.mapSize * pc.mapSize, pc.mapSize,
                              vec3(dot(d, t), dot(d, b), dot(d, z)), vec3(dot(n, t), dot(n, b), dot(n, z)));
 }
 

@@ -46,7 +46,7 @@ float shadowVisibility(Vpl vpl, vec3 vplOrigin, uint entry, PrimaryHit x) {
   vec3 t, b;
   shadowFrame(vpl.surface.normal, t, b);
   uint texels = pc.mapSize * pc.mapSize;
-  return shadowMapVisibility(Floats(pc.depths), (entry - pc.depthBaseEntry) * texels, pc.mapSize,
+  return shadowMapVisibility((entry - pc.depthBaseEntry) * texels, pc.mapSize,
                              vec3(dot(d, t), dot(d, b), dot(d, vpl.surface.normal)),
                              vec3(dot(n, t), dot(n, b), dot(n, vpl.surface.normal)));
 }

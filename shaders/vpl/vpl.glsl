@@ -245,27 +245,31 @@ float referenceDepth(ShadowReceiver r, vec3 texelDirection) {
 // Float rounding alone separates a surface from itself: the relative tolerance of a depth comparison.
 const float SHADOW_DEPTH_TOLERANCE = 1e-3;
 
-float texelVisibility(Floats depths, uint base, uint mapSize, ivec2 texel, ShadowReceiver r) {
+// A batch of shadow maps' depths (ShadowMaps::set; render_shadow_maps writes them through their address):
+// read as texels, which lavapipe fetches with vector loads, not a word at a time for every lane.
+layout(set = 1, binding = 0) uniform samplerBuffer shadowDepths;
+
+float texelVisibility(uint base, uint mapSize, ivec2 texel, ShadowReceiver r) {
   ivec2 t = clamp(texel, ivec2(0), ivec2(mapSize - 1u));
   vec3 direction = hemiOctDecode((vec2(t) + 0.5) / float(mapSize) * 2.0 - 1.0);
   float reference = referenceDepth(r, direction) * (1.0 - SHADOW_DEPTH_TOLERANCE);
-  return depths.v[base + uint(t.y) * mapSize + uint(t.x)] >= reference ? 1.0 : 0.0;
+  return texelFetch(shadowDepths, int(base + uint(t.y) * mapSize + uint(t.x))).x >= reference ? 1.0 : 0.0;
 }
 
 // Fraction of the 2x2 neighbourhood (bilinear weights) that sees the receiver. receiverLocal and
 // normalLocal are in the map's frame (z = the VPL's normal), relative to the VPL's ray origin.
 // Written out, not looped: see the loop budget note in README.md.
-float shadowMapVisibility(Floats depths, uint base, uint mapSize, vec3 receiverLocal, vec3 normalLocal) {
+float shadowMapVisibility(uint base, uint mapSize, vec3 receiverLocal, vec3 normalLocal) {
   ShadowReceiver r = shadowReceiver(receiverLocal, normalLocal, mapSize);
   if (r.direction.z <= 0.0) return 0.0;
   vec2 p = (hemiOctEncode(r.direction) * 0.5 + 0.5) * float(mapSize) - 0.5;
   vec2 cell = floor(p);
   vec2 f = p - cell;
   ivec2 i = ivec2(cell);
-  float v00 = texelVisibility(depths, base, mapSize, i, r);
-  float v10 = texelVisibility(depths, base, mapSize, i + ivec2(1, 0), r);
-  float v01 = texelVisibility(depths, base, mapSize, i + ivec2(0, 1), r);
-  float v11 = texelVisibility(depths, base, mapSize, i + ivec2(1, 1), r);
+  float v00 = texelVisibility(base, mapSize, i, r);
+  float v10 = texelVisibility(base, mapSize, i + ivec2(1, 0), r);
+  float v01 = texelVisibility(base, mapSize, i + ivec2(0, 1), r);
+  float v11 = texelVisibility(base, mapSize, i + ivec2(1, 1), r);
   return mix(mix(v00, v10, f.x), mix(v01, v11, f.x), f.y);
 }
 // ---- a (receiver, VPL) pair: what every gather computes --------------------------------------------

@@ -150,7 +150,8 @@ GPU_SIZE(ShadowMapPush, 80)
 // entry's weight.
 struct GatherPush {
   DeviceAddress scene;
-  DeviceAddress depths;     // maps of the entries from depthBaseEntry on
+  DeviceAddress depths;     // maps of the entries from depthBaseEntry on (the shader reads them through
+                            // set 1, ShadowMaps::set; this is their buffer, for the record)
   DeviceAddress hits;       // PrimaryHit[pixelCount], or Receiver[] with WEIGHTED_RECEIVERS
   DeviceAddress indirect;   // vec4[] per pixel: sum of clamped contributions (unnormalised flux)
   DeviceAddress removed;    // vec4[] per pixel: what clamping took away (same units); with

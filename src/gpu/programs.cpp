@@ -74,6 +74,12 @@ std::unique_ptr<ShaderSource> folderShaderSource(const std::string& folder) {
   return std::make_unique<FolderShaderSource>(folder);
 }
 
+PipelineLibrary::PipelineLibrary(VulkanContext& ctx, std::unique_ptr<ShaderSource> source)
+    : ctx_(ctx), source_(std::move(source)), emptyTexels_(createBuffer(ctx, 16, "empty texels")),
+      emptyBvhSet_(ctx, ctx.bvhSetLayout,
+                   {{&emptyTexels_, VK_FORMAT_R32G32B32A32_UINT}, {&emptyTexels_, VK_FORMAT_R32G32B32A32_UINT}}),
+      emptyShadowMapSet_(ctx, ctx.shadowMapSetLayout, {{&emptyTexels_, VK_FORMAT_R32_SFLOAT}}) {}
+
 PipelineLibrary::~PipelineLibrary() { destroyAll(); }
 
 void PipelineLibrary::destroyAll() {
@@ -171,8 +177,9 @@ std::unique_ptr<Program> PipelineLibrary::makeProgram(const std::string& name, c
   VkPipelineLayoutCreateInfo layoutInfo{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
   layoutInfo.pushConstantRangeCount = range.size ? 1 : 0;
   layoutInfo.pPushConstantRanges = &range;
-  layoutInfo.setLayoutCount = 1;
-  layoutInfo.pSetLayouts = &ctx_.bvhSetLayout;
+  const VkDescriptorSetLayout sets[2] = {ctx_.bvhSetLayout, ctx_.shadowMapSetLayout};
+  layoutInfo.setLayoutCount = 2;
+  layoutInfo.pSetLayouts = sets;
   if (VkResult r = vkCreatePipelineLayout(ctx_.device, &layoutInfo, nullptr, &p->layout); r != VK_SUCCESS) {
     vkDestroyShaderModule(ctx_.device, p->module, nullptr);
     VK_CHECK(r);
@@ -209,6 +216,7 @@ Pipeline PipelineLibrary::makePipeline(const Program& prog, const std::vector<Sp
   pipeline.generation = generation_;
   pipeline.maxGroupCount = ctx_.limits.maxComputeWorkGroupCount[0];
   pipeline.constants = constants;
+  pipeline.emptySets = {emptyBvhSet_.set(), emptyShadowMapSet_.set()};
   auto start = std::chrono::steady_clock::now();
   VK_CHECK(vkCreateComputePipelines(ctx_.device, ctx_.pipelineCache, 1, &info, nullptr, &pipeline.pipeline));
   pipeline.compileMs = millisecondsSince(start);
@@ -224,7 +232,7 @@ const Pipeline& PipelineLibrary::get(const std::string& name, const std::vector<
 }
 
 void dispatchRaw(VkCommandBuffer cmd, const Pipeline& pipeline, uint32_t threadCount, const void* push, uint32_t pushBytes,
-                 VkDescriptorSet bvhSet) {
+                 const PassSets& sets) {
   const Program& prog = *pipeline.program;
   if (pushBytes != prog.reflection.pushConstantBytes)
     throw ShaderError("shader '" + prog.name + "' declares " + std::to_string(prog.reflection.pushConstantBytes) +
@@ -237,8 +245,10 @@ void dispatchRaw(VkCommandBuffer cmd, const Pipeline& pipeline, uint32_t threadC
     throw std::logic_error("dispatch of '" + prog.name + "' needs " + std::to_string(groups) + " groups, more than the " +
                            std::to_string(pipeline.maxGroupCount) + " the device allows: split it");
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
-  // Bound at every dispatch: layouts whose push-constant ranges differ are not compatible for set 0.
-  if (bvhSet) vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, prog.layout, 0, 1, &bvhSet, 0, nullptr);
+  // Bound at every dispatch: layouts whose push-constant ranges differ are not compatible for any set.
+  const VkDescriptorSet bound[2] = {sets.bvh ? sets.bvh : pipeline.emptySets.bvh,
+                                     sets.shadowMaps ? sets.shadowMaps : pipeline.emptySets.shadowMaps};
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, prog.layout, 0, 2, bound, 0, nullptr);
   if (pushBytes) vkCmdPushConstants(cmd, prog.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, pushBytes, push);
   vkCmdDispatch(cmd, groups, 1, 1);
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "spirv_reflect.h"
+#include "texel_buffer_set.h"
 #include "vulkan_context.h"
 
 namespace manylight {
@@ -48,6 +49,17 @@ std::unique_ptr<ShaderSource> embeddedShaderSource();
 // `folder` is laid out as shaders/ is: <folder>/**/<name>.comp, headers in <folder>/lib.
 std::unique_ptr<ShaderSource> folderShaderSource(const std::string& folder);
 
+// The descriptor sets a pass reads (vulkan_context.h): set 0, the scene's BVH texels (GpuScene::bvhSet),
+// for a shader that traces rays; set 1, a batch of shadow maps' depths (ShadowMaps::set), for one that
+// looks them up. A shader declares them with its headers (bvh.glsl, vpl.glsl); the validation layer
+// reports one that reads a set left unbound.
+struct PassSets {
+  PassSets(VkDescriptorSet bvhSet = VK_NULL_HANDLE, VkDescriptorSet shadowMapSet = VK_NULL_HANDLE)
+      : bvh(bvhSet), shadowMaps(shadowMapSet) {}
+  VkDescriptorSet bvh;
+  VkDescriptorSet shadowMaps;
+};
+
 struct Pipeline {
   VkPipeline pipeline = VK_NULL_HANDLE;
   const Program* program = nullptr;
@@ -55,6 +67,9 @@ struct Pipeline {
   double compileMs = 0;  // vkCreateComputePipelines wall time (the LLVM JIT on lavapipe)
   uint32_t maxGroupCount = 65535;  // the device's maxComputeWorkGroupCount[0]
   std::vector<SpecConstant> constants;  // what it was specialised with (a reload rebuilds the same variants)
+  // Bound in place of a set the dispatch does not give: lavapipe reads the descriptors of every texel
+  // buffer a shader declares, used or not (an unbound one crashed `--visibility ray`'s gather).
+  PassSets emptySets;
 };
 
 struct PipelineCompileRecord {
@@ -67,8 +82,7 @@ struct PipelineCompileRecord {
 // Owns every program and pipeline made from its shader source.
 class PipelineLibrary {
  public:
-  explicit PipelineLibrary(VulkanContext& ctx, std::unique_ptr<ShaderSource> source = embeddedShaderSource())
-      : ctx_(ctx), source_(std::move(source)) {}
+  explicit PipelineLibrary(VulkanContext& ctx, std::unique_ptr<ShaderSource> source = embeddedShaderSource());
   ~PipelineLibrary();
   PipelineLibrary(const PipelineLibrary&) = delete;
   PipelineLibrary& operator=(const PipelineLibrary&) = delete;
@@ -101,6 +115,9 @@ class PipelineLibrary {
   void replacePasses(std::map<std::string, std::vector<uint32_t>> code);
   VulkanContext& ctx_;
   std::unique_ptr<ShaderSource> source_;
+  // Sets of the right layouts over one texel of nothing (Pipeline::emptySets).
+  Buffer emptyTexels_;
+  TexelBufferSet emptyBvhSet_, emptyShadowMapSet_;
   uint64_t generation_ = 0;
   std::map<std::string, std::unique_ptr<Program>> programs_;
   std::map<std::string, std::vector<uint32_t>> spirv_;     // what each program was made from
@@ -110,16 +127,14 @@ class PipelineLibrary {
 };
 
 void dispatchRaw(VkCommandBuffer cmd, const Pipeline& pipeline, uint32_t threadCount, const void* push, uint32_t pushBytes,
-                 VkDescriptorSet bvhSet);
+                 const PassSets& sets);
 
 // Dispatches ceil(threadCount / localSize.x) groups. The push-constant struct must be exactly the
 // block the shader declares (reflected), which catches a shader and host struct drifting apart.
-// bvhSet: the scene's BVH texel buffers (GpuScene::bvhSet), for a shader that traces rays (every
-// shader that includes bvh.glsl declares them; the validation layer reports one that reads them unbound).
 template <class Push>
 void dispatch(VkCommandBuffer cmd, const Pipeline& pipeline, uint32_t threadCount, const Push& push,
-              VkDescriptorSet bvhSet = VK_NULL_HANDLE) {
-  dispatchRaw(cmd, pipeline, threadCount, &push, sizeof(Push), bvhSet);
+              const PassSets& sets = {}) {
+  dispatchRaw(cmd, pipeline, threadCount, &push, sizeof(Push), sets);
 }
 
 }  // namespace manylight

@@ -256,27 +256,31 @@ void createPipelineCache(VulkanContext& ctx, const std::string& configuredDir) {
   }
 }
 
-// kMaxScenes scenes may be uploaded at once (each holds one set until destroyGpuScene frees it).
-void createBvhSetLayout(VulkanContext& ctx) {
-  constexpr uint32_t kMaxScenes = 64;
-  VkDescriptorSetLayoutBinding bindings[2] = {};
-  for (uint32_t i = 0; i < 2; ++i) {
-    bindings[i].binding = i;
-    bindings[i].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
-    bindings[i].descriptorCount = 1;
-    bindings[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
-  }
-  VkDescriptorSetLayoutCreateInfo layoutInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-  layoutInfo.bindingCount = 2;
-  layoutInfo.pBindings = bindings;
-  VK_CHECK(vkCreateDescriptorSetLayout(ctx.device, &layoutInfo, nullptr, &ctx.bvhSetLayout));
-  VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 2 * kMaxScenes};
+VkDescriptorSetLayout createTexelSetLayout(VulkanContext& ctx, uint32_t texelBuffers) {
+  std::vector<VkDescriptorSetLayoutBinding> bindings(texelBuffers);
+  for (uint32_t i = 0; i < texelBuffers; ++i)
+    bindings[i] = {i, VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+  VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+  info.bindingCount = texelBuffers;
+  info.pBindings = bindings.data();
+  VkDescriptorSetLayout layout = VK_NULL_HANDLE;
+  VK_CHECK(vkCreateDescriptorSetLayout(ctx.device, &info, nullptr, &layout));
+  return layout;
+}
+
+// kMaxSets sets may exist at once (scenes uploaded and batches of shadow maps alive, together): each
+// gives its set back when it goes.
+void createDescriptorSets(VulkanContext& ctx) {
+  constexpr uint32_t kMaxSets = 128;
+  ctx.bvhSetLayout = createTexelSetLayout(ctx, 2);
+  ctx.shadowMapSetLayout = createTexelSetLayout(ctx, 1);
+  VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 2 * kMaxSets};
   VkDescriptorPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   poolInfo.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
-  poolInfo.maxSets = kMaxScenes;
+  poolInfo.maxSets = kMaxSets;
   poolInfo.poolSizeCount = 1;
   poolInfo.pPoolSizes = &size;
-  VK_CHECK(vkCreateDescriptorPool(ctx.device, &poolInfo, nullptr, &ctx.bvhSetPool));
+  VK_CHECK(vkCreateDescriptorPool(ctx.device, &poolInfo, nullptr, &ctx.descriptorPool));
 }
 
 void createDevice(VulkanContext& ctx) {
@@ -310,7 +314,7 @@ void createDevice(VulkanContext& ctx) {
   poolInfo.queueFamilyIndex = ctx.queueFamily;
   VK_CHECK(vkCreateCommandPool(ctx.device, &poolInfo, nullptr, &ctx.commandPool));
 
-  createBvhSetLayout(ctx);
+  createDescriptorSets(ctx);
 }
 
 }  // namespace
@@ -386,8 +390,9 @@ VulkanContext::~VulkanContext() {
     savePipelineCache(*this);
     if (pipelineCache) vkDestroyPipelineCache(device, pipelineCache, nullptr);
     if (commandPool) vkDestroyCommandPool(device, commandPool, nullptr);
-    if (bvhSetPool) vkDestroyDescriptorPool(device, bvhSetPool, nullptr);
-    if (bvhSetLayout) vkDestroyDescriptorSetLayout(device, bvhSetLayout, nullptr);
+    if (descriptorPool) vkDestroyDescriptorPool(device, descriptorPool, nullptr);
+    for (VkDescriptorSetLayout layout : {bvhSetLayout, shadowMapSetLayout})
+      if (layout) vkDestroyDescriptorSetLayout(device, layout, nullptr);
     vkDestroyDevice(device, nullptr);
   }
   if (messenger) {

@@ -66,10 +66,13 @@ struct VulkanContext {
   PFN_vkCmdBeginDebugUtilsLabelEXT cmdBeginLabel = nullptr;
   PFN_vkCmdEndDebugUtilsLabelEXT cmdEndLabel = nullptr;
   DeviceMemoryCounter memory;
-  // Set 0 of every pipeline layout: the BVH's nodes and triangles as texel buffers (bvh.glsl), one set
-  // per uploaded scene, allocated from the pool.
+  // The descriptor sets of every pipeline layout, each a few texel buffers (lavapipe fetches texels with
+  // vector loads; see README, "Reading memory on lavapipe"): set 0, the BVH's nodes and triangles
+  // (bvh.glsl), one set per uploaded scene; set 1, a batch of shadow maps' depths (vpl.glsl), one set
+  // per ShadowMaps. Both allocated from `descriptorPool`.
   VkDescriptorSetLayout bvhSetLayout = VK_NULL_HANDLE;
-  VkDescriptorPool bvhSetPool = VK_NULL_HANDLE;
+  VkDescriptorSetLayout shadowMapSetLayout = VK_NULL_HANDLE;
+  VkDescriptorPool descriptorPool = VK_NULL_HANDLE;
   // Every queue submission, and every time the host waited for the device (a fence): what a render costs
   // in round trips (the stats report both).
   uint64_t submissions = 0;

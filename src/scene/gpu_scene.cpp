@@ -64,39 +64,6 @@ void checkSceneFitsDevice(const VulkanContext& ctx, const Scene& scene) {
                               " device-local heap of " + ctx.info.name + ": the scene is too big for this device");
 }
 
-VkBufferView createTexelView(VulkanContext& ctx, const Buffer& buffer, VkFormat format) {
-  VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
-  info.buffer = buffer.buffer;
-  info.format = format;
-  info.range = VK_WHOLE_SIZE;
-  VkBufferView view = VK_NULL_HANDLE;
-  VK_CHECK(vkCreateBufferView(ctx.device, &info, nullptr, &view));
-  return view;
-}
-
-// Set 0 of every pipeline (bvh.glsl): the nodes as RGBA32UI texels (two a node), the triangles likewise
-// (three a triangle).
-void createBvhSet(VulkanContext& ctx, GpuScene& g) {
-  g.nodeTexels = createTexelView(ctx, g.nodes, VK_FORMAT_R32G32B32A32_UINT);
-  g.triangleTexels = createTexelView(ctx, g.triangles, VK_FORMAT_R32G32B32A32_UINT);
-  VkDescriptorSetAllocateInfo allocateInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-  allocateInfo.descriptorPool = ctx.bvhSetPool;
-  allocateInfo.descriptorSetCount = 1;
-  allocateInfo.pSetLayouts = &ctx.bvhSetLayout;
-  VK_CHECK(vkAllocateDescriptorSets(ctx.device, &allocateInfo, &g.bvhSet));
-  const VkBufferView views[2] = {g.nodeTexels, g.triangleTexels};
-  VkWriteDescriptorSet writes[2] = {};
-  for (uint32_t i = 0; i < 2; ++i) {
-    writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    writes[i].dstSet = g.bvhSet;
-    writes[i].dstBinding = i;
-    writes[i].descriptorCount = 1;
-    writes[i].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
-    writes[i].pTexelBufferView = &views[i];
-  }
-  vkUpdateDescriptorSets(ctx.device, 2, writes, 0, nullptr);
-}
-
 }  // namespace
 
 GpuScene uploadScene(VulkanContext& ctx, const Scene& scene) {
@@ -115,7 +82,11 @@ GpuScene uploadScene(VulkanContext& ctx, const Scene& scene) {
   g.lights = createBufferWith<gpu::Light>(ctx, h.lights, "lights");
   g.sceneData = createBuffer(ctx, sizeof(gpu::SceneData), "scene data");
   g.bvh = std::move(h.bvh);
-  createBvhSet(ctx, g);
+  // Set 0 of every pipeline (bvh.glsl): the nodes as RGBA32UI texels (two a node), the triangles likewise
+  // (three a triangle).
+  g.bvhTexels = TexelBufferSet(ctx, ctx.bvhSetLayout, {{&g.nodes, VK_FORMAT_R32G32B32A32_UINT},
+                                                       {&g.triangles, VK_FORMAT_R32G32B32A32_UINT}});
+  g.bvhSet = g.bvhTexels.set();
   g.ordered = std::move(h.ordered);
   const std::vector<gpu::Light>& lights = h.lights;
 
@@ -166,12 +137,9 @@ void setImageSize(VulkanContext& ctx, GpuScene& g, uint32_t width, uint32_t heig
   setCamera(ctx, g, makeCamera(g.camera, width, height));
 }
 
-void destroyGpuScene(VulkanContext& ctx, GpuScene& g) {
-  if (g.bvhSet) vkFreeDescriptorSets(ctx.device, ctx.bvhSetPool, 1, &g.bvhSet);
-  for (VkBufferView view : {g.nodeTexels, g.triangleTexels})
-    if (view) vkDestroyBufferView(ctx.device, view, nullptr);
+void destroyGpuScene(VulkanContext&, GpuScene& g) {
+  g.bvhTexels.reset();
   g.bvhSet = VK_NULL_HANDLE;
-  g.nodeTexels = g.triangleTexels = VK_NULL_HANDLE;
   for (Buffer* b : {&g.nodes, &g.triangles, &g.shading, &g.vertices, &g.materials, &g.textures, &g.texels, &g.lights,
                     &g.sceneData})
     b->reset();

@@ -3,6 +3,7 @@
 #pragma once
 #include "buffers.h"
 #include "bvh.h"
+#include "texel_buffer_set.h"
 #include "programs.h"
 #include "scene.h"
 #include "scene_features.h"
@@ -25,9 +26,9 @@ struct SceneSummary {
 struct GpuScene {
   Buffer nodes, triangles, shading, vertices, materials, textures, texels, lights, sceneData;
   // `nodes` and `triangles` again as texel buffers, in the descriptor set every pass that traces rays
-  // binds (bvh.glsl; dispatch's bvhSet).
-  VkBufferView nodeTexels = VK_NULL_HANDLE, triangleTexels = VK_NULL_HANDLE;
-  VkDescriptorSet bvhSet = VK_NULL_HANDLE;
+  // binds (bvh.glsl; dispatch's sets.bvh).
+  TexelBufferSet bvhTexels;
+  VkDescriptorSet bvhSet = VK_NULL_HANDLE;  // bvhTexels.set()
   gpu::SceneData data{};
   SceneSummary summary;
   SceneCamera camera;                           // the scene's camera; the aspect comes with each render

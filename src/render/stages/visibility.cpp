@@ -6,7 +6,8 @@ namespace manylight {
 
 ShadowMaps::ShadowMaps(StageContext& stage, uint32_t mapSize)
     : stage_(stage), mapSize_(mapSize),
-      depths_(createBuffer(stage.ctx, sizeof(float) * kBatch * mapSize * mapSize, "shadow maps")) {}
+      depths_(createBuffer(stage.ctx, sizeof(float) * kBatch * mapSize * mapSize, "shadow maps")),
+      depthTexels_(stage.ctx, stage.ctx.shadowMapSetLayout, {{&depths_, VK_FORMAT_R32_SFLOAT}}) {}
 
 void ShadowMaps::render(const gpu::LightSelection& selection) { record(selection, 0, 0); }
 

@@ -2,6 +2,7 @@
 // at most kBatch at once. Device memory is the batch's maps, whatever the light count.
 #pragma once
 #include "stage_context.h"
+#include "texel_buffer_set.h"
 #include "vpl_types.h"
 
 namespace manylight {
@@ -19,6 +20,8 @@ class ShadowMaps {
   void renderAtPoints(VkDeviceAddress hits, VkDeviceAddress pointIndices, uint32_t first, uint32_t count);
 
   VkDeviceAddress depths() const { return depths_.address; }
+  // The depths as a texel buffer (set 1 of the passes that look the maps up: vpl.glsl's shadowDepths).
+  VkDescriptorSet set() const { return depthTexels_.set(); }
   uint32_t mapSize() const { return mapSize_; }
 
  private:
@@ -26,6 +29,7 @@ class ShadowMaps {
   StageContext& stage_;
   const uint32_t mapSize_;
   Buffer depths_;
+  TexelBufferSet depthTexels_;
 };
 
 // Calls fn(part) for consecutive parts of `selection` of at most `entries` entries each.

@@ -1,0 +1,38 @@
+// A descriptor set of uniform texel buffers over existing buffers (the BVH's nodes and triangles, a batch
+// of shadow maps): the views and the set, released together. Move-only, like Buffer.
+#pragma once
+#include <vulkan/vulkan.h>
+
+#include <utility>
+#include <vector>
+
+#include "buffers.h"
+
+namespace manylight {
+
+class TexelBufferSet {
+ public:
+  struct View {
+    const Buffer* buffer;
+    VkFormat format;
+  };
+
+  TexelBufferSet() = default;
+  // Binding i of `layout` (a layout of texel buffers only, vulkan_context.h) views views[i].
+  TexelBufferSet(VulkanContext& ctx, VkDescriptorSetLayout layout, const std::vector<View>& views);
+  ~TexelBufferSet() { reset(); }
+  TexelBufferSet(TexelBufferSet&& other) noexcept { *this = std::move(other); }
+  TexelBufferSet& operator=(TexelBufferSet&& other) noexcept;
+  TexelBufferSet(const TexelBufferSet&) = delete;
+  TexelBufferSet& operator=(const TexelBufferSet&) = delete;
+
+  VkDescriptorSet set() const { return set_; }
+  void reset();
+
+ private:
+  VulkanContext* ctx_ = nullptr;
+  std::vector<VkBufferView> views_;
+  VkDescriptorSet set_ = VK_NULL_HANDLE;
+};
+
+}  // namespace manylight
