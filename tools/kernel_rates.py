@@ -108,8 +108,10 @@ def main():
         run([sys.executable, os.path.join(HERE, "make_dense_mesh.py"), dense, "--triangles", "200000"])
     before = measure(args.before, args.out, "before", dense)
     after = measure(args.after, args.out, "after", dense)
+    device = run([args.after, "devices"]).splitlines()[0]
     with open(os.path.join(args.out, "kernel-rates.json"), "w") as f:
-        json.dump({"before": before, "after": after}, f, indent=1)
+        json.dump({"device": device, "builds": {"before": args.before, "after": args.after}, "before": before,
+                   "after": after}, f, indent=1)
     print(table(before, after))
     peak = after["fma_peak_gflops"]
     if peak:
