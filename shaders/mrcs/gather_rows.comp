@@ -31,44 +31,53 @@ void main() {
   SceneData scene = SceneRef(pc.scene).data;
   SampleCounts counts = noCounts();
   LightSelection lights = pc.lights;
-  if (local < lights.entryCount) {
+  // Every invocation walks every row, one past the lights too, so the loop is uniform and the subgroup
+  // shares each row's hit (loadHitForSubgroup).
+  const bool inRange = local < lights.entryCount;
+  Vpl vpl;
+  uint column = 0u;
+  if (inRange) {
     LightEntry entry = selectedEntry(lights, lights.entryOffset + local);
-    Vpl vpl = loadLight(lights, entry.light);
-    Floats columns = Floats(pc.columns);
-    Floats projection = Floats(pc.projection);
-    uint column = entry.light * MRCS_COLUMN_FLOATS;
-    float norm2 = 0.0;
-    float projected[MRCS_PROJECTION_DIMS];
-    for (uint d = 0u; d < MRCS_PROJECTION_DIMS; ++d) projected[d] = 0.0;
-    for (uint r = pc.rowOffset; r < pc.rowOffset + pc.rowCount; ++r) {
-      uint pixel = Uints(pc.rowPixels).v[r];
-      PrimaryHit x = PrimaryHits(pc.hits).v[pixel];
-      if (x.valid == 0u) continue;
-      VplReceiver receiver = vplReceiver(scene, x);
-      LightModel model = LightModel(pc.diffuseEmission != 0u, SPHERICAL_LIGHTS, VSL_SAMPLES);
-      LightPair pair = lightPair(scene, vpl, x, receiver, model, vslPairSeed(pixel, vpl, pc.seed));
-      counts.nonFinite += pair.nonFinite;
-      if (!pair.valid) continue;
-      float w1 = min(1.0, pc.clampValue / pair.receiverPeak);
-      float v;
-      if (pc.rowMaps == 0ul) {
-        counts.rays++;
-        v = rayVisibility(scene, vpl.surface, x.surface);
-      } else {
-        v = rowMapVisibility(vpl, x, receiver.rayOrigin, r);
-      }
-      if (v <= 0.0) continue;
-      vec3 c = pair.full * (w1 * v);
-      if (!isFinite(c)) {
-        counts.nonFinite++;
-        continue;
-      }
-      norm2 += dot(c, c);
-      uint p = r * 3u * MRCS_PROJECTION_DIMS;
-      for (uint d = 0u; d < MRCS_PROJECTION_DIMS; ++d)
-        projected[d] += projection.v[p + d] * c.x + projection.v[p + MRCS_PROJECTION_DIMS + d] * c.y +
-                        projection.v[p + 2u * MRCS_PROJECTION_DIMS + d] * c.z;
+    vpl = loadLight(lights, entry.light);
+    column = entry.light * MRCS_COLUMN_FLOATS;
+  }
+  Floats columns = Floats(pc.columns);
+  Floats projection = Floats(pc.projection);
+  float norm2 = 0.0;
+  float projected[MRCS_PROJECTION_DIMS];
+  for (uint d = 0u; d < MRCS_PROJECTION_DIMS; ++d) projected[d] = 0.0;
+  for (uint r = pc.rowOffset; r < pc.rowOffset + pc.rowCount; ++r) {
+    uint pixel = 0u;
+    if (subgroupElect()) pixel = Uints(pc.rowPixels).v[r];
+    pixel = subgroupBroadcastFirst(pixel);
+    PrimaryHit x = loadHitForSubgroup(pc.hits, pixel);
+    if (!inRange || x.valid == 0u) continue;
+    VplReceiver receiver = vplReceiver(scene, x);
+    LightModel model = LightModel(pc.diffuseEmission != 0u, SPHERICAL_LIGHTS, VSL_SAMPLES);
+    LightPair pair = lightPair(scene, vpl, x, receiver, model, vslPairSeed(pixel, vpl, pc.seed));
+    counts.nonFinite += pair.nonFinite;
+    if (!pair.valid) continue;
+    float w1 = min(1.0, pc.clampValue / pair.receiverPeak);
+    float v;
+    if (pc.rowMaps == 0ul) {
+      counts.rays++;
+      v = rayVisibility(scene, vpl.surface, x.surface);
+    } else {
+      v = rowMapVisibility(vpl, x, receiver.rayOrigin, r);
     }
+    if (v <= 0.0) continue;
+    vec3 c = pair.full * (w1 * v);
+    if (!isFinite(c)) {
+      counts.nonFinite++;
+      continue;
+    }
+    norm2 += dot(c, c);
+    uint p = r * 3u * MRCS_PROJECTION_DIMS;
+    for (uint d = 0u; d < MRCS_PROJECTION_DIMS; ++d)
+      projected[d] += projection.v[p + d] * c.x + projection.v[p + MRCS_PROJECTION_DIMS + d] * c.y +
+                      projection.v[p + 2u * MRCS_PROJECTION_DIMS + d] * c.z;
+  }
+  if (inRange) {
     columns.v[column] += norm2;
     for (uint d = 0u; d < MRCS_PROJECTION_DIMS; ++d) columns.v[column + 1u + d] += projected[d];
   }

@@ -68,6 +68,20 @@ LightRecord loadLightRecord(LightSelection selection, uint light) {
 
 Vpl loadLight(LightSelection selection, uint light) { return unpackLight(loadLightRecord(selection, light)); }
 
+// `hits[index]` for a subgroup that reads the same hit together (row-column sampling's rows: every light
+// against one row point), loaded by one invocation as loadEntryLightForSubgroup does.
+PrimaryHit loadHitForSubgroup(uint64_t hits, uint index) {
+  PrimaryHit x;
+  if (subgroupElect()) x = PrimaryHits(hits).v[index];
+  SurfaceRecord s = x.surface;
+  s = SurfaceRecord(subgroupBroadcastFirst(s.position), subgroupBroadcastFirst(s.geometricNormal),
+                    subgroupBroadcastFirst(s.normal), subgroupBroadcastFirst(s.tangent),
+                    subgroupBroadcastFirst(s.baseColor), subgroupBroadcastFirst(s.metallic),
+                    subgroupBroadcastFirst(s.alpha), subgroupBroadcastFirst(s.specular),
+                    subgroupBroadcastFirst(s.specularColor));
+  return PrimaryHit(s, subgroupBroadcastFirst(x.wo), subgroupBroadcastFirst(x.valid));
+}
+
 // Entry e's light, its flux times the entry's weight, for a subgroup that reads the same entry together
 // (the gather: every invocation walks the whole selection; call from uniform control flow). One
 // invocation loads it and the others take it by broadcast: lavapipe loads a buffer a word at a time
