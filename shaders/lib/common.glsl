@@ -14,7 +14,6 @@ layout(constant_id = SPEC_SCENE_FEATURES) const uint SCENE_FEATURES = 4095u;
 bool sceneHas(uint feature) { return (SCENE_FEATURES & feature) != 0u; }
 
 layout(buffer_reference, scalar) readonly buffer SceneRef { SceneData data; };
-layout(buffer_reference, scalar) readonly buffer BvhNodes { BvhNode v[]; };
 layout(buffer_reference, scalar) readonly buffer TriangleGeometries { TriangleGeometry v[]; };
 layout(buffer_reference, scalar) readonly buffer TriangleShadings { TriangleShading v[]; };
 layout(buffer_reference, scalar) readonly buffer Vertices { Vertex v[]; };

@@ -135,10 +135,10 @@ struct Camera {
 };
 GPU_SIZE(Camera, 64)
 
-// The scene as the shaders see it: device addresses of every array, read through buffer references.
+// The scene as the shaders see it: device addresses of every array, read through buffer references (the
+// BVH's nodes are read only as texels, through GpuScene::bvhTexels: bvh.glsl).
 struct SceneData {
-  DeviceAddress nodes;       // BvhNode[]: nodes[0] is the root
-  DeviceAddress triangles;   // TriangleGeometry[]
+  DeviceAddress triangles;   // TriangleGeometry[] (the traversal reads them as texels too)
   DeviceAddress shading;     // TriangleShading[]
   DeviceAddress vertices;    // Vertex[]
   DeviceAddress materials;   // Material[]
@@ -156,7 +156,7 @@ struct SceneData {
   float scale;
   uint pad0;
 };
-GPU_SIZE(SceneData, 64 + 64 + 32 + 8)
+GPU_SIZE(SceneData, 56 + 64 + 32 + 8)
 
 // Specialization constant ids: feature variants a scene may not call for, so the pipeline is compiled
 // without them (less JIT time on lavapipe, no dead branches).

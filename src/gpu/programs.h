@@ -49,7 +49,7 @@ std::unique_ptr<ShaderSource> embeddedShaderSource();
 // `folder` is laid out as shaders/ is: <folder>/**/<name>.comp, headers in <folder>/lib.
 std::unique_ptr<ShaderSource> folderShaderSource(const std::string& folder);
 
-// The descriptor sets a pass reads (vulkan_context.h): set 0, the scene's BVH texels (GpuScene::bvhSet),
+// The descriptor sets a pass reads (vulkan_context.h): set 0, the scene's BVH texels (GpuScene::bvhTexels),
 // for a shader that traces rays; set 1, a batch of shadow maps' depths (ShadowMaps::set), for one that
 // looks them up. A shader declares them with its headers (bvh.glsl, vpl.glsl); the validation layer
 // reports one that reads a set left unbound.

@@ -86,11 +86,9 @@ GpuScene uploadScene(VulkanContext& ctx, const Scene& scene) {
   // (three a triangle).
   g.bvhTexels = TexelBufferSet(ctx, ctx.bvhSetLayout, {{&g.nodes, VK_FORMAT_R32G32B32A32_UINT},
                                                        {&g.triangles, VK_FORMAT_R32G32B32A32_UINT}});
-  g.bvhSet = g.bvhTexels.set();
   g.ordered = std::move(h.ordered);
   const std::vector<gpu::Light>& lights = h.lights;
 
-  g.data.nodes = g.nodes.address;
   g.data.triangles = g.triangles.address;
   g.data.shading = g.shading.address;
   g.data.vertices = g.vertices.address;
@@ -139,7 +137,6 @@ void setImageSize(VulkanContext& ctx, GpuScene& g, uint32_t width, uint32_t heig
 
 void destroyGpuScene(VulkanContext&, GpuScene& g) {
   g.bvhTexels.reset();
-  g.bvhSet = VK_NULL_HANDLE;
   for (Buffer* b : {&g.nodes, &g.triangles, &g.shading, &g.vertices, &g.materials, &g.textures, &g.texels, &g.lights,
                     &g.sceneData})
     b->reset();

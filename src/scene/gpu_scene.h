@@ -26,9 +26,8 @@ struct SceneSummary {
 struct GpuScene {
   Buffer nodes, triangles, shading, vertices, materials, textures, texels, lights, sceneData;
   // `nodes` and `triangles` again as texel buffers, in the descriptor set every pass that traces rays
-  // binds (bvh.glsl; dispatch's sets.bvh).
+  // binds (bvh.glsl; dispatch's sets.bvh, bvhTexels.set()).
   TexelBufferSet bvhTexels;
-  VkDescriptorSet bvhSet = VK_NULL_HANDLE;  // bvhTexels.set()
   gpu::SceneData data{};
   SceneSummary summary;
   SceneCamera camera;                           // the scene's camera; the aspect comes with each render

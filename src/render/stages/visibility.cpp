@@ -29,7 +29,7 @@ void ShadowMaps::record(const gpu::LightSelection& selection, VkDeviceAddress po
       const VkDeviceAddress firstMap = VkDeviceAddress(part.entryOffset - selection.entryOffset) * texels;
       gpu::ShadowMapPush push{stage_.scene.sceneData.address, depths_.address + firstMap * sizeof(float),
                               stage_.counters.address(), points, pointIndices, part, mapSize_, 0};
-      dispatch(cmd, pipeline, part.entryCount * texels, push, stage_.scene.bvhSet);
+      dispatch(cmd, pipeline, part.entryCount * texels, push, stage_.scene.bvhTexels.set());
     });
   });
 }
