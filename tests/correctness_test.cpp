@@ -19,28 +19,6 @@ namespace {
 
 using json = nlohmann::json;
 
-json readJson(const std::string& path) {
-  std::ifstream in(path);
-  return json::parse(in);
-}
-
-// The same scene under one more root node that translates and uniformly scales everything, camera and
-// lights included. Point and spot intensities (W/sr) scale with s^2 so the irradiance they give at the
-// scaled distances, and so the image, stays the same; area-light radiance and directional irradiance do
-// not depend on the scene's size.
-json transformed(json doc, glm::vec3 translation, double scale) {
-  int sceneIndex = doc.value("scene", 0);
-  json roots = doc["scenes"][sceneIndex]["nodes"];
-  doc["nodes"].push_back({{"translation", {translation.x, translation.y, translation.z}},
-                          {"scale", {scale, scale, scale}},
-                          {"children", roots}});
-  doc["scenes"][sceneIndex]["nodes"] = {doc["nodes"].size() - 1};
-  if (doc.contains("extensions") && doc["extensions"].contains("KHR_lights_punctual"))
-    for (json& light : doc["extensions"]["KHR_lights_punctual"]["lights"])
-      if (light["type"] != "directional") light["intensity"] = light.value("intensity", 1.0) * scale * scale;
-  return doc;
-}
-
 // An open set (floor, two walls of different colours, a box) lit by one punctual light of `type`.
 json punctualLitSet(const std::string& type) {
   GltfBuilder b;

@@ -195,4 +195,22 @@ void icosphere(int subdivisions, float radius, bool inward, std::vector<glm::vec
     for (size_t i = 0; i < indices.size(); i += 3) std::swap(indices[i + 1], indices[i + 2]);
 }
 
+nlohmann::json readJson(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+nlohmann::json transformed(nlohmann::json doc, glm::vec3 translation, double scale) {
+  int sceneIndex = doc.value("scene", 0);
+  nlohmann::json roots = doc["scenes"][sceneIndex]["nodes"];
+  doc["nodes"].push_back({{"translation", {translation.x, translation.y, translation.z}},
+                          {"scale", {scale, scale, scale}},
+                          {"children", roots}});
+  doc["scenes"][sceneIndex]["nodes"] = {doc["nodes"].size() - 1};
+  if (doc.contains("extensions") && doc["extensions"].contains("KHR_lights_punctual"))
+    for (nlohmann::json& light : doc["extensions"]["KHR_lights_punctual"]["lights"])
+      if (light["type"] != "directional") light["intensity"] = light.value("intensity", 1.0) * scale * scale;
+  return doc;
+}
+
 }  // namespace manylight::test

@@ -50,6 +50,14 @@ inline const glm::vec4 kLookDown = {-0.70710678f, 0, 0, 0.70710678f};
 void icosphere(int subdivisions, float radius, bool inward, std::vector<glm::vec3>& positions,
                std::vector<uint32_t>& indices);
 
+nlohmann::json readJson(const std::string& path);
+
+// The same scene under one more root node that translates and uniformly scales everything, camera and
+// lights included. Point and spot intensities (W/sr) scale with s^2 so the irradiance they give at the
+// scaled distances, and so the image, stays the same; area-light radiance and directional irradiance do
+// not depend on the scene's size.
+nlohmann::json transformed(nlohmann::json doc, glm::vec3 translation, double scale);
+
 std::string base64(const std::vector<uint8_t>& bytes);
 std::vector<uint8_t> base64Decode(const std::string& text);  // stops at '=' or any other character
 

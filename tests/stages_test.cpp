@@ -10,6 +10,7 @@
 #include "light_set.h"
 #include "nearest_lights.h"
 #include "primary_hits.h"
+#include "scene_builder.h"
 #include "test_support.h"
 #include "visibility.h"
 
@@ -116,6 +117,84 @@ TEST_F(Stages, AGatherOfWeightedListsSumsWhatTheRangesSum) {
       ASSERT_NEAR(byStreaming[i][c], expected, 1e-5f * expected + 1e-9f) << "pixel " << i << " channel " << c;
     }
   EXPECT_GT(lit, int(kPixels));  // most pixels see some VPL light, in every channel of the white walls
+}
+
+// A room of 5120 triangles (an inward icosphere) lit by a point light, with a camera inside: a tile of a
+// 32² map sees about 5120 / 32 of them, more than a tile's list holds (render_shadow_maps.comp:
+// SHADOW_TILE_LIST, 64), so its texels go through the BVH one by one.
+std::string denseRoom(const std::string& dir) {
+  GltfBuilder b;
+  std::vector<glm::vec3> positions;
+  std::vector<uint32_t> indices;
+  icosphere(4, 2.0f, true, positions, indices);
+  b.addMesh(positions, indices, b.addMaterial(lambertMaterial({0.7f, 0.6f, 0.5f})));
+  b.addPointLight({0.4f, 0.9f, -0.3f}, {1, 1, 1}, 10.0f);
+  b.setCamera({0, 0, 1.0f}, 1.0f);
+  return b.write(dir + "/dense-room.gltf");
+}
+
+class ShadowMapTiles : public GpuTest {
+ protected:
+  // Maps of `size`² for the first lights of a light set and for the primary hits of the first pixels,
+  // rendered from tile lists and by a ray per texel: texel for texel the same depth.
+  void expectTheMapsOfARayPerTexel(const std::string& path, uint32_t size) {
+    SCOPED_TRACE(path + ", maps of " + std::to_string(size) + "²");
+    GpuScene scene = uploadScene(context(), loadGltf(path));
+    setImageSize(context(), scene, kImage, kImage);
+    PassRunner runner(context());
+    CounterBuffer counters(context(), runner);
+    StageContext stage{context(), pipelines(), scene, runner, counters};
+    LightSet lights(stage, LightSetSettings{kMaps, 11, 512, LightResidency::Resident});
+    lights.generate([](const LightChunk&) {});
+    gpu::LightSelection selection = lights.all(lights.chunks()[0]);
+    selection.entryCount = std::min(selection.entryCount, kMaps);
+    ASSERT_GT(selection.entryCount, 100u);
+
+    PrimaryHits primary(stage, kImage, kImage, 1);
+    Buffer direct = createBuffer(context(), sizeof(glm::vec4) * kImage * kImage, "direct light");
+    clearBuffer(context(), direct);
+    primary.trace(0, 3, {3, 0}, 1, direct.address);
+    std::vector<uint32_t> pixels(kImage * kImage);
+    for (uint32_t i = 0; i < pixels.size(); ++i) pixels[i] = i;
+    Buffer pointIndices = createBufferWith<uint32_t>(context(), pixels, "receiver pixels");
+
+    auto render = [&](ShadowMapRays rays, bool atPoints) {
+      ShadowMaps maps(stage, size, rays);
+      if (atPoints)
+        maps.renderAtPoints(primary.hits(0), pointIndices.address, 0, kImage * kImage);
+      else
+        maps.render(selection);
+      runner.flush();
+      return downloadAll<float>(context(), maps.depthBuffer(), size_t(ShadowMaps::kBatch) * size * size);
+    };
+    for (bool atPoints : {false, true}) {
+      const uint32_t count = atPoints ? kImage * kImage : selection.entryCount;
+      std::vector<float> listed = render(ShadowMapRays::TileLists, atPoints);
+      std::vector<float> traversed = render(ShadowMapRays::EveryTexelTraversed, atPoints);
+      size_t differing = 0, occluded = 0;
+      const size_t texels = size_t(count) * size * size;
+      for (size_t i = 0; i < texels; ++i) {
+        occluded += traversed[i] > 0.0f && traversed[i] < 1e38f;
+        differing += !(std::abs(listed[i] - traversed[i]) <= 1e-6f * traversed[i]);
+      }
+      EXPECT_GT(occluded, texels / 2) << (atPoints ? "points" : "lights");  // closed rooms: most texels hit
+      EXPECT_EQ(differing, 0u) << (atPoints ? "points" : "lights") << ": of " << texels << " texels";
+    }
+    destroyGpuScene(context(), scene);
+  }
+  static constexpr uint32_t kImage = 16, kMaps = 200;
+};
+
+// The maps the renderer makes from tile lists are those of one BVH ray per texel, texel for texel: in
+// the Cornell box, in the glossy corner-light room (its lights crowd a corner), in the Cornell box 1e4
+// from the origin at a thousandth of its size, and in a room whose tiles overflow their lists; at map
+// sizes of one tile whose cone is too wide to cull (4), of partial tiles (12), one round of tiles (32)
+// and four rounds (64); for lights' maps and for receiver points' (row-column sampling's rows).
+TEST_F(ShadowMapTiles, TileListsGiveTheMapsOfARayPerTexel) {
+  const std::string dir = tempDir("shadow-map-tiles");
+  const std::string far = GltfBuilder::write(transformed(readJson(kCornell), {1e4f, -2e4f, 5e3f}, 1e-3), dir + "/far.gltf");
+  for (uint32_t size : {4u, 12u, 32u, 64u}) expectTheMapsOfARayPerTexel(kCornell, size);
+  for (const std::string& path : {kCornerLight, far, denseRoom(dir)}) expectTheMapsOfARayPerTexel(path, 32);
 }
 
 std::vector<float> bruteForceKthNearest(const std::vector<glm::vec3>& points, uint32_t k) {

@@ -142,7 +142,7 @@ struct ShadowMapPush {
   DeviceAddress pointIndices;  // uint[]: the hit of each entry
   LightSelection lights;       // depths[0] is the map of entry entryOffset
   uint mapSize;
-  uint pad;
+  uint traverseEveryTexel;     // 1: no tile lists, every texel a ray through the BVH (tests' reference)
 };
 GPU_SIZE(ShadowMapPush, 80)
 

@@ -4,8 +4,8 @@
 
 namespace manylight {
 
-ShadowMaps::ShadowMaps(StageContext& stage, uint32_t mapSize)
-    : stage_(stage), mapSize_(mapSize),
+ShadowMaps::ShadowMaps(StageContext& stage, uint32_t mapSize, ShadowMapRays rays)
+    : stage_(stage), mapSize_(mapSize), rays_(rays),
       depths_(createBuffer(stage.ctx, sizeof(float) * kBatch * mapSize * mapSize, "shadow maps")),
       depthTexels_(stage.ctx, stage.ctx.shadowMapSetLayout, {{&depths_, VK_FORMAT_R32_SFLOAT}}) {}
 
@@ -22,14 +22,16 @@ void ShadowMaps::record(const gpu::LightSelection& selection, VkDeviceAddress po
   if (selection.entryCount > kBatch) throw std::logic_error("more shadow maps than a batch holds");
   const Pipeline& pipeline = stage_.pipelines.get("render_shadow_maps", sceneFeatureConstants(stage_.scene));
   const uint32_t texels = mapSize_ * mapSize_;
-  // Maps per dispatch so that one dispatch stays within kMaxPixelsPerDispatch threads.
+  // Maps per dispatch so that one dispatch stays within kMaxPixelsPerDispatch texels; one workgroup of
+  // kThreadsPerMap invocations renders a map (render_shadow_maps.comp).
   const uint32_t mapsPerDispatch = std::max(1u, kMaxPixelsPerDispatch / texels);
   stage_.runner.record("render_shadow_maps", uint64_t(selection.entryCount) * texels, [&](VkCommandBuffer cmd) {
     forEachSelectionPart(selection, mapsPerDispatch, [&](const gpu::LightSelection& part) {
       const VkDeviceAddress firstMap = VkDeviceAddress(part.entryOffset - selection.entryOffset) * texels;
       gpu::ShadowMapPush push{stage_.scene.sceneData.address, depths_.address + firstMap * sizeof(float),
-                              stage_.counters.address(), points, pointIndices, part, mapSize_, 0};
-      dispatch(cmd, pipeline, part.entryCount * texels, push, stage_.scene.bvhTexels.set());
+                              stage_.counters.address(), points, pointIndices, part, mapSize_,
+                              rays_ == ShadowMapRays::EveryTexelTraversed ? 1u : 0u};
+      dispatch(cmd, pipeline, part.entryCount * kThreadsPerMap, push, stage_.scene.bvhTexels.set());
     });
   });
 }

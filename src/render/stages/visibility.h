@@ -7,11 +7,17 @@
 
 namespace manylight {
 
+// How render_shadow_maps finds each texel's closest hit: from the short list of triangles its tile's cone
+// of directions meets (the renderer's way), or by one ray through the BVH per texel (the tests' reference:
+// both give the same maps).
+enum class ShadowMapRays { TileLists, EveryTexelTraversed };
+
 class ShadowMaps {
  public:
   static constexpr uint32_t kBatch = 256;  // maps that exist at once
+  static constexpr uint32_t kThreadsPerMap = 64;  // render_shadow_maps.comp's workgroup: one a map
 
-  ShadowMaps(StageContext& stage, uint32_t mapSize);
+  ShadowMaps(StageContext& stage, uint32_t mapSize, ShadowMapRays rays = ShadowMapRays::TileLists);
 
   // Renders the maps of `selection`'s entries (at most kBatch of them): map k is entry entryOffset + k's.
   void render(const gpu::LightSelection& selection);
@@ -20,6 +26,7 @@ class ShadowMaps {
   void renderAtPoints(VkDeviceAddress hits, VkDeviceAddress pointIndices, uint32_t first, uint32_t count);
 
   VkDeviceAddress depths() const { return depths_.address; }
+  const Buffer& depthBuffer() const { return depths_; }  // map k's texel (x, y) at k * size² + y * size + x
   // The depths as a texel buffer (set 1 of the passes that look the maps up: vpl.glsl's shadowDepths).
   VkDescriptorSet set() const { return depthTexels_.set(); }
   uint32_t mapSize() const { return mapSize_; }
@@ -28,6 +35,7 @@ class ShadowMaps {
   void record(const gpu::LightSelection& selection, VkDeviceAddress points, VkDeviceAddress pointIndices);
   StageContext& stage_;
   const uint32_t mapSize_;
+  const ShadowMapRays rays_;
   Buffer depths_;
   TexelBufferSet depthTexels_;
 };
