@@ -7,7 +7,8 @@ slows both. Writes OUT/kernel-rates.json and prints a markdown table.
 
 Measured: raybench on the Cornell box and on a 200k-triangle heightfield (tools/make_dense_mesh.py),
 the path tracer (Cornell box 256², 64 spp), instant radiosity (256², 4096 VPLs: primary hits, shadow
-maps, gather) and the shadow maps of 16384 VPLs at 32² (64², where the gather is small). The FMA peak
+maps, gather), the shadow maps of 16384 VPLs at 32² (64², where the gather is small) and those of 4096
+VPLs in the heightfield's room (a large scene). The FMA peak
 and the traversal's share of it come from the after build's raybench (it measures them)."""
 import argparse
 import json
@@ -42,10 +43,10 @@ def raybench(binary, scene, repeat):
     return rates, peak, shares
 
 
-def render(binary, out_dir, tag, args):
+def render(binary, out_dir, tag, args, scene=os.path.join(ROOT, "scenes", "cornell-box.gltf")):
     """The stats of one render: {pass: GPU ms} and the stats JSON."""
     stats = os.path.join(out_dir, tag + ".json")
-    run([binary, "render", os.path.join(ROOT, "scenes", "cornell-box.gltf"), "-o", os.path.join(out_dir, tag + ".exr"),
+    run([binary, "render", scene, "-o", os.path.join(out_dir, tag + ".exr"),
          "--stats", stats] + args)
     with open(stats) as f:
         s = json.load(f)
@@ -70,6 +71,11 @@ def measure(binary, out_dir, tag, dense):
                                                                 "--height", "64"])
     r["shadow_maps_16k_ms"] = passes["render_shadow_maps"]
     r["shadow_maps_16k_lights"] = stats["counters"]["vpl"]["vpl_count"]
+    # A large scene, whose tiles' lists overflow into a ray per texel (render_shadow_maps.comp).
+    passes, stats = render(binary, out_dir, tag + "-dense-maps", ["--method", "vpl", "--lights", "4096", "--width",
+                                                                   "64", "--height", "64"], dense)
+    r["dense_shadow_map_texels_per_s"] = stats["counters"]["vpl"]["vpl_count"] * 32 * 32 / (
+        passes["render_shadow_maps"] * 1e-3)
     return r
 
 
@@ -91,6 +97,8 @@ def table(before, after):
     row("`render_shadow_maps` 32², 16384 VPLs", before["shadow_maps_16k_ms"] * 1e-3, after["shadow_maps_16k_ms"] * 1e-3,
         "s", "{:.2f}")
     rows[-1] = rows[-1].rsplit("|", 2)[0] + f"| {before['shadow_maps_16k_ms'] / after['shadow_maps_16k_ms']:.2f}× faster |"
+    row("`render_shadow_maps` 32², 4096 VPLs, 200k-triangle heightfield", before["dense_shadow_map_texels_per_s"] * 1e-6,
+        after["dense_shadow_map_texels_per_s"] * 1e-6, "M texels/s")
     row("`gather_vpls`, 256², 4096 VPLs, shadow maps", before["gather_pairs_per_s"] * 1e-6,
         after["gather_pairs_per_s"] * 1e-6, "M pairs/s")
     return "| kernel | before | after | after / before |\n|---|---:|---:|---:|\n" + "\n".join(rows) + "\n"
