@@ -27,7 +27,7 @@ void main() {
     }
     if ((pc.mode & RAY_MODE_ANY) != 0u) result.occluded = occluded(scene, ray.origin, ray.direction, tMax) ? 1u : 0u;
     if ((pc.mode & RAY_MODE_REFLECT) != 0u && result.triangle != NO_LIGHT) {
-      TriangleGeometry tri = TriangleGeometries(scene.triangles).v[result.triangle];
+      TriangleGeometry tri = fetchTriangle(result.triangle);
       vec3 n = normalize(cross(tri.edge1, tri.edge2));
       if (dot(n, ray.direction) > 0.0) n = -n;
       vec3 p = ray.origin + ray.direction * result.t;

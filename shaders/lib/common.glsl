@@ -14,13 +14,8 @@ layout(constant_id = SPEC_SCENE_FEATURES) const uint SCENE_FEATURES = 4095u;
 bool sceneHas(uint feature) { return (SCENE_FEATURES & feature) != 0u; }
 
 layout(buffer_reference, scalar) readonly buffer SceneRef { SceneData data; };
-layout(buffer_reference, scalar) readonly buffer TriangleGeometries { TriangleGeometry v[]; };
-layout(buffer_reference, scalar) readonly buffer TriangleShadings { TriangleShading v[]; };
-layout(buffer_reference, scalar) readonly buffer Vertices { Vertex v[]; };
-layout(buffer_reference, scalar) readonly buffer Materials { Material v[]; };
 layout(buffer_reference, scalar) readonly buffer TextureInfos { TextureInfo v[]; };
 layout(buffer_reference, scalar) readonly buffer Texels { uint v[]; };
-layout(buffer_reference, scalar) readonly buffer Lights { Light v[]; };
 layout(buffer_reference, scalar) buffer Vec4s { vec4 v[]; };
 layout(buffer_reference, scalar) buffer Uints { uint v[]; };
 layout(buffer_reference, scalar) buffer Floats { float v[]; };

@@ -12,11 +12,10 @@ bool isTriangleLight(Light light) {
 bool isLightType(Light light, uint type, uint feature) { return sceneHas(feature) && light.type == type; }
 
 uint selectLight(SceneData scene, float u) {
-  Lights lights = Lights(scene.lights);
   uint lo = 0u, hi = scene.lightCount - 1u;
   while (lo < hi) {  // first light whose inclusive cdf exceeds u
     uint mid = (lo + hi) / 2u;
-    if (lights.v[mid].cdf > u) hi = mid; else lo = mid + 1u;
+    if (fetchLightCdf(mid) > u) hi = mid; else lo = mid + 1u;
   }
   return lo;
 }
@@ -51,8 +50,8 @@ LightSample sampleTriangleLight(SceneData scene, Light light, vec3 p, vec2 u) {
   LightSample ls;
   ls.isDelta = false;
   ls.pdf = 0.0;
-  TriangleGeometry tri = TriangleGeometries(scene.triangles).v[light.triangle];
-  TriangleShading shading = TriangleShadings(scene.shading).v[light.triangle];
+  TriangleGeometry tri = fetchTriangle(light.triangle);
+  TriangleShading shading = fetchShading(light.triangle);
   float su = sqrt(u.x);
   vec2 bary = vec2(1.0 - su, u.y * su);  // uniform over the triangle
   vec3 y = tri.v0 + bary.x * tri.edge1 + bary.y * tri.edge2;
@@ -63,7 +62,7 @@ LightSample sampleTriangleLight(SceneData scene, Light light, vec3 p, vec2 u) {
   ls.distance = length(d);
   if (!(ls.distance > 0.0)) return ls;
   ls.direction = d / ls.distance;
-  Material material = Materials(scene.materials).v[shading.materialIndex];
+  Material material = fetchMaterial(shading.materialIndex);
   ls.radiance = emittedRadiance(scene, material, interpolateUv(scene, shading.vertexIndex, bary),
                                 dot(ny, ls.direction) < 0.0);
   ls.pdf = triangleLightPdf(light, p, y, ny);
@@ -93,7 +92,7 @@ LightSample samplePunctualLight(Light light, vec3 p) {
 }
 
 LightSample sampleLight(SceneData scene, vec3 p, vec3 u) {
-  Light light = Lights(scene.lights).v[selectLight(scene, u.x)];
+  Light light = fetchLight(selectLight(scene, u.x));
   return isTriangleLight(light) ? sampleTriangleLight(scene, light, p, u.yz) : samplePunctualLight(light, p);
 }
 

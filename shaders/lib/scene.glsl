@@ -3,6 +3,7 @@
 #define SCENE_GLSL
 #include "common.glsl"
 #include "bvh.glsl"
+#include "scene_texels.glsl"
 #include "brdf.glsl"
 
 vec3 srgbToLinear(vec3 c) {
@@ -38,8 +39,7 @@ vec4 textureOr(SceneData scene, uint slot, uint texture, vec2 uv, bool srgb, vec
 }
 
 vec2 interpolateUv(SceneData scene, uvec3 vi, vec2 bary) {
-  Vertices vertices = Vertices(scene.vertices);
-  return vertices.v[vi.x].uv * (1.0 - bary.x - bary.y) + vertices.v[vi.y].uv * bary.x + vertices.v[vi.z].uv * bary.y;
+  return fetchVertexUv(vi.x) * (1.0 - bary.x - bary.y) + fetchVertexUv(vi.y) * bary.x + fetchVertexUv(vi.z) * bary.y;
 }
 
 // Radiance leaving a point of an emissive triangle toward its front (or either side when double-sided).
@@ -82,15 +82,14 @@ void buildShadingFrame(inout Surface s, vec3 interpolatedNormal, vec4 interpolat
 }
 
 Surface loadSurface(SceneData scene, Hit hit, vec3 origin, vec3 rayDir) {
-  TriangleGeometry tri = TriangleGeometries(scene.triangles).v[hit.triangle];
-  TriangleShading shading = TriangleShadings(scene.shading).v[hit.triangle];
-  Vertices vertices = Vertices(scene.vertices);
-  Vertex a = vertices.v[shading.vertexIndex.x];
-  Vertex b = vertices.v[shading.vertexIndex.y];
-  Vertex c = vertices.v[shading.vertexIndex.z];
+  TriangleGeometry tri = fetchTriangle(hit.triangle);  // texels: see bvh.glsl
+  TriangleShading shading = fetchShading(hit.triangle);
+  Vertex a = fetchVertex(shading.vertexIndex.x);
+  Vertex b = fetchVertex(shading.vertexIndex.y);
+  Vertex c = fetchVertex(shading.vertexIndex.z);
   vec3 w = vec3(1.0 - hit.barycentric.x - hit.barycentric.y, hit.barycentric);
   vec2 uv = a.uv * w.x + b.uv * w.y + c.uv * w.z;
-  Material material = Materials(scene.materials).v[shading.materialIndex];
+  Material material = fetchMaterial(shading.materialIndex);
 
   Surface s;
   s.position = origin + rayDir * hit.t;

@@ -135,16 +135,12 @@ struct Camera {
 };
 GPU_SIZE(Camera, 64)
 
-// The scene as the shaders see it: device addresses of every array, read through buffer references (the
-// BVH's nodes are read only as texels, through GpuScene::bvhTexels: bvh.glsl).
+// The scene as the shaders see it. The BVH's nodes and triangles, the triangles' shading, the vertices,
+// materials and lights are read as texels, through GpuScene::sceneTexels (bvh.glsl, scene_texels.glsl);
+// the textures, read in textured scenes only, through these buffer references.
 struct SceneData {
-  DeviceAddress triangles;   // TriangleGeometry[] (the traversal reads them as texels too)
-  DeviceAddress shading;     // TriangleShading[]
-  DeviceAddress vertices;    // Vertex[]
-  DeviceAddress materials;   // Material[]
   DeviceAddress textures;    // TextureInfo[]
   DeviceAddress texels;      // uint[] (RGBA8)
-  DeviceAddress lights;      // Light[]
   Camera camera;
   vec3 boundsMin;
   uint lightCount;
@@ -156,7 +152,7 @@ struct SceneData {
   float scale;
   uint pad0;
 };
-GPU_SIZE(SceneData, 56 + 64 + 32 + 8)
+GPU_SIZE(SceneData, 16 + 64 + 32 + 8)
 
 // Specialization constant ids: feature variants a scene may not call for, so the pipeline is compiled
 // without them (less JIT time on lavapipe, no dead branches).

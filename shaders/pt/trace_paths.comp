@@ -22,7 +22,7 @@ vec3 tracePath(SceneData scene, vec3 origin, vec3 dir, inout Rng rng, inout uint
     if (s.lightIndex != NO_LIGHT && maxComponent(s.emission) > 0.0) {
       float weight = 1.0;
       if (depth > 0u) {
-        Light light = Lights(scene.lights).v[s.lightIndex];
+        Light light = fetchLight(s.lightIndex);
         weight = powerHeuristic(brdfPdf, triangleLightPdf(light, origin, s.position, s.geometricNormal));
       }
       radiance += throughput * s.emission * weight;

@@ -128,9 +128,9 @@ vec3 frameToWorld(vec3 n, vec3 local) {
 }
 
 EmittedRay emitFromTriangle(SceneData scene, Light light, vec4 u) {
-  TriangleGeometry tri = TriangleGeometries(scene.triangles).v[light.triangle];
-  TriangleShading shading = TriangleShadings(scene.shading).v[light.triangle];
-  Material material = Materials(scene.materials).v[shading.materialIndex];
+  TriangleGeometry tri = fetchTriangle(light.triangle);
+  TriangleShading shading = fetchShading(light.triangle);
+  Material material = fetchMaterial(shading.materialIndex);
   float su = sqrt(u.x);
   vec2 bary = vec2(1.0 - su, u.y * su);
   vec3 n = normalize(cross(tri.edge1, tri.edge2));
@@ -180,7 +180,7 @@ EmittedRay emitFromPunctual(SceneData scene, Light light, vec4 u) {
 }
 
 EmittedRay emitFromLight(SceneData scene, inout Rng rng) {
-  Light light = Lights(scene.lights).v[selectLight(scene, rngNext(rng))];
+  Light light = fetchLight(selectLight(scene, rngNext(rng)));
   vec4 u = vec4(rngNext2(rng), rngNext2(rng));
   return isTriangleLight(light) ? emitFromTriangle(scene, light, u) : emitFromPunctual(scene, light, u);
 }

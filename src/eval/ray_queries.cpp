@@ -19,7 +19,7 @@ RayBatchResult traceRayBatch(VulkanContext& ctx, PipelineLibrary& pipelines, con
     out.gpuMs += runner.run("trace_rays", [&](VkCommandBuffer cmd) {
       gpu::TraceRaysPush push{scene.sceneData.address, rayBuffer.address + first * sizeof(gpu::RayQuery),
                               resultBuffer.address + first * sizeof(gpu::RayResult), count, mode, repeat, 0};
-      dispatch(cmd, pipeline, count, push, scene.bvhTexels.set());
+      dispatch(cmd, pipeline, count, push, scene.sceneTexels.set());
     });
   }
   out.results = downloadAll<gpu::RayResult>(ctx, resultBuffer, rays.size());

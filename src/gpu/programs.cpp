@@ -76,8 +76,7 @@ std::unique_ptr<ShaderSource> folderShaderSource(const std::string& folder) {
 
 PipelineLibrary::PipelineLibrary(VulkanContext& ctx, std::unique_ptr<ShaderSource> source)
     : ctx_(ctx), source_(std::move(source)), emptyTexels_(createBuffer(ctx, 16, "empty texels")),
-      emptyBvhSet_(ctx, ctx.bvhSetLayout,
-                   {{&emptyTexels_, VK_FORMAT_R32G32B32A32_UINT}, {&emptyTexels_, VK_FORMAT_R32G32B32A32_UINT}}),
+      emptySceneSet_(ctx, ctx.sceneSetLayout, viewsOfOneBuffer(emptyTexels_, kSceneTexelFormats)),
       emptyShadowMapSet_(ctx, ctx.shadowMapSetLayout, {{&emptyTexels_, VK_FORMAT_R32_SFLOAT}}) {}
 
 PipelineLibrary::~PipelineLibrary() { destroyAll(); }
@@ -177,7 +176,7 @@ std::unique_ptr<Program> PipelineLibrary::makeProgram(const std::string& name, c
   VkPipelineLayoutCreateInfo layoutInfo{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
   layoutInfo.pushConstantRangeCount = range.size ? 1 : 0;
   layoutInfo.pPushConstantRanges = &range;
-  const VkDescriptorSetLayout sets[2] = {ctx_.bvhSetLayout, ctx_.shadowMapSetLayout};
+  const VkDescriptorSetLayout sets[2] = {ctx_.sceneSetLayout, ctx_.shadowMapSetLayout};
   layoutInfo.setLayoutCount = 2;
   layoutInfo.pSetLayouts = sets;
   if (VkResult r = vkCreatePipelineLayout(ctx_.device, &layoutInfo, nullptr, &p->layout); r != VK_SUCCESS) {
@@ -216,7 +215,7 @@ Pipeline PipelineLibrary::makePipeline(const Program& prog, const std::vector<Sp
   pipeline.generation = generation_;
   pipeline.maxGroupCount = ctx_.limits.maxComputeWorkGroupCount[0];
   pipeline.constants = constants;
-  pipeline.emptySets = {emptyBvhSet_.set(), emptyShadowMapSet_.set()};
+  pipeline.emptySets = {emptySceneSet_.set(), emptyShadowMapSet_.set()};
   auto start = std::chrono::steady_clock::now();
   VK_CHECK(vkCreateComputePipelines(ctx_.device, ctx_.pipelineCache, 1, &info, nullptr, &pipeline.pipeline));
   pipeline.compileMs = millisecondsSince(start);
@@ -246,7 +245,7 @@ void dispatchRaw(VkCommandBuffer cmd, const Pipeline& pipeline, uint32_t threadC
                            std::to_string(pipeline.maxGroupCount) + " the device allows: split it");
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
   // Bound at every dispatch: layouts whose push-constant ranges differ are not compatible for any set.
-  const VkDescriptorSet bound[2] = {sets.bvh ? sets.bvh : pipeline.emptySets.bvh,
+  const VkDescriptorSet bound[2] = {sets.scene ? sets.scene : pipeline.emptySets.scene,
                                      sets.shadowMaps ? sets.shadowMaps : pipeline.emptySets.shadowMaps};
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, prog.layout, 0, 2, bound, 0, nullptr);
   if (pushBytes) vkCmdPushConstants(cmd, prog.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, pushBytes, push);

@@ -49,14 +49,14 @@ std::unique_ptr<ShaderSource> embeddedShaderSource();
 // `folder` is laid out as shaders/ is: <folder>/**/<name>.comp, headers in <folder>/lib.
 std::unique_ptr<ShaderSource> folderShaderSource(const std::string& folder);
 
-// The descriptor sets a pass reads (vulkan_context.h): set 0, the scene's BVH texels (GpuScene::bvhTexels),
-// for a shader that traces rays; set 1, a batch of shadow maps' depths (ShadowMaps::set), for one that
+// The descriptor sets a pass reads (vulkan_context.h): set 0, the scene's texels (GpuScene::sceneTexels),
+// for a shader that traces rays or shades; set 1, a batch of shadow maps' depths (ShadowMaps::set), for one that
 // looks them up. A shader declares them with its headers (bvh.glsl, vpl.glsl); the validation layer
 // reports one that reads a set left unbound.
 struct PassSets {
-  PassSets(VkDescriptorSet bvhSet = VK_NULL_HANDLE, VkDescriptorSet shadowMapSet = VK_NULL_HANDLE)
-      : bvh(bvhSet), shadowMaps(shadowMapSet) {}
-  VkDescriptorSet bvh;
+  PassSets(VkDescriptorSet sceneSet = VK_NULL_HANDLE, VkDescriptorSet shadowMapSet = VK_NULL_HANDLE)
+      : scene(sceneSet), shadowMaps(shadowMapSet) {}
+  VkDescriptorSet scene;
   VkDescriptorSet shadowMaps;
 };
 
@@ -117,7 +117,7 @@ class PipelineLibrary {
   std::unique_ptr<ShaderSource> source_;
   // Sets of the right layouts over one texel of nothing (Pipeline::emptySets).
   Buffer emptyTexels_;
-  TexelBufferSet emptyBvhSet_, emptyShadowMapSet_;
+  TexelBufferSet emptySceneSet_, emptyShadowMapSet_;
   uint64_t generation_ = 0;
   std::map<std::string, std::unique_ptr<Program>> programs_;
   std::map<std::string, std::vector<uint32_t>> spirv_;     // what each program was made from

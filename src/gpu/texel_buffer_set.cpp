@@ -52,4 +52,10 @@ void TexelBufferSet::reset() {
   ctx_ = nullptr;
 }
 
+std::vector<TexelBufferSet::View> viewsOfOneBuffer(const Buffer& buffer, std::span<const VkFormat> formats) {
+  std::vector<TexelBufferSet::View> views;
+  for (VkFormat format : formats) views.push_back({&buffer, format});
+  return views;
+}
+
 }  // namespace manylight

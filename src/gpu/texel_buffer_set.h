@@ -3,6 +3,7 @@
 #pragma once
 #include <vulkan/vulkan.h>
 
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -34,5 +35,8 @@ class TexelBufferSet {
   std::vector<VkBufferView> views_;
   VkDescriptorSet set_ = VK_NULL_HANDLE;
 };
+
+// One view of `buffer` per format (sets whose bindings read nothing: PipelineLibrary's empty sets).
+std::vector<TexelBufferSet::View> viewsOfOneBuffer(const Buffer& buffer, std::span<const VkFormat> formats);
 
 }  // namespace manylight

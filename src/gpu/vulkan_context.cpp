@@ -272,9 +272,9 @@ VkDescriptorSetLayout createTexelSetLayout(VulkanContext& ctx, uint32_t texelBuf
 // gives its set back when it goes.
 void createDescriptorSets(VulkanContext& ctx) {
   constexpr uint32_t kMaxSets = 128;
-  ctx.bvhSetLayout = createTexelSetLayout(ctx, 2);
+  ctx.sceneSetLayout = createTexelSetLayout(ctx, kSceneTexelBuffers);
   ctx.shadowMapSetLayout = createTexelSetLayout(ctx, 1);
-  VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 2 * kMaxSets};
+  VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kSceneTexelBuffers * kMaxSets};
   VkDescriptorPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   poolInfo.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
   poolInfo.maxSets = kMaxSets;
@@ -391,7 +391,7 @@ VulkanContext::~VulkanContext() {
     if (pipelineCache) vkDestroyPipelineCache(device, pipelineCache, nullptr);
     if (commandPool) vkDestroyCommandPool(device, commandPool, nullptr);
     if (descriptorPool) vkDestroyDescriptorPool(device, descriptorPool, nullptr);
-    for (VkDescriptorSetLayout layout : {bvhSetLayout, shadowMapSetLayout})
+    for (VkDescriptorSetLayout layout : {sceneSetLayout, shadowMapSetLayout})
       if (layout) vkDestroyDescriptorSetLayout(device, layout, nullptr);
     vkDestroyDevice(device, nullptr);
   }

@@ -2,6 +2,8 @@
 #pragma once
 #include <vulkan/vulkan.h>
 
+#include <iterator>
+
 #include <atomic>
 #include <functional>
 #include <memory>
@@ -29,7 +31,7 @@ struct DeviceInfo {
   // limit maxStorageBufferRange does not apply; maxBufferSize (Vulkan 1.3) and maxMemoryAllocationSize do.
   uint64_t maxBufferBytes = 0;
   uint64_t deviceLocalHeapBytes = 0;  // the largest device-local heap
-  uint32_t maxTexelBufferElements = 0;  // the BVH's texel buffers hold 3 texels a triangle (bvh.glsl)
+  uint32_t maxTexelBufferElements = 0;  // the scene texel buffers hold up to 5 a triangle (gpu_scene.cpp)
   bool usable = false;
   std::string unusableReason;  // empty when usable
 };
@@ -47,6 +49,13 @@ struct DeviceMemoryCounter {
   void freed(uint64_t bytes);
   void resetPeak() { peak = current; }  // start measuring a new peak from what is allocated now
 };
+
+// Set 0's texel buffers by binding, over the scene's buffers: the BVH's nodes and triangles (bvh.glsl),
+// then triangle shading (five words a triangle), vertices, materials and lights (scene_texels.glsl).
+inline constexpr VkFormat kSceneTexelFormats[] = {VK_FORMAT_R32G32B32A32_UINT, VK_FORMAT_R32G32B32A32_UINT,
+                                                  VK_FORMAT_R32_UINT,          VK_FORMAT_R32G32B32A32_UINT,
+                                                  VK_FORMAT_R32G32B32A32_UINT, VK_FORMAT_R32G32B32A32_UINT};
+inline constexpr uint32_t kSceneTexelBuffers = uint32_t(std::size(kSceneTexelFormats));
 
 struct VulkanContext {
   VkInstance instance = VK_NULL_HANDLE;
@@ -67,10 +76,10 @@ struct VulkanContext {
   PFN_vkCmdEndDebugUtilsLabelEXT cmdEndLabel = nullptr;
   DeviceMemoryCounter memory;
   // The descriptor sets of every pipeline layout, each a few texel buffers (lavapipe fetches texels with
-  // vector loads; see README, "Reading memory on lavapipe"): set 0, the BVH's nodes and triangles
-  // (bvh.glsl), one set per uploaded scene; set 1, a batch of shadow maps' depths (vpl.glsl), one set
-  // per ShadowMaps. Both allocated from `descriptorPool`.
-  VkDescriptorSetLayout bvhSetLayout = VK_NULL_HANDLE;
+  // vector loads; see README, "Reading memory on lavapipe"): set 0, the scene's BVH and shading data
+  // (kSceneTexelFormats), one set per uploaded scene; set 1, a batch of shadow maps' depths (vpl.glsl),
+  // one set per ShadowMaps. Both allocated from `descriptorPool`.
+  VkDescriptorSetLayout sceneSetLayout = VK_NULL_HANDLE;
   VkDescriptorSetLayout shadowMapSetLayout = VK_NULL_HANDLE;
   VkDescriptorPool descriptorPool = VK_NULL_HANDLE;
   // Every queue submission, and every time the host waited for the device (a fence): what a render costs

@@ -43,12 +43,19 @@ void checkSceneFitsDevice(const VulkanContext& ctx, const Scene& scene) {
       {"triangle shading", uint64_t(scene.triangles.size()) * sizeof(gpu::TriangleShading)},
       {"vertices", uint64_t(scene.vertices.size()) * sizeof(gpu::Vertex)},
       {"texels", uint64_t(texels) * sizeof(uint32_t)}};
-  // Three texels a triangle, and two a node (at most one node a triangle), in the BVH's texel buffers.
-  if (3 * uint64_t(scene.triangles.size()) > ctx.info.maxTexelBufferElements)
-    throw DeviceCapacityError(scene.path + ": " + std::to_string(scene.triangles.size()) + " triangles need " +
-                              std::to_string(3 * uint64_t(scene.triangles.size())) + " texels, more than the " +
-                              std::to_string(ctx.info.maxTexelBufferElements) + " of a texel buffer on " +
-                              ctx.info.name + ": the scene is too big for this device");
+  // The texel buffers of set 0 (kSceneTexelFormats): five words a triangle (its shading) is the most a
+  // triangle takes (three texels of geometry, at most two texels of BVH nodes).
+  const std::pair<const char*, uint64_t> texelViews[] = {
+      {"triangle shading", 5 * uint64_t(scene.triangles.size())},
+      {"vertices", 3 * uint64_t(scene.vertices.size())},
+      {"materials", 6 * uint64_t(scene.materials.size())}};
+  for (auto [name, texels] : texelViews)
+    if (texels > ctx.info.maxTexelBufferElements)
+      throw DeviceCapacityError(scene.path + ": the " + name + " of " + std::to_string(scene.triangles.size()) +
+                                " triangles and " + std::to_string(scene.vertices.size()) + " vertices need " +
+                                std::to_string(texels) + " texels, more than the " +
+                                std::to_string(ctx.info.maxTexelBufferElements) + " of a texel buffer on " +
+                                ctx.info.name + ": the scene is too big for this device");
   if (scene.triangles.size() >= kMaxBvhTriangles)
     throw DeviceCapacityError(scene.path + ": " + std::to_string(scene.triangles.size()) +
                               " triangles, more than the BVH addresses (" + std::to_string(kMaxBvhTriangles - 1) + ")");
@@ -82,20 +89,16 @@ GpuScene uploadScene(VulkanContext& ctx, const Scene& scene) {
   g.lights = createBufferWith<gpu::Light>(ctx, h.lights, "lights");
   g.sceneData = createBuffer(ctx, sizeof(gpu::SceneData), "scene data");
   g.bvh = std::move(h.bvh);
-  // Set 0 of every pipeline (bvh.glsl): the nodes as RGBA32UI texels (two a node), the triangles likewise
-  // (three a triangle).
-  g.bvhTexels = TexelBufferSet(ctx, ctx.bvhSetLayout, {{&g.nodes, VK_FORMAT_R32G32B32A32_UINT},
-                                                       {&g.triangles, VK_FORMAT_R32G32B32A32_UINT}});
+  // Set 0 of every pipeline: the buffers the shaders read the most, as texels (kSceneTexelFormats).
+  const Buffer* viewed[kSceneTexelBuffers] = {&g.nodes, &g.triangles, &g.shading, &g.vertices, &g.materials, &g.lights};
+  std::vector<TexelBufferSet::View> views;
+  for (uint32_t i = 0; i < kSceneTexelBuffers; ++i) views.push_back({viewed[i], kSceneTexelFormats[i]});
+  g.sceneTexels = TexelBufferSet(ctx, ctx.sceneSetLayout, views);
   g.ordered = std::move(h.ordered);
   const std::vector<gpu::Light>& lights = h.lights;
 
-  g.data.triangles = g.triangles.address;
-  g.data.shading = g.shading.address;
-  g.data.vertices = g.vertices.address;
-  g.data.materials = g.materials.address;
   g.data.textures = g.textures.address;
   g.data.texels = g.texels.address;
-  g.data.lights = g.lights.address;
   g.data.lightCount = uint32_t(lights.size());
   g.data.triangleCount = uint32_t(scene.triangles.size());
   g.data.boundsMin = scene.boundsMin;
@@ -136,7 +139,7 @@ void setImageSize(VulkanContext& ctx, GpuScene& g, uint32_t width, uint32_t heig
 }
 
 void destroyGpuScene(VulkanContext&, GpuScene& g) {
-  g.bvhTexels.reset();
+  g.sceneTexels.reset();
   for (Buffer* b : {&g.nodes, &g.triangles, &g.shading, &g.vertices, &g.materials, &g.textures, &g.texels, &g.lights,
                     &g.sceneData})
     b->reset();

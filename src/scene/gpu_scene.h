@@ -25,9 +25,9 @@ struct SceneSummary {
 
 struct GpuScene {
   Buffer nodes, triangles, shading, vertices, materials, textures, texels, lights, sceneData;
-  // `nodes` and `triangles` again as texel buffers, in the descriptor set every pass that traces rays
-  // binds (bvh.glsl; dispatch's sets.bvh, bvhTexels.set()).
-  TexelBufferSet bvhTexels;
+  // nodes, triangles, shading, vertices, materials and lights again as texel buffers (kSceneTexelFormats),
+  // in the descriptor set every pass that traces rays or shades binds (dispatch's sets.scene).
+  TexelBufferSet sceneTexels;
   gpu::SceneData data{};
   SceneSummary summary;
   SceneCamera camera;                           // the scene's camera; the aspect comes with each render

@@ -126,7 +126,7 @@ class RowColumnRenderer {
                                frame_.lights.all(chunk), first, count, clamp_,
                                settings_.lights.diffuseEmission ? 1u : 0u, rowMaps ? rowMaps->depths() : 0, batch,
                                settings_.rowMapSize, settings_.lights.seed, 0};
-            dispatch(cmd, pipeline, chunk.count, push, {frame_.stage.scene.bvhTexels.set(), rowMaps ? rowMaps->set() : VK_NULL_HANDLE});
+            dispatch(cmd, pipeline, chunk.count, push, {frame_.stage.scene.sceneTexels.set(), rowMaps ? rowMaps->set() : VK_NULL_HANDLE});
           });
       }
     }

@@ -47,7 +47,7 @@ void Compensation::tracePaths(uint32_t sample) {
       push.pathsPerHit = pathsPerHit_;
       push.capacity = receiverCapacity_ - receiversUsed_;
       push.clampValue = clampValue_;
-      dispatch(cmd, pipeline, count, push, stage.scene.bvhTexels.set());
+      dispatch(cmd, pipeline, count, push, stage.scene.sceneTexels.set());
       computeBarrier(cmd);
     });
   });

@@ -67,7 +67,7 @@ uint32_t LightSet::traceBatch(uint32_t paths) {
     gpu::GenerateVplsPush push{stage_.scene.sceneData.address, freeSlots, stage_.counters.address(),
                                uint32_t(lightPaths_), paths, capacity, settings_.seed, kMaxVplBounces,
                                kRouletteDepth};
-    dispatch(cmd, pipeline, paths, push, stage_.scene.bvhTexels.set());
+    dispatch(cmd, pipeline, paths, push, stage_.scene.sceneTexels.set());
   });
   stage_.runner.flush();
   lightPaths_ += paths;

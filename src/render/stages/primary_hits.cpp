@@ -26,7 +26,7 @@ void PrimaryHits::trace(uint32_t sample, uint32_t seed, gpu::PixelSamples pixels
       push.seed = seed;
       push.directSamples = directSamples;
       push.pixelSamples = pixels;
-      dispatch(cmd, pipeline, count, push, stage_.scene.bvhTexels.set());
+      dispatch(cmd, pipeline, count, push, stage_.scene.sceneTexels.set());
     });
   });
 }

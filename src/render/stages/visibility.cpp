@@ -31,7 +31,7 @@ void ShadowMaps::record(const gpu::LightSelection& selection, VkDeviceAddress po
       gpu::ShadowMapPush push{stage_.scene.sceneData.address, depths_.address + firstMap * sizeof(float),
                               stage_.counters.address(), points, pointIndices, part, mapSize_,
                               rays_ == ShadowMapRays::EveryTexelTraversed ? 1u : 0u};
-      dispatch(cmd, pipeline, part.entryCount * kThreadsPerMap, push, stage_.scene.bvhTexels.set());
+      dispatch(cmd, pipeline, part.entryCount * kThreadsPerMap, push, stage_.scene.sceneTexels.set());
     });
   });
 }
