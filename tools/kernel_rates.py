@@ -53,30 +53,42 @@ def render(binary, out_dir, tag, args, scene=os.path.join(ROOT, "scenes", "corne
     return {p["name"]: p["gpu_ms"] for p in s["passes"]}, s
 
 
-def measure(binary, out_dir, tag, dense):
-    r = {}
-    r["raybench_cornell"], peak, shares = raybench(binary, os.path.join(ROOT, "scenes", "cornell-box.gltf"), 16)
-    r["raybench_dense"], _, dense_shares = raybench(binary, dense, 4)
-    r["fma_peak_gflops"], r["fma_share_cornell"], r["fma_share_dense"] = peak, shares, dense_shares
-    passes, _ = render(binary, out_dir, tag + "-pt", ["--method", "pt", "--spp", "64", "--width", "256", "--height", "256"])
-    r["pt_samples_per_s"] = 256 * 256 * 64 / (passes["trace_paths"] * 1e-3)
-    passes, stats = render(binary, out_dir, tag + "-vpl", ["--method", "vpl", "--lights", "4096", "--width", "256",
-                                                            "--height", "256"])
-    lights = stats["counters"]["vpl"]["vpl_count"]
-    r["vpl_passes_ms"] = passes
-    r["primary_samples_per_s"] = 256 * 256 / (passes["trace_primary"] * 1e-3)
-    r["gather_pairs_per_s"] = 256 * 256 * lights / (passes["gather_vpls"] * 1e-3)
-    r["shadow_map_texels_per_s"] = lights * 32 * 32 / (passes["render_shadow_maps"] * 1e-3)
-    passes, stats = render(binary, out_dir, tag + "-maps16k", ["--method", "vpl", "--lights", "16384", "--width", "64",
-                                                                "--height", "64"])
-    r["shadow_maps_16k_ms"] = passes["render_shadow_maps"]
-    r["shadow_maps_16k_lights"] = stats["counters"]["vpl"]["vpl_count"]
-    # A large scene, whose tiles' lists overflow into a ray per texel (render_shadow_maps.comp).
-    passes, stats = render(binary, out_dir, tag + "-dense-maps", ["--method", "vpl", "--lights", "4096", "--width",
-                                                                   "64", "--height", "64"], dense)
-    r["dense_shadow_map_texels_per_s"] = stats["counters"]["vpl"]["vpl_count"] * 32 * 32 / (
-        passes["render_shadow_maps"] * 1e-3)
-    return r
+def measurements(out_dir, dense):
+    """The measurements, each a function (binary, tag) -> {result: value}, run by both builds in turn."""
+    def rays(binary, tag):
+        r = {}
+        r["raybench_cornell"], peak, shares = raybench(binary, os.path.join(ROOT, "scenes", "cornell-box.gltf"), 16)
+        r["raybench_dense"], _, dense_shares = raybench(binary, dense, 4)
+        r["fma_peak_gflops"], r["fma_share_cornell"], r["fma_share_dense"] = peak, shares, dense_shares
+        return r
+
+    def path_tracer(binary, tag):
+        passes, _ = render(binary, out_dir, tag + "-pt", ["--method", "pt", "--spp", "64", "--width", "256",
+                                                          "--height", "256"])
+        return {"pt_samples_per_s": 256 * 256 * 64 / (passes["trace_paths"] * 1e-3)}
+
+    def instant_radiosity(binary, tag):
+        passes, stats = render(binary, out_dir, tag + "-vpl", ["--method", "vpl", "--lights", "4096", "--width", "256",
+                                                                "--height", "256"])
+        lights = stats["counters"]["vpl"]["vpl_count"]
+        return {"vpl_passes_ms": passes, "primary_samples_per_s": 256 * 256 / (passes["trace_primary"] * 1e-3),
+                "gather_pairs_per_s": 256 * 256 * lights / (passes["gather_vpls"] * 1e-3),
+                "shadow_map_texels_per_s": lights * 32 * 32 / (passes["render_shadow_maps"] * 1e-3)}
+
+    def maps_16k(binary, tag):
+        passes, stats = render(binary, out_dir, tag + "-maps16k", ["--method", "vpl", "--lights", "16384", "--width",
+                                                                    "64", "--height", "64"])
+        return {"shadow_maps_16k_ms": passes["render_shadow_maps"],
+                "shadow_maps_16k_lights": stats["counters"]["vpl"]["vpl_count"]}
+
+    def dense_maps(binary, tag):
+        # A large scene, whose tiles' lists overflow into a ray per texel (render_shadow_maps.comp).
+        passes, stats = render(binary, out_dir, tag + "-dense-maps", ["--method", "vpl", "--lights", "4096",
+                                                                       "--width", "64", "--height", "64"], dense)
+        return {"dense_shadow_map_texels_per_s": stats["counters"]["vpl"]["vpl_count"] * 32 * 32 / (
+            passes["render_shadow_maps"] * 1e-3)}
+
+    return [rays, path_tracer, instant_radiosity, maps_16k, dense_maps]
 
 
 def table(before, after):
@@ -114,8 +126,10 @@ def main():
     dense = os.path.join(args.out, "dense200k.gltf")
     if not os.path.exists(dense):
         run([sys.executable, os.path.join(HERE, "make_dense_mesh.py"), dense, "--triangles", "200000"])
-    before = measure(args.before, args.out, "before", dense)
-    after = measure(args.after, args.out, "after", dense)
+    before, after = {}, {}
+    for measurement in measurements(args.out, dense):
+        before.update(measurement(args.before, "before"))
+        after.update(measurement(args.after, "after"))
     device = run([args.after, "devices"]).splitlines()[0]
     with open(os.path.join(args.out, "kernel-rates.json"), "w") as f:
         json.dump({"device": device, "builds": {"before": args.before, "after": args.after}, "before": before,
