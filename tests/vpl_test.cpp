@@ -121,6 +121,41 @@ TEST_F(InstantRadiosity, ShadowMapsAgreeWithShadowRays) {
   EXPECT_LT(mismatch, 0.01);
 }
 
+// Direct-light pixel samples (--direct-spp): with 16 of them and one gathering sample, the direct light
+// is that of the --spp 16 render (sample for sample: same jitter points, same light samples) and the
+// gathered light that of one sample, so the image keeps the energy (each channel within 1.5 %) and sits
+// nearer the --spp 16 render than the one-sample render does. With compensation, whose direct part goes
+// into the image's direct accumulation (weighted by 16, so that the resolve's division by the direct
+// light's samples leaves a mean over the one gathering sample), the energy holds too: clamped hard
+// (c = 0.02) so that compensation carries a large share of it, and a missing weight would show.
+TEST_F(InstantRadiosity, DirectPixelSamplesAddDirectLightOnly) {
+  for (bool compensate : {false, true}) {
+    SCOPED_TRACE(compensate ? "compensated" : "clamped");
+    InstantRadiositySettings s;
+    s.targetVpls = 256;
+    s.directSamples = 1;
+    s.seed = 9;
+    if (compensate) {
+      s.compensate = true;
+      s.compensateSpp = 16;
+      s.clampMode = ClampMode::Fixed;
+      s.clampValue = 0.02f;
+    }
+    InstantRadiositySettings both = s, sixteen = s;
+    both.directOnlyPixelSamples = 15;
+    sixteen.samplesPerPixel = 16;
+    RenderOutput a = render(kCornell, both, 32), b = render(kCornell, sixteen, 32), c = render(kCornell, s, 32);
+    if (compensate) {
+      double share = a.methodStats["compensation"]["energy_share"].get<double>();
+      RecordProperty("compensation_energy_share", std::to_string(share));
+      EXPECT_GT(share, 0.1);
+    }
+    ImageDifference ab = compareImages(a.image, b.image), cb = compareImages(c.image, b.image);
+    for (int channel = 0; channel < 3; ++channel) EXPECT_NEAR(ab.meanRatio[channel], 1.0, 0.015) << "channel " << channel;
+    EXPECT_LT(ab.relMse, 0.5 * cb.relMse);
+  }
+}
+
 // The hard cases: VPLs in the corner beside a point light (r -> 0), grazing walls, near-mirror and
 // glossy VPLs, with clamping off and on and both emission models. Everything finite and non-negative.
 TEST_F(InstantRadiosity, HardCasesStayFiniteAndNonNegative) {

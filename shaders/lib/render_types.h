@@ -51,7 +51,7 @@ struct PixelSamples {
 };
 GPU_SIZE(PixelSamples, 8)
 
-// resolve_image.comp: (accumulation + secondary * secondaryScale) / count -> linear RGBA float image.
+// resolve_image.comp: accumulation / count + secondary * secondaryScale -> linear RGBA float image.
 struct ResolvePush {
   DeviceAddress accumulation;  // vec4[]: rgb sum, w = sample count
   DeviceAddress secondary;     // vec4[] added after scaling (VPL light, unnormalised), or 0 for none

@@ -81,7 +81,7 @@ void main() {
       if (traced <= 1u) paths.firstSegmentEnds++;
     }
     if (isFinite(added)) {
-      Vec4s(pc.direct).v[pixel].rgb += added;
+      Vec4s(pc.direct).v[pixel].rgb += added * pc.directWeight;
       Vec4s(pc.compensation).v[pixel].rgb += added;
     } else {
       counts.nonFinite++;

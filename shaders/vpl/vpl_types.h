@@ -83,7 +83,9 @@ struct CompensationPush {
   uint pathsPerHit;
   uint capacity;
   float clampValue;
-  uint pad;
+  // Times what is added to `direct` (not to `compensation`): the direct light's pixel samples per
+  // gathering sample (--direct-spp / --spp), as the resolve divides that accumulation by the former.
+  float directWeight;
 };
 GPU_SIZE(CompensationPush, 80)
 

@@ -63,7 +63,7 @@ inline gpu::PixelSamples renderPixelSamples(const std::optional<gpu::PixelSample
   return iteration.value_or(gpu::PixelSamples{seed, 0});
 }
 
-// Runs the "resolve_image" pass: (accumulation + secondary * secondaryScale) / count per pixel, written
+// Runs the "resolve_image" pass: accumulation / count + secondary * secondaryScale per pixel, written
 // over `accumulation` (its sums are gone afterwards), and reads the image back. `secondary` may be null.
 Image resolveImage(VulkanContext& ctx, PipelineLibrary& pipelines, PassRunner& runner, Buffer& accumulation,
                    const Buffer* secondary, float secondaryScale, uint32_t width, uint32_t height);

@@ -14,8 +14,9 @@ uint32_t receiverCapacity(const ManyLightFrame& frame, uint32_t pathsPerHit) {
 
 }  // namespace
 
-Compensation::Compensation(ManyLightFrame& frame, uint32_t pathsPerHit, float clampValue, uint32_t seed)
-    : frame_(frame), pathsPerHit_(pathsPerHit), seed_(seed), clampValue_(clampValue),
+Compensation::Compensation(ManyLightFrame& frame, uint32_t pathsPerHit, float clampValue, uint32_t seed,
+                           float directWeight)
+    : frame_(frame), pathsPerHit_(pathsPerHit), seed_(seed), clampValue_(clampValue), directWeight_(directWeight),
       receiverCapacity_(receiverCapacity(frame, pathsPerHit)),
       receivers_(createBuffer(frame.stage.ctx, sizeof(gpu::Receiver) * receiverCapacity_, "compensation receivers")),
       direct_(createBuffer(frame.stage.ctx, sizeof(glm::vec4) * frame.pixels(), "compensation (direct part)")),
@@ -47,6 +48,7 @@ void Compensation::tracePaths(uint32_t sample) {
       push.pathsPerHit = pathsPerHit_;
       push.capacity = receiverCapacity_ - receiversUsed_;
       push.clampValue = clampValue_;
+      push.directWeight = directWeight_;
       dispatch(cmd, pipeline, count, push, stage.scene.sceneTexels.set());
       computeBarrier(cmd);
     });

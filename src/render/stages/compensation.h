@@ -16,7 +16,8 @@ class Compensation {
   // paths end after one segment and leave none; an overflow is counted and reported (it loses energy).
   static constexpr uint32_t kReceiversPerPath = 2;
 
-  Compensation(ManyLightFrame& frame, uint32_t pathsPerHit, float clampValue, uint32_t seed);
+  // directWeight: the direct light's pixel samples per gathering sample (CompensationPush).
+  Compensation(ManyLightFrame& frame, uint32_t pathsPerHit, float clampValue, uint32_t seed, float directWeight = 1.0f);
 
   // trace_compensation from the primary hits of one sample: its receivers are appended. Waits twice (the
   // receiver count sizes the gathers).
@@ -34,6 +35,7 @@ class Compensation {
   ManyLightFrame& frame_;
   const uint32_t pathsPerHit_, seed_;
   const float clampValue_;
+  const float directWeight_;
   uint32_t receiverCapacity_ = 0, receiversUsed_ = 0;
   uint64_t receiverOverflow_ = 0;
   Buffer receivers_, direct_, vpl_;  // direct_: the term's direct part; vpl_: its VPL part

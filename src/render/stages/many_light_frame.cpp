@@ -28,7 +28,9 @@ void ManyLightFrame::mapAndGather(const gpu::LightSelection& batch, uint32_t sam
 }
 
 void ManyLightFrame::resolveInto(RenderOutput& out) {
-  out.image = resolveImage(stage.ctx, stage.pipelines, runner, direct, &indirect, lights.fluxScale(), width, height);
+  // The direct light's mean is over its own samples; the gathers' sum is over samplesPerPixel hits.
+  out.image = resolveImage(stage.ctx, stage.pipelines, runner, direct, &indirect,
+                           lights.fluxScale() / float(samplesPerPixel), width, height);
   out.passes = runner.timings();
   out.samplesPerPixel = samplesPerPixel;
   out.nonFiniteSamples = counters.totals().nonFiniteSamples;

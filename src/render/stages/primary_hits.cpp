@@ -7,7 +7,7 @@ PrimaryHits::PrimaryHits(StageContext& stage, uint32_t width, uint32_t height, u
       hits_(createBuffer(stage.ctx, sizeof(gpu::PrimaryHit) * pixels_ * samplesPerPixel, "primary hits")) {}
 
 void PrimaryHits::trace(uint32_t sample, uint32_t seed, gpu::PixelSamples pixels, uint32_t directSamples,
-                        VkDeviceAddress direct) {
+                        VkDeviceAddress direct, std::optional<uint32_t> slot) {
   const Pipeline& pipeline = stage_.pipelines.get("trace_primary", sceneFeatureConstants(stage_.scene));
   // Each pixel sample traces up to 1 + 2 x directSamples rays (counted work: the runner waits before the
   // ray counter could wrap).
@@ -16,7 +16,7 @@ void PrimaryHits::trace(uint32_t sample, uint32_t seed, gpu::PixelSamples pixels
     forEachPixelRange(pixels_, [&](uint32_t first, uint32_t count) {
       gpu::TracePrimaryPush push{};
       push.scene = stage_.scene.sceneData.address;
-      push.hits = hits(sample);
+      push.hits = hits(slot.value_or(sample));
       push.direct = direct;
       push.counters = stage_.counters.address();
       push.imageSize = {width_, height_};

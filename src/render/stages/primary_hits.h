@@ -2,6 +2,8 @@
 // the receiver of the gather stage, its emission and direct light (next-event estimation, as in the path
 // tracer) added into the image's accumulation. Device memory: a 104-byte hit per pixel and sample.
 #pragma once
+#include <optional>
+
 #include "stage_context.h"
 #include "vpl_types.h"
 
@@ -12,8 +14,10 @@ class PrimaryHits {
   PrimaryHits(StageContext& stage, uint32_t width, uint32_t height, uint32_t samplesPerPixel);
 
   // Traces sample `sample` of every pixel (its jitter point pixels.first + sample): hits into
-  // hits(sample), direct light into `direct` (a vec4 per pixel, w = the pixel's sample count).
-  void trace(uint32_t sample, uint32_t seed, gpu::PixelSamples pixels, uint32_t directSamples, VkDeviceAddress direct);
+  // hits(slot), by default hits(sample), direct light into `direct` (a vec4 per pixel, w = the pixel's
+  // sample count).
+  void trace(uint32_t sample, uint32_t seed, gpu::PixelSamples pixels, uint32_t directSamples, VkDeviceAddress direct,
+             std::optional<uint32_t> slot = std::nullopt);
 
   VkDeviceAddress hits(uint32_t sample) const {
     return hits_.address + VkDeviceAddress(sample) * pixels_ * sizeof(gpu::PrimaryHit);

@@ -31,7 +31,9 @@ class InstantRadiosityRenderer {
       : ctx_(ctx), settings_(settings), plan_(planInstantRadiosity(settings)),
         clamp_(effectiveClampValue(settings, scene.summary)),
         frame_(ctx, pipelines, scene, frameSettings(settings, clamp_, width, height)) {
-    if (settings.compensate) compensation_.emplace(frame_, settings.compensateSpp, clamp_, settings.seed);
+    if (settings.compensate)
+      compensation_.emplace(frame_, settings.compensateSpp, clamp_, settings.seed,
+                            float(settings.directPixelSamples()) / float(settings.samplesPerPixel));
   }
 
   RenderOutput render(const ProgressFn& progress) {
@@ -95,12 +97,24 @@ class InstantRadiosityRenderer {
   }
 
 
+  // The pixel samples past samplesPerPixel add direct light only. Their hits are not gathered, so they
+  // are written over sample 0's once every gather has read those.
+  void traceDirectOnlySamples() {
+    if (settings_.directOnlyPixelSamples == 0) return;
+    frame_.runner.flush();
+    for (uint32_t sample = settings_.samplesPerPixel; sample < settings_.directPixelSamples(); ++sample)
+      frame_.primary.trace(sample, settings_.seed, renderPixelSamples(settings_.iterationPixels, settings_.seed),
+                           settings_.directSamples, frame_.direct.address, 0);
+  }
+
   RenderOutput finish(std::chrono::steady_clock::time_point start) {
     frame_.runner.flush();  // the last batch's shadow maps and gathers
     // VPL flux is a sum over light paths: normalise by their number now that it is known.
     const float fluxScale = frame_.lights.fluxScale();
     RenderOutput out;
+    // The layer divides by the direct light's sample counts: before the direct-only samples add theirs.
     Image compensation = compensation_ ? compensation_->layer(fluxScale) : Image{};
+    traceDirectOnlySamples();
     frame_.resolveInto(out);
     double removed = sumRgb(downloadAll<glm::vec4>(ctx_, frame_.removed, frame_.pixels())) * fluxScale /
                      settings_.samplesPerPixel;
@@ -115,6 +129,7 @@ class InstantRadiosityRenderer {
         {"pairs_contributing", frame_.counters.totals().pairsContributing},
         {"pairs_clamped_fraction", frame_.counters.totals().pairsContributing ? double(frame_.counters.totals().pairsClamped) / frame_.counters.totals().pairsContributing : 0.0},
         {"energy_removed_relative", imageEnergy > 0 ? removed / imageEnergy : 0.0},
+        {"direct_pixel_samples", settings_.directPixelSamples()},
     };
     if (settings_.sphericalLights) addSphereRadii(out.methodStats, settings_, radii_);
     if (compensation_) compensation_->addTo(out, std::move(compensation));

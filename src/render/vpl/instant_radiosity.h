@@ -33,6 +33,12 @@ struct InstantRadiositySettings {
   uint32_t shadowMapSize = 32;    // texels per side of each VPL's hemi-octahedral depth map
   uint32_t samplesPerPixel = 1;   // primary hits per pixel, each gathering every VPL
   uint32_t directSamples = 16;    // light samples per primary hit for the direct light
+  // Pixel samples of direct light only, after the samplesPerPixel that also gather the lights (--direct-spp
+  // is their sum): each costs a camera ray and its light samples. Where the direct light varies within a
+  // pixel far more than the rest (a point light's glint in a near-mirror), that is where a pixel's
+  // variance goes for little time (README).
+  uint32_t directOnlyPixelSamples = 0;
+  uint32_t directPixelSamples() const { return samplesPerPixel + directOnlyPixelSamples; }
   uint32_t seed = 1;
   std::optional<gpu::PixelSamples> iterationPixels;  // a progressive iteration's jitter (render_common.h)
   bool compensate = false;        // add back what clamping removed (Kollig & Keller 2004): unbiased

@@ -11,7 +11,15 @@ InstantRadiositySettings instantRadiositySettings(const ParsedOptions& options) 
   InstantRadiositySettings settings;
   settings.samplesPerPixel = options.has("--spp") ? options.integer("--spp", 1, 1024) : 1;
   settings.seed = options.integer("--seed", 0, UINT32_MAX);
-  settings.iterationPixels = iterationPixelSamples(options, settings.samplesPerPixel);
+  if (options.has("--direct-spp")) {
+    const uint32_t directSpp = options.integer("--direct-spp", 1, 65536);
+    if (directSpp < settings.samplesPerPixel)
+      throw UsageError("--direct-spp " + std::to_string(directSpp) + " is below --spp " +
+                       std::to_string(settings.samplesPerPixel) + ": every gathering sample is a direct-light sample too");
+    settings.directOnlyPixelSamples = directSpp - settings.samplesPerPixel;
+  }
+  // An iteration's pixel samples are its direct-light samples (the gathering ones are their first).
+  settings.iterationPixels = iterationPixelSamples(options, settings.directPixelSamples());
   settings.targetVpls = options.integer("--lights", 1, 1u << 24);
   std::string clamp = options.text("--clamp");
   if (clamp == "off") {
@@ -44,7 +52,7 @@ nlohmann::json instantRadiositySettingsJson(const InstantRadiositySettings& s, c
       {"lights", s.targetVpls}, {"clamp", s.clampMode == ClampMode::Off ? "off" : options.text("--clamp")},
       {"clamp_value", clampValue}, {"vpl_emission", s.diffuseEmission ? "diffuse" : "brdf"},
       {"visibility", options.text("--visibility")}, {"shadow_map_size", s.shadowMapSize},
-      {"direct_samples", s.directSamples}};
+      {"direct_samples", s.directSamples}, {"direct_spp", s.directPixelSamples()}};
   if (s.sphericalLights) {
     json["vsl_k"] = s.vslNeighbours;
     json["vsl_samples"] = s.vslSamples;
@@ -111,6 +119,7 @@ const MethodEntry& instantRadiosityMethod() {
         "shadow maps, measured against rays"},
        {"--shadow-map-size", "S", "32", "texels per side of each VPL's depth map"},
        {"--direct-samples", "N", "16", "light samples per primary hit for direct light"},
+       {"--direct-spp", "K", "--spp", "pixel samples of the direct light: the first --spp gather the lights too"},
        {"--compensate", "", "", "path-trace what clamping removed (Kollig & Keller): an unbiased sum"},
        {"--compensate-spp", "N", "4", "compensation paths per primary hit"}},
       instantRadiositySettingsJsonFn(instantRadiositySettings),

@@ -46,7 +46,7 @@ const MethodEntry& sphericalLightsMethod() {
        {"standard", "corner-vsl-4k", "corner-light.gltf", "--method vsl --lights 4096 --width 256 --height 256"},
        {"gpu", "corner-vsl-64k", "corner-light.gltf",
         "--method vsl --lights 65536 --shadow-map-size 64 --width 1024 --height 1024"}},
-      {"--lights", "--clamp", "--vpl-emission", "--visibility", "--shadow-map-size", "--direct-samples"},
+      {"--lights", "--clamp", "--vpl-emission", "--visibility", "--shadow-map-size", "--direct-samples", "--direct-spp"},
   };
   return entry;
 }
