@@ -42,12 +42,9 @@ ReferenceRender renderReference(VulkanContext& ctx, PipelineLibrary& pipelines, 
                                 const std::function<void(const std::string&)>& log) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::string> candidates = {"--method pt --spp 16"};
-  // Compensated VPLs with 16 pixel samples of direct light an iteration, one light sample each: a pixel
-  // that a point light's glint in a near-mirror fills in part (the corner-light scene) is a sum over its
-  // area that one sample an iteration resolves slowly, and a direct-light sample costs a camera ray and
-  // a shadow ray where an iteration costs thousands (README: "References you can trust").
-  if (scene.features.lights() > 0)
-    candidates.push_back("--method vpl --compensate --lights 256 --visibility ray --direct-spp 16 --direct-samples 1");
+  // (--direct-spp 16 --direct-samples 1 added to the compensated candidate did not lower its error: the
+  // corner light's error is compensation's rare paths onto the hot corner, not its glints; README.)
+  if (scene.features.lights() > 0) candidates.push_back("--method vpl --compensate --lights 256 --visibility ray");
   std::vector<Trial> trials;
   for (const std::string& args : candidates) {
     if (log) log("trying " + args);
