@@ -78,8 +78,9 @@ bool intersectTriangle(TriangleGeometry tri, vec3 origin, vec3 dir, float tMax, 
 }
 
 // The nodes and triangles are read as texel buffers (set 0, bindings 0 and 1; the shading data follow in
-// scene_texels.glsl; vulkan_context.h: kSceneTexelFormats): lavapipe fetches a texel with vector loads, where its buffer loads go a 32-bit word at a time, lane by lane, with a branch
-// each (that way one node cost more than the rest of a traversal step). On a GPU a texel fetch is as
+// scene_texels.glsl; vulkan_context.h: kSceneTexelFormats): lavapipe fetches a texel with vector loads,
+// where its buffer loads go a 32-bit word at a time, lane by lane, with a branch each (that way one node
+// cost more than the rest of a traversal step). On a GPU a texel fetch is as
 // good a way to read them as any.
 layout(set = 0, binding = 0) uniform usamplerBuffer bvhNodeTexels;   // RGBA32UI: two texels a node
 layout(set = 0, binding = 1) uniform usamplerBuffer triangleTexels;  // RGBA32UI: three texels a triangle

@@ -113,7 +113,6 @@ uint collectTileTriangles(TileFrustum cone, uint slot) {
   return size;
 }
 
-
 // The closest of a list's triangles along each of an invocation's directions (INF for none): one fetch
 // of a triangle serves all of them (fetches, not arithmetic, are what a triangle test costs on lavapipe),
 // and so does the half of Möller–Trumbore that depends on the origin alone.
@@ -189,14 +188,14 @@ void main() {
   Floats depths = Floats(pc.depths + 4ul * uint64_t(entry) * pc.mapSize * pc.mapSize);
   SampleCounts counts = noCounts();
   // Rounds of SHADOW_ROUND_TILES tiles: the first invocations list one tile each, then the whole
-  // workgroup renders the round's tiles one after another, a texel an invocation (one list at a time).
+  // workgroup renders the round's tiles, 64 / invocationsPerTile of them at a time.
   for (uint round = 0u; round < tiles; round += SHADOW_ROUND_TILES) {
     uint roundTiles = min(SHADOW_ROUND_TILES, tiles - round);
     if (lane < roundTiles)
       tileListSizes[lane] = pc.traverseEveryTexel != 0u ? SHADOW_TILE_LIST + 1u : listTile(f, tilesPerSide, round + lane, lane);
     barrier();
-    // The round's tiles, SHADOW_TILE_SIDE² / TEXELS_PER_INVOCATION invocations a tile (a subgroup of 8
-    // within one tile, so its list walk is uniform there), TEXELS_PER_INVOCATION rows apart.
+    // SHADOW_TILE_SIDE² / TEXELS_PER_INVOCATION invocations a tile (a subgroup of 8 within one tile, so
+    // its list walk is uniform there), each rendering TEXELS_PER_INVOCATION texels rowStep rows apart.
     const uint invocationsPerTile = SHADOW_TILE_SIDE * SHADOW_TILE_SIDE / TEXELS_PER_INVOCATION;
     const uint rowStep = SHADOW_TILE_SIDE / TEXELS_PER_INVOCATION;
     for (uint group = 0u; group < roundTiles; group += 64u / invocationsPerTile) {

@@ -2,10 +2,9 @@
 #pragma once
 #include <vulkan/vulkan.h>
 
-#include <iterator>
-
 #include <atomic>
 #include <functional>
+#include <iterator>
 #include <memory>
 #include <mutex>
 #include <string>
