@@ -3,6 +3,7 @@
 
 #include "gltf_loader.h"
 #include "gpu_scene.h"
+#include "image_compare.h"
 #include "path_tracer.h"
 #include "scene_builder.h"
 #include "test_support.h"
@@ -12,13 +13,15 @@ namespace {
 
 class PathTracer : public GpuTest {
  protected:
-  RenderOutput render(const std::string& path, uint32_t spp, uint32_t size, uint32_t seed = 1, uint32_t maxDepth = 0) {
+  RenderOutput render(const std::string& path, uint32_t spp, uint32_t size, uint32_t seed = 1, uint32_t maxDepth = 0,
+                      uint32_t sobolBounces = PathTracerSettings{}.sobolBounces) {
     Scene scene = loadGltf(path);
     GpuScene gpuScene = uploadScene(context(), scene);
     PathTracerSettings settings;
     settings.samplesPerPixel = spp;
     settings.seed = seed;
     settings.maxDepth = maxDepth;
+    settings.sobolBounces = sobolBounces;
     RenderOutput out = renderPathTraced(context(), pipelines(), gpuScene, settings, size, size);
     destroyGpuScene(context(), gpuScene);
     expectCleanRender(out);
@@ -128,13 +131,14 @@ TEST_F(PathTracer, MaxDepthOneShowsOnlyEmitters) {
 
 // Monte Carlo error falls as 1/sqrt(spp): against a high-sample reference, quadrupling the samples
 // twice (4 -> 16 -> 64) should divide the RMSE by about 2 each time. The fitted log-log slope must be
-// within [-0.62, -0.38] of the ideal -0.5 (the reference's own noise flattens it slightly).
+// within [-0.62, -0.38] of the ideal -0.5 (the reference's own noise flattens it slightly). Independent
+// samples: the rate is Monte Carlo's (the Sobol' sampler's may be steeper, and is tested below).
 TEST_F(PathTracer, CornellBoxErrorFallsAsInverseSqrtSpp) {
   const uint32_t size = 48;
-  RenderOutput reference = render(kCornell, 1024, size, 1000);
+  RenderOutput reference = render(kCornell, 1024, size, 1000, 0, 0);
   std::vector<double> logSpp, logError;
   for (uint32_t spp : {4u, 16u, 64u}) {
-    RenderOutput out = render(kCornell, spp, size, spp);
+    RenderOutput out = render(kCornell, spp, size, spp, 0, 0);
     double error = rmse(out.image, reference.image);
     logSpp.push_back(std::log(double(spp)));
     logError.push_back(std::log(error));
@@ -148,6 +152,45 @@ TEST_F(PathTracer, CornellBoxErrorFallsAsInverseSqrtSpp) {
   // The reference is not black and not blown out: the box is lit as intended.
   EXPECT_GT(imageMean(reference.image), 0.1);
   EXPECT_LT(imageMean(reference.image), 10.0);
+}
+
+// The Sobol' sampler (the default: the first bounces' light points and BRDF directions) against
+// independent samples on the Cornell box. Unbiased: the mean of 12 renders of each, 16 spp, agrees in
+// every channel of every 8x8 tile by a two-sample t-test, Bonferroni-bounded over the 108 tests
+// (family-wise significance 1 %). Better: at 64 spp its relMSE against a 1024-spp reference, the mean
+// over 4 seeds, is below 0.85 of the independent sampler's (measured: 0.0042 against 0.0056, 0.75; over
+// 8 seeds against a 4096-spp reference, 0.69-0.77 seed by seed; at 128^2 and 192-320 spp, 0.62-0.64).
+TEST_F(PathTracer, SobolSamplerIsUnbiasedAndBeatsIndependentSamples) {
+  const uint32_t size = 48, tile = 8, renders = 12, sobol = PathTracerSettings{}.sobolBounces;
+  ASSERT_GT(sobol, 0u);
+  std::vector<Image> tiles[2];  // [0] independent, [1] Sobol'
+  for (uint32_t i = 0; i < renders; ++i)
+    for (int q = 0; q < 2; ++q) tiles[q].push_back(tileMeans(render(kCornell, 16, size, 500 + i, 0, q ? sobol : 0).image, tile));
+  const double tCritical = 4.9;  // two-sided 0.01 / 108, about 22 degrees of freedom (Welch)
+  double worst = 0;
+  for (size_t p = 0; p < tiles[0][0].pixels.size(); ++p)
+    for (int c = 0; c < 3; ++c) {
+      double mean[2], variance[2];
+      for (int q = 0; q < 2; ++q) {
+        double sum = 0, sum2 = 0;
+        for (const Image& t : tiles[q]) sum += t.pixels[p][c], sum2 += double(t.pixels[p][c]) * t.pixels[p][c];
+        mean[q] = sum / renders;
+        variance[q] = std::max(0.0, (sum2 - renders * mean[q] * mean[q]) / (renders - 1));
+      }
+      const double standardError = std::sqrt((variance[0] + variance[1]) / renders) + 1e-6 * std::abs(mean[0]);
+      const double t = std::abs(mean[1] - mean[0]) / standardError;
+      worst = std::max(worst, t);
+      EXPECT_LT(t, tCritical) << "tile " << p << " channel " << c << ": " << mean[1] << " against " << mean[0];
+    }
+  RecordProperty("worst_t", std::to_string(worst));
+
+  const Image reference = render(kCornell, 1024, size, 1000, 0, 0).image;
+  double error[2] = {0, 0};
+  for (uint32_t seed = 1; seed <= 4; ++seed)
+    for (int q = 0; q < 2; ++q) error[q] += compareImages(render(kCornell, 64, size, seed, 0, q ? sobol : 0).image, reference).relMse / 4;
+  RecordProperty("relmse_independent", std::to_string(error[0]));
+  RecordProperty("relmse_sobol", std::to_string(error[1]));
+  EXPECT_LT(error[1], 0.85 * error[0]);
 }
 
 }  // namespace

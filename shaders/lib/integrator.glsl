@@ -26,9 +26,10 @@ void cameraRay(Camera cam, uvec2 imageSize, uvec2 pixel, vec2 jitter, out vec3 o
 // Direct light at s by one light sample. With misWithBrdf the sample of an area light is weighted by the
 // power heuristic against BRDF sampling (the path tracer also finds emitters by BRDF samples); without,
 // it stands alone (weight 1).
-vec3 estimateDirect(SceneData scene, Surface s, vec3 wo, bool misWithBrdf, inout Rng rng, inout uint rays) {
+// `u` picks the light (x) and the point on it (yz).
+vec3 estimateDirectWith(SceneData scene, Surface s, vec3 wo, bool misWithBrdf, vec3 u, inout uint rays) {
   if (scene.lightCount == 0u) return vec3(0.0);
-  LightSample ls = sampleLight(scene, s.position, vec3(rngNext(rng), rngNext2(rng)));
+  LightSample ls = sampleLight(scene, s.position, u);
   if (!(ls.pdf > 0.0) || dot(ls.direction, s.geometricNormal) <= 0.0) return vec3(0.0);
   vec3 wi = toLocal(s, ls.direction);
   vec3 f = evalBrdf(s.brdf, wo, wi);
@@ -40,5 +41,10 @@ vec3 estimateDirect(SceneData scene, Surface s, vec3 wo, bool misWithBrdf, inout
   if (blocked) return vec3(0.0);
   float weight = ls.isDelta || !misWithBrdf ? 1.0 : powerHeuristic(ls.pdf, pdfBrdf(s.brdf, wo, wi));
   return f * wi.z * ls.radiance * (weight / ls.pdf);
+}
+
+vec3 estimateDirect(SceneData scene, Surface s, vec3 wo, bool misWithBrdf, inout Rng rng, inout uint rays) {
+  if (scene.lightCount == 0u) return vec3(0.0);
+  return estimateDirectWith(scene, s, wo, misWithBrdf, vec3(rngNext(rng), rngNext2(rng)), rays);
 }
 #endif

@@ -19,8 +19,10 @@ struct PathTracePush {
   uint maxDepth;       // 0 = unlimited (Russian roulette ends paths)
   uint rouletteDepth;  // bounces before Russian roulette starts
   PixelSamples pixelSamples;  // sample sampleIndex is their point first + sampleIndex
+  uint sobolBounces;  // bounces whose light point and BRDF direction are scrambled Sobol' points; 0 = none
+  uint pad;           // to the 8-byte alignment of the addresses
 };
-GPU_SIZE(PathTracePush, 64)
+GPU_SIZE(PathTracePush, 72)
 
 GPU_NAMESPACE_END
 #endif

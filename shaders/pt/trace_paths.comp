@@ -10,7 +10,18 @@
 layout(local_size_x = 64) in;
 layout(push_constant, scalar) uniform Push { PathTracePush pc; };
 
-vec3 tracePath(SceneData scene, vec3 origin, vec3 dir, inout Rng rng, inout uint rays) {
+// The 2D samples of the first pc.sobolBounces bounces (the point on the light, the BRDF direction) are
+// randomized quasi-Monte Carlo points, stratified over the pixel's samples of this render (seeded by
+// pc.seed, so a progressive run's iterations stay independent and its error estimate unbiased). The
+// rest, and the 1D choices (light, lobe, roulette), are independent.
+struct QmcPixel { uint sampleIndex; uint seed; };
+
+vec2 bounceSample2(QmcPixel qmc, uint depth, uint which, inout Rng rng) {
+  if (depth >= pc.sobolBounces) return rngNext2(rng);
+  return scrambledSobol2(qmc.sampleIndex, pcgHash(qmc.seed ^ (2u * depth + which)));
+}
+
+vec3 tracePath(SceneData scene, vec3 origin, vec3 dir, QmcPixel qmc, inout Rng rng, inout uint rays) {
   vec3 radiance = vec3(0.0);
   vec3 throughput = vec3(1.0);
   float brdfPdf = 0.0;  // solid-angle pdf of the BRDF sample that produced the current ray
@@ -30,9 +41,9 @@ vec3 tracePath(SceneData scene, vec3 origin, vec3 dir, inout Rng rng, inout uint
     if (pc.maxDepth > 0u && depth + 1u >= pc.maxDepth) break;  // maxDepth counts path segments
 
     vec3 wo = toLocal(s, -dir);
-    radiance += throughput * estimateDirect(scene, s, wo, true, rng, rays);
+    radiance += throughput * estimateDirectWith(scene, s, wo, true, vec3(rngNext(rng), bounceSample2(qmc, depth, 0u, rng)), rays);
 
-    BrdfSample bs = sampleBrdf(s.brdf, wo, vec3(rngNext(rng), rngNext2(rng)));
+    BrdfSample bs = sampleBrdf(s.brdf, wo, vec3(rngNext(rng), bounceSample2(qmc, depth, 1u, rng)));
     if (bs.pdf == 0.0) break;
     vec3 wiWorld = toWorld(s, bs.wi);
     if (dot(wiWorld, s.geometricNormal) <= 0.0) break;  // shading normal points through the surface
@@ -60,7 +71,8 @@ void main() {
     vec3 origin, dir;
     vec2 jitter = pixelJitter(pixelIndex, pc.pixelSamples.first + pc.sampleIndex, pc.pixelSamples.seed);
     cameraRay(scene.camera, pc.imageSize, pixel, jitter, origin, dir);
-    vec3 L = tracePath(scene, origin, dir, rng, counts.rays);
+    QmcPixel qmc = QmcPixel(pc.sampleIndex, pcgHash(pixelIndex ^ pcgHash(pc.seed ^ 0x3c6ef372u)));
+    vec3 L = tracePath(scene, origin, dir, qmc, rng, counts.rays);
     accumulateSample(Vec4s(pc.accumulation), pixelIndex, L, counts);
   }
   flushCounts(pc.counters, counts);

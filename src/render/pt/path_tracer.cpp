@@ -52,6 +52,7 @@ RenderOutput renderPathTraced(VulkanContext& ctx, PipelineLibrary& pipelines, Gp
           push.maxDepth = settings.maxDepth;
           push.rouletteDepth = settings.rouletteDepth;
           push.pixelSamples = renderPixelSamples(settings.iterationPixels, settings.seed);
+          push.sobolBounces = settings.sobolBounces;
           dispatch(cmd, trace, count, push, scene.sceneTexels.set());
         });
         computeBarrier(cmd);  // sample s + 1 adds to the same accumulation texels

@@ -14,6 +14,10 @@ struct PathTracerSettings {
   uint32_t seed = 1;
   uint32_t maxDepth = 0;       // path segments from the camera; 0 = unlimited (Russian roulette decides)
   uint32_t rouletteDepth = 3;  // bounces traced before Russian roulette may end a path
+  // Bounces whose light point and BRDF direction are Owen-scrambled Sobol' points (--sampler sobol); 0:
+  // every random number independent (--sampler independent). Measured on the Cornell box at 128^2 (README):
+  // the first bounce gives all of the gain, more give none.
+  uint32_t sobolBounces = 2;
   std::optional<gpu::PixelSamples> iterationPixels;  // a progressive iteration's jitter (render_common.h)
 };
 

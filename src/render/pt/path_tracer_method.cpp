@@ -11,13 +11,15 @@ PathTracerSettings pathTracerSettings(const ParsedOptions& options) {
   settings.samplesPerPixel = options.has("--spp") ? options.integer("--spp", 1, 1u << 20) : 64;
   settings.seed = options.integer("--seed", 0, UINT32_MAX);
   settings.maxDepth = options.integer("--max-depth", 0, 1024);
+  if (options.choice("--sampler", {"sobol", "independent"}) == "independent") settings.sobolBounces = 0;
   settings.iterationPixels = iterationPixelSamples(options, settings.samplesPerPixel);
   return settings;
 }
 
 nlohmann::json settingsJson(const PathTracerSettings& s) {
   return {{"method", "pt"}, {"spp", s.samplesPerPixel}, {"seed", s.seed}, {"max_depth", s.maxDepth},
-          {"roulette_depth", s.rouletteDepth}};
+          {"roulette_depth", s.rouletteDepth},
+          {"sampler", s.sobolBounces > 0 ? "sobol" : "independent"}};
 }
 
 std::vector<MethodSetting> sppLadder() {
@@ -33,7 +35,9 @@ const MethodEntry& pathTracerMethod() {
   static const MethodEntry entry{
       "pt",
       "reference path tracer",
-      {{"--max-depth", "N", "0", "maximum path segments from the camera; 0 = unlimited (Russian roulette)"}},
+      {{"--max-depth", "N", "0", "maximum path segments from the camera; 0 = unlimited (Russian roulette)"},
+       {"--sampler", "sobol|independent", "sobol",
+        "the first bounces' light points and BRDF directions: Owen-scrambled Sobol' points, or independent"}},
       [](const ParsedOptions& options) { return settingsJson(pathTracerSettings(options)); },
       [](const ParsedOptions& options, VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
          uint32_t width, uint32_t height, const ProgressFn& progress) {
