@@ -159,7 +159,7 @@ TEST_F(PathTracer, CornellBoxErrorFallsAsInverseSqrtSpp) {
 // every channel of every 8x8 tile by a two-sample t-test, Bonferroni-bounded over the 108 tests
 // (family-wise significance 1 %). Better: at 64 spp its relMSE against a 1024-spp reference, the mean
 // over 4 seeds, is below 0.85 of the independent sampler's (measured: 0.0042 against 0.0056, 0.75; over
-// 8 seeds against a 4096-spp reference, 0.69-0.77 seed by seed; at 128^2 and 192-320 spp, 0.62-0.64).
+// 8 seeds against a 4096-spp reference, 0.69-0.77 seed by seed; at 128^2 and 128-320 spp, 0.61-0.63).
 TEST_F(PathTracer, SobolSamplerIsUnbiasedAndBeatsIndependentSamples) {
   const uint32_t size = 48, tile = 8, renders = 12, sobol = PathTracerSettings{}.sobolBounces;
   ASSERT_GT(sobol, 0u);
