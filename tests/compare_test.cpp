@@ -51,6 +51,31 @@ TEST(Compare, NonFinitePixelsAreCountedAndLeftOut) {
   EXPECT_EQ(d.rmse, 0.0);
 }
 
+// The largest relMSE terms name the pixel channels where the error sits, in order, with their shares:
+// a dark pixel off by a little outweighs a bright one off by more (the relative metric).
+TEST(Compare, LargestTermsAreTheErrorsPixelsInOrder) {
+  Image ref = constant(8, 4, glm::vec3(1)), a = ref;
+  ref.pixels[5].z = 0.1f;
+  a.pixels[5].z = 0.6f;  // (0.5)^2 / (0.01 + 0.01) = 12.5
+  a.pixels[20].x = 4;    // 3^2 / (1 + 0.01) = 8.9
+  a.pixels[30].y = 1.1f; // 0.01 / 1.01
+  a.pixels[9].x = NAN;   // left out, as compareImages leaves it
+  std::vector<RelMseTerm> top = largestRelMseTerms(a, ref, 2);
+  ASSERT_EQ(top.size(), 2u);
+  EXPECT_EQ(top[0].pixel, 5u);
+  EXPECT_EQ(top[0].channel, 2);
+  EXPECT_FLOAT_EQ(top[0].a, 0.6f);
+  EXPECT_FLOAT_EQ(top[0].b, 0.1f);
+  EXPECT_EQ(top[1].pixel, 20u);
+  EXPECT_EQ(top[1].channel, 0);
+  const double t0 = 0.25 / (0.01 + kRelMseEpsilon), t1 = 9 / (1 + kRelMseEpsilon), t2 = 0.01 / (1 + kRelMseEpsilon);
+  EXPECT_NEAR(top[0].share, t0 / (t0 + t1 + t2), 1e-5);
+  EXPECT_NEAR(top[1].share, t1 / (t0 + t1 + t2), 1e-5);
+  // The shares are of the same sum compareImages averages.
+  EXPECT_NEAR((t0 + t1 + t2) / (3.0 * 31), compareImages(a, ref).relMse, 1e-6);
+  EXPECT_EQ(largestRelMseTerms(a, ref, 1000).size(), 3u * 31);
+}
+
 TEST(Compare, SizesMustMatch) {
   EXPECT_THROW(compareImages(constant(2, 2, glm::vec3(1)), constant(2, 3, glm::vec3(1))), std::runtime_error);
 }

@@ -72,6 +72,39 @@ TEST_F(Progressive, TheEstimatedErrorMatchesTheTrueError) {
   }
 }
 
+// A heavy tail's rare sample lands in one half and inflates the mean with it: 100 iterations a half of a
+// pixel worth 0.4, one of which drew 4000 (a caustic path). The mean of the two halves is then 20.4, a
+// relMSE term of 20^2 / (0.4^2 + 0.01) = 2353 a channel; dividing by the mean's square, the estimate
+// saw 0.96 of it. Divided by twice the lesser half's square it sees 615: within 4x of the truth. Halves
+// that agree within a factor of 3 are estimated as before, with the mean.
+TEST(ProgressiveEstimate, ARareHugeSampleInOneHalfIsSeenNotHidden) {
+  const uint32_t iterations = 100, size = 16;
+  const double value = 0.4, firefly = 4000;
+  Image even = blackImage(size, size), odd = blackImage(size, size);
+  for (size_t i = 0; i < even.pixels.size(); ++i) {
+    const float wobble = 0.01f * float(i % 7);  // halves that differ a little, everywhere
+    even.pixels[i] = glm::vec4(glm::vec3(iterations * (value + wobble)), 1);
+    odd.pixels[i] = glm::vec4(glm::vec3(iterations * (value - wobble)), 1);
+  }
+  const double calm = estimatedRelMse(even, iterations, odd, iterations);
+  double expected = 0;
+  for (size_t i = 0; i < even.pixels.size(); ++i) {
+    const double a = value + 0.01 * (i % 7), b = value - 0.01 * (i % 7);
+    expected += 3 * (a - b) * (a - b) / 4 / (value * value + kRelMseEpsilon);
+  }
+  EXPECT_NEAR(calm, expected / (3.0 * even.pixels.size()), 1e-6 * calm);
+
+  even.pixels[37] += glm::vec4(glm::vec3(firefly), 0);
+  Image mean = blackImage(size, size), truth = blackImage(size, size);
+  addScaled(mean, even, 0.5 / iterations);
+  addScaled(mean, odd, 0.5 / iterations);
+  for (glm::vec4& p : truth.pixels) p = glm::vec4(glm::vec3(value), 1);
+  const double trueError = compareImages(mean, truth).relMse;
+  const double estimate = estimatedRelMse(even, iterations, odd, iterations);
+  EXPECT_GT(estimate, 0.2 * trueError) << estimate << " against " << trueError;
+  EXPECT_LT(estimate, trueError);
+}
+
 TEST_F(Progressive, TimeBudgetStopsWithinOneIterationOfIt) {
   MethodRun run = render("--method pt --spp 16 --time 0.5");
   const nlohmann::json& p = run.output.methodStats["progressive"];

@@ -101,6 +101,7 @@ const std::vector<OptionSpec> kCompareOptions = {
     {"--json", "", "", "print the metrics as JSON"},
     {"--heatmap", "OUT.png", "", "write a false-colour image of |A - B| (max over channels)"},
     {"--heatmap-scale", "X", "", "difference that maps to white (default: the largest)"},
+    {"--top", "N", "", "also list the N pixel channels that carry most of the relMSE, and their share of it"},
     kHelpOption};
 
 const std::vector<OptionSpec> kReferenceOptions = {
@@ -123,7 +124,7 @@ void printUsage(FILE* out) {
           "       manylight watch SCENE.gltf -o OUT.exr [options]    re-render when a shader or the scene changes\n"
           "       manylight explain SCENE.gltf [options]              the scene's facts, a pilot's and the automatic plan\n"
           "       manylight raybench SCENE.gltf [options]             measure BVH rays per second\n"
-          "       manylight compare A.exr B.exr [--json] [--heatmap OUT.png]  error of A against reference B\n"
+          "       manylight compare A.exr B.exr [--json] [--heatmap OUT.png] [--top N]  error of A against reference B\n"
           "       manylight merge A.exr B.exr ... -o OUT.exr           one image from independent renders (other seeds)\n"
           "       manylight reference SCENE.gltf -o REF.exr --time S   the best reference in S seconds, its error in its header\n"
           "       manylight sweep SCENE.gltf --out DIR [options]      error against time for every method\n"
@@ -371,6 +372,12 @@ int compareCommand(int argc, char** argv) {
                       {"max_abs_difference", d.maxAbsDifference},
                       {"max_abs_difference_pixel", {d.maxAbsDifferencePixel % a.width, d.maxAbsDifferencePixel / a.width}},
                       {"non_finite_pixels", d.nonFinitePixels}};
+  std::vector<RelMseTerm> top;
+  if (options.has("--top")) top = largestRelMseTerms(a, b, options.integer("--top", 1, 1u << 30));
+  static const char* kChannels[] = {"r", "g", "b"};
+  for (const RelMseTerm& t : top)
+    j["largest_terms"].push_back({{"pixel", {t.pixel % a.width, t.pixel / a.width}}, {"channel", kChannels[t.channel]},
+                                  {"a", t.a}, {"b", t.b}, {"share", t.share}});
   if (options.has("--json")) {
     printf("%s\n", j.dump(2).c_str());
   } else {
@@ -378,6 +385,9 @@ int compareCommand(int argc, char** argv) {
            d.relMse, kRelMseEpsilon, d.meanRatio[0], d.meanRatio[1], d.meanRatio[2], d.maxAbsDifference,
            d.maxAbsDifferencePixel % a.width, d.maxAbsDifferencePixel / a.width);
     if (d.nonFinitePixels) printf("warning: %zu non-finite pixels left out\n", d.nonFinitePixels);
+    for (const RelMseTerm& t : top)
+      printf("  (%zu, %zu) %s: A %.6g B %.6g, %.1f%% of the relMSE\n", t.pixel % a.width, t.pixel / a.width,
+             kChannels[t.channel], t.a, t.b, 100 * t.share);
   }
   return 0;
 }

@@ -41,6 +41,27 @@ ImageDifference compareImages(const Image& a, const Image& b) {
   return d;
 }
 
+std::vector<RelMseTerm> largestRelMseTerms(const Image& a, const Image& b, size_t n) {
+  compareImages(a, b);  // the size check
+  std::vector<RelMseTerm> terms;
+  double total = 0;
+  for (size_t i = 0; i < a.pixels.size(); ++i) {
+    const glm::vec4 &pa = a.pixels[i], &pb = b.pixels[i];
+    if (!std::isfinite(pa.x + pa.y + pa.z) || !std::isfinite(pb.x + pb.y + pb.z)) continue;
+    for (int c = 0; c < 3; ++c) {
+      const double diff = double(pa[c]) - pb[c], term = diff * diff / (double(pb[c]) * pb[c] + kRelMseEpsilon);
+      total += term;
+      terms.push_back({i, c, pa[c], pb[c], term});
+    }
+  }
+  n = std::min(n, terms.size());
+  std::partial_sort(terms.begin(), terms.begin() + n, terms.end(),
+                    [](const RelMseTerm& x, const RelMseTerm& y) { return x.share > y.share; });
+  terms.resize(n);
+  for (RelMseTerm& t : terms) t.share = total > 0 ? t.share / total : 0;
+  return terms;
+}
+
 namespace {
 glm::vec3 falseColour(double t) {  // black -> blue -> green -> yellow -> red -> white
   static const glm::vec3 stops[] = {{0, 0, 0}, {0, 0, 1}, {0, 1, 0}, {1, 1, 0}, {1, 0, 0}, {1, 1, 1}};

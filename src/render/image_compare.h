@@ -23,6 +23,18 @@ struct ImageDifference {
 // Throws std::runtime_error when the sizes differ.
 ImageDifference compareImages(const Image& a, const Image& b);
 
+// One pixel channel's term of the relative MSE: where an image's error sits. A heavy-tailed estimate
+// (a reference ruled by rare samples) shows as a few terms carrying much of the whole.
+struct RelMseTerm {
+  size_t pixel = 0;
+  int channel = 0;
+  float a = 0, b = 0;
+  double share = 0;  // of the sum of all terms (the relMSE times 3 x the finite pixels)
+};
+
+// The n largest terms, largest first (pixels that are not finite in either image left out, as above).
+std::vector<RelMseTerm> largestRelMseTerms(const Image& a, const Image& b, size_t n);
+
 // False-colour |a - b| (luminance-free: max over channels), black = 0, white = scale, through blue,
 // green, yellow, red. scale <= 0: the largest difference.
 void writeDifferenceHeatmap(const std::string& path, const Image& a, const Image& b, double scale = 0);

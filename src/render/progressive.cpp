@@ -61,7 +61,7 @@ std::optional<gpu::PixelSamples> iterationPixelSamples(const ParsedOptions& opti
   return gpu::PixelSamples{seed, iteration * samplesPerRender};  // wraps after 2^32 samples, as the sequence does
 }
 
-double estimatedRelMse(const Image& evenSum, uint32_t nEven, const Image& oddSum, uint32_t nOdd) {
+double estimatedRelMse(const Image& evenSum, uint32_t nEven, const Image& oddSum, uint32_t nOdd, bool guardRareSamples) {
   if (nEven == 0 || nOdd == 0) return INFINITY;
   const double n = double(nEven) + nOdd, weight = double(nEven) * nOdd / (n * n);
   double sum = 0;
@@ -70,9 +70,11 @@ double estimatedRelMse(const Image& evenSum, uint32_t nEven, const Image& oddSum
     for (int c = 0; c < 3; ++c) {
       const double a = evenSum.pixels[i][c] / nEven, b = oddSum.pixels[i][c] / nOdd;
       const double mean = (evenSum.pixels[i][c] + oddSum.pixels[i][c]) / n;
+      const double lesser = std::max(0.0, std::min(a, b));
+      const double scale = guardRareSamples ? std::min(mean, 2 * lesser) : mean;  // the header says why
       if (!std::isfinite(a) || !std::isfinite(b)) continue;
       // E[(a - b)^2] = var(one iteration) (1/nEven + 1/nOdd); the mean's variance is var / n.
-      sum += (a - b) * (a - b) * weight / (mean * mean + kRelMseEpsilon);
+      sum += (a - b) * (a - b) * weight / (scale * scale + kRelMseEpsilon);
       terms++;
     }
   return terms ? sum / terms : 0.0;

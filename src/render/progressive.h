@@ -38,8 +38,15 @@ uint32_t iterationSeed(uint32_t seed, uint32_t iteration);
 std::optional<gpu::PixelSamples> iterationPixelSamples(const ParsedOptions& options, uint32_t samplesPerRender);
 
 // The relMSE of the mean of `even` and `odd` halves' iterations (their sums over nEven and nOdd
-// iterations), estimated from their difference.
-double estimatedRelMse(const Image& evenSum, uint32_t nEven, const Image& oddSum, uint32_t nOdd);
+// iterations), estimated from their difference. Each pixel channel's squared difference is divided by
+// the square of the mean (+ epsilon), or of twice the lesser half's mean where that is less: a rare
+// sample of a heavy tail (a caustic path worth thousands in a pixel worth 0.4) lands in one half and
+// inflates the mean with it, so the mean alone would hide the very error it caused (README, "References
+// you can trust"). Halves that agree within a factor of 3 keep the mean: there the estimate is as before.
+// Without `guardRareSamples`, always the mean: for halves of a few samples each (the pilot's two
+// images), whose dark pixels differ by more than 3x by plain noise.
+double estimatedRelMse(const Image& evenSum, uint32_t nEven, const Image& oddSum, uint32_t nOdd,
+                       bool guardRareSamples = true);
 
 // Called after every iteration with the mean so far, the wall seconds since the first began and the
 // iterations in it (the sweep's progressive curves).

@@ -120,7 +120,7 @@ PathTracerFacts measurePathTracer(VulkanContext& ctx, PipelineLibrary& pipelines
   timing.wallMs += millisecondsSince(start);
   PathTracerFacts facts;
   // One image's relMSE is twice that of the mean of the two (progressive.h's estimate from two halves).
-  facts.relMsePerSample = 2 * estimatedRelMse(a.image, 1, b.image, 1) * kPathTracerPilotSpp;
+  facts.relMsePerSample = 2 * estimatedRelMse(a.image, 1, b.image, 1, false) * kPathTracerPilotSpp;
   facts.msPerPixelSample = (passMs(a, "trace_paths") + passMs(b, "trace_paths")) /
                            (2.0 * size.x * size.y * kPathTracerPilotSpp);
   return facts;
