@@ -187,7 +187,7 @@ class DeviceBvh : public GpuTest {
  protected:
   // The soup as a scene on the device, its rays traced there (closest and any hit) and checked against
   // brute force on the host.
-  DeviceAgreement traceOnDevice(const Soup& soup) {
+  static GpuScene uploadSoup(const Soup& soup) {
     Scene scene;
     scene.boundsMin = glm::vec3(INFINITY);
     scene.boundsMax = glm::vec3(-INFINITY);
@@ -202,7 +202,11 @@ class DeviceBvh : public GpuTest {
       scene.triangleMaterials.push_back(0);
     }
     scene.materials.push_back(defaultMaterial());
-    GpuScene gpuScene = uploadScene(context(), scene);
+    return uploadScene(context(), scene);
+  }
+
+  DeviceAgreement traceOnDevice(const Soup& soup) {
+    GpuScene gpuScene = uploadSoup(soup);
     auto result = traceRayBatch(context(), pipelines(), gpuScene, soup.rays, gpu::RAY_MODE_CLOSEST | gpu::RAY_MODE_ANY);
     DeviceAgreement agreement;
     for (size_t i = 0; i < soup.rays.size(); ++i) {
@@ -226,6 +230,36 @@ TEST_F(DeviceBvh, ClosestAndAnyHitMatchBruteForce) {
   // The device may round differently (fma): a ray through an edge can flip. Allow 1 in 1000.
   EXPECT_LE(agreement.mismatches, soup.rays.size() / 1000)
       << agreement.mismatches << " of " << soup.rays.size() << " rays disagree";
+}
+
+// The traversal's counted work (a COUNT_WORK pipeline: bench's FMA shares) is the host traversal's, step
+// for step: node steps and triangle tests of the same rays, times the operations each takes
+// (render_types.h), closest and any hit, summed over every invocation and subgroup of the dispatch.
+// Rounding may send a ray grazing a box one step more on one side: within 0.2 % of the whole. The
+// closest hits, 300k rays traced 8 times, pass 2^32 within one dispatch: the counter's carry word.
+// (More repeats of fewer rays would not do: llvmpipe ends an invocation's loops after 65535 iterations.)
+TEST_F(DeviceBvh, CountedTraversalWorkIsTheHostTraversals) {
+  Soup soup = makeSoup(9, 3000, 300000);
+  GpuScene gpuScene = uploadSoup(soup);
+  EXPECT_EQ(traceRayBatch(context(), pipelines(), gpuScene, soup.rays, gpu::RAY_MODE_CLOSEST).countedFlops, 0.0)
+      << "counting is off in every render";
+  struct Counting {
+    Counting() { pipelines().setCountWork(true); }
+    ~Counting() { pipelines().setCountWork(false); }
+  } counting;
+  for (auto [mode, repeat] : {std::pair{gpu::RAY_MODE_CLOSEST, 8u}, {gpu::RAY_MODE_ANY, 1u}}) {
+    const double counted = traceRayBatch(context(), pipelines(), gpuScene, soup.rays, mode, repeat).countedFlops;
+    TraversalCounts steps;
+    for (const auto& ray : soup.rays) {
+      HostHit hit;
+      traceHost(gpuScene.bvh, gpuScene.ordered, ray.origin, ray.direction, ray.tMax, mode == gpu::RAY_MODE_ANY, hit, &steps);
+    }
+    const double expected =
+        repeat * (double(steps.nodes) * gpu::FLOPS_BVH_NODE + double(steps.triangles) * gpu::FLOPS_BVH_TRIANGLE);
+    EXPECT_NEAR(counted, expected, 2e-3 * expected) << "mode " << mode << ", repeat " << repeat;
+    if (mode == gpu::RAY_MODE_CLOSEST) EXPECT_GT(counted, 4294967296.0);
+  }
+  destroyGpuScene(context(), gpuScene);
 }
 
 // The quantized boxes (8-bit grids of a node's box, bvh.h) where quantization is hardest: boxes flat on an

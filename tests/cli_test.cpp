@@ -454,6 +454,19 @@ TEST(Cli, BenchTinyNamesTheDeviceAndHasAMedianForEveryPass) {
   EXPECT_EQ(paths["work"]["unit"], "samples");
   EXPECT_EQ(pass("cornell-vpl", "render_shadow_maps")["work"]["unit"], "texels");
   EXPECT_GT(j["fma_peak_gflops"].get<double>(), 0.1);
+  // The passes that trace rays or evaluate pairs count their operations (a counting run): each share of
+  // the FMA peak is those operations over the median time, and no pass exceeds the peak.
+  for (auto [caseName, passName] : {std::pair{"cornell-pt", "trace_paths"}, {"cornell-vpl", "gather_vpls"},
+                                    {"cornell-vpl", "render_shadow_maps"}, {"cornell-vpl", "trace_primary"}}) {
+    nlohmann::json p = pass(caseName, passName);
+    ASSERT_TRUE(p.contains("fma_share")) << caseName << " " << passName;
+    EXPECT_GT(p["fma_share"].get<double>(), 0.0);
+    EXPECT_LT(p["fma_share"].get<double>(), 1.0);
+    EXPECT_NEAR(p["fma_share"].get<double>(),
+                p["counted_flops"].get<double>() / (p["median_ms"].get<double>() * 1e-3 * j["fma_peak_gflops"].get<double>() * 1e9),
+                1e-9);
+  }
+  EXPECT_FALSE(pass("cornell-pt", "resolve_image").contains("fma_share")) << "it counts nothing";
   EXPECT_NE(r.output.find("| cornell-vpl | gather_vpls |"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(" pairs/s |"), std::string::npos) << r.output;
 }

@@ -33,12 +33,13 @@ struct TraceRaysPush {
   DeviceAddress scene;
   DeviceAddress rays;     // RayQuery[]
   DeviceAddress results;  // RayResult[]
+  DeviceAddress counters; // RenderCounters: the counted traversal work (a COUNT_WORK pipeline)
   uint rayCount;
   uint mode;              // RAY_MODE_* bits
   uint repeat;            // trace each ray this many times (benchmark)
   uint pad;
 };
-GPU_SIZE(TraceRaysPush, 40)
+GPU_SIZE(TraceRaysPush, 48)
 
 // fma_peak.comp: the device's fused multiply-add throughput, the limit a kernel's arithmetic is held
 // against (`manylight raybench`, `bench`).

@@ -2,6 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // Closest-hit and any-hit queries for a list of rays: the device side of the BVH tests and of
 // `manylight raybench`.
+#include "accumulate.glsl"
 #include "bvh.glsl"
 #include "eval_types.h"
 layout(local_size_x = 64) in;
@@ -9,9 +10,7 @@ layout(push_constant, scalar) uniform Push { TraceRaysPush pc; };
 layout(buffer_reference, scalar) readonly buffer RayQueries { RayQuery v[]; };
 layout(buffer_reference, scalar) writeonly buffer RayResults { RayResult v[]; };
 
-void main() {
-  uint i = gl_GlobalInvocationID.x;
-  if (i >= pc.rayCount) return;
+void traceQuery(uint i) {
   SceneData scene = SceneRef(pc.scene).data;
   RayQuery ray = RayQueries(pc.rays).v[i];
   RayResult result = RayResult(-1.0, NO_LIGHT, 0u, 0u);
@@ -35,4 +34,10 @@ void main() {
     }
   }
   RayResults(pc.results).v[i] = result;
+}
+
+void main() {
+  uint i = gl_GlobalInvocationID.x;
+  if (i < pc.rayCount) traceQuery(i);
+  flushCounts(pc.counters, noCounts());  // uniform control flow: every invocation gets here
 }

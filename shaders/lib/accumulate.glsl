@@ -35,5 +35,13 @@ void flushCounts(uint64_t countersAddress, SampleCounts counts) {
     if (nonFinite > 0u) atomicAdd(counters.c.nonFiniteSamples, nonFinite);
     if (negative > 0u) atomicAdd(counters.c.negativeSamples, negative);
   }
+  if (COUNT_WORK) {
+    uint flops = subgroupAdd(countedFlops);
+    if (subgroupElect() && flops > 0u) {
+      Counters counters = Counters(countersAddress);
+      uint before = atomicAdd(counters.c.countedFlopsLow, flops);
+      if (before + flops < before) atomicAdd(counters.c.countedFlopsHigh, 1u);  // the low word wrapped
+    }
+  }
 }
 #endif

@@ -68,6 +68,7 @@ vec3 evalDiffuseLobe(BrdfParams m, vec3 wo, vec3 wi) {
 // f_r(wo, wi), without the cosine. Zero unless both directions are above the surface.
 vec3 evalBrdf(BrdfParams m, vec3 wo, vec3 wi) {
   if (wo.z <= 0.0 || wi.z <= 0.0) return vec3(0.0);
+  countFlops(sceneHas(SCENE_FEATURE_SPECULAR_LOBE) ? FLOPS_BRDF_GLOSSY : FLOPS_BRDF_LAMBERT);
   if (!sceneHas(SCENE_FEATURE_SPECULAR_LOBE)) return evalDiffuseLobe(m, wo, wi);
   vec3 h = normalize(wo + wi);
   float vDotH = max(dot(wo, h), 0.0);

@@ -136,6 +136,7 @@ bool traceRay(SceneData scene, vec3 origin, vec3 dir, float tMax, bool anyHit, o
       for (uint i = first; i < end; ++i) {
         float t;
         vec2 uv;
+        countFlops(FLOPS_BVH_TRIANGLE);
         if (intersectTriangle(fetchTriangle(i), origin, dir, hit.t, t, uv)) {
           hit.t = t;
           hit.triangle = i;
@@ -144,6 +145,7 @@ bool traceRay(SceneData scene, vec3 origin, vec3 dir, float tMax, bool anyHit, o
         }
       }
     } else {
+      countFlops(FLOPS_BVH_NODE);
       BvhNode node = fetchNode(reference);
       vec3 lo0, hi0, lo1, hi1;
       decodeChildBoxes(node, lo0, hi0, lo1, hi1);

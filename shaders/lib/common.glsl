@@ -13,6 +13,14 @@
 layout(constant_id = SPEC_SCENE_FEATURES) const uint SCENE_FEATURES = 4095u;
 bool sceneHas(uint feature) { return (SCENE_FEATURES & feature) != 0u; }
 
+// The invocation's counted floating-point operations (render_types.h: SPEC_COUNT_WORK); flushCounts
+// adds them to the render's counters. Compiled out unless the host turns counting on.
+layout(constant_id = SPEC_COUNT_WORK) const bool COUNT_WORK = false;
+uint countedFlops = 0u;
+void countFlops(uint flops) {
+  if (COUNT_WORK) countedFlops += flops;
+}
+
 layout(buffer_reference, scalar) readonly buffer SceneRef { SceneData data; };
 layout(buffer_reference, scalar) readonly buffer TextureInfos { TextureInfo v[]; };
 layout(buffer_reference, scalar) readonly buffer Texels { uint v[]; };

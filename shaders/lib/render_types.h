@@ -31,14 +31,47 @@ GPU_NAMESPACE_BEGIN
   /* without any pair crossing 0.5. */                                                                      \
   X(float, visibilityAbsDifference, visibility)                                                             \
   X(float, visibilityEnergyDifference, visibility)                                                          \
-  X(float, visibilityRayEnergy, visibility)
+  X(float, visibilityRayEnergy, visibility)                                                                 \
+  /* Floating-point operations counted by a COUNT_WORK pipeline (bench's counting run): a 64-bit sum */    \
+  /* kept as two words, the high one bumped when the low one wraps. */                                      \
+  X(uint, countedFlopsLow, work)                                                                             \
+  X(uint, countedFlopsHigh, work)
 
 #define GPU_COUNTER_FIELD(type, name, group) type name;
 struct RenderCounters {
   MANYLIGHT_RENDER_COUNTERS(GPU_COUNTER_FIELD)
 };
 #undef GPU_COUNTER_FIELD
-GPU_SIZE(RenderCounters, 68)
+GPU_SIZE(RenderCounters, 76)
+
+// Specialisation constant of every pass: COUNT_WORK (common.glsl) compiles in the counting of the
+// floating-point operations below, where they happen, into countedFlops. Off in every render; bench
+// turns it on for one extra run of each case, to say how far each pass is from the FMA peak.
+GPU_CONST SPEC_COUNT_WORK = 31u;
+// Operations (an fma is two) of the counted pieces of work, each counted from its code:
+// a BVH node step (bvh.glsl: two child boxes decoded, 12 fmas, and their slab tests, 6 fmas and 12
+// min/max each), a ray-triangle test (Moller-Trumbore: two cross products, four dots, a reciprocal and
+// its scalings);
+GPU_CONST FLOPS_BVH_NODE = 72u;
+GPU_CONST FLOPS_BVH_TRIANGLE = 45u;
+// a shadow-map tile's cone walk (render_shadow_maps.comp): a node, its two boxes decoded (24) and tested
+// against 5 planes (8 each), and a triangle tested against them (9 + 5 x 15); a listed triangle's
+// origin half of Moller-Trumbore (17) and each texel's direction half (29);
+GPU_CONST FLOPS_CONE_NODE = 104u;
+GPU_CONST FLOPS_CONE_TRIANGLE = 84u;
+GPU_CONST FLOPS_LIST_TRIANGLE = 17u;
+GPU_CONST FLOPS_LIST_TEXEL = 29u;
+// a BRDF evaluation (brdf.glsl's evalBrdf: Lambert alone, or with the GGX lobe: its half vector, two
+// Smith terms, D, two Schlick terms for each lobe); a (receiver, point light) pair (vpl.glsl's lightPair:
+// its geometry up to the cosine tests, then G, both ends' frames and the emission, BRDFs apart); a
+// shadow-map lookup (its frame, the receiver plane, four texels' directions and reference depths, the
+// bilinear weights). What is not counted (the shading of a hit, sampling, the cone integrals of spherical
+// lights) makes a pass's share a lower bound.
+GPU_CONST FLOPS_BRDF_LAMBERT = 3u;
+GPU_CONST FLOPS_BRDF_GLOSSY = 124u;
+GPU_CONST FLOPS_PAIR_GEOMETRY = 47u;
+GPU_CONST FLOPS_PAIR_POINT = 77u;
+GPU_CONST FLOPS_SHADOW_LOOKUP = 189u;
 
 // Which jitter points a render's camera rays take (issue 16): pixel sample k of a render is point
 // first + k of one low-discrepancy sequence per pixel, rotated by a hash of `seed` (integrator.glsl's

@@ -91,11 +91,13 @@ uint collectTileTriangles(TileFrustum cone, uint slot) {
       uint first = reference & BVH_LEAF_FIRST_MASK;
       uint end = first + ((reference & ~BVH_LEAF) >> BVH_LEAF_COUNT_SHIFT);
       for (uint i = first; i < end; ++i) {
+        countFlops(FLOPS_CONE_TRIANGLE);
         if (!triangleMeetsFrustum(cone, fetchTriangle(i))) continue;
         if (size == SHADOW_TILE_LIST) return SHADOW_TILE_LIST + 1u;
         tileLists[slot][size++] = i;
       }
     } else {
+      countFlops(FLOPS_CONE_NODE);
       BvhNode node = fetchNode(reference);
       vec3 lo0, hi0, lo1, hi1;
       decodeChildBoxes(node, lo0, hi0, lo1, hi1);
@@ -119,6 +121,7 @@ uint collectTileTriangles(TileFrustum cone, uint slot) {
 void closestInTileList(uint slot, vec3 origin, vec3 dirs[TEXELS_PER_INVOCATION],
                        inout float closest[TEXELS_PER_INVOCATION]) {
   uint size = tileListSizes[slot];
+  countFlops(size * (FLOPS_LIST_TRIANGLE + TEXELS_PER_INVOCATION * FLOPS_LIST_TEXEL));
   for (uint k = 0u; k < size; ++k) {
     TriangleGeometry tri = fetchTriangle(tileLists[slot][k]);
     vec3 s = origin - tri.v0;

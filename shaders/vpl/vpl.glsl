@@ -274,6 +274,7 @@ float texelVisibility(uint base, uint mapSize, ivec2 texel, ShadowReceiver r) {
 // normalLocal are in the map's frame (z = the VPL's normal), relative to the VPL's ray origin.
 // Written out, not looped: see the loop budget note in README.md.
 float shadowMapVisibility(uint base, uint mapSize, vec3 receiverLocal, vec3 normalLocal) {
+  countFlops(FLOPS_SHADOW_LOOKUP);
   ShadowReceiver r = shadowReceiver(receiverLocal, normalLocal, mapSize);
   if (r.direction.z <= 0.0) return 0.0;
   vec2 p = (hemiOctEncode(r.direction) * 0.5 + 0.5) * float(mapSize) - 0.5;
@@ -346,6 +347,7 @@ LightPair lightPair(SceneData scene, Vpl vpl, PrimaryHit x, VplReceiver receiver
   vec3 d = x.surface.position - vpl.surface.position;
   float dist2 = dot(d, d);
   if (!(dist2 > receiver.coincident2)) return pair;  // coincident: a measure-zero event, and G would be infinite
+  countFlops(FLOPS_PAIR_GEOMETRY);
   float dist = sqrt(dist2);
   vec3 toX = d / dist;
   float cosP = dot(vpl.surface.normal, toX), cosX = -dot(x.surface.normal, toX);
@@ -370,6 +372,7 @@ LightPair lightPair(SceneData scene, Vpl vpl, PrimaryHit x, VplReceiver receiver
     pair.nonFinite = integral.nonFinite;
   } else {
     if (cosP <= 0.0 || cosX <= 0.0) return pair;
+    countFlops(FLOPS_PAIR_POINT);
     Surface sx = receiver.surface;
     vec3 fxG = evalBrdf(sx.brdf, receiver.woLocal, toLocal(sx, -toX)) * (cosP * cosX / dist2);
     vec3 emitted = vpl.flux * vplEmission(vpl, toX, model.diffuseEmission);

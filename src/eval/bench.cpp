@@ -98,8 +98,31 @@ std::optional<std::pair<std::string, double>> passWork(const std::string& pass, 
   return std::nullopt;
 }
 
+// One more run of a case with the pipelines that count their floating-point work (render_types.h:
+// SPEC_COUNT_WORK), each piece its own batch so that what is counted is known by pass: the operations of
+// each pass, by name. Not timed (counting and the extra waits slow it).
+std::map<std::string, double> countedFlopsByPass(VulkanContext& ctx, PipelineLibrary& pipelines, const std::string& method,
+                                                 const ParsedOptions& options, GpuScene& scene, uint32_t width,
+                                                 uint32_t height) {
+  struct CountingRun {
+    PipelineLibrary& pipelines;
+    explicit CountingRun(PipelineLibrary& p) : pipelines(p) {
+      pipelines.setCountWork(true);
+      PassRunner::setOnePiecePerBatch(true);
+    }
+    ~CountingRun() {  // also when the run throws
+      pipelines.setCountWork(false);
+      PassRunner::setOnePiecePerBatch(false);
+    }
+  } counting(pipelines);
+  std::map<std::string, double> flops;
+  for (const PassTiming& p : runMethod(method, options, ctx, pipelines, scene, width, height).output.passes)
+    flops[p.name] = p.countedFlops;
+  return flops;
+}
+
 nlohmann::json runCase(VulkanContext& ctx, PipelineLibrary& pipelines, const BenchCase& c, uint32_t repeat,
-                       uint32_t warmup) {
+                       uint32_t warmup, double peakGflops) {
   ParsedOptions options = parseMethodArgs(c.args);
   std::string method = options.choice("--method", methodNames());
   uint32_t width = options.integer("--width", 1, 16384), height = options.integer("--height", 1, 16384);
@@ -126,38 +149,53 @@ nlohmann::json runCase(VulkanContext& ctx, PipelineLibrary& pipelines, const Ben
     wall.push_back(r.output.wallMs);
     gpuTotal.push_back(total);
   }
-  destroyGpuScene(ctx, scene);
   double compileMs = 0;
-  for (size_t i = compilesBefore; i < pipelines.compileRecords().size(); ++i) compileMs += pipelines.compileRecords()[i].compileMs;
+  const size_t compilesAfter = pipelines.compileRecords().size();
+  for (size_t i = compilesBefore; i < compilesAfter; ++i) compileMs += pipelines.compileRecords()[i].compileMs;
+  // The automatic method decides from its pilot's timings, which counting changes: the counting run
+  // renders the plan the timed runs rendered.
+  const bool automatic = settings.contains("auto") && settings["auto"].contains("plan");
+  const ParsedOptions counted = automatic ? parseMethodArgs(settings["auto"]["plan"].get<std::string>()) : options;
+  const std::map<std::string, double> flops =
+      countedFlopsByPass(ctx, pipelines, counted.text("--method"), counted, scene, width, height);
+  destroyGpuScene(ctx, scene);
   nlohmann::json passes = nlohmann::json::array();
   for (const auto& name : passOrder) {
     nlohmann::json p = summarize(passMs[name]);
     p["name"] = name;
-    if (auto w = work.find(name); w != work.end() && p["median_ms"].get<double>() > 0) {
+    const auto w = work.find(name);
+    if (w != work.end() && p["median_ms"].get<double>() > 0) {
       p["work"] = {{"unit", w->second.first}, {"count", w->second.second}};
       p["per_second"] = w->second.second / (p["median_ms"].get<double>() * 1e-3);  // at the median time
+    }
+    // The counted operations per second at the median time, as a share of the FMA peak: a lower bound,
+    // what the shaders do not count (render_types.h) left out. None for a pass that counts nothing.
+    if (auto f = flops.find(name); f != flops.end() && f->second > 0 && p["median_ms"].get<double>() > 0) {
+      p["counted_flops"] = f->second;
+      if (w != work.end()) p["counted_flops_per_unit"] = f->second / w->second.second;
+      p["fma_share"] = f->second / (p["median_ms"].get<double>() * 1e-3) / (peakGflops * 1e9);
     }
     passes.push_back(p);
   }
   return {{"name", c.name}, {"scene", c.scene}, {"scene_hash", hashFile(path)}, {"args", c.args},
           {"width", width}, {"height", height}, {"settings", settings}, {"passes", passes},
           {"gpu_ms_total", summarize(gpuTotal)}, {"wall_ms", summarize(wall)},
-          {"pipeline_compile_ms", compileMs}, {"pipelines_compiled", pipelines.compileRecords().size() - compilesBefore}};
+          {"pipeline_compile_ms", compileMs}, {"pipelines_compiled", compilesAfter - compilesBefore}};
 }
 
 }  // namespace
 
 nlohmann::json runBench(VulkanContext& ctx, PipelineLibrary& pipelines, const BenchSuite& suite, uint32_t repeat,
                         uint32_t warmup, const std::function<void(const std::string&)>& log) {
+  const double peakGflops = measureFmaPeakGflops(ctx, pipelines);
   nlohmann::json cases = nlohmann::json::array();
   for (const BenchCase& c : suite.cases) {
     if (log) log(c.name);
-    cases.push_back(runCase(ctx, pipelines, c, repeat, warmup));
+    cases.push_back(runCase(ctx, pipelines, c, repeat, warmup, peakGflops));
   }
   nlohmann::json device = deviceJson(ctx.info);
   return {{"suite", suite.name}, {"device", device}, {"build", {{"commit", buildCommit()}}},
-          {"repeat", repeat}, {"warmup", warmup}, {"fma_peak_gflops", measureFmaPeakGflops(ctx, pipelines)},
-          {"cases", cases}};
+          {"repeat", repeat}, {"warmup", warmup}, {"fma_peak_gflops", peakGflops}, {"cases", cases}};
 }
 
 namespace {
@@ -170,19 +208,21 @@ std::string formatRate(double perSecond) {
 
 std::string benchMarkdown(const nlohmann::json& results) {
   std::ostringstream out;
-  out << "| case | pass | median ms | min ms | max ms | rate |\n|---|---|---:|---:|---:|---:|\n";
+  out << "| case | pass | median ms | min ms | max ms | rate | FMA share |\n|---|---|---:|---:|---:|---:|---:|\n";
   char line[256];
   for (const auto& c : results["cases"]) {
     for (const auto& p : c["passes"]) {
       std::string rate;
       if (p.contains("per_second"))
         rate = formatRate(p["per_second"].get<double>()) + " " + p["work"]["unit"].get<std::string>() + "/s";
-      snprintf(line, sizeof(line), "| %s | %s | %.2f | %.2f | %.2f | %s |\n", c["name"].get<std::string>().c_str(),
+      char share[16] = "";
+      if (p.contains("fma_share")) snprintf(share, sizeof(share), "%.1f %%", 100 * p["fma_share"].get<double>());
+      snprintf(line, sizeof(line), "| %s | %s | %.2f | %.2f | %.2f | %s | %s |\n", c["name"].get<std::string>().c_str(),
                p["name"].get<std::string>().c_str(), p["median_ms"].get<double>(), p["min_ms"].get<double>(),
-               p["max_ms"].get<double>(), rate.c_str());
+               p["max_ms"].get<double>(), rate.c_str(), share);
       out << line;
     }
-    snprintf(line, sizeof(line), "| %s | **wall** | %.2f | %.2f | %.2f | |\n", c["name"].get<std::string>().c_str(),
+    snprintf(line, sizeof(line), "| %s | **wall** | %.2f | %.2f | %.2f | | |\n", c["name"].get<std::string>().c_str(),
              c["wall_ms"]["median_ms"].get<double>(), c["wall_ms"]["min_ms"].get<double>(),
              c["wall_ms"]["max_ms"].get<double>());
     out << line;

@@ -3,6 +3,7 @@
 #include <random>
 
 #include "pass_runner.h"
+#include "render_common.h"
 
 namespace manylight {
 
@@ -12,17 +13,20 @@ RayBatchResult traceRayBatch(VulkanContext& ctx, PipelineLibrary& pipelines, con
   Buffer rayBuffer = createBufferWith<gpu::RayQuery>(ctx, rays, "ray queries");
   Buffer resultBuffer = createBuffer(ctx, sizeof(gpu::RayResult) * std::max<size_t>(rays.size(), 1), "ray results");
   PassRunner runner(ctx);
+  CounterBuffer counters(ctx, runner);
   constexpr uint32_t kRaysPerDispatch = 1u << 20;
   RayBatchResult out;
   for (uint32_t first = 0; first < rays.size(); first += kRaysPerDispatch) {
     uint32_t count = std::min<uint32_t>(kRaysPerDispatch, uint32_t(rays.size()) - first);
     out.gpuMs += runner.run("trace_rays", [&](VkCommandBuffer cmd) {
       gpu::TraceRaysPush push{scene.sceneData.address, rayBuffer.address + first * sizeof(gpu::RayQuery),
-                              resultBuffer.address + first * sizeof(gpu::RayResult), count, mode, repeat, 0};
+                              resultBuffer.address + first * sizeof(gpu::RayResult), counters.address(), count, mode,
+                              repeat, 0};
       dispatch(cmd, pipeline, count, push, scene.sceneTexels.set());
     });
   }
   out.results = downloadAll<gpu::RayResult>(ctx, resultBuffer, rays.size());
+  for (const PassTiming& p : runner.timings()) out.countedFlops += p.countedFlops;
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "eval_types.h"
+#include "render_types.h"
 #include "gpu_scene.h"
 #include "programs.h"
 
@@ -12,6 +13,7 @@ namespace manylight {
 struct RayBatchResult {
   std::vector<gpu::RayResult> results;
   double gpuMs = 0;
+  double countedFlops = 0;  // what the traversal counted: with PipelineLibrary::setCountWork on
 };
 
 // mode: gpu::RAY_MODE_CLOSEST and/or gpu::RAY_MODE_ANY. Each ray is traced `repeat` times (benchmark).
@@ -31,10 +33,9 @@ struct RayBenchLine {
 };
 
 // Floating-point operations (an fma is two) of one traversal step and one triangle test in bvh.glsl,
-// counted from the code: a node's two boxes decoded (12 fmas), their slab tests (6 fmas and 12 min/max
-// each); Möller-Trumbore's two cross products, four dots, a reciprocal and its scalings.
-constexpr double kTraversalFlopsPerNode = 72;
-constexpr double kTraversalFlopsPerTriangle = 45;
+// counted from the code (render_types.h, where the shaders' counting run takes them from too).
+constexpr double kTraversalFlopsPerNode = gpu::FLOPS_BVH_NODE;
+constexpr double kTraversalFlopsPerTriangle = gpu::FLOPS_BVH_TRIANGLE;
 
 // Coherent camera rays, incoherent rays between random points inside the scene bounds (closest hit), and
 // the same as shadow rays (any hit).

@@ -37,6 +37,15 @@ std::function<void()>& interruptCheck() {
 
 void PassRunner::setInterruptCheck(std::function<void()> check) { interruptCheck() = std::move(check); }
 
+namespace {
+bool& onePiecePerBatch() {
+  static bool on = false;
+  return on;
+}
+}  // namespace
+
+void PassRunner::setOnePiecePerBatch(bool on) { onePiecePerBatch() = on; }
+
 void PassRunner::begin() {
   if (open_) return;
   VK_CHECK(vkResetCommandBuffer(cmd_, 0));
@@ -72,6 +81,7 @@ void PassRunner::record(const std::string& passName, uint64_t countedWork,
   record(cmd_);
   vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries_, query + 1);
   if (ctx_.debugLabels) ctx_.cmdEndLabel(cmd_);
+  if (onePiecePerBatch()) flush();
 }
 
 double PassRunner::flush() {
@@ -82,6 +92,9 @@ double PassRunner::flush() {
   submitAndWait(ctx_, cmd_, fence_);
 
   double batchMs = 0;
+  lastBatchPass_ = SIZE_MAX;
+  if (!pieces_.empty() && std::all_of(pieces_.begin(), pieces_.end(), [&](size_t p) { return p == pieces_[0]; }))
+    lastBatchPass_ = pieces_[0];
   if (!pieces_.empty()) {
     std::vector<uint64_t> stamps(2 * pieces_.size());
     VK_CHECK(vkGetQueryPoolResults(ctx_.device, queries_, 0, uint32_t(stamps.size()), stamps.size() * sizeof(uint64_t),

@@ -6,6 +6,7 @@
 #pragma once
 #include <vulkan/vulkan.h>
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -19,6 +20,7 @@ struct PassTiming {
   double gpuMs = 0;
   uint32_t submissions = 0;  // batches this pass had a piece in
   uint32_t pieces = 0;       // times it was recorded (each bounded, each timed)
+  double countedFlops = 0;   // floating-point operations its shaders counted (a counting run only)
 };
 
 class PassRunner {
@@ -49,6 +51,11 @@ class PassRunner {
   // throw to abandon the render in progress (`manylight watch` does when a file changes); its recorded,
   // unsubmitted work is dropped.
   static void setInterruptCheck(std::function<void()> check);
+  // Process-wide: while on, every piece is submitted and waited for as soon as it is recorded, so what
+  // the after-wait hook drains belongs to one pass (lastBatchPass). Bench's counting run; slower.
+  static void setOnePiecePerBatch(bool on);
+  // The pass whose pieces alone made up the batch waited for last; null if it held several passes or none.
+  PassTiming* lastBatchPass() { return lastBatchPass_ < timings_.size() ? &timings_[lastBatchPass_] : nullptr; }
 
   // In order of first use.
   const std::vector<PassTiming>& timings() const { return timings_; }
@@ -66,6 +73,7 @@ class PassRunner {
   std::vector<size_t> pieces_;  // the timing index of each recorded piece, in order
   uint64_t countedWork_ = 0;    // recorded since the last wait
   std::vector<PassTiming> timings_;
+  size_t lastBatchPass_ = SIZE_MAX;
   std::function<void()> afterWait_;
 };
 

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <span>
 
+#include "render_types.h"
 #include "subprocess.h"
 #include "vk_check.h"
 
@@ -223,7 +224,9 @@ Pipeline PipelineLibrary::makePipeline(const Program& prog, const std::vector<Sp
   return pipeline;
 }
 
-const Pipeline& PipelineLibrary::get(const std::string& name, const std::vector<SpecConstant>& constants) {
+const Pipeline& PipelineLibrary::get(const std::string& name, const std::vector<SpecConstant>& given) {
+  std::vector<SpecConstant> constants = given;
+  if (countWork_) constants.push_back({gpu::SPEC_COUNT_WORK, 1});
   std::string key = name;
   for (auto& c : constants) key += ":" + std::to_string(c.id) + "=" + std::to_string(c.value);
   if (auto it = pipelines_.find(key); it != pipelines_.end()) return it->second;

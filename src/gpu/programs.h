@@ -90,6 +90,9 @@ class PipelineLibrary {
   // The pipeline of shaders/**/<name>.comp with these specialization constants, compiled on first use.
   const Pipeline& get(const std::string& name, const std::vector<SpecConstant>& constants = {});
   const std::vector<PipelineCompileRecord>& compileRecords() const { return records_; }
+  // While on, get() returns the variants that count their floating-point work (SPEC_COUNT_WORK,
+  // render_types.h): bench's counting run. Other variants, compiled apart; every render has it off.
+  void setCountWork(bool on) { countWork_ = on; }
 
   // Drops every program and pipeline: the next get() of each takes its SPIR-V from the source again,
   // in a new generation. The device must be idle (no recorded work may still use the old pipelines).
@@ -119,6 +122,7 @@ class PipelineLibrary {
   Buffer emptyTexels_;
   TexelBufferSet emptySceneSet_, emptyShadowMapSet_;
   uint64_t generation_ = 0;
+  bool countWork_ = false;
   std::map<std::string, std::unique_ptr<Program>> programs_;
   std::map<std::string, std::vector<uint32_t>> spirv_;     // what each program was made from
   std::map<std::string, std::vector<uint32_t>> previous_;  // before the last reloadPasses

@@ -27,6 +27,7 @@ void addPasses(std::vector<PassTiming>& total, const std::vector<PassTiming>& pa
     it->gpuMs += p.gpuMs;
     it->submissions += p.submissions;
     it->pieces += p.pieces;
+    it->countedFlops += p.countedFlops;
   }
 }
 

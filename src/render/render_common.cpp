@@ -7,7 +7,7 @@
 namespace manylight {
 
 CounterBuffer::CounterBuffer(VulkanContext& ctx, PassRunner& runner)
-    : buffer_(createHostBuffer(ctx, sizeof(gpu::RenderCounters), "render counters")) {
+    : buffer_(createHostBuffer(ctx, sizeof(gpu::RenderCounters), "render counters")), runner_(runner) {
   runner.setAfterWait([this] { drain(); });
 }
 
@@ -18,6 +18,10 @@ void CounterBuffer::drain() {
 #define MANYLIGHT_COUNTER_ADD(type, name, group) totals_.name += c.name;
   MANYLIGHT_RENDER_COUNTERS(MANYLIGHT_COUNTER_ADD)
 #undef MANYLIGHT_COUNTER_ADD
+  // Counted work (a counting run, one pass a batch) belongs to the pass of the batch.
+  const double flops = double(c.countedFlopsHigh) * 4294967296.0 + double(c.countedFlopsLow);
+  if (flops > 0)
+    if (PassTiming* pass = runner_.lastBatchPass()) pass->countedFlops += flops;
 }
 
 namespace {

@@ -43,6 +43,7 @@ class CounterBuffer {
  private:
   void drain();
   Buffer buffer_;
+  PassRunner& runner_;
   CounterTotals totals_;
 };
 
