@@ -42,7 +42,6 @@ void main() {
     column = entry.light * MRCS_COLUMN_FLOATS;
   }
   Floats columns = Floats(pc.columns);
-  Floats projection = Floats(pc.projection);
   float norm2 = 0.0;
   float projected[MRCS_PROJECTION_DIMS];
   for (uint d = 0u; d < MRCS_PROJECTION_DIMS; ++d) projected[d] = 0.0;
@@ -72,10 +71,13 @@ void main() {
       continue;
     }
     norm2 += dot(c, c);
-    uint p = r * 3u * MRCS_PROJECTION_DIMS;
-    for (uint d = 0u; d < MRCS_PROJECTION_DIMS; ++d)
-      projected[d] += projection.v[p + d] * c.x + projection.v[p + MRCS_PROJECTION_DIMS + d] * c.y +
-                      projection.v[p + 2u * MRCS_PROJECTION_DIMS + d] * c.z;
+    // Row r's 3 x 8 entries of P (mrcs_types.h): bit d + 8 channel of one hash is the sign of entry
+    // (channel, d).
+    uint signs = pcgHash(r ^ pcgHash(pc.projectionSeed));
+    for (uint d = 0u; d < MRCS_PROJECTION_DIMS; ++d) {
+      vec3 sign = vec3(((uvec3(signs) >> uvec3(d, d + 8u, d + 16u)) & 1u) * 2u) - 1.0;
+      projected[d] += dot(sign, c) * inversesqrt(float(MRCS_PROJECTION_DIMS));
+    }
   }
   if (inRange) {
     columns.v[column] += norm2;

@@ -11,7 +11,10 @@ GPU_NAMESPACE_BEGIN
 // The reduced column of light j is rho_j: its clamped contribution (RGB) at each of the R row points,
 // 3R numbers. The clustering needs only |rho_j| and the directions rho_j / |rho_j|, compared through a
 // random projection to MRCS_PROJECTION_DIMS dimensions (Johnson-Lindenstrauss; the paper projects too),
-// so a column is stored as MRCS_COLUMN_FLOATS floats: |rho_j|^2, then P rho_j. 36 bytes a light.
+// so a column is stored as MRCS_COLUMN_FLOATS floats: |rho_j|^2, then P rho_j. 36 bytes a light. P's
+// entries are +-1/sqrt(dims), their signs hashed from the row and projectionSeed (a Rademacher matrix,
+// as good for Johnson-Lindenstrauss as a Gaussian one: Achlioptas 2003): gather_rows computes them,
+// where reading a Gaussian matrix from a buffer, 24 words a pair lane by lane, took 40 % of the pass.
 GPU_CONST MRCS_PROJECTION_DIMS = 8u;
 GPU_CONST MRCS_COLUMN_FLOATS = 9u;
 
@@ -22,7 +25,6 @@ struct RowsPush {
   DeviceAddress scene;
   DeviceAddress hits;        // PrimaryHit[] of the image, by pixel
   DeviceAddress rowPixels;   // uint[]: the pixel of each row
-  DeviceAddress projection;  // float[row][3][MRCS_PROJECTION_DIMS]: the random projection P
   DeviceAddress columns;     // float[light][MRCS_COLUMN_FLOATS], by the light's index in the set
   DeviceAddress counters;
   LightSelection lights;
@@ -35,9 +37,9 @@ struct RowsPush {
   uint rowMapBase;
   uint mapSize;
   uint seed;                 // of the VSL integrals' directions (the columns' gather uses the same)
-  uint pad;
+  uint projectionSeed;       // of P's signs (from the choice seed)
 };
-GPU_SIZE(RowsPush, 120)
+GPU_SIZE(RowsPush, 112)
 
 GPU_NAMESPACE_END
 #endif

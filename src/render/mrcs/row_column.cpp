@@ -22,15 +22,8 @@ namespace {
 constexpr uint32_t kRowsPerDispatchWithRays = 16;
 constexpr uint32_t kRowsPerDispatchWithMaps = 64;
 
-// A Gaussian matrix scaled by 1 / sqrt(dims): |P rho|^2 estimates |rho|^2, and distances are kept
-// (Johnson-Lindenstrauss). Laid out [row][channel][dim] as gather_rows reads it.
-std::vector<float> randomProjection(uint32_t rows, uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<float> gauss(0.0f, 1.0f / std::sqrt(float(gpu::MRCS_PROJECTION_DIMS)));
-  std::vector<float> p(size_t(rows) * 3 * gpu::MRCS_PROJECTION_DIMS);
-  for (float& x : p) x = gauss(rng);
-  return p;
-}
+// The seed of the rows' projection (mrcs_types.h: its signs), from the choice seed: a new choice, a new P.
+uint32_t projectionSeed(uint64_t choiceSeed) { return uint32_t(choiceSeed ^ (choiceSeed >> 32)) ^ 0x51f15eedu; }
 
 class RowColumnRenderer {
  public:
@@ -103,7 +96,6 @@ class RowColumnRenderer {
     rowPixels_ = stratifiedRowPixels(frame_.width, frame_.height, settings_.rows, settings_.lights.seed);
     const uint32_t rows = uint32_t(rowPixels_.size());
     Buffer rowPixels = createBufferWith<uint32_t>(ctx_, rowPixels_, "row pixels");
-    Buffer projection = createBufferWith<float>(ctx_, randomProjection(rows, settings_.choiceSeed), "row projection");
     const size_t slots = frame_.lights.chunks().size() * size_t(settings_.lights.lightChunkCapacity);
     Buffer reduced = createBuffer(ctx_, slots * gpu::MRCS_COLUMN_FLOATS * sizeof(float), "reduced columns");
     clearBuffer(ctx_, reduced);
@@ -122,10 +114,10 @@ class RowColumnRenderer {
         for (const LightChunk& chunk : frame_.lights.chunks())
           frame_.runner.record("gather_rows", uint64_t(chunk.count) * count, [&](VkCommandBuffer cmd) {
             gpu::RowsPush push{frame_.stage.scene.sceneData.address, frame_.primary.hits(0), rowPixels.address,
-                               projection.address, reduced.address, frame_.counters.address(),
+                               reduced.address, frame_.counters.address(),
                                frame_.lights.all(chunk), first, count, clamp_,
                                settings_.lights.diffuseEmission ? 1u : 0u, rowMaps ? rowMaps->depths() : 0, batch,
-                               settings_.rowMapSize, settings_.lights.seed, 0};
+                               settings_.rowMapSize, settings_.lights.seed, projectionSeed(settings_.choiceSeed)};
             dispatch(cmd, pipeline, chunk.count, push, {frame_.stage.scene.sceneTexels.set(), rowMaps ? rowMaps->set() : VK_NULL_HANDLE});
           });
       }
