@@ -43,6 +43,7 @@ vec3 estimateDirectWith(SceneData scene, Surface s, vec3 wo, bool misWithBrdf, v
   return f * wi.z * ls.radiance * (weight / ls.pdf);
 }
 
+// The same with the sample drawn from rng, none drawn when there is no light (the stream stays the same).
 vec3 estimateDirect(SceneData scene, Surface s, vec3 wo, bool misWithBrdf, inout Rng rng, inout uint rays) {
   if (scene.lightCount == 0u) return vec3(0.0);
   return estimateDirectWith(scene, s, wo, misWithBrdf, vec3(rngNext(rng), rngNext2(rng)), rays);

@@ -45,6 +45,7 @@ void main() {
   float norm2 = 0.0;
   float projected[MRCS_PROJECTION_DIMS];
   for (uint d = 0u; d < MRCS_PROJECTION_DIMS; ++d) projected[d] = 0.0;
+  const uint projectionHash = pcgHash(pc.projectionSeed);
   for (uint r = pc.rowOffset; r < pc.rowOffset + pc.rowCount; ++r) {
     uint pixel = 0u;
     if (subgroupElect()) pixel = Uints(pc.rowPixels).v[r];
@@ -73,7 +74,7 @@ void main() {
     norm2 += dot(c, c);
     // Row r's 3 x 8 entries of P (mrcs_types.h): bit d + 8 channel of one hash is the sign of entry
     // (channel, d).
-    uint signs = pcgHash(r ^ pcgHash(pc.projectionSeed));
+    uint signs = pcgHash(r ^ projectionHash);
     for (uint d = 0u; d < MRCS_PROJECTION_DIMS; ++d) {
       vec3 sign = vec3(((uvec3(signs) >> uvec3(d, d + 8u, d + 16u)) & 1u) * 2u) - 1.0;
       projected[d] += dot(sign, c) * inversesqrt(float(MRCS_PROJECTION_DIMS));

@@ -6,17 +6,33 @@
 
 namespace manylight {
 
-ImageDifference compareImages(const Image& a, const Image& b) {
+namespace {
+
+void requireSameSize(const Image& a, const Image& b) {
   if (a.width != b.width || a.height != b.height)
     throw std::runtime_error("images differ in size: " + std::to_string(a.width) + "x" + std::to_string(a.height) +
                              " and " + std::to_string(b.width) + "x" + std::to_string(b.height));
+}
+
+// A pixel the metrics leave out: not finite in either image.
+bool leftOut(const glm::vec4& pa, const glm::vec4& pb) {
+  return !std::isfinite(pa.x + pa.y + pa.z) || !std::isfinite(pb.x + pb.y + pb.z);
+}
+
+// One channel's term of the relative MSE, a against the reference b.
+double relMseTerm(double a, double b) { return (a - b) * (a - b) / (b * b + kRelMseEpsilon); }
+
+}  // namespace
+
+ImageDifference compareImages(const Image& a, const Image& b) {
+  requireSameSize(a, b);
   ImageDifference d;
   double squared = 0, relative = 0;
   std::array<double, 3> sumA{}, sumB{};
   size_t used = 0;
   for (size_t i = 0; i < a.pixels.size(); ++i) {
     const glm::vec4 &pa = a.pixels[i], &pb = b.pixels[i];
-    if (!std::isfinite(pa.x + pa.y + pa.z) || !std::isfinite(pb.x + pb.y + pb.z)) {
+    if (leftOut(pa, pb)) {
       d.nonFinitePixels++;
       continue;
     }
@@ -24,7 +40,7 @@ ImageDifference compareImages(const Image& a, const Image& b) {
     for (int c = 0; c < 3; ++c) {
       double diff = double(pa[c]) - pb[c];
       squared += diff * diff;
-      relative += diff * diff / (double(pb[c]) * pb[c] + kRelMseEpsilon);
+      relative += relMseTerm(pa[c], pb[c]);
       sumA[c] += pa[c];
       sumB[c] += pb[c];
       if (std::abs(diff) > d.maxAbsDifference) {
@@ -42,14 +58,14 @@ ImageDifference compareImages(const Image& a, const Image& b) {
 }
 
 std::vector<RelMseTerm> largestRelMseTerms(const Image& a, const Image& b, size_t n) {
-  compareImages(a, b);  // the size check
+  requireSameSize(a, b);
   std::vector<RelMseTerm> terms;
   double total = 0;
   for (size_t i = 0; i < a.pixels.size(); ++i) {
     const glm::vec4 &pa = a.pixels[i], &pb = b.pixels[i];
-    if (!std::isfinite(pa.x + pa.y + pa.z) || !std::isfinite(pb.x + pb.y + pb.z)) continue;
+    if (leftOut(pa, pb)) continue;
     for (int c = 0; c < 3; ++c) {
-      const double diff = double(pa[c]) - pb[c], term = diff * diff / (double(pb[c]) * pb[c] + kRelMseEpsilon);
+      const double term = relMseTerm(pa[c], pb[c]);
       total += term;
       terms.push_back({i, c, pa[c], pb[c], term});
     }
