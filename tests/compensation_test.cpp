@@ -9,6 +9,7 @@
 #include "methods.h"
 #include "path_tracer.h"
 #include "progressive.h"
+#include "scene_builder.h"
 #include "test_support.h"
 
 namespace manylight::test {
@@ -177,6 +178,44 @@ TEST_F(Compensation, UnbiasedPerChannelInTheColoredCorner) { expectUnbiased(kCol
 TEST_F(Compensation, UnbiasedPerChannelWithALightNearTheRedWall) {
   camera = 1;
   expectUnbiased(cornellWithLightNearRedWall("compensation-red-wall"), {0.2f, 0.05f}, 12, 2);
+}
+
+// A caustic in the open: a white floor, a vertical metal mirror at roughness 0.18 (GGX alpha 0.032, still
+// a caustic caster, caustics.h) of a copper-like colour, a point light in front of it, and the camera
+// looking down on the floor, where the mirror throws the light's reflection over most of the view. No
+// walls: little light but the direct light and the caustic, so the path tracer's reference converges
+// within a test's time and a caustic left out is seen. Written under tempDir(tag).
+std::string causticOnTheFloor(const std::string& tag) {
+  GltfBuilder b;
+  int floor = b.addMaterial(lambertMaterial({0.8f, 0.8f, 0.8f}));
+  int mirror = b.addMaterial({{"name", "copper mirror"},
+                              {"pbrMetallicRoughness",
+                               {{"baseColorFactor", {0.95, 0.64, 0.54, 1.0}}, {"metallicFactor", 1.0}, {"roughnessFactor", 0.18}}}});
+  b.addMesh({{-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}}, {0, 1, 2, 0, 2, 3}, floor);
+  b.addMesh({{-0.6f, 0, -0.5f}, {0.6f, 0, -0.5f}, {0.6f, 1.0f, -0.5f}, {-0.6f, 1.0f, -0.5f}}, {0, 1, 2, 0, 2, 3}, mirror);
+  b.addPointLight({0, 1.5f, 1.0f}, {1.0f, 0.9f, 0.8f}, 5.0f);
+  b.setCamera({0, 3.5f, 0.6f}, 1.0f, kLookDown);
+  return b.write(tempDir(tag) + "/caustic-on-the-floor.gltf");
+}
+
+// Light-traced caustics (caustics.h: the VPLs on casters and the compensation paths through them leave
+// the caustic paths to trace_caustics' particles) keep the compensated estimate unbiased: its region
+// means agree with the path tracer's, per channel, on causticOnTheFloor. The same renders with the
+// caustics left out by both must fail that test: the split carries light the test can see, so a wrong
+// splat (the camera's importance, a lost factor, a colour) would fail it too.
+TEST_F(Compensation, LightTracedCausticsKeepItUnbiased) {
+  const std::string scene = causticOnTheFloor("caustics-unbiased");
+  RegionEstimate ref = reference(scene, 12, 256);
+  InstantRadiositySettings traced = settings(0.2f, true, 16);
+  InstantRadiositySettings leftOut = traced;
+  leftOut.caustics = CausticMode::LeftOut;
+  auto [tracedZ, critical] = worstZ(estimate(vplRenders(scene, traced, 8)), ref, 1e-3);
+  auto [leftOutZ, unused] = worstZ(estimate(vplRenders(scene, leftOut, 8)), ref, 1e-3);
+  RecordProperty("critical_z", std::to_string(critical));
+  RecordProperty("worst_z_light_traced", std::to_string(tracedZ));
+  RecordProperty("worst_z_left_out", std::to_string(leftOutZ));
+  EXPECT_LT(tracedZ, critical) << "the compensated mean with light-traced caustics differs from the reference";
+  EXPECT_GT(leftOutZ, critical) << "the test has no teeth: leaving the caustics out passes it";
 }
 
 // relMSE between two independent estimates a and b of one image, as compare measures it against their

@@ -2,6 +2,8 @@
 // scenes, and the plan function on synthetic facts (with and without a pilot), one case per branch.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "auto_plan.h"
 #include "gltf_loader.h"
 #include "methods.h"
@@ -36,6 +38,31 @@ TEST(SceneFeatures, BundledScenesAreAnalysedAsTheirScriptsBuildThem) {
   EXPECT_EQ(hall.metallic, 1u);  // the brass walls
   EXPECT_EQ(hall.glossy, 2u);    // the brass (roughness 0.3) and the varnished stage (0.2)
   EXPECT_EQ(hall.scale, 8.0f);   // 8 m wide, 5 m tall: the largest extent, rounded up to a power of two
+}
+
+// Caustic casters (scene_types.h's CAUSTIC_MAX_ALPHA: a specular lobe narrower than roughness 0.2) and
+// their bounds, from which trace_caustics aims its particles: the corner-light scene's near-mirror box
+// (roughness 0.05; 12 triangles, 0.9 tall, 0.9 x 0.9 turned by 25 degrees), not its glossy panel (0.25);
+// none in the Lambertian Cornell box.
+TEST(SceneFeatures, CausticCastersAreTheNearMirrorsAndTheirBoundsHoldThem) {
+  SceneFeatures corner = analyseScene(loadGltf(scenePath("corner-light.gltf")));  // tools/make_corner_light.py
+  EXPECT_EQ(corner.causticCasterTriangles, 12u);
+  const glm::vec3 extent = corner.casterBoundsMax - corner.casterBoundsMin;
+  const float turned = 0.9f * (std::cos(glm::radians(25.0f)) + std::sin(glm::radians(25.0f)));
+  EXPECT_NEAR(extent.y, 0.9f, 1e-5f);
+  EXPECT_NEAR(extent.x, turned, 1e-5f);
+  EXPECT_NEAR(extent.z, turned, 1e-5f);
+  EXPECT_EQ(analyseScene(loadGltf(scenePath("cornell-box.gltf"))).causticCasterTriangles, 0u);
+
+  gpu::Material m = defaultMaterial();  // metallic 1
+  m.roughness = 0.19f;
+  EXPECT_TRUE(mayCastCaustics(m));
+  m.roughness = 0.21f;
+  EXPECT_FALSE(mayCastCaustics(m));
+  m.roughness = 0.0f;
+  m.metallic = 0.0f;
+  m.specularFactor = 0.0f;  // pure Lambert: no lobe to cast with, however smooth
+  EXPECT_FALSE(mayCastCaustics(m));
 }
 
 PlanRequest lights(uint32_t count) {

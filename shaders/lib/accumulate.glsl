@@ -3,6 +3,7 @@
 #ifndef ACCUMULATE_GLSL
 #define ACCUMULATE_GLSL
 #extension GL_KHR_shader_subgroup_arithmetic : require
+#extension GL_EXT_shader_atomic_float : require
 #include "common.glsl"
 
 struct SampleCounts {
@@ -21,6 +22,14 @@ void accumulateSample(Vec4s accumulation, uint pixel, vec3 L, inout SampleCounts
   }
   if (any(lessThan(L, vec3(0.0)))) counts.negative++;
   accumulation.v[pixel] += vec4(L, 1.0);
+}
+
+// Adds to a pixel's rgb that other invocations may add to as well (vec4[] per pixel, as floats).
+void atomicAddRgb(uint64_t address, uint pixel, vec3 value) {
+  Floats f = Floats(address);
+  atomicAdd(f.v[pixel * 4u + 0u], value.x);
+  atomicAdd(f.v[pixel * 4u + 1u], value.y);
+  atomicAdd(f.v[pixel * 4u + 2u], value.z);
 }
 
 // One atomic per subgroup instead of one per invocation. Call from uniform control flow (every

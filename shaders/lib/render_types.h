@@ -24,6 +24,8 @@ GPU_NAMESPACE_BEGIN
   X(uint, receiverCount, compensation)           /* ... receivers written (the slot allocator) */            \
   X(uint, receiverPairsContributing, compensation) /* gather_compensation: (receiver, VPL) pairs */           \
   X(uint, receiverPairsClamped, compensation)    /* ... of which clamping reduced */                         \
+  X(uint, causticParticles, compensation)        /* trace_caustics: particles emitted toward the casters */  \
+  X(uint, causticSplats, compensation)           /* ... that reached the camera from a clamped pair */       \
   X(uint, visibilityCompared, visibility)        /* gather_vpls: pairs checked both ways */                  \
   X(uint, visibilityMismatches, visibility)      /* ... where the shadow map and the shadow ray disagree */  \
   /* Over the compared pairs, the sums of |V_map - V_ray|, of (V_map - V_ray) E and of V_ray E, E the */    \
@@ -42,7 +44,7 @@ struct RenderCounters {
   MANYLIGHT_RENDER_COUNTERS(GPU_COUNTER_FIELD)
 };
 #undef GPU_COUNTER_FIELD
-GPU_SIZE(RenderCounters, 76)
+GPU_SIZE(RenderCounters, 84)
 
 // Specialisation constant of every pass: COUNT_WORK (common.glsl) compiles in the counting of the
 // floating-point operations below, where they happen, into countedFlops. Off in every render; bench

@@ -59,6 +59,13 @@ struct Surface {
   BrdfParams brdf;
 };
 
+// scene_types.h's CAUSTIC_MAX_ALPHA: a specular lobe (metal, or a dielectric's coat) narrower than it on
+// both axes. Decided per shaded point from the evaluated material, so that the light tracer and the
+// compensation paths, which must split the caustic's paths between them exactly, agree on every point.
+bool isCausticCaster(BrdfParams m) {
+  return (m.metallic > 0.0 || m.specular > 0.0) && max(m.alpha.x, m.alpha.y) < CAUSTIC_MAX_ALPHA;
+}
+
 vec3 toLocal(Surface s, vec3 w) { return vec3(dot(w, s.tangent), dot(w, s.bitangent), dot(w, s.normal)); }
 vec3 toWorld(Surface s, vec3 w) { return w.x * s.tangent + w.y * s.bitangent + w.z * s.normal; }
 

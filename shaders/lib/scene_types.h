@@ -70,6 +70,13 @@ GPU_SIZE(Vertex, 48)
 GPU_CONST NO_TEXTURE = 0xffffffffu;
 GPU_CONST MATERIAL_DOUBLE_SIDED = 1u;
 
+// A caustic caster: a surface whose specular lobe is narrower than this GGX alpha along both axes
+// (roughness below 0.2; brdf.glsl's isCausticCaster). Light reflected there onto what the camera sees
+// (light -> caster -> primary hit) is a caustic: a camera-side path finds it only when a light sample
+// happens to fall inside the caster's lobe, so the compensation paths leave it to a light tracer
+// (trace_caustics.comp), whose particles reach it by sampling that lobe.
+GPU_CONST_F CAUSTIC_MAX_ALPHA = 0.04;
+
 // glTF pbrMetallicRoughness + KHR_materials_emissive_strength/specular/anisotropy. Texture fields index
 // the TextureInfo list or are NO_TEXTURE.
 struct Material {

@@ -52,6 +52,8 @@ void main() {
     pixel = subgroupBroadcastFirst(pixel);
     PrimaryHit x = loadHitForSubgroup(pc.hits, pixel);
     if (!inRange || x.valid == 0u) continue;
+    if (pc.causticsApart != 0u && (vpl.key & LIGHT_KEY_CAUSTIC) != 0u && !isCausticCaster(fromRecord(x.surface).brdf))
+      continue;  // the caustic's light is trace_caustics' (caustics.h), in the rows as in the columns
     VplReceiver receiver = vplReceiver(scene, x);
     LightModel model = LightModel(pc.diffuseEmission != 0u, SPHERICAL_LIGHTS, VSL_SAMPLES);
     LightPair pair = lightPair(scene, vpl, x, receiver, model, vslPairSeed(pixel, vpl, pc.seed));

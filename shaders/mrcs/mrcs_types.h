@@ -38,8 +38,10 @@ struct RowsPush {
   uint mapSize;
   uint seed;                 // of the VSL integrals' directions (the columns' gather uses the same)
   uint projectionSeed;       // of P's signs (from the choice seed)
+  uint causticsApart;        // GatherPush's: the columns' gather leaves the same pairs out
+  uint pad;
 };
-GPU_SIZE(RowsPush, 112)
+GPU_SIZE(RowsPush, 120)
 
 GPU_NAMESPACE_END
 #endif

@@ -7,7 +7,6 @@
 // where the min is taken as w1 * f_r G with w1 = min{1, c / max_rgb(f_r G)}, so clamping scales a
 // contribution without changing its colour, and what it removes, (1 - w1) * Phi f_r f_r G V, is summed
 // too (the energy loss the stats report, and what compensation must add back).
-#extension GL_EXT_shader_atomic_float : require
 #include "accumulate.glsl"
 #include "vpl.glsl"
 
@@ -21,13 +20,6 @@ layout(constant_id = SPEC_VSL_SAMPLES) const uint VSL_SAMPLES = 1u;
 // and several may share a pixel, hence the atomics.
 layout(constant_id = SPEC_WEIGHTED_RECEIVERS) const bool WEIGHTED_RECEIVERS = false;
 layout(buffer_reference, scalar) readonly buffer ReceiverList { Receiver v[]; };
-
-void atomicAddRgb(uint64_t address, uint pixel, vec3 value) {
-  Floats f = Floats(address);
-  atomicAdd(f.v[pixel * 4u + 0u], value.x);
-  atomicAdd(f.v[pixel * 4u + 1u], value.y);
-  atomicAdd(f.v[pixel * 4u + 2u], value.z);
-}
 
 struct PairCounts {
   uint contributing;
@@ -77,10 +69,13 @@ void main() {
   vec3 sum = vec3(0.0), removed = vec3(0.0);
   VplReceiver receiver;
   if (x.valid != 0u) receiver = vplReceiver(scene, x);
+  // Caustics apart (caustics.h): lights that start one leave a primary hit that casts none to trace_caustics.
+  const bool skipCausticLights = !WEIGHTED_RECEIVERS && pc.causticsApart != 0u && x.valid != 0u &&
+                                 !isCausticCaster(fromRecord(x.surface).brdf);
   LightSelection lights = pc.lights;
   for (uint i = lights.entryOffset; i < lights.entryOffset + lights.entryCount; ++i) {
     Vpl vpl = loadEntryLightForSubgroup(lights, i);
-    if (x.valid == 0u) continue;
+    if (x.valid == 0u || (skipCausticLights && (vpl.key & LIGHT_KEY_CAUSTIC) != 0u)) continue;
     LightModel model = LightModel(VPL_EMISSION_DIFFUSE, SPHERICAL_LIGHTS, VSL_SAMPLES);
     LightPair pair = lightPair(scene, vpl, x, receiver, model, vslPairSeed(pixel, vpl, pc.seed));
     counts.nonFinite += pair.nonFinite;

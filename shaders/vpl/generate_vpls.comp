@@ -33,7 +33,9 @@ void main() {
         counts.nonFinite++;
         break;
       }
-      depositVpl(s, -dir, flux, (pc.pathOffset + local) * pc.maxBounces + bounce);
+      uint key = (pc.pathOffset + local) * pc.maxBounces + bounce;
+      if (isCausticCaster(s.brdf)) key |= LIGHT_KEY_CAUSTIC;  // caustics.h
+      depositVpl(s, -dir, flux, key);
       // Continue the light path: sample the BRDF around the incident direction (it is reciprocal).
       vec3 wi = toLocal(s, -dir);
       BrdfSample bs = sampleBrdf(s.brdf, wi, vec3(rngNext(rng), rngNext2(rng)));

@@ -5,7 +5,8 @@
 // estimated by BRDF sampling at x. A path whose w1 is 1 contributes nothing and stops there (most do,
 // after one segment). Otherwise the radiance reflected at y toward x is estimated by the same estimator:
 // direct light by NEE (added here), clamped VPL light (y becomes a Receiver, gathered with the VPLs), and
-// compensation at y (the path goes on). The sum over all three is unbiased whatever c is.
+// compensation at y (the path goes on). The sum over all three is unbiased whatever c is. With
+// causticsApart, the caustic paths are trace_caustics' (leftToCaustics).
 #include "accumulate.glsl"
 #include "integrator.glsl"
 #include "vpl.glsl"
@@ -23,6 +24,13 @@ struct PathCounts {
   uint segments;
 };
 
+// A path from a primary hit that casts no caustics whose first segment ends on a caster y is a caustic
+// path whatever follows (y's light, gathered or sampled, and its continuation): trace_caustics adds all
+// of those (and the gather leaves out the VPLs on casters), so the path ends there, adding nothing.
+bool leftToCaustics(uint segment, bool xCasts, Surface y) {
+  return pc.causticsApart != 0u && segment == 0u && !xCasts && isCausticCaster(y.brdf);
+}
+
 void main() {
   uint local = gl_GlobalInvocationID.x;
   uint pixel = pc.pixelOffset + local;
@@ -35,6 +43,7 @@ void main() {
     for (uint j = 0u; j < pc.pathsPerHit; ++j) {
       Rng rng = rngCreate(pixel, pc.sampleIndex * pc.pathsPerHit + j, pc.seed ^ 0xc0ffee11u);
       Surface s = fromRecord(x.surface);
+      const bool xCasts = isCausticCaster(s.brdf);
       vec3 wo = toLocal(s, x.wo);
       vec3 throughput = vec3(1.0 / float(pc.pathsPerHit));
       paths.paths++;
@@ -50,6 +59,7 @@ void main() {
         traced++;
         if (!closestHit(scene, origin, dir, INF, hit)) break;
         Surface y = loadSurface(scene, hit, origin, dir);
+        if (leftToCaustics(segment, xCasts, y)) break;
         float cosY = dot(y.normal, -dir);
         if (cosY <= 0.0) break;
         // The same w1 the gather applied to a VPL at y: G f_r(x) with G = cos_x cos_y / d^2.

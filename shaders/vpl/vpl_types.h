@@ -39,9 +39,15 @@ struct LightRecord {
   uint specularColorBSpecular;  // half x 2
   uint alpha;                   // half x 2: GGX alpha along the tangent and the bitangent
   float radius;                 // virtual spherical lights: the sphere's (the light set assigns it; 0 before)
-  uint key;                     // light path index * maxBounces + bounce: names the light whatever its slot
+  uint key;                     // light path index * maxBounces + bounce: names the light whatever its slot,
+                                // | LIGHT_KEY_CAUSTIC
 };
 GPU_SIZE(LightRecord, 76)
+
+// Set in a LightRecord's key when the light lies on a caustic caster (isCausticCaster): its light on a
+// primary hit that is no caster is a caustic's. Bit 31: path * maxBounces stays below 2^29, and a key's
+// bounce, key % maxBounces (a power of two), does not see it.
+GPU_CONST LIGHT_KEY_CAUSTIC = 0x80000000u;
 
 // One light of a selection, and its weight in the sum (the visibility and gather stages read a list of
 // these; no list is the contiguous range firstLight + e with weight 1).
@@ -86,8 +92,33 @@ struct CompensationPush {
   // Times what is added to `direct` (not to `compensation`): the direct light's pixel samples per
   // gathering sample (--direct-spp / --spp), as the resolve divides that accumulation by the former.
   float directWeight;
+  // 1: the light of a caustic (... -> caster -> the primary hit, isCausticCaster) is trace_caustics':
+  // a path from a non-caster whose first segment ends on a caster ends there, adding nothing.
+  uint causticsApart;
+  uint pad;
 };
-GPU_SIZE(CompensationPush, 80)
+GPU_SIZE(CompensationPush, 88)
+
+// trace_caustics.comp: the caustics (... -> caster -> primary hit) by light tracing, each invocation a
+// directed particle (toward the casters' bounding sphere) and a free one (caustics.h).
+struct CausticPush {
+  DeviceAddress scene;
+  DeviceAddress direct;        // vec4[] per pixel: the image's direct accumulation (rgb only, atomics)
+  DeviceAddress layer;         // vec4[] per pixel: the caustics alone
+  DeviceAddress counters;
+  vec3 casterCenter;           // a sphere around every caustic caster of the scene
+  float casterRadius;
+  uvec2 imageSize;
+  uint particleOffset;
+  uint particleCount;          // of this dispatch
+  uint sampleIndex;
+  uint seed;
+  float directScale;           // times a particle's pixel estimate into `direct`: directWeight / particles
+  float layerScale;            // ... into `layer`: 1 / particles
+  uint maxBounces;             // free particles' vertices at most (generate_vpls' bound)
+  uint rouletteDepth;          // ... and Russian roulette from this bounce on (generate_vpls')
+};
+GPU_SIZE(CausticPush, 88)
 
 // trace_primary.comp: camera rays for one pixel sample; direct light by next-event estimation.
 struct TracePrimaryPush {
@@ -166,8 +197,12 @@ struct GatherPush {
   uint mapSize;
   float clampValue;         // c of min{c, f_r G}; +inf disables clamping
   uint seed;                // of the VSL integrals' directions
+  // 1: a light on a caster (LIGHT_KEY_CAUSTIC) does not light a primary hit that is no caster itself:
+  // trace_caustics adds that light (caustics.h).
+  uint causticsApart;
+  uint pad;
 };
-GPU_SIZE(GatherPush, 104)
+GPU_SIZE(GatherPush, 112)
 
 GPU_NAMESPACE_END
 #endif

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <vector>
 
 namespace manylight {
@@ -49,8 +50,35 @@ std::string describeFeatureBits(uint32_t bits) {
   return out.empty() ? "none" : out;
 }
 
+bool mayCastCaustics(const gpu::Material& m) {
+  constexpr float kAlphaMin = 1e-3f;  // brdf.glsl's ALPHA_MIN
+  const bool specularLobe = m.metallic > 0 || m.specularFactor > 0;
+  return specularLobe && std::max(m.roughness * m.roughness, kAlphaMin) < gpu::CAUSTIC_MAX_ALPHA;
+}
+
+namespace {
+
+void findCausticCasters(const Scene& scene, SceneFeatures& f) {
+  glm::vec3 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
+  for (size_t t = 0; t < scene.triangles.size() && t < scene.triangleMaterials.size(); ++t) {
+    const uint32_t m = scene.triangleMaterials[t];
+    if (m >= scene.materials.size() || !mayCastCaustics(scene.materials[m])) continue;
+    f.causticCasterTriangles++;
+    for (int k = 0; k < 3; ++k) {
+      const glm::vec3 p = scene.vertices[scene.triangles[t][k]].position;
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+  }
+  f.casterBoundsMin = lo;
+  f.casterBoundsMax = hi;
+}
+
+}  // namespace
+
 SceneFeatures analyseScene(const Scene& scene) {
   SceneFeatures f;
+  findCausticCasters(scene, f);
   f.triangles = scene.triangles.size();
   f.textures = uint32_t(scene.textures.size());
   std::vector<bool> used(scene.materials.size(), false);

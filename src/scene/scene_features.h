@@ -31,11 +31,19 @@ struct SceneFeatures {
   uint32_t specularLobe = 0;  // metallic > 0 or specularFactor > 0: materials - lambert
   uint32_t textureSlots = 0;  // gpu::SCENE_FEATURE_*_TEXTURE bits of the slots some used material fills
   float scale = 1;           // sceneLengthScale
+  // Triangles whose material may be a caustic caster (mayCastCaustics), and their bounds (empty: min > max).
+  uint64_t causticCasterTriangles = 0;
+  glm::vec3 casterBoundsMin{0}, casterBoundsMax{0};
 
   uint32_t lights() const { return uint32_t(emissiveTriangles) + pointLights + spotLights + directionalLights; }
 };
 
 SceneFeatures analyseScene(const Scene& scene);
+
+// Whether some point of a surface of this material may be a caustic caster (scene.glsl's isCausticCaster:
+// a specular lobe narrower than CAUSTIC_MAX_ALPHA). Textures only scale the factors down, so the factors
+// decide: a material this says no to is never a caster anywhere.
+bool mayCastCaustics(const gpu::Material& material);
 
 // The SPEC_SCENE_FEATURES bits of the shaders this scene needs (scene_types.h): a feature's code is
 // compiled out of every pipeline when no triangle of the scene uses it.

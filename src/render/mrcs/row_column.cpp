@@ -9,6 +9,7 @@
 
 #include "clustering.h"
 #include "compensation.h"
+#include "caustics.h"
 #include "mrcs_types.h"
 #include "many_light_frame.h"
 #include "render_common.h"
@@ -34,10 +35,12 @@ class RowColumnRenderer {
                ManyLightFrameSettings{width, height, 1,
                                       LightSetSettings{settings.lights.targetVpls, settings.lights.seed,
                                                        settings.lights.lightChunkCapacity, LightResidency::Resident},
-                                      gatherSettings(settings.lights, clamp_),
+                                      gatherSettings(settings.lights, clamp_, scene),
                                       settings.lights.shadowMapSize}) {
+    const bool apart = causticsApart(settings.lights.caustics, scene);
     if (settings.lights.compensate)
-      compensation_.emplace(frame_, settings.lights.compensateSpp, clamp_, settings.lights.seed);
+      compensation_.emplace(frame_, settings.lights.compensateSpp, apart, clamp_, settings.lights.seed);
+    if (apart && settings.lights.caustics == CausticMode::LightTraced) caustics_.emplace(frame_, settings.lights.seed);
   }
 
   RenderOutput render(const ProgressFn& progress) {
@@ -45,6 +48,7 @@ class RowColumnRenderer {
     frame_.primary.trace(0, settings_.lights.seed, renderPixelSamples(settings_.lights.iterationPixels, settings_.lights.seed),
                          settings_.lights.directSamples, frame_.direct.address);
     if (compensation_) compensation_->tracePaths(0);
+    if (caustics_) caustics_->trace(0);
     frame_.lights.generate([](const LightChunk&) {});  // resident: the rows need every light at once
     if (settings_.lights.sphericalLights)
       radii_ = assignSphereRadii(frame_.stage, frame_.lights, settings_.lights.vslNeighbours);
@@ -100,7 +104,8 @@ class RowColumnRenderer {
     Buffer reduced = createBuffer(ctx_, slots * gpu::MRCS_COLUMN_FLOATS * sizeof(float), "reduced columns");
     clearBuffer(ctx_, reduced);
     std::vector<SpecConstant> constants = sceneFeatureConstants(frame_.stage.scene);
-    addLightModelConstants(gatherSettings(settings_.lights, clamp_).model, constants);
+    const GatherSettings gather = gatherSettings(settings_.lights, clamp_, frame_.stage.scene);
+    addLightModelConstants(gather.model, constants);
     const Pipeline& pipeline = frame_.stage.pipelines.get("gather_rows", constants);
     std::optional<ShadowMaps> rowMaps;
     if (settings_.rowVisibility == RowVisibility::ShadowMap) rowMaps.emplace(frame_.stage, settings_.rowMapSize);
@@ -117,7 +122,8 @@ class RowColumnRenderer {
                                reduced.address, frame_.counters.address(),
                                frame_.lights.all(chunk), first, count, clamp_,
                                settings_.lights.diffuseEmission ? 1u : 0u, rowMaps ? rowMaps->depths() : 0, batch,
-                               settings_.rowMapSize, settings_.lights.seed, projectionSeed(settings_.choiceSeed)};
+                               settings_.rowMapSize, settings_.lights.seed, projectionSeed(settings_.choiceSeed),
+                               gather.causticsApart ? 1u : 0u};
             dispatch(cmd, pipeline, chunk.count, push, {frame_.stage.scene.sceneTexels.set(), rowMaps ? rowMaps->set() : VK_NULL_HANDLE});
           });
       }
@@ -199,6 +205,8 @@ class RowColumnRenderer {
     };
     if (settings_.lights.sphericalLights) addSphereRadii(out.methodStats, settings_.lights, radii_);
     if (compensation_) compensation_->addTo(out, std::move(compensation));
+    if (caustics_) caustics_->addTo(out);
+    else addCausticsNotTraced(out, settings_.lights.caustics, frame_.stage.scene);
     out.wallMs = millisecondsSince(start);
     return out;
   }
@@ -208,6 +216,7 @@ class RowColumnRenderer {
   const float clamp_;
   ManyLightFrame frame_;
   std::optional<Compensation> compensation_;
+  std::optional<Caustics> caustics_;
   std::vector<uint32_t> rowPixels_, lightIndex_;
   std::vector<float> flux_;
   Clustering clustering_;

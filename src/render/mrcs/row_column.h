@@ -33,7 +33,7 @@ struct RowColumnSettings {
 // Row pixels: one per tile of a grid of about `rows` tiles over the image, jittered inside its tile.
 std::vector<uint32_t> stratifiedRowPixels(uint32_t width, uint32_t height, uint32_t rows, uint64_t seed);
 
-// Passes: trace_primary [, trace_compensation], generate_vpls (the whole light set, resident),
+// Passes: trace_primary [, trace_compensation] [, trace_caustics], generate_vpls (the whole light set, resident),
 // [render_shadow_maps at the row points,] gather_rows, then (host) the clustering, render_shadow_maps,
 // gather_vpls [and gather_compensation] for the representatives, resolve_image.
 RenderOutput renderRowColumn(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,

@@ -41,7 +41,8 @@ nlohmann::json settingsJson(const RowColumnSettings& s, const ParsedOptions& opt
           {"vpl_emission", s.lights.diffuseEmission ? "diffuse" : "brdf"},
           {"visibility", options.text("--visibility")}, {"shadow_map_size", s.lights.shadowMapSize},
           {"direct_samples", s.lights.directSamples}, {"compensate", s.lights.compensate},
-          {"compensate_spp", s.lights.compensateSpp}, {"light_model", s.lights.sphericalLights ? "vsl" : "vpl"},
+          {"compensate_spp", s.lights.compensateSpp}, {"caustics", options.text("--caustics")},
+          {"light_model", s.lights.sphericalLights ? "vsl" : "vpl"},
           {"vsl_k", s.lights.vslNeighbours}, {"vsl_samples", s.lights.vslSamples}};
 }
 
@@ -84,7 +85,7 @@ const MethodEntry& rowColumnMethod() {
        {"standard", "cornell-mrcs-16k", "cornell-box.gltf",
         "--method mrcs --lights 16384 --rows 256 --columns 1024 --width 256 --height 256"}},
       {"--lights", "--clamp", "--vpl-emission", "--visibility", "--shadow-map-size", "--direct-samples",
-       "--compensate", "--compensate-spp", "--vsl-k", "--vsl-samples"},
+       "--compensate", "--compensate-spp", "--caustics", "--vsl-k", "--vsl-samples"},
   };
   return entry;
 }

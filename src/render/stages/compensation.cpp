@@ -14,9 +14,10 @@ uint32_t receiverCapacity(const ManyLightFrame& frame, uint32_t pathsPerHit) {
 
 }  // namespace
 
-Compensation::Compensation(ManyLightFrame& frame, uint32_t pathsPerHit, float clampValue, uint32_t seed,
-                           float directWeight)
-    : frame_(frame), pathsPerHit_(pathsPerHit), seed_(seed), clampValue_(clampValue), directWeight_(directWeight),
+Compensation::Compensation(ManyLightFrame& frame, uint32_t pathsPerHit, bool causticsApart, float clampValue,
+                           uint32_t seed, float directWeight)
+    : frame_(frame), pathsPerHit_(pathsPerHit), seed_(seed), causticsApart_(causticsApart), clampValue_(clampValue),
+      directWeight_(directWeight),
       receiverCapacity_(receiverCapacity(frame, pathsPerHit)),
       receivers_(createBuffer(frame.stage.ctx, sizeof(gpu::Receiver) * receiverCapacity_, "compensation receivers")),
       direct_(createBuffer(frame.stage.ctx, sizeof(glm::vec4) * frame.pixels(), "compensation (direct part)")),
@@ -49,6 +50,7 @@ void Compensation::tracePaths(uint32_t sample) {
       push.capacity = receiverCapacity_ - receiversUsed_;
       push.clampValue = clampValue_;
       push.directWeight = directWeight_;
+      push.causticsApart = causticsApart_;
       dispatch(cmd, pipeline, count, push, stage.scene.sceneTexels.set());
       computeBarrier(cmd);
     });

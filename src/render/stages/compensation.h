@@ -2,7 +2,8 @@
 // added back by path tracing. From each primary hit, trace_compensation follows paths whose vertices
 // (weighted by the path's throughput and 1 - w1) become receivers; gather_compensation has the receivers
 // gather the same lights through the same maps as the pixels, and adds their light to their pixels. The
-// sum with the clamped image is unbiased. Works on a ManyLightFrame, which must outlive it.
+// sum with the clamped image is unbiased (with the Caustics stage's light where it takes the caustics).
+// Works on a ManyLightFrame, which must outlive it.
 #pragma once
 #include <nlohmann/json.hpp>
 
@@ -17,7 +18,9 @@ class Compensation {
   static constexpr uint32_t kReceiversPerPath = 2;
 
   // directWeight: the direct light's pixel samples per gathering sample (CompensationPush).
-  Compensation(ManyLightFrame& frame, uint32_t pathsPerHit, float clampValue, uint32_t seed, float directWeight = 1.0f);
+  // causticsApart: the light of caustics is the Caustics stage's, so the paths leave it out.
+  Compensation(ManyLightFrame& frame, uint32_t pathsPerHit, bool causticsApart, float clampValue, uint32_t seed,
+               float directWeight = 1.0f);
 
   // trace_compensation from the primary hits of one sample: its receivers are appended. Waits twice (the
   // receiver count sizes the gathers).
@@ -34,6 +37,7 @@ class Compensation {
  private:
   ManyLightFrame& frame_;
   const uint32_t pathsPerHit_, seed_;
+  const bool causticsApart_;
   const float clampValue_;
   const float directWeight_;
   uint32_t receiverCapacity_ = 0, receiversUsed_ = 0;

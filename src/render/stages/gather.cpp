@@ -48,6 +48,7 @@ void LightGather::gather(const std::string& passName, const gpu::LightSelection&
         push.mapSize = maps ? maps->mapSize() : 0;
         push.clampValue = settings_.clampValue;
         push.seed = settings_.model.seed;
+        push.causticsApart = settings_.causticsApart && !target.weightedReceivers;
         dispatch(cmd, pipeline, count, push, {stage_.scene.sceneTexels.set(), maps ? maps->set() : VK_NULL_HANDLE});
         computeBarrier(cmd);  // the next dispatch adds to the same pixels
       });

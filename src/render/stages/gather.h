@@ -33,6 +33,9 @@ struct GatherSettings {
   VplVisibility visibility = VplVisibility::ShadowMap;
   LightModelSettings model;
   float clampValue = 0;          // c of min{c, f_r G}; +inf: no clamping
+  // Primary hits that cast no caustics leave out the lights that start one (LIGHT_KEY_CAUSTIC): the
+  // Caustics stage adds that light (caustics.h). Compensation receivers gather every light.
+  bool causticsApart = false;
 };
 
 // Where a gather adds its light.

@@ -17,23 +17,27 @@
 namespace manylight {
 namespace {
 
-ManyLightFrameSettings frameSettings(const InstantRadiositySettings& s, float clamp, uint32_t width, uint32_t height) {
+ManyLightFrameSettings frameSettings(const InstantRadiositySettings& s, float clamp, const GpuScene& scene,
+                                     uint32_t width, uint32_t height) {
   LightResidency residency = s.sphericalLights ? LightResidency::Resident : LightResidency::Streamed;
   return ManyLightFrameSettings{width, height, s.samplesPerPixel,
                                 LightSetSettings{s.targetVpls, s.seed, s.lightChunkCapacity, residency},
-                                gatherSettings(s, clamp), s.shadowMapSize};
+                                gatherSettings(s, clamp, scene), s.shadowMapSize};
 }
 
 class InstantRadiosityRenderer {
  public:
   InstantRadiosityRenderer(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
                            const InstantRadiositySettings& settings, uint32_t width, uint32_t height)
-      : ctx_(ctx), settings_(settings), plan_(planInstantRadiosity(settings)),
+      : ctx_(ctx), settings_(settings), plan_(planInstantRadiosity(settings, causticsApart(settings.caustics, scene))),
         clamp_(effectiveClampValue(settings, scene.summary)),
-        frame_(ctx, pipelines, scene, frameSettings(settings, clamp_, width, height)) {
+        frame_(ctx, pipelines, scene, frameSettings(settings, clamp_, scene, width, height)) {
+    const float directWeight = float(settings.directPixelSamples()) / float(settings.samplesPerPixel);
+    const bool apart = causticsApart(settings.caustics, scene);
     if (settings.compensate)
-      compensation_.emplace(frame_, settings.compensateSpp, clamp_, settings.seed,
-                            float(settings.directPixelSamples()) / float(settings.samplesPerPixel));
+      compensation_.emplace(frame_, settings.compensateSpp, apart, clamp_, settings.seed, directWeight);
+    if (std::count(plan_.perSample.begin(), plan_.perSample.end(), IrStage::CausticPaths))
+      caustics_.emplace(frame_, settings.seed, directWeight);
   }
 
   RenderOutput render(const ProgressFn& progress) {
@@ -64,6 +68,7 @@ class InstantRadiosityRenderer {
                              settings_.directSamples, frame_.direct.address);
         break;
       case IrStage::CompensationPaths: compensation_->tracePaths(sample); break;
+      case IrStage::CausticPaths: caustics_->trace(sample); break;
       default: throw std::logic_error(std::string(stageName(stage)) + " is not a per-sample stage");
     }
   }
@@ -133,6 +138,8 @@ class InstantRadiosityRenderer {
     };
     if (settings_.sphericalLights) addSphereRadii(out.methodStats, settings_, radii_);
     if (compensation_) compensation_->addTo(out, std::move(compensation));
+    if (caustics_) caustics_->addTo(out);
+    else addCausticsNotTraced(out, settings_.caustics, frame_.stage.scene);
     if (settings_.visibility == VplVisibility::Compare) addVisibilityComparison(out, fluxScale);
     out.wallMs = millisecondsSince(start);
     return out;
@@ -144,14 +151,15 @@ class InstantRadiosityRenderer {
   const float clamp_;
   ManyLightFrame frame_;
   std::optional<Compensation> compensation_;
+  std::optional<Caustics> caustics_;
   SphereRadiiStats radii_;
 };
 
 }  // namespace
 
-GatherSettings gatherSettings(const InstantRadiositySettings& s, float clamp) {
+GatherSettings gatherSettings(const InstantRadiositySettings& s, float clamp, const GpuScene& scene) {
   return GatherSettings{s.visibility, LightModelSettings{s.diffuseEmission, s.sphericalLights, s.vslSamples, s.seed},
-                        clamp};
+                        clamp, causticsApart(s.caustics, scene)};
 }
 
 void addSphereRadii(nlohmann::json& stats, const InstantRadiositySettings& s, const SphereRadiiStats& radii) {
@@ -162,10 +170,11 @@ void addSphereRadii(nlohmann::json& stats, const InstantRadiositySettings& s, co
   stats["vsl_median_radius_relative"] = radii.medianRadiusRelative;
 }
 
-InstantRadiosityPlan planInstantRadiosity(const InstantRadiositySettings& settings) {
+InstantRadiosityPlan planInstantRadiosity(const InstantRadiositySettings& settings, bool lightTracedCaustics) {
   InstantRadiosityPlan plan;
   plan.perSample.push_back(IrStage::PrimaryHits);
   if (settings.compensate) plan.perSample.push_back(IrStage::CompensationPaths);
+  if (lightTracedCaustics && settings.caustics == CausticMode::LightTraced) plan.perSample.push_back(IrStage::CausticPaths);
   plan.sphereRadii = settings.sphericalLights;
   if (usesShadowMaps(settings.visibility)) plan.perMapBatch.push_back(IrStage::ShadowMaps);
   plan.perMapBatch.push_back(IrStage::GatherPixels);
@@ -177,6 +186,7 @@ const char* stageName(IrStage stage) {
   switch (stage) {
     case IrStage::PrimaryHits: return "trace_primary";
     case IrStage::CompensationPaths: return "trace_compensation";
+    case IrStage::CausticPaths: return "trace_caustics";
     case IrStage::ShadowMaps: return "render_shadow_maps";
     case IrStage::GatherPixels: return "gather_vpls";
     case IrStage::GatherReceivers: return "gather_compensation";

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "caustics.h"
 #include "gather.h"
 #include "gpu_scene.h"
 #include "light_set.h"
@@ -43,25 +44,27 @@ struct InstantRadiositySettings {
   std::optional<gpu::PixelSamples> iterationPixels;  // a progressive iteration's jitter (render_common.h)
   bool compensate = false;        // add back what clamping removed (Kollig & Keller 2004): unbiased
   uint32_t compensateSpp = 4;     // compensation paths per primary hit
+  CausticMode caustics = CausticMode::LightTraced;  // --caustics: light-traced where the scene has casters
   uint32_t lightChunkCapacity = kDefaultLightChunkCapacity;  // VPLs per chunk of the streamed light set
 };
 
 // The stages of a render, in order: each is a pass name (its timestamp label and stats key).
-enum class IrStage { PrimaryHits, CompensationPaths, ShadowMaps, GatherPixels, GatherReceivers };
+enum class IrStage { PrimaryHits, CompensationPaths, CausticPaths, ShadowMaps, GatherPixels, GatherReceivers };
 struct InstantRadiosityPlan {
   std::vector<IrStage> perSample;    // for each pixel sample, before the lights
   bool sphereRadii = false;          // the whole light set first, then its spheres' radii (host)
   std::vector<IrStage> perMapBatch;  // then, for each chunk of the light set, per ShadowMaps::kBatch lights
 };
 
-// Which stages the settings call for (host only: no device).
-InstantRadiosityPlan planInstantRadiosity(const InstantRadiositySettings& settings);
+// Which stages the settings call for (host only: no device); lightTracedCaustics: the scene has caustic
+// casters and lights, and the settings light-trace them (causticsApart).
+InstantRadiosityPlan planInstantRadiosity(const InstantRadiositySettings& settings, bool lightTracedCaustics = false);
 const char* stageName(IrStage stage);
 // "per sample: trace_primary; per 256 lights: render_shadow_maps, gather_vpls; then resolve_image"
 std::string describePlan(const InstantRadiosityPlan& plan);
 
-// The gather's settings for a render of these settings with clamp c.
-GatherSettings gatherSettings(const InstantRadiositySettings& settings, float clamp);
+// The gather's settings for a render of these settings with clamp c in this scene.
+GatherSettings gatherSettings(const InstantRadiositySettings& settings, float clamp, const GpuScene& scene);
 
 // The spheres' statistics (method_stats: vsl_neighbours, vsl_radius_ms, vsl_median_radius, ...).
 void addSphereRadii(nlohmann::json& stats, const InstantRadiositySettings& settings, const SphereRadiiStats& radii);

@@ -42,6 +42,8 @@ InstantRadiositySettings instantRadiositySettings(const ParsedOptions& options) 
   settings.directSamples = options.integer("--direct-samples", 1, 4096);
   settings.compensate = options.has("--compensate");
   settings.compensateSpp = options.integer("--compensate-spp", 1, 1024);
+  settings.caustics = options.choice("--caustics", {"light", "vpls"}) == "vpls" ? CausticMode::Vpls
+                                                                               : CausticMode::LightTraced;
   return settings;
 }
 
@@ -60,6 +62,7 @@ nlohmann::json instantRadiositySettingsJson(const InstantRadiositySettings& s, c
     json["compensate"] = s.compensate;
     json["compensate_spp"] = s.compensateSpp;
   }
+  json["caustics"] = options.text("--caustics");
   return json;
 }
 
@@ -121,7 +124,9 @@ const MethodEntry& instantRadiosityMethod() {
        {"--direct-samples", "N", "16", "light samples per primary hit for direct light"},
        {"--direct-spp", "K", "--spp", "pixel samples of the direct light: the first --spp gather the lights too"},
        {"--compensate", "", "", "path-trace what clamping removed (Kollig & Keller): an unbiased sum"},
-       {"--compensate-spp", "N", "4", "compensation paths per primary hit"}},
+       {"--compensate-spp", "N", "4", "compensation paths per primary hit"},
+       {"--caustics", "light|vpls", "light",
+        "caustics (light -> near-mirror -> seen surface): light-traced, or by the VPLs (and compensation) as the rest"}},
       instantRadiositySettingsJsonFn(instantRadiositySettings),
       instantRadiosityRunner(instantRadiositySettings),
       {{"vpl", clampLadder()}, {"vpl-compensated", compensatedLadder()}},
