@@ -57,19 +57,30 @@ $m render scenes/cornell-box.gltf -o $d/pt-throughput.exr --spp 64 --width 256 -
 $m raybench scenes/cornell-box.gltf --repeat 16 > $d/raybench.txt
 
 # What accuracy costs in time.
-# Per scene: a reference with its own stated error (manylight reference, 300 s; 1200 s for the corner
-# light, whose heavy tails keep even compensated VPLs' error at 0.008 after 300 s), then every method's
-# ladder (up to its first render slower than 3 s) and its progressive curve (one 20-s run), and the times
-# at which each progressive curve crosses the path tracer's (crossings.md). 8 to 25 minutes a scene.
-sweep_scene() {  # DIR SCENE WIDTH HEIGHT REFERENCE_SECONDS [scene options]
-  local out=$d/$1 scene=$2 w=$3 h=$4 seconds=$5
-  shift 5
+# Per scene: a reference with its own stated error (manylight reference, 300 s; for the corner light two
+# of 1200 s, seeds 1 and 2, merged: its mirror box's glint of the hot corner keeps even compensated VPLs'
+# error at 0.0014 after 1200 s), then every method's ladder (up to its first render slower than 3 s) and
+# its progressive curve (one 20-s run), and the times at which each progressive curve crosses the path
+# tracer's (crossings.md). 8 to 45 minutes a scene.
+sweep_scene() {  # DIR SCENE WIDTH HEIGHT REFERENCE_SECONDS REFERENCE_RUNS [scene options]
+  local out=$d/$1 scene=$2 w=$3 h=$4 seconds=$5 runs=$6
+  shift 6
   mkdir -p $out
-  $m reference $scene "$@" --width $w --height $h --time $seconds -o $out/reference.exr
+  local parts=()
+  for seed in $(seq 1 $runs); do
+    $m reference $scene "$@" --width $w --height $h --time $seconds --seed $seed -o $out/reference-$seed.exr
+    parts+=($out/reference-$seed.exr)
+  done
+  if [ $runs -gt 1 ]; then
+    $m merge "${parts[@]}" -o $out/reference.exr
+    rm "${parts[@]}"
+  else
+    mv ${parts[0]} $out/reference.exr
+  fi
   $m sweep $scene "$@" --out $out --width $w --height $h --reference $out/reference.exr \
     --methods pt,vpl,vpl-compensated,vsl,mrcs --budget 3 --progressive 20
   python3 tools/sweep_crossings.py $out/results.json > $out/crossings.md
 }
-sweep_scene sweep-cornell-box scenes/cornell-box.gltf 64 64 300
-sweep_scene sweep-cornell-box-camera1 scenes/cornell-box.gltf 64 64 300 --camera 1
-sweep_scene sweep-corner-light scenes/corner-light.gltf 64 48 1200
+sweep_scene sweep-cornell-box scenes/cornell-box.gltf 64 64 300 1
+sweep_scene sweep-cornell-box-camera1 scenes/cornell-box.gltf 64 64 300 1 --camera 1
+sweep_scene sweep-corner-light scenes/corner-light.gltf 64 48 1200 2
