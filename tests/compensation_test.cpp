@@ -296,15 +296,16 @@ TEST_F(Compensation, ProgressiveIsUnbiasedAndConvergesAtTheMonteCarloRateOnTheCo
 }
 
 // The corner light (a point light 3 cm from a corner) with the automatic clamp, which removes most of
-// its light near the corner: the compensation carries it. Its error keeps falling but has not reached
-// the Monte Carlo rate by 32 iterations at 16²: measured 0.039, 0.020, 0.012, 0.0098, 0.0094, 0.0081
-// (slope -0.43). Its pixels' errors are heavy-tailed beyond what trimming 1% removes: the point light's
-// highlight on the glossy panel and the mirror box covers a sliver of a few pixels with radiance in the
-// thousands, which the stratified jitter finds about once in 1 / (its share of the pixel) iterations,
-// and paths to the hot spot beside the light carry I / d² of 3 cm. Held to slope < -0.3: falling.
+// its light near the corner: the compensation carries it. Before its caustics were light-traced
+// (caustics.h) its error fell at slope -0.43 over 32 iterations at 16² (0.039, 0.020, 0.012, 0.0098,
+// 0.0094, 0.0081): the lobes of the VPLs on the mirror box, lit by the hot corner, painted a few pixels
+// with radiance in the thousands once in many iterations. With them light-traced: slope -0.94, near the
+// Monte Carlo rate. Held to slope < -0.6; what heavy tail is left (the point light's highlight on the
+// glossy panel, the mirror's reflection of the walls beside the light) keeps the band wider than the
+// Cornell box's.
 TEST_F(Compensation, ProgressiveIsUnbiasedAndKeepsConvergingOnTheCornerLightScene) {
   expectProgressiveUnbiasedAndConverging(kCornerLight, "--method vpl --lights 256 --compensate --visibility ray",
-                                         {-1.4, -0.3});
+                                         {-1.4, -0.6});
 }
 
 // With the automatic clamp most compensation paths find w1 = 1 at their first hit and stop there.
