@@ -119,10 +119,14 @@ struct Placement {
 };
 const Placement kPlacements[] = {{{1e5f, -3e4f, 7e4f}, 1.0}, {{0, 0, 0}, 1e-3}, {{0, 0, 0}, 0.05}, {{-40, 10, 5}, 1e4}};
 
-void checkInvariance(const json& doc, const std::string& name, int camera, uint32_t size) {
+const std::vector<Method> kAllMethods = {Method::PathTracer, Method::VplRays, Method::VplShadowMaps,
+                                         Method::VplCompensated, Method::Vsl};
+
+void checkInvariance(const json& doc, const std::string& name, int camera, uint32_t size,
+                     const std::vector<Method>& methods = kAllMethods) {
   std::string dir = tempDir("correctness-invariance-" + name);
   std::string basePath = GltfBuilder::write(doc, dir + "/base.gltf");
-  for (Method method : {Method::PathTracer, Method::VplRays, Method::VplShadowMaps, Method::VplCompensated, Method::Vsl}) {
+  for (Method method : methods) {
     Image base = render(basePath, method, size, 1, camera).image;
     ASSERT_GT(imageMean(base), 0.0) << name;
     for (const Placement& p : kPlacements) {
@@ -184,6 +188,16 @@ TEST_F(Correctness, AreaLitCornellBoxIsTheSameAnywhereAndAtAnyScale) {
 
 TEST_F(Correctness, PunctualLightsGiveTheSameImageAnywhereAndAtAnyScale) {
   for (const char* type : {"point", "spot", "directional"}) checkInvariance(punctualLitSet(type), type, -1, 16);
+}
+
+// The caustics stage (caustics.h) aims its particles at the casters' bounding sphere and splats them
+// through the camera's projection: the corner-light scene's mirror box casts them, in every many-light
+// method here, and its image must not change either. (Not the path tracer, which has no caustics
+// stage: at one sample per pixel its image of this scene is ruled by a few paths to the hot corner,
+// which rounding sends elsewhere, and differs by more than the tolerance when scaled by 1e-3.)
+TEST_F(Correctness, LightTracedCausticsAreTheSameAnywhereAndAtAnyScale) {
+  checkInvariance(readJson(kCornerLight), "corner-light", -1, 16,
+                  {Method::VplRays, Method::VplShadowMaps, Method::VplCompensated, Method::Vsl});
 }
 
 // A shadow ray's end point is offset like its origin, wherever the scene's centre is: here the room sits
