@@ -37,10 +37,10 @@ class RowColumnRenderer {
                                                        settings.lights.lightChunkCapacity, LightResidency::Resident},
                                       gatherSettings(settings.lights, clamp_, scene),
                                       settings.lights.shadowMapSize}) {
-    const bool apart = causticsApart(settings.lights.caustics, scene);
     if (settings.lights.compensate)
-      compensation_.emplace(frame_, settings.lights.compensateSpp, apart, clamp_, settings.lights.seed);
-    if (apart && settings.lights.caustics == CausticMode::LightTraced) caustics_.emplace(frame_, settings.lights.seed);
+      compensation_.emplace(frame_, settings.lights.compensateSpp, causticsApart(settings.lights.caustics, scene),
+                            clamp_, settings.lights.seed);
+    if (lightTracesCaustics(settings.lights.caustics, scene)) caustics_.emplace(frame_, settings.lights.seed);
   }
 
   RenderOutput render(const ProgressFn& progress) {

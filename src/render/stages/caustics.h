@@ -28,6 +28,10 @@ std::string whyCausticsStayWithTheVpls(CausticMode mode, const GpuScene& scene);
 inline bool causticsApart(CausticMode mode, const GpuScene& scene) {
   return whyCausticsStayWithTheVpls(mode, scene).empty();
 }
+// Whether the Caustics stage runs: caustics apart, and light-traced rather than left out.
+inline bool lightTracesCaustics(CausticMode mode, const GpuScene& scene) {
+  return mode == CausticMode::LightTraced && causticsApart(mode, scene);
+}
 
 class Caustics {
  public:

@@ -29,13 +29,13 @@ class InstantRadiosityRenderer {
  public:
   InstantRadiosityRenderer(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
                            const InstantRadiositySettings& settings, uint32_t width, uint32_t height)
-      : ctx_(ctx), settings_(settings), plan_(planInstantRadiosity(settings, causticsApart(settings.caustics, scene))),
+      : ctx_(ctx), settings_(settings), plan_(planInstantRadiosity(settings, lightTracesCaustics(settings.caustics, scene))),
         clamp_(effectiveClampValue(settings, scene.summary)),
         frame_(ctx, pipelines, scene, frameSettings(settings, clamp_, scene, width, height)) {
     const float directWeight = float(settings.directPixelSamples()) / float(settings.samplesPerPixel);
-    const bool apart = causticsApart(settings.caustics, scene);
     if (settings.compensate)
-      compensation_.emplace(frame_, settings.compensateSpp, apart, clamp_, settings.seed, directWeight);
+      compensation_.emplace(frame_, settings.compensateSpp, causticsApart(settings.caustics, scene), clamp_,
+                            settings.seed, directWeight);
     if (std::count(plan_.perSample.begin(), plan_.perSample.end(), IrStage::CausticPaths))
       caustics_.emplace(frame_, settings.seed, directWeight);
   }
@@ -174,7 +174,7 @@ InstantRadiosityPlan planInstantRadiosity(const InstantRadiositySettings& settin
   InstantRadiosityPlan plan;
   plan.perSample.push_back(IrStage::PrimaryHits);
   if (settings.compensate) plan.perSample.push_back(IrStage::CompensationPaths);
-  if (lightTracedCaustics && settings.caustics == CausticMode::LightTraced) plan.perSample.push_back(IrStage::CausticPaths);
+  if (lightTracedCaustics) plan.perSample.push_back(IrStage::CausticPaths);
   plan.sphereRadii = settings.sphericalLights;
   if (usesShadowMaps(settings.visibility)) plan.perMapBatch.push_back(IrStage::ShadowMaps);
   plan.perMapBatch.push_back(IrStage::GatherPixels);

@@ -56,8 +56,8 @@ struct InstantRadiosityPlan {
   std::vector<IrStage> perMapBatch;  // then, for each chunk of the light set, per ShadowMaps::kBatch lights
 };
 
-// Which stages the settings call for (host only: no device); lightTracedCaustics: the scene has caustic
-// casters and lights, and the settings light-trace them (causticsApart).
+// Which stages the settings call for (host only: no device); lightTracedCaustics: the Caustics stage
+// runs (lightTracesCaustics: the scene has casters and lights, and the settings light-trace them).
 InstantRadiosityPlan planInstantRadiosity(const InstantRadiositySettings& settings, bool lightTracedCaustics = false);
 const char* stageName(IrStage stage);
 // "per sample: trace_primary; per 256 lights: render_shadow_maps, gather_vpls; then resolve_image"
