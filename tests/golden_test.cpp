@@ -4,7 +4,9 @@
 // when issue 14 gave the path tracer its Sobol' sampler (trace_paths.comp: the first bounces' light
 // points and BRDF directions moved), and corner-vpl-compensated once more when issue 16 light-traced the
 // caustics of its mirror box (caustics.h; with --caustics vpls the file before is rendered to relMSE
-// 5e-15): every method must still render them. Refactoring must not change
+// 5e-15), and once more when the pixels on that box began to gather where their reflection lands
+// (vpl_types.h's PrimaryHit; with --near-mirrors gather the file before is rendered to relMSE 1e-14):
+// every method must still render them. Refactoring must not change
 // what a method computes; a change that is meant to (a fix, a new estimator) regenerates these files
 // with `manylight render SCENE -o tests/golden/NAME.exr ARGS` in the same commit, and says why.
 #include "gltf_loader.h"

@@ -135,13 +135,21 @@ class RowColumn : public GpuTest {
 // brute-force one in every channel of every 4x4 tile, by a t-test on each with a Bonferroni bound on the
 // family (108 tests a case, family-wise significance 1 %). With compensation the clamp is low, so that the
 // receivers' gather of the representatives carries much of the light (leaving it out fails this test).
+// Visibility by shadow rays, where both images see the same visibility; the near field (near_field.h)
+// always sees its pairs through rays, so with shadow maps its image is the brute-force one's but for
+// its pairs' visibility: held to the same test without compensation (worst t 1.9), while with
+// compensation's low clamp (a near field 4.5 times as wide) and 16^2 maps the difference, 0.2-1 % of a
+// tile, is what the test sees (t up to 65; with rays 2.8).
 TEST_F(RowColumn, MeanOverChoicesIsTheBruteForceImage) {
   const uint32_t size = 24, tiles = 6, trials = 24;
   GpuScene scene = upload();
-  for (bool compensate : {false, true}) {
-    SCOPED_TRACE(compensate ? "compensated" : "clamped");
+  for (auto [visibility, compensate] : {std::pair{VplVisibility::Ray, false}, std::pair{VplVisibility::Ray, true},
+                                        std::pair{VplVisibility::ShadowMap, false}}) {
+    SCOPED_TRACE(std::string(compensate ? "compensated" : "clamped") +
+                 (visibility == VplVisibility::Ray ? ", shadow rays" : ", shadow maps"));
     RowColumnSettings s;
     s.lights.targetVpls = 1024;
+    s.lights.visibility = visibility;
     s.lights.shadowMapSize = 16;
     s.lights.directSamples = 4;
     s.lights.compensate = compensate;
@@ -161,6 +169,7 @@ TEST_F(RowColumn, MeanOverChoicesIsTheBruteForceImage) {
       ASSERT_EQ(out.methodStats["vpl_count"], brute.methodStats["vpl_count"]);
       ASSERT_EQ(out.methodStats["columns"].get<uint32_t>(), 64u);
       ASSERT_EQ(out.layers.count("compensation"), compensate ? 1u : 0u);
+      ASSERT_GT(out.methodStats["near_field"]["pairs"].get<uint64_t>(), 0u);  // the near field is in the test
       means.push_back(tileMeans(out.image, size / tiles));
     }
     Image bruteTiles = tileMeans(brute.image, size / tiles);
@@ -177,7 +186,9 @@ TEST_F(RowColumn, MeanOverChoicesIsTheBruteForceImage) {
         EXPECT_LT(t, tCritical) << "tile " << i << " channel " << c << ": " << mean << " against "
                                 << bruteTiles.pixels[i][c];
       }
-    RecordProperty(compensate ? "worst_t_compensated" : "worst_t", std::to_string(worst));
+    RecordProperty(std::string(compensate ? "worst_t_compensated" : "worst_t") +
+                       (visibility == VplVisibility::Ray ? "_rays" : "_maps"),
+                   std::to_string(worst));
   }
   destroyGpuScene(context(), scene);
 }
@@ -201,6 +212,27 @@ TEST_F(RowColumn, ClusteringBeatsUniformAndFluxSelectionAtTheSameColumnCount) {
   RecordProperty("relmse_flux", std::to_string(error[2]));
   EXPECT_LT(error[0], 0.5 * error[1]);
   EXPECT_LT(error[0], 0.5 * error[2]);
+}
+
+// The near field (near_field.h) takes out the pairs of a light and a receiver close enough to be
+// clamped or nearly, whose columns no row predicts: on the corner light (its creases and its hot corner)
+// the error against the brute-force image falls with it, each the mean relMSE over three choice seeds
+// (measured at 32^2, 8192 lights, 128 rows and columns: 0.013 with it, 0.099 without).
+TEST_F(RowColumn, NearFieldTakesTheClosePairsSpikesOut) {
+  SceneLoadOptions options;
+  GpuScene scene = uploadScene(context(), loadGltf(kCornerLight, options));
+  RowColumnSettings s = smallSettings();
+  s.lights.targetVpls = 8192;
+  const Image brute = renderInstantRadiosity(context(), pipelines(), scene, s.lights, 32, 32).image;
+  double error[2];
+  for (bool nearField : {false, true}) {
+    s.nearField = nearField;
+    error[nearField] = meanRelMse(scene, s, brute);
+  }
+  destroyGpuScene(context(), scene);
+  RecordProperty("relmse_near_field", std::to_string(error[1]));
+  RecordProperty("relmse_without", std::to_string(error[0]));
+  EXPECT_LT(error[1], 0.5 * error[0]);
 }
 
 // The rows' two ways of seeing the lights agree: the clustering from rows seen through maps gives an

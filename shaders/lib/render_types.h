@@ -18,6 +18,7 @@ GPU_NAMESPACE_BEGIN
   X(uint, vplCount, vpl)                         /* generate_vpls: VPLs written (the slot allocator) */      \
   X(uint, pairsContributing, vpl)                /* gather_vpls: (pixel, VPL) pairs with a contribution */   \
   X(uint, pairsClamped, vpl)                     /* ... of which clamping reduced */                         \
+  X(uint, nearPairs, vpl)                        /* gather_near: of those, row-column sampling's near field */ \
   X(uint, compensationPaths, compensation)       /* trace_compensation: paths started */                     \
   X(uint, compensationFirstSegmentEnds, compensation) /* ... that ended after their first segment */         \
   X(uint, compensationSegments, compensation)    /* ... segments traced in all */                            \
@@ -44,7 +45,7 @@ struct RenderCounters {
   MANYLIGHT_RENDER_COUNTERS(GPU_COUNTER_FIELD)
 };
 #undef GPU_COUNTER_FIELD
-GPU_SIZE(RenderCounters, 84)
+GPU_SIZE(RenderCounters, 88)
 
 // Specialisation constant of every pass: COUNT_WORK (common.glsl) compiles in the counting of the
 // floating-point operations below, where they happen, into countedFlops. Off in every render; bench

@@ -51,14 +51,14 @@ void main() {
     if (subgroupElect()) pixel = Uints(pc.rowPixels).v[r];
     pixel = subgroupBroadcastFirst(pixel);
     PrimaryHit x = loadHitForSubgroup(pc.hits, pixel);
-    if (!inRange || x.valid == 0u) continue;
-    if (pc.causticsApart != 0u && (vpl.key & LIGHT_KEY_CAUSTIC) != 0u && !isCausticCaster(fromRecord(x.surface).brdf))
+    if (!inRange || x.valid == HIT_NONE) continue;
+    if (pc.causticsApart != 0u && (vpl.key & LIGHT_KEY_CAUSTIC) != 0u && leavesCausticsOut(x))
       continue;  // the caustic's light is trace_caustics' (caustics.h), in the rows as in the columns
     VplReceiver receiver = vplReceiver(scene, x);
     LightModel model = LightModel(pc.diffuseEmission != 0u, SPHERICAL_LIGHTS, VSL_SAMPLES);
     LightPair pair = lightPair(scene, vpl, x, receiver, model, vslPairSeed(pixel, vpl, pc.seed));
     counts.nonFinite += pair.nonFinite;
-    if (!pair.valid) continue;
+    if (!pair.valid || isNearPair(vpl, x, pair, pc.nearRadius)) continue;  // gather_near's, as in the columns
     float w1 = min(1.0, pc.clampValue / pair.receiverPeak);
     float v;
     if (pc.rowMaps == 0ul) {
@@ -68,7 +68,7 @@ void main() {
       v = rowMapVisibility(vpl, x, receiver.rayOrigin, r);
     }
     if (v <= 0.0) continue;
-    vec3 c = pair.full * (w1 * v);
+    vec3 c = pair.full * (w1 * v) * x.weight;  // the pixel's entry: through a near mirror, times its weight
     if (!isFinite(c)) {
       counts.nonFinite++;
       continue;

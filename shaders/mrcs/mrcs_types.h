@@ -39,9 +39,37 @@ struct RowsPush {
   uint seed;                 // of the VSL integrals' directions (the columns' gather uses the same)
   uint projectionSeed;       // of P's signs (from the choice seed)
   uint causticsApart;        // GatherPush's: the columns' gather leaves the same pairs out
-  uint pad;
+  float nearRadius;          // GatherPush's: the same near pairs left out
 };
 GPU_SIZE(RowsPush, 120)
+
+// gather_near.comp: row-column sampling's near field (near_field.h). The host lists the (pixel, light)
+// pairs closer than nearRadius; each that is a near pair (vpl.glsl's isNearPair) adds its clamped
+// contribution, seen through a shadow ray, to its pixel: exactly what the brute-force gather adds for it.
+struct NearCandidate {
+  uint pixel;
+  uint light;  // index in the light set
+};
+GPU_SIZE(NearCandidate, 8)
+
+struct NearPush {
+  DeviceAddress scene;
+  DeviceAddress hits;        // PrimaryHit[] of the image, by pixel
+  DeviceAddress candidates;  // NearCandidate[]
+  DeviceAddress indirect;    // vec4[] per pixel (float atomics: a pixel has many candidates)
+  DeviceAddress removed;     // vec4[] per pixel: what clamping took away
+  DeviceAddress counters;
+  LightSelection lights;     // the whole light set (its chunks)
+  uint candidateOffset;
+  uint candidateCount;
+  float clampValue;
+  float nearRadius;
+  uint diffuseEmission;      // 1: lights emit through their diffuse lobe only
+  uint seed;                 // of the VSL integrals' directions (the gathers' own)
+  uint causticsApart;        // GatherPush's
+  uint pad;
+};
+GPU_SIZE(NearPush, 112)
 
 GPU_NAMESPACE_END
 #endif

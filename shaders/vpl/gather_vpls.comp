@@ -53,33 +53,30 @@ void main() {
   // the loop is uniform and the subgroup shares each light's load (loadEntryLightForSubgroup).
   const bool inRange = local < pc.pixelCount;
   PrimaryHit x;
-  x.valid = 0u;
+  x.valid = HIT_NONE;
   uint target = pixel;
-  vec3 weight = vec3(1.0);
   if (inRange) {
     if (WEIGHTED_RECEIVERS) {
       Receiver r = ReceiverList(pc.hits).v[pixel];
       x = r.hit;
       target = r.pixel;
-      weight = r.weight;
     } else {
       x = PrimaryHits(pc.hits).v[pixel];
     }
   }
+  const vec3 weight = x.valid != HIT_NONE ? x.weight : vec3(0.0);
   vec3 sum = vec3(0.0), removed = vec3(0.0);
   VplReceiver receiver;
-  if (x.valid != 0u) receiver = vplReceiver(scene, x);
-  // Caustics apart (caustics.h): lights that start one leave a primary hit that casts none to trace_caustics.
-  const bool skipCausticLights = !WEIGHTED_RECEIVERS && pc.causticsApart != 0u && x.valid != 0u &&
-                                 !isCausticCaster(fromRecord(x.surface).brdf);
+  if (x.valid != HIT_NONE) receiver = vplReceiver(scene, x);
+  const bool skipCausticLights = !WEIGHTED_RECEIVERS && pc.causticsApart != 0u && leavesCausticsOut(x);
   LightSelection lights = pc.lights;
   for (uint i = lights.entryOffset; i < lights.entryOffset + lights.entryCount; ++i) {
     Vpl vpl = loadEntryLightForSubgroup(lights, i);
-    if (x.valid == 0u || (skipCausticLights && (vpl.key & LIGHT_KEY_CAUSTIC) != 0u)) continue;
+    if (x.valid == HIT_NONE || (skipCausticLights && (vpl.key & LIGHT_KEY_CAUSTIC) != 0u)) continue;
     LightModel model = LightModel(VPL_EMISSION_DIFFUSE, SPHERICAL_LIGHTS, VSL_SAMPLES);
     LightPair pair = lightPair(scene, vpl, x, receiver, model, vslPairSeed(pixel, vpl, pc.seed));
     counts.nonFinite += pair.nonFinite;
-    if (!pair.valid) continue;
+    if (!pair.valid || isNearPair(vpl, x, pair, pc.nearRadius)) continue;  // near pairs: gather_near's
     vec3 vplOrigin = pair.vplOrigin;
     float w1 = min(1.0, pc.clampValue / pair.receiverPeak);  // clampValue = +inf: w1 = 1
     float v;
@@ -123,9 +120,9 @@ void main() {
     } else {
       counts.nonFinite++;
     }
-  } else if (inRange) {
-    Vec4s(pc.indirect).v[pixel] += vec4(sum, 0.0);
-    Vec4s(pc.removed).v[pixel] += vec4(removed, 0.0);
+  } else if (inRange && x.valid != HIT_NONE) {
+    Vec4s(pc.indirect).v[pixel] += vec4(sum * weight, 0.0);
+    Vec4s(pc.removed).v[pixel] += vec4(removed * weight, 0.0);
   }
   flushCounts(pc.counters, counts);
   uint contributing = subgroupAdd(pairs.contributing), clamped = subgroupAdd(pairs.clamped);

@@ -6,7 +6,8 @@
 // after one segment). Otherwise the radiance reflected at y toward x is estimated by the same estimator:
 // direct light by NEE (added here), clamped VPL light (y becomes a Receiver, gathered with the VPLs), and
 // compensation at y (the path goes on). The sum over all three is unbiased whatever c is. With
-// causticsApart, the caustic paths are trace_caustics' (leftToCaustics).
+// causticsApart, the caustic paths are trace_caustics' (leftToCaustics), and a pixel seen in near mirrors
+// carries the casters' light itself (carriesCasterLight).
 #include "accumulate.glsl"
 #include "integrator.glsl"
 #include "vpl.glsl"
@@ -24,11 +25,16 @@ struct PathCounts {
   uint segments;
 };
 
-// A path from a primary hit that casts no caustics whose first segment ends on a caster y is a caustic
-// path whatever follows (y's light, gathered or sampled, and its continuation): trace_caustics adds all
-// of those (and the gather leaves out the VPLs on casters), so the path ends there, adding nothing.
-bool leftToCaustics(uint segment, bool xCasts, Surface y) {
-  return pc.causticsApart != 0u && segment == 0u && !xCasts && isCausticCaster(y.brdf);
+// A first segment from a pixel hit whose gather left the casters' lights out (leavesCausticsOut) that
+// ends on a caster y. Seen directly, x's path is then a caustic path whatever follows (y's light,
+// gathered or sampled, and its continuation): trace_caustics adds all of those, so the path ends there,
+// adding nothing (leftToCaustics). Seen in mirrors, x's path carries all of that light (w1 = 0: its
+// gather took none of it; carriesCasterLight).
+bool leftToCaustics(uint segment, bool xLeavesCausticsOut, bool xSeenDirectly, Surface y) {
+  return segment == 0u && xLeavesCausticsOut && xSeenDirectly && isCausticCaster(y.brdf);
+}
+bool carriesCasterLight(uint segment, bool xLeavesCausticsOut, bool xSeenDirectly, Surface y) {
+  return segment == 0u && xLeavesCausticsOut && !xSeenDirectly && isCausticCaster(y.brdf);
 }
 
 void main() {
@@ -38,14 +44,15 @@ void main() {
   SampleCounts counts = noCounts();
   PathCounts paths = PathCounts(0u, 0u, 0u);
   PrimaryHit x = PrimaryHits(pc.hits).v[min(pixel, pc.pixelOffset + pc.pixelCount - 1u)];
-  if (local < pc.pixelCount && x.valid != 0u) {
+  if (local < pc.pixelCount && x.valid != HIT_NONE) {
     vec3 added = vec3(0.0);
     for (uint j = 0u; j < pc.pathsPerHit; ++j) {
       Rng rng = rngCreate(pixel, pc.sampleIndex * pc.pathsPerHit + j, pc.seed ^ 0xc0ffee11u);
       Surface s = fromRecord(x.surface);
-      const bool xCasts = isCausticCaster(s.brdf);
+      const bool xLeavesCausticsOut = pc.causticsApart != 0u && leavesCausticsOut(x);
+      const bool xSeenDirectly = x.valid == HIT_SEEN_DIRECTLY;
       vec3 wo = toLocal(s, x.wo);
-      vec3 throughput = vec3(1.0 / float(pc.pathsPerHit));
+      vec3 throughput = x.weight / float(pc.pathsPerHit);
       paths.paths++;
       uint traced = 0u;
       for (uint segment = 0u; segment < MAX_SEGMENTS; ++segment) {
@@ -59,12 +66,13 @@ void main() {
         traced++;
         if (!closestHit(scene, origin, dir, INF, hit)) break;
         Surface y = loadSurface(scene, hit, origin, dir);
-        if (leftToCaustics(segment, xCasts, y)) break;
+        if (leftToCaustics(segment, xLeavesCausticsOut, xSeenDirectly, y)) break;
         float cosY = dot(y.normal, -dir);
         if (cosY <= 0.0) break;
         // The same w1 the gather applied to a VPL at y: G f_r(x) with G = cos_x cos_y / d^2.
         vec3 fG = evalBrdf(s.brdf, wo, bs.wi) * (bs.wi.z * cosY / (hit.t * hit.t));
-        float w1 = min(1.0, pc.clampValue / maxComponent(fG));
+        float w1 = carriesCasterLight(segment, xLeavesCausticsOut, xSeenDirectly, y) ? 0.0
+                                                                                     : min(1.0, pc.clampValue / maxComponent(fG));
         if (!(w1 < 1.0)) break;  // nothing was clamped here: no residual to add
         vec3 step = (1.0 - w1) * bs.weight;
         throughput *= step;
@@ -78,11 +86,7 @@ void main() {
         added += throughput * estimateDirect(scene, y, woY, false, rng, counts.rays);
         uint slot = atomicAdd(Counters(pc.counters).c.receiverCount, 1u);
         if (slot < pc.capacity) {
-          PrimaryHit record;
-          record.surface = toRecord(y);
-          record.wo = -dir;
-          record.valid = 1u;
-          Receivers(pc.receivers).v[slot] = Receiver(record, throughput, pixel);
+          Receivers(pc.receivers).v[slot] = Receiver(PrimaryHit(toRecord(y), -dir, HIT_SEEN_INDIRECTLY, throughput), pixel);
         }
         s = y;
         wo = woY;

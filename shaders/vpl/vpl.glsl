@@ -79,7 +79,17 @@ PrimaryHit loadHitForSubgroup(uint64_t hits, uint index) {
                     subgroupBroadcastFirst(s.baseColor), subgroupBroadcastFirst(s.metallic),
                     subgroupBroadcastFirst(s.alpha), subgroupBroadcastFirst(s.specular),
                     subgroupBroadcastFirst(s.specularColor));
-  return PrimaryHit(s, subgroupBroadcastFirst(x.wo), subgroupBroadcastFirst(x.valid));
+  return PrimaryHit(s, subgroupBroadcastFirst(x.wo), subgroupBroadcastFirst(x.valid), subgroupBroadcastFirst(x.weight));
+}
+
+// Caustics apart (caustics.h): which pixel hits leave the lights on casters (LIGHT_KEY_CAUSTIC) out of
+// their gather. A surface the camera sees that casts none: trace_caustics splats that light (into what
+// the camera sees directly). A surface seen in near mirrors: a caster's lobe seen in a mirror is the
+// glossy VPLs' spike at its worst (a mirror VPL's lobe through another mirror, weighted by a cluster in
+// row-column sampling: single pixels at 200 times their value); its compensation path carries that light
+// instead (trace_compensation's carriesCasterLight), and without compensation it is clamped away.
+bool leavesCausticsOut(PrimaryHit x) {
+  return x.valid == HIT_SEEN_INDIRECTLY || (x.valid == HIT_SEEN_DIRECTLY && !isCausticCaster(fromRecord(x.surface).brdf));
 }
 
 // Entry e's light, its flux times the entry's weight, for a subgroup that reads the same entry together
@@ -385,6 +395,15 @@ LightPair lightPair(SceneData scene, Vpl vpl, PrimaryHit x, VplReceiver receiver
   }
   pair.valid = pair.receiverPeak > 0.0 && !(maxComponent(pair.full) <= 0.0);
   return pair;
+}
+
+// Row-column sampling's near field (near_field.h): a pair closer than r whose receiver factor f_r G
+// exceeds 1 / (pi r^2), what a white Lambertian receiver facing a light at distance r would get, is
+// gathered exactly (gather_near); the rows and the columns leave it out. r = nearRadius; 0: none.
+bool isNearPair(Vpl vpl, PrimaryHit x, LightPair pair, float nearRadius) {
+  vec3 d = vpl.surface.position - x.surface.position;
+  float r2 = nearRadius * nearRadius;
+  return dot(d, d) < r2 && pair.receiverPeak * (PI * r2) > 1.0;
 }
 
 float rayVisibility(SceneData scene, SurfaceRecord p, SurfaceRecord x) {

@@ -57,19 +57,29 @@ struct LightEntry {
 };
 GPU_SIZE(LightEntry, 8)
 
-// The first camera-ray hit of one pixel sample: where VPL light is gathered.
+// Where a pixel sample gathers VPL light, and what it sees of it. Its first camera-ray hit, or, where that
+// hit is a near mirror (a caustic caster, isCausticCaster) and trace_primary follows mirrors
+// (TracePrimaryPush::throughNearMirrors), the first surface its reflection reaches: a near mirror's lobe
+// is too narrow for any finite light set (a mirror pixel sees the few lights in its reflected cone, and
+// the gather's clamp takes most of their light away), so the pixel sees the gather of the surface it
+// reflects, times the mirrors' BRDF x cos / pdf (`weight`), as a path tracer would.
+GPU_CONST HIT_NONE = 0u;             // the ray left the scene: nothing to gather
+GPU_CONST HIT_SEEN_DIRECTLY = 1u;    // the camera sees this surface (weight 1)
+GPU_CONST HIT_SEEN_INDIRECTLY = 2u;  // in near mirrors, or as a compensation path's vertex
+// Near mirrors followed at most this deep (two facing ones): a hit still on one after them gathers itself.
+GPU_CONST MAX_MIRROR_BOUNCES = 4u;
 struct PrimaryHit {
   SurfaceRecord surface;
-  vec3 wo;      // unit, toward the camera
-  uint valid;   // 0: the camera ray left the scene
+  vec3 wo;      // unit, toward the camera, or the mirror (the path vertex) it is seen from
+  uint valid;   // HIT_*
+  vec3 weight;  // what the pixel sees of the light this surface reflects toward wo
 };
-GPU_SIZE(PrimaryHit, 104)
+GPU_SIZE(PrimaryHit, 116)
 
-// A vertex of a compensation path: VPL light is gathered there on behalf of `pixel`, times `weight`
+// A vertex of a compensation path: VPL light is gathered there on behalf of `pixel`, times hit.weight
 // (the path's throughput, which includes the (1 - w1) factors).
 struct Receiver {
   PrimaryHit hit;
-  vec3 weight;
   uint pixel;
 };
 GPU_SIZE(Receiver, 120)
@@ -133,7 +143,7 @@ struct TracePrimaryPush {
   uint seed;
   uint directSamples;      // light samples per hit
   PixelSamples pixelSamples;  // sample sampleIndex is their point first + sampleIndex
-  uint pad;
+  uint throughNearMirrors; // 1: a near mirror's pixel gathers where its reflection lands (PrimaryHit)
 };
 GPU_SIZE(TracePrimaryPush, 72)
 
@@ -200,7 +210,7 @@ struct GatherPush {
   // 1: a light on a caster (LIGHT_KEY_CAUSTIC) does not light a primary hit that is no caster itself:
   // trace_caustics adds that light (caustics.h).
   uint causticsApart;
-  uint pad;
+  float nearRadius;         // > 0: pairs closer than this are left out (the near-field stage's: near_field.h)
 };
 GPU_SIZE(GatherPush, 112)
 

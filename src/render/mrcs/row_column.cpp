@@ -11,6 +11,7 @@
 #include "compensation.h"
 #include "caustics.h"
 #include "mrcs_types.h"
+#include "near_field.h"
 #include "many_light_frame.h"
 #include "render_common.h"
 
@@ -36,7 +37,7 @@ class RowColumnRenderer {
                                       LightSetSettings{settings.lights.targetVpls, settings.lights.seed,
                                                        settings.lights.lightChunkCapacity, LightResidency::Resident},
                                       gatherSettings(settings.lights, clamp_, scene),
-                                      settings.lights.shadowMapSize}) {
+                                      settings.lights.shadowMapSize, settings.lights.throughNearMirrors}) {
     if (settings.lights.compensate)
       compensation_.emplace(frame_, settings.lights.compensateSpp, causticsApart(settings.lights.caustics, scene),
                             clamp_, settings.lights.seed);
@@ -53,12 +54,18 @@ class RowColumnRenderer {
     if (settings_.lights.sphericalLights)
       radii_ = assignSphereRadii(frame_.stage, frame_.lights, settings_.lights.vslNeighbours);
     if (progress) progress(0.3);
-    ReducedColumns columns = settings_.selection == ColumnSelection::Clusters ? measureRows() : readLights();
+    ReducedColumns columns = readLights();
+    if (settings_.nearField) {
+      nearField_.emplace(frame_, clamp_, gatherSettings(settings_.lights, clamp_, frame_.stage.scene));
+      frame_.nearRadius = nearField_->radiusUsed();
+    }
+    if (settings_.selection == ColumnSelection::Clusters) measureRows(columns);
     if (progress) progress(0.6);
     auto clusteringStart = std::chrono::steady_clock::now();
     std::vector<gpu::LightEntry> entries = chooseColumns(columns);
     clusteringMs_ = millisecondsSince(clusteringStart);
     gatherColumns(entries);
+    if (nearField_) nearField_->gather();
     return finish(start, entries);
   }
 
@@ -94,9 +101,8 @@ class RowColumnRenderer {
   }
 
   // The row pass: every light against the row points, its reduced column read back as its norm and its
-  // projected direction.
-  ReducedColumns measureRows() {
-    ReducedColumns columns = readLights();
+  // projected direction (near pairs left out: the near field's).
+  void measureRows(ReducedColumns& columns) {
     rowPixels_ = stratifiedRowPixels(frame_.width, frame_.height, settings_.rows, settings_.lights.seed);
     const uint32_t rows = uint32_t(rowPixels_.size());
     Buffer rowPixels = createBufferWith<uint32_t>(ctx_, rowPixels_, "row pixels");
@@ -123,7 +129,7 @@ class RowColumnRenderer {
                                frame_.lights.all(chunk), first, count, clamp_,
                                settings_.lights.diffuseEmission ? 1u : 0u, rowMaps ? rowMaps->depths() : 0, batch,
                                settings_.rowMapSize, settings_.lights.seed, projectionSeed(settings_.choiceSeed),
-                               gather.causticsApart ? 1u : 0u};
+                               gather.causticsApart ? 1u : 0u, frame_.nearRadius};
             dispatch(cmd, pipeline, chunk.count, push, {frame_.stage.scene.sceneTexels.set(), rowMaps ? rowMaps->set() : VK_NULL_HANDLE});
           });
       }
@@ -136,7 +142,6 @@ class RowColumnRenderer {
       columns.norm[j] = std::isfinite(norm) ? norm : 0.0f;
       for (uint32_t d = 0; norm > 0 && d < columns.dims; ++d) columns.direction[j * columns.dims + d] = column[1 + d] / norm;
     }
-    return columns;
   }
 
   std::vector<gpu::LightEntry> chooseColumns(const ReducedColumns& columns) {
@@ -207,6 +212,7 @@ class RowColumnRenderer {
     if (compensation_) compensation_->addTo(out, std::move(compensation));
     if (caustics_) caustics_->addTo(out);
     else addCausticsNotTraced(out, settings_.lights.caustics, frame_.stage.scene);
+    if (nearField_) nearField_->addTo(out.methodStats);
     out.wallMs = millisecondsSince(start);
     return out;
   }
@@ -217,6 +223,7 @@ class RowColumnRenderer {
   ManyLightFrame frame_;
   std::optional<Compensation> compensation_;
   std::optional<Caustics> caustics_;
+  std::optional<NearField> nearField_;
   std::vector<uint32_t> rowPixels_, lightIndex_;
   std::vector<float> flux_;
   Clustering clustering_;

@@ -28,6 +28,7 @@ struct RowColumnSettings {
   uint32_t columns = 1024;          // C
   ColumnSelection selection = ColumnSelection::Clusters;
   uint32_t choiceSeed = 1;          // the clustering's and the representatives' random choices
+  bool nearField = true;            // the near pairs gathered exactly, out of the matrix (near_field.h)
 };
 
 // Row pixels: one per tile of a grid of about `rows` tiles over the image, jittered inside its tile.
@@ -35,7 +36,7 @@ std::vector<uint32_t> stratifiedRowPixels(uint32_t width, uint32_t height, uint3
 
 // Passes: trace_primary [, trace_compensation] [, trace_caustics], generate_vpls (the whole light set, resident),
 // [render_shadow_maps at the row points,] gather_rows, then (host) the clustering, render_shadow_maps,
-// gather_vpls [and gather_compensation] for the representatives, resolve_image.
+// gather_vpls [and gather_compensation] for the representatives, [gather_near,] resolve_image.
 RenderOutput renderRowColumn(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
                              const RowColumnSettings& settings, uint32_t width, uint32_t height,
                              const ProgressFn& progress = {});

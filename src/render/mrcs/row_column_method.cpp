@@ -27,6 +27,7 @@ RowColumnSettings rowColumnSettings(const ParsedOptions& options) {
                        : selection == "power" ? ColumnSelection::Power
                                               : ColumnSelection::Clusters;
   settings.choiceSeed = options.integer("--choice-seed", 0, UINT32_MAX);
+  settings.nearField = options.choice("--near-field", {"on", "off"}) == "on";
   if (options.has("--spp") && settings.lights.samplesPerPixel != 1)
     throw UsageError("--spp: --method mrcs renders one primary hit per pixel");
   return settings;
@@ -36,12 +37,13 @@ nlohmann::json settingsJson(const RowColumnSettings& s, const ParsedOptions& opt
   return {{"method", "mrcs"}, {"seed", s.lights.seed}, {"lights", s.lights.targetVpls}, {"rows", s.rows},
           {"row_visibility", options.text("--row-visibility")}, {"row_map_size", s.rowMapSize},
           {"columns", s.columns}, {"column_selection", options.text("--column-selection")},
-          {"choice_seed", s.choiceSeed}, {"clamp", s.lights.clampMode == ClampMode::Off ? "off" : options.text("--clamp")},
+          {"choice_seed", s.choiceSeed}, {"near_field", s.nearField}, {"clamp", s.lights.clampMode == ClampMode::Off ? "off" : options.text("--clamp")},
           {"clamp_value", clampValue},
           {"vpl_emission", s.lights.diffuseEmission ? "diffuse" : "brdf"},
           {"visibility", options.text("--visibility")}, {"shadow_map_size", s.lights.shadowMapSize},
           {"direct_samples", s.lights.directSamples}, {"compensate", s.lights.compensate},
           {"compensate_spp", s.lights.compensateSpp}, {"caustics", options.text("--caustics")},
+          {"near_mirrors", options.text("--near-mirrors")},
           {"light_model", s.lights.sphericalLights ? "vsl" : "vpl"},
           {"vsl_k", s.lights.vslNeighbours}, {"vsl_samples", s.lights.vslSamples}};
 }
@@ -76,6 +78,8 @@ const MethodEntry& rowColumnMethod() {
        {"--column-selection", "clusters|uniform|power", "clusters",
         "how the C lights are chosen: clustering of the rows, or (to compare) uniformly or by flux"},
        {"--choice-seed", "S", "1", "seed of the projection, the clustering and the representatives"},
+       {"--near-field", "on|off", "on",
+        "the pairs of a light and a receiver close enough to be clamped or nearly: gathered exactly, out of the matrix"},
        {"--light-model", "vpl|vsl", "vpl", "cluster point lights, or virtual spherical lights (vsl's --vsl-k, --vsl-samples)"}},
       [](const ParsedOptions& options) { return settingsJson(rowColumnSettings(options), options, nullptr); },
       run,
@@ -85,7 +89,7 @@ const MethodEntry& rowColumnMethod() {
        {"standard", "cornell-mrcs-16k", "cornell-box.gltf",
         "--method mrcs --lights 16384 --rows 256 --columns 1024 --width 256 --height 256"}},
       {"--lights", "--clamp", "--vpl-emission", "--visibility", "--shadow-map-size", "--direct-samples",
-       "--compensate", "--compensate-spp", "--caustics", "--vsl-k", "--vsl-samples"},
+       "--compensate", "--compensate-spp", "--caustics", "--near-mirrors", "--vsl-k", "--vsl-samples"},
   };
   return entry;
 }

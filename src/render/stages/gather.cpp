@@ -49,6 +49,7 @@ void LightGather::gather(const std::string& passName, const gpu::LightSelection&
         push.clampValue = settings_.clampValue;
         push.seed = settings_.model.seed;
         push.causticsApart = settings_.causticsApart && !target.weightedReceivers;
+        push.nearRadius = target.nearRadius;
         dispatch(cmd, pipeline, count, push, {stage_.scene.sceneTexels.set(), maps ? maps->set() : VK_NULL_HANDLE});
         computeBarrier(cmd);  // the next dispatch adds to the same pixels
       });

@@ -45,6 +45,7 @@ struct GatherTarget {
   bool weightedReceivers = false;
   VkDeviceAddress indirect = 0;   // vec4 per pixel: clamped light (receivers: their weighted light)
   VkDeviceAddress removed = 0;    // vec4 per pixel: clamped-away light (receivers: their weighted light again)
+  float nearRadius = 0;           // > 0: the pairs of row-column sampling's near field are left out (near_field.h)
 };
 
 class LightGather {

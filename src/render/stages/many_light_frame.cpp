@@ -6,7 +6,7 @@ ManyLightFrame::ManyLightFrame(VulkanContext& ctx, PipelineLibrary& pipelines, G
                                const ManyLightFrameSettings& settings)
     : width(settings.width), height(settings.height), samplesPerPixel(settings.samplesPerPixel), runner(ctx),
       counters(ctx, runner), stage{ctx, pipelines, scene, runner, counters},
-      primary(stage, settings.width, settings.height, settings.samplesPerPixel), lights(stage, settings.lights),
+      primary(stage, settings.width, settings.height, settings.samplesPerPixel, settings.throughNearMirrors), lights(stage, settings.lights),
       gather(stage, settings.gather), direct(createBuffer(ctx, sizeof(glm::vec4) * pixels(), "direct light")),
       indirect(createBuffer(ctx, sizeof(glm::vec4) * pixels(), "VPL light")),
       removed(createBuffer(ctx, sizeof(glm::vec4) * pixels(), "clamped-away light")) {
@@ -19,7 +19,7 @@ ManyLightFrame::ManyLightFrame(VulkanContext& ctx, PipelineLibrary& pipelines, G
 }
 
 GatherTarget ManyLightFrame::pixelTarget(uint32_t sample) const {
-  return GatherTarget{primary.hits(sample), pixels(), false, indirect.address, removed.address};
+  return GatherTarget{primary.hits(sample), pixels(), false, indirect.address, removed.address, nearRadius};
 }
 
 void ManyLightFrame::mapAndGather(const gpu::LightSelection& batch, uint32_t sample) {

@@ -18,6 +18,7 @@ struct ManyLightFrameSettings {
   LightSetSettings lights;
   GatherSettings gather;
   uint32_t shadowMapSize = 32;
+  bool throughNearMirrors = true;  // PrimaryHits' (vpl_types.h: PrimaryHit)
 };
 
 struct ManyLightFrame {
@@ -45,6 +46,8 @@ struct ManyLightFrame {
   LightGather gather;
   std::optional<ShadowMaps> maps;
   Buffer direct, indirect, removed;
+  // Row-column sampling's near field (near_field.h): > 0, the pixels' gathers leave its pairs out.
+  float nearRadius = 0;
 };
 
 }  // namespace manylight

@@ -1,6 +1,8 @@
 // The primary-hits stage (trace_primary): one camera ray per pixel and sample, its first hit kept as
-// the receiver of the gather stage, its emission and direct light (next-event estimation, as in the path
-// tracer) added into the image's accumulation. Device memory: a 104-byte hit per pixel and sample.
+// the receiver of the gather stage (through near mirrors, where it follows them, the surface their
+// reflection reaches: vpl_types.h's PrimaryHit), its emission and direct light (next-event estimation, as
+// in the path tracer) added into the image's accumulation. Device memory: a 116-byte hit per pixel and
+// sample.
 #pragma once
 #include <optional>
 
@@ -11,7 +13,8 @@ namespace manylight {
 
 class PrimaryHits {
  public:
-  PrimaryHits(StageContext& stage, uint32_t width, uint32_t height, uint32_t samplesPerPixel);
+  PrimaryHits(StageContext& stage, uint32_t width, uint32_t height, uint32_t samplesPerPixel,
+              bool throughNearMirrors = true);
 
   // Traces sample `sample` of every pixel (its jitter point pixels.first + sample): hits into
   // hits(slot), by default hits(sample), direct light into `direct` (a vec4 per pixel, w = the pixel's
@@ -28,6 +31,7 @@ class PrimaryHits {
  private:
   StageContext& stage_;
   const uint32_t width_, height_, pixels_;
+  const bool throughNearMirrors_;
   Buffer hits_;
 };
 

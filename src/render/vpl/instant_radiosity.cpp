@@ -22,7 +22,7 @@ ManyLightFrameSettings frameSettings(const InstantRadiositySettings& s, float cl
   LightResidency residency = s.sphericalLights ? LightResidency::Resident : LightResidency::Streamed;
   return ManyLightFrameSettings{width, height, s.samplesPerPixel,
                                 LightSetSettings{s.targetVpls, s.seed, s.lightChunkCapacity, residency},
-                                gatherSettings(s, clamp, scene), s.shadowMapSize};
+                                gatherSettings(s, clamp, scene), s.shadowMapSize, s.throughNearMirrors};
 }
 
 class InstantRadiosityRenderer {

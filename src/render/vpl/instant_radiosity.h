@@ -45,6 +45,10 @@ struct InstantRadiositySettings {
   bool compensate = false;        // add back what clamping removed (Kollig & Keller 2004): unbiased
   uint32_t compensateSpp = 4;     // compensation paths per primary hit
   CausticMode caustics = CausticMode::LightTraced;  // --caustics: light-traced where the scene has casters
+  // --near-mirrors: a pixel whose camera ray hits a near mirror (a caustic caster) gathers where its
+  // reflection lands (through), or on the mirror itself (gather: a few lights in its narrow lobe, their
+  // light mostly clamped away). PrimaryHit in vpl_types.h.
+  bool throughNearMirrors = true;
   uint32_t lightChunkCapacity = kDefaultLightChunkCapacity;  // VPLs per chunk of the streamed light set
 };
 

@@ -44,6 +44,7 @@ InstantRadiositySettings instantRadiositySettings(const ParsedOptions& options) 
   settings.compensateSpp = options.integer("--compensate-spp", 1, 1024);
   settings.caustics = options.choice("--caustics", {"light", "vpls"}) == "vpls" ? CausticMode::Vpls
                                                                                : CausticMode::LightTraced;
+  settings.throughNearMirrors = options.choice("--near-mirrors", {"through", "gather"}) == "through";
   return settings;
 }
 
@@ -63,6 +64,7 @@ nlohmann::json instantRadiositySettingsJson(const InstantRadiositySettings& s, c
     json["compensate_spp"] = s.compensateSpp;
   }
   json["caustics"] = options.text("--caustics");
+  json["near_mirrors"] = options.text("--near-mirrors");
   return json;
 }
 
@@ -126,7 +128,9 @@ const MethodEntry& instantRadiosityMethod() {
        {"--compensate", "", "", "path-trace what clamping removed (Kollig & Keller): an unbiased sum"},
        {"--compensate-spp", "N", "4", "compensation paths per primary hit"},
        {"--caustics", "light|vpls", "light",
-        "caustics (light -> near-mirror -> seen surface): light-traced, or by the VPLs (and compensation) as the rest"}},
+        "caustics (light -> near-mirror -> seen surface): light-traced, or by the VPLs (and compensation) as the rest"},
+       {"--near-mirrors", "through|gather", "through",
+        "a pixel on a near mirror gathers where its reflection lands, or on the mirror (its few lights, clamped)"}},
       instantRadiositySettingsJsonFn(instantRadiositySettings),
       instantRadiosityRunner(instantRadiositySettings),
       {{"vpl", clampLadder()}, {"vpl-compensated", compensatedLadder()}},
