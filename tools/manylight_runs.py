@@ -11,7 +11,7 @@ def run_render(binary, scene, exr, stats, args, png=True):
     """Renders scenes/<scene> to `exr` (and its PNG beside it) with --stats `stats`; returns the stats."""
     command = [binary, "render", os.path.join(ROOT, "scenes", scene), "-o", exr, "--stats", stats] + args.split()
     if png:
-        command[4:4] = ["--png", exr[:-4] + ".png"]
+        command[5:5] = ["--png", exr[:-4] + ".png"]  # after "-o OUT.exr"
     print("  " + " ".join(command[1:]), flush=True)
     subprocess.run(command, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     with open(stats) as f:

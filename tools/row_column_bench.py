@@ -48,7 +48,7 @@ def stage_times(run):
     return {"lights_ms": p.get("generate_vpls", 0.0), "rows_ms": p.get("gather_rows", 0.0),
             "clustering_ms": run["method_stats"].get("clustering_ms", 0.0),
             "columns_ms": p.get("render_shadow_maps", 0.0) + p.get("gather_vpls", 0.0),
-            "wall_ms": run["wall_ms"]}
+            "near_field_ms": p.get("gather_near", 0.0), "wall_ms": run["wall_ms"]}
 
 
 def main():
@@ -124,8 +124,8 @@ def main():
     for ax, series, key, title in [(axes[0], by_lights, "lights", f"{rows} rows, {columns} columns"),
                                    (axes[1], by_columns, "columns", f"{lights} lights, {rows} rows")]:
         x = [s[key] for s in series]
-        for stage in ["lights", "rows", "clustering", "columns"]:
-            ax.plot(x, [max(s[stage + "_ms"], 1e-3) for s in series], marker="o", label=stage)
+        for stage in ["lights", "rows", "clustering", "columns", "near_field"]:
+            ax.plot(x, [max(s[stage + "_ms"], 1e-3) for s in series], marker="o", label=stage.replace("_", " "))
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel(key)
