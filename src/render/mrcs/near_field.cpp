@@ -14,13 +14,15 @@ class ReceiverGrid {
  public:
   ReceiverGrid(const std::vector<gpu::PrimaryHit>& hits, float cell) : hits_(hits), cell_(cell) {
     for (uint32_t i = 0; i < hits.size(); ++i)
-      if (hits[i].valid != gpu::HIT_NONE) cells_[cellOf(hits[i].surface.position)].push_back(i);
+      if (hits[i].valid != gpu::HIT_NONE && finite(hits[i].surface.position))
+        cells_[cellOf(hits[i].surface.position)].push_back(i);
   }
 
   // fn(pixel) for every receiver closer to p than r (r^2 widened by 1e-4, so that no pair the device
   // finds closer than r is missed by rounding).
   template <class Fn>
   void forEachNear(glm::vec3 p, float r, Fn&& fn) const {
+    if (!finite(p)) return;  // no pair of it can be near (the device's distance test fails too)
     const glm::i64vec3 c = cellOf(p);
     const float reach2 = r * r * (1.0f + 1e-4f);
     for (int64_t dx = -1; dx <= 1; ++dx)
@@ -36,7 +38,12 @@ class ReceiverGrid {
   }
 
  private:
-  glm::i64vec3 cellOf(glm::vec3 p) const { return glm::i64vec3(glm::floor(glm::dvec3(p) / double(cell_))); }
+  static bool finite(glm::vec3 p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
+  // Clamped so that the conversion is defined however far a point lies in cells (cells that far are
+  // merged: their receivers are tested by distance all the same).
+  glm::i64vec3 cellOf(glm::vec3 p) const {
+    return glm::i64vec3(glm::clamp(glm::floor(glm::dvec3(p) / double(cell_)), glm::dvec3(-0x1p60), glm::dvec3(0x1p60)));
+  }
   // Cells are keyed by their coordinates themselves: a light visits each of its 27 cells once (keys
   // that could collide would list a receiver twice, and count its pair twice).
   struct CellHash {
