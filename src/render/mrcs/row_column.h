@@ -6,7 +6,9 @@
 // and weighted by the cluster's norm over its own, gathered into every pixel with shadow maps, as
 // instant radiosity gathers its lights (the same stages, over a list of weighted entries). Unbiased with
 // respect to instant radiosity's image of the same light set (the same settings and seed), compensation
-// included: the compensation paths' receivers gather the same weighted representatives.
+// included: the compensation paths' receivers gather the same weighted representatives. The pairs of a
+// light and a pixel close enough to be clamped, or nearly, are no part of the matrix: the near field
+// (near_field.h) gathers them exactly.
 #pragma once
 #include "instant_radiosity.h"
 
