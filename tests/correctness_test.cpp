@@ -11,6 +11,7 @@
 #include "gpu_scene.h"
 #include "instant_radiosity.h"
 #include "path_tracer.h"
+#include "row_column.h"
 #include "scene_builder.h"
 #include "test_support.h"
 
@@ -56,7 +57,7 @@ json punctualLitSet(const std::string& type) {
   return b.document();
 }
 
-enum class Method { PathTracer, VplRays, VplShadowMaps, VplCompensated, Vsl };
+enum class Method { PathTracer, VplRays, VplShadowMaps, VplCompensated, Vsl, RowColumn };
 
 const char* methodName(Method m) {
   switch (m) {
@@ -64,6 +65,7 @@ const char* methodName(Method m) {
     case Method::VplRays: return "vpl (rays)";
     case Method::VplShadowMaps: return "vpl (shadow maps)";
     case Method::Vsl: return "vsl";
+    case Method::RowColumn: return "mrcs";
     default: return "vpl compensated";
   }
 }
@@ -93,7 +95,20 @@ RenderOutput render(const std::string& path, Method method, uint32_t size, uint3
         s.sphericalLights = true;
         s.clampMode = ClampMode::Off;
       }
-      out = renderInstantRadiosity(context(), pipelines(), scene, s, size, size);
+      // Row-column sampling with more columns than lights (every light its own cluster): its rows, near
+      // field (whose radius follows the clamp, which follows the area), columns and near mirrors must be
+      // as invariant as the rest. With fewer columns a rounding difference in the rows may move a
+      // cluster's boundary, a different draw of the same unbiased estimate (64 columns: means 0.7-1.6 %
+      // apart when the corner light is scaled by 1e-3, 0.05 or 1e4, with the near field or without).
+      if (method == Method::RowColumn) {
+        RowColumnSettings rc;
+        rc.lights = s;
+        rc.rows = 64;
+        rc.columns = 4096;
+        out = renderRowColumn(context(), pipelines(), scene, rc, size, size);
+      } else {
+        out = renderInstantRadiosity(context(), pipelines(), scene, s, size, size);
+      }
     }
     destroyGpuScene(context(), scene);
     expectCleanRender(out);
@@ -197,7 +212,7 @@ TEST_F(Correctness, PunctualLightsGiveTheSameImageAnywhereAndAtAnyScale) {
 // which rounding sends elsewhere, and differs by more than the tolerance when scaled by 1e-3.)
 TEST_F(Correctness, LightTracedCausticsAreTheSameAnywhereAndAtAnyScale) {
   checkInvariance(readJson(kCornerLight), "corner-light", -1, 16,
-                  {Method::VplRays, Method::VplShadowMaps, Method::VplCompensated, Method::Vsl});
+                  {Method::VplRays, Method::VplShadowMaps, Method::VplCompensated, Method::Vsl, Method::RowColumn});
 }
 
 // A shadow ray's end point is offset like its origin, wherever the scene's centre is: here the room sits
