@@ -30,11 +30,8 @@ struct PathCounts {
 // gathered or sampled, and its continuation): trace_caustics adds all of those, so the path ends there,
 // adding nothing (leftToCaustics). Seen in mirrors, x's path carries all of that light (w1 = 0: its
 // gather took none of it; carriesCasterLight).
-bool leftToCaustics(uint segment, bool xLeavesCausticsOut, bool xSeenDirectly, Surface y) {
-  return segment == 0u && xLeavesCausticsOut && xSeenDirectly && isCausticCaster(y.brdf);
-}
-bool carriesCasterLight(uint segment, bool xLeavesCausticsOut, bool xSeenDirectly, Surface y) {
-  return segment == 0u && xLeavesCausticsOut && !xSeenDirectly && isCausticCaster(y.brdf);
+bool reachesLeftOutCaster(uint segment, bool xLeavesCausticsOut, Surface y) {
+  return segment == 0u && xLeavesCausticsOut && isCausticCaster(y.brdf);
 }
 
 void main() {
@@ -66,13 +63,14 @@ void main() {
         traced++;
         if (!closestHit(scene, origin, dir, INF, hit)) break;
         Surface y = loadSurface(scene, hit, origin, dir);
-        if (leftToCaustics(segment, xLeavesCausticsOut, xSeenDirectly, y)) break;
+        const bool casterLeftOut = reachesLeftOutCaster(segment, xLeavesCausticsOut, y);
+        if (casterLeftOut && xSeenDirectly) break;  // leftToCaustics
         float cosY = dot(y.normal, -dir);
         if (cosY <= 0.0) break;
         // The same w1 the gather applied to a VPL at y: G f_r(x) with G = cos_x cos_y / d^2.
         vec3 fG = evalBrdf(s.brdf, wo, bs.wi) * (bs.wi.z * cosY / (hit.t * hit.t));
-        float w1 = carriesCasterLight(segment, xLeavesCausticsOut, xSeenDirectly, y) ? 0.0
-                                                                                     : min(1.0, pc.clampValue / maxComponent(fG));
+        // Seen in mirrors: carriesCasterLight (w1 = 0).
+        float w1 = casterLeftOut ? 0.0 : min(1.0, pc.clampValue / maxComponent(fG));
         if (!(w1 < 1.0)) break;  // nothing was clamped here: no residual to add
         vec3 step = (1.0 - w1) * bs.weight;
         throughput *= step;

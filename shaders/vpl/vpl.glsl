@@ -401,6 +401,7 @@ LightPair lightPair(SceneData scene, Vpl vpl, PrimaryHit x, VplReceiver receiver
 // exceeds 1 / (pi r^2), what a white Lambertian receiver facing a light at distance r would get, is
 // gathered exactly (gather_near); the rows and the columns leave it out. r = nearRadius; 0: none.
 bool isNearPair(Vpl vpl, PrimaryHit x, LightPair pair, float nearRadius) {
+  if (nearRadius <= 0.0) return false;  // uniform: brute force's gather pays no distance per pair
   vec3 d = vpl.surface.position - x.surface.position;
   float r2 = nearRadius * nearRadius;
   return dot(d, d) < r2 && pair.receiverPeak * (PI * r2) > 1.0;

@@ -93,24 +93,15 @@ float NearField::radius(float clampValue) {
   return kReach / std::sqrt(float(M_PI) * clampValue);
 }
 
-NearField::NearField(ManyLightFrame& frame, float clampValue, const GatherSettings& gather)
+NearField::NearField(ManyLightFrame& frame, float clampValue, const GatherSettings& gather,
+                     const std::vector<Light>& lights)
     : frame_(frame), gather_(gather), radius_(radius(clampValue)) {
   if (radius_ == 0) return;
-  frame.runner.flush();  // the primary hits and the lights
+  frame.runner.flush();  // the primary hits
   const std::vector<gpu::PrimaryHit> hits =
       downloadAll<gpu::PrimaryHit>(frame.stage.ctx, frame.primary.buffer(), frame.pixels());
   std::vector<float> bound(hits.size());
   for (size_t i = 0; i < hits.size(); ++i) bound[i] = receiverFactorBound(hits[i]);
-  struct Light {
-    glm::vec3 position, normal;
-    uint32_t index;
-  };
-  std::vector<Light> lights;
-  for (const LightChunk& chunk : frame.lights.chunks()) {
-    std::vector<gpu::LightRecord> records = frame.lights.download(chunk);
-    for (uint32_t i = 0; i < chunk.count; ++i)
-      lights.push_back({records[i].position, records[i].normal, chunk.firstLight + i});
-  }
   // Spheres have no cosine at their centre to rule a pair out: every pair closer than r is a candidate.
   auto candidate = [&](const Light& l, uint32_t pixel) {
     return gather.model.spherical || mayBeNear(l.position, l.normal, hits[pixel], bound[pixel], radius_);

@@ -31,8 +31,15 @@ class NearField {
   // The radius for clamp value c; 0 (no near field) where clamping is off.
   static float radius(float clampValue);
 
-  // Lists the candidates: the frame's primary hits (sample 0) against its light set (generated, resident).
-  NearField(ManyLightFrame& frame, float clampValue, const GatherSettings& gather);
+  // A light of the set, as the candidate search reads it.
+  struct Light {
+    glm::vec3 position, normal;  // its shading normal: the cosine that rules a point light's pairs out
+    uint32_t index;              // in the light set
+  };
+
+  // Lists the candidates: the frame's primary hits (sample 0) against `lights` (the whole set, resident,
+  // as row-column sampling has read it back).
+  NearField(ManyLightFrame& frame, float clampValue, const GatherSettings& gather, const std::vector<Light>& lights);
 
   float radiusUsed() const { return radius_; }
   // Records gather_near: the near pairs' light into the frame's VPL light.

@@ -56,7 +56,7 @@ class RowColumnRenderer {
     if (progress) progress(0.3);
     ReducedColumns columns = readLights();
     if (settings_.nearField) {
-      nearField_.emplace(frame_, clamp_, gatherSettings(settings_.lights, clamp_, frame_.stage.scene));
+      nearField_.emplace(frame_, clamp_, gatherSettings(settings_.lights, clamp_, frame_.stage.scene), lightPoints_);
       frame_.nearRadius = nearField_->radiusUsed();
     }
     if (settings_.selection == ColumnSelection::Clusters) measureRows(columns);
@@ -73,18 +73,19 @@ class RowColumnRenderer {
   // The lights' positions and flux (what the spatial clusters and the power selection read), with an
   // empty direction per light, and the index of each column's light in the set. Columns are in the order
   // of the lights' keys (path and bounce), not of their slots, which the light paths' atomics decide:
-  // the clustering, and so the image, are then the same from run to run.
+  // the clustering, and so the image, are then the same from run to run. The same order for the near
+  // field's lights (lightPoints_).
   ReducedColumns readLights() {
     struct Light {
       uint32_t key, index;
-      glm::vec3 position;
+      glm::vec3 position, normal;
       float flux;
     };
     std::vector<Light> lights;
     for (const LightChunk& chunk : frame_.lights.chunks()) {
       std::vector<gpu::LightRecord> records = frame_.lights.download(chunk);
       for (uint32_t i = 0; i < chunk.count; ++i)
-        lights.push_back({records[i].key, chunk.firstLight + i, records[i].position,
+        lights.push_back({records[i].key, chunk.firstLight + i, records[i].position, records[i].normal,
                           records[i].flux.x + records[i].flux.y + records[i].flux.z});
     }
     std::sort(lights.begin(), lights.end(), [](const Light& a, const Light& b) { return a.key < b.key; });
@@ -94,6 +95,7 @@ class RowColumnRenderer {
       columns.position.push_back(light.position);
       flux_.push_back(light.flux);
       lightIndex_.push_back(light.index);
+      lightPoints_.push_back({light.position, light.normal, light.index});
     }
     columns.norm.assign(columns.position.size(), 0.0f);
     columns.direction.assign(columns.position.size() * columns.dims, 0.0f);
@@ -225,6 +227,7 @@ class RowColumnRenderer {
   std::optional<Caustics> caustics_;
   std::optional<NearField> nearField_;
   std::vector<uint32_t> rowPixels_, lightIndex_;
+  std::vector<NearField::Light> lightPoints_;
   std::vector<float> flux_;
   Clustering clustering_;
   double clusteringMs_ = 0;
