@@ -48,21 +48,20 @@ add_custom_target(manylight_build_info
   COMMENT "build info")
 
 # The layers, each a folder: gpu (Vulkan plumbing) -> scene (glTF, BVH, the scene on the device) ->
-# render (what every method shares, images and their comparison included; render/stages: the many-light
-# stages the methods compose; render/<method>, render/auto the plan that picks one) -> eval (stats, sweep,
-# bench) -> app (the command line).
-set(SOURCE_LAYERS gpu scene render render/stages render/pt render/vpl render/vsl render/mrcs render/auto eval)
+# render (what every method shares, images and their comparison included; render/pt the path tracer,
+# render/many_light the many-light pipeline and its stages, render/auto the plan that picks a method) ->
+# eval (stats, sweep, bench) -> app (the command line). Includes name their layer from src/
+# ("render/many_light/gather.h"), and the host<->shader headers from the repository root
+# ("shaders/many_light/vpl_types.h"); those headers include each other from shaders/ ("lib/...").
+set(SOURCE_LAYERS gpu scene render render/pt render/many_light render/auto eval)
 set(CORE_SOURCES "")
 foreach(layer ${SOURCE_LAYERS})
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${layer}/*.cpp)
   list(APPEND CORE_SOURCES ${layer_sources})
 endforeach()
-list(TRANSFORM SOURCE_LAYERS PREPEND ${CMAKE_SOURCE_DIR}/src/ OUTPUT_VARIABLE SOURCE_INCLUDE_DIRS)
 add_library(manylight_core STATIC ${CORE_SOURCES} ${BUILD_INFO})
 add_dependencies(manylight_core manylight_build_info)
-target_include_directories(manylight_core PUBLIC ${SOURCE_INCLUDE_DIRS} ${CMAKE_SOURCE_DIR}/shaders/lib
-  ${CMAKE_SOURCE_DIR}/shaders/pt ${CMAKE_SOURCE_DIR}/shaders/vpl ${CMAKE_SOURCE_DIR}/shaders/mrcs
-  ${CMAKE_SOURCE_DIR}/shaders/eval)
+target_include_directories(manylight_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/shaders)
 target_compile_options(manylight_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 target_compile_definitions(manylight_core PUBLIC GLM_FORCE_XYZW_ONLY
   MANYLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" MANYLIGHT_GLSLANG="${GLSLANG_VALIDATOR}")

@@ -19,7 +19,7 @@ function(manylight_embed_shaders target)
     set(header ${out_dir}/${stem}.spv.h)
     add_custom_command(
       OUTPUT ${header}
-      COMMAND ${GLSLANG_VALIDATOR} --quiet --target-env vulkan1.2 -I${CMAKE_SOURCE_DIR}/shaders/lib
+      COMMAND ${GLSLANG_VALIDATOR} --quiet --target-env vulkan1.2 -I${CMAKE_SOURCE_DIR}/shaders
               --vn spirv_${stem} --depfile ${out_dir}/${stem}.d -o ${header} ${src}
       DEPENDS ${src}
       DEPFILE ${out_dir}/${stem}.d

@@ -6,9 +6,9 @@
 
 #include <filesystem>
 
-#include "gltf_loader.h"
-#include "image_compare.h"
-#include "methods.h"
+#include "scene/gltf_loader.h"
+#include "render/image_compare.h"
+#include "render/methods.h"
 #include "scene_builder.h"
 #include "test_support.h"
 

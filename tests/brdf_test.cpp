@@ -2,9 +2,9 @@
 // normalisation, sampling weights, and a chi-square test of the sampled directions against the pdf.
 #include <cmath>
 
-#include "buffers.h"
-#include "eval_types.h"
-#include "pass_runner.h"
+#include "gpu/buffers.h"
+#include "shaders/eval/eval_types.h"
+#include "gpu/pass_runner.h"
 #include "test_support.h"
 
 namespace manylight::test {

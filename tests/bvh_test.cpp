@@ -3,10 +3,10 @@
 #include <functional>
 #include <random>
 
-#include "bvh.h"
-#include "gltf_loader.h"
-#include "gpu_scene.h"
-#include "ray_queries.h"
+#include "scene/bvh.h"
+#include "scene/gltf_loader.h"
+#include "scene/gpu_scene.h"
+#include "eval/ray_queries.h"
 #include "scene_builder.h"
 #include "test_support.h"
 

@@ -7,11 +7,11 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "bench.h"
-#include "image.h"
-#include "image_compare.h"
+#include "eval/bench.h"
+#include "render/image.h"
+#include "render/image_compare.h"
 #include "scene_builder.h"
-#include "methods.h"
+#include "render/methods.h"
 #include "test_support.h"
 
 namespace manylight::test {

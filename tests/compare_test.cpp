@@ -1,7 +1,7 @@
 // Image metrics (image_compare.h) on synthetic images whose answers are known.
 #include <cmath>
 
-#include "image_compare.h"
+#include "render/image_compare.h"
 #include "test_support.h"
 
 namespace manylight::test {

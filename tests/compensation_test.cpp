@@ -2,13 +2,13 @@
 // and most compensation paths end after one segment.
 #include <cmath>
 
-#include "gltf_loader.h"
-#include "gpu_scene.h"
-#include "image_compare.h"
-#include "instant_radiosity.h"
-#include "methods.h"
-#include "path_tracer.h"
-#include "progressive.h"
+#include "scene/gltf_loader.h"
+#include "scene/gpu_scene.h"
+#include "render/image_compare.h"
+#include "render/many_light/instant_radiosity.h"
+#include "render/methods.h"
+#include "render/pt/path_tracer.h"
+#include "render/progressive.h"
 #include "scene_builder.h"
 #include "test_support.h"
 

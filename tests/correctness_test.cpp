@@ -6,12 +6,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "auto_method.h"
-#include "gltf_loader.h"
-#include "gpu_scene.h"
-#include "instant_radiosity.h"
-#include "path_tracer.h"
-#include "row_column.h"
+#include "render/auto/auto_method.h"
+#include "scene/gltf_loader.h"
+#include "scene/gpu_scene.h"
+#include "render/many_light/instant_radiosity.h"
+#include "render/pt/path_tracer.h"
+#include "render/many_light/row_column.h"
 #include "scene_builder.h"
 #include "test_support.h"
 

@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "gltf_loader.h"
-#include "gpu_scene.h"
+#include "scene/gltf_loader.h"
+#include "scene/gpu_scene.h"
 #include "scene_builder.h"
 #include "test_support.h"
 

@@ -9,10 +9,10 @@
 // every method must still render them. Refactoring must not change
 // what a method computes; a change that is meant to (a fix, a new estimator) regenerates these files
 // with `manylight render SCENE -o tests/golden/NAME.exr ARGS` in the same commit, and says why.
-#include "gltf_loader.h"
-#include "gpu_scene.h"
-#include "image_compare.h"
-#include "methods.h"
+#include "scene/gltf_loader.h"
+#include "scene/gpu_scene.h"
+#include "render/image_compare.h"
+#include "render/methods.h"
 #include "test_support.h"
 
 namespace manylight::test {

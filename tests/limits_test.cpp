@@ -4,12 +4,12 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "gltf_loader.h"
-#include "gpu_scene.h"
-#include "instant_radiosity.h"
-#include "path_tracer.h"
+#include "scene/gltf_loader.h"
+#include "scene/gpu_scene.h"
+#include "render/many_light/instant_radiosity.h"
+#include "render/pt/path_tracer.h"
 #include "test_support.h"
-#include "vk_check.h"
+#include "gpu/vk_check.h"
 
 namespace manylight::test {
 namespace {

@@ -5,10 +5,10 @@
 #include <filesystem>
 #include <set>
 
-#include "bench.h"
-#include "instant_radiosity.h"
-#include "methods.h"
-#include "sweep.h"
+#include "eval/bench.h"
+#include "render/many_light/instant_radiosity.h"
+#include "render/methods.h"
+#include "eval/sweep.h"
 
 namespace manylight {
 namespace {

@@ -4,12 +4,12 @@
 #include <random>
 #include <set>
 
-#include "clustering.h"
-#include "gltf_loader.h"
-#include "gpu_scene.h"
-#include "image_compare.h"
-#include "mrcs_types.h"
-#include "row_column.h"
+#include "render/many_light/clustering.h"
+#include "scene/gltf_loader.h"
+#include "scene/gpu_scene.h"
+#include "render/image_compare.h"
+#include "shaders/many_light/mrcs_types.h"
+#include "render/many_light/row_column.h"
 #include "test_support.h"
 
 namespace manylight::test {

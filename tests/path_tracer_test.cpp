@@ -1,10 +1,10 @@
 // The reference path tracer against closed-form answers, and its convergence on the Cornell box.
 #include <cmath>
 
-#include "gltf_loader.h"
-#include "gpu_scene.h"
-#include "image_compare.h"
-#include "path_tracer.h"
+#include "scene/gltf_loader.h"
+#include "scene/gpu_scene.h"
+#include "render/image_compare.h"
+#include "render/pt/path_tracer.h"
 #include "scene_builder.h"
 #include "test_support.h"
 

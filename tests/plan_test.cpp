@@ -4,9 +4,9 @@
 
 #include <cmath>
 
-#include "auto_plan.h"
-#include "gltf_loader.h"
-#include "methods.h"
+#include "render/auto/auto_plan.h"
+#include "scene/gltf_loader.h"
+#include "render/methods.h"
 #include "test_support.h"
 
 namespace manylight::test {

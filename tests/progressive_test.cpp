@@ -2,10 +2,10 @@
 // that stop them, and the error they estimate from two halves checked against the true error.
 #include <gtest/gtest.h>
 
-#include "gltf_loader.h"
-#include "image_compare.h"
-#include "methods.h"
-#include "progressive.h"
+#include "scene/gltf_loader.h"
+#include "render/image_compare.h"
+#include "render/methods.h"
+#include "render/progressive.h"
 #include "test_support.h"
 
 namespace manylight::test {

@@ -4,9 +4,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "gltf_loader.h"
-#include "gpu_scene.h"
-#include "path_tracer.h"
+#include "scene/gltf_loader.h"
+#include "scene/gpu_scene.h"
+#include "render/pt/path_tracer.h"
 #include "test_support.h"
 
 namespace manylight::test {

@@ -1,18 +1,18 @@
-// The many-light stages on their own (src/render/stages): a resident light set over several chunks, and
+// The many-light stages on their own (src/render/many_light): a resident light set over several chunks, and
 // the gather of a selection given as ranges, as a list, and as a list of weighted entries.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <random>
 
-#include "gather.h"
-#include "gltf_loader.h"
-#include "light_set.h"
-#include "nearest_lights.h"
-#include "primary_hits.h"
+#include "render/many_light/gather.h"
+#include "scene/gltf_loader.h"
+#include "render/many_light/light_set.h"
+#include "render/many_light/nearest_lights.h"
+#include "render/many_light/primary_hits.h"
 #include "scene_builder.h"
 #include "test_support.h"
-#include "visibility.h"
+#include "render/many_light/visibility.h"
 
 namespace manylight::test {
 namespace {

@@ -6,10 +6,10 @@
 #include <memory>
 #include <string>
 
-#include "image.h"
-#include "programs.h"
-#include "render_output.h"
-#include "vulkan_context.h"
+#include "render/image.h"
+#include "gpu/programs.h"
+#include "render/render_output.h"
+#include "gpu/vulkan_context.h"
 
 namespace manylight::test {
 

@@ -1,11 +1,11 @@
 // Instant radiosity with clamping (--method vpl) against the path tracer, and its hard cases.
 #include <cmath>
 
-#include "gltf_loader.h"
-#include "gpu_scene.h"
-#include "image_compare.h"
-#include "instant_radiosity.h"
-#include "path_tracer.h"
+#include "scene/gltf_loader.h"
+#include "scene/gpu_scene.h"
+#include "render/image_compare.h"
+#include "render/many_light/instant_radiosity.h"
+#include "render/pt/path_tracer.h"
 #include "test_support.h"
 
 namespace manylight::test {

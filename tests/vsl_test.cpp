@@ -3,12 +3,12 @@
 #include <cmath>
 #include <random>
 
-#include "buffers.h"
-#include "eval_types.h"
-#include "gltf_loader.h"
-#include "image_compare.h"
-#include "methods.h"
-#include "pass_runner.h"
+#include "gpu/buffers.h"
+#include "shaders/eval/eval_types.h"
+#include "scene/gltf_loader.h"
+#include "render/image_compare.h"
+#include "render/methods.h"
+#include "gpu/pass_runner.h"
 #include "test_support.h"
 
 namespace manylight::test {

@@ -14,8 +14,8 @@
 #include <memory>
 #include <thread>
 
-#include "image.h"
-#include "shader_includes.h"
+#include "render/image.h"
+#include "gpu/shader_includes.h"
 #include "test_support.h"
 
 extern char** environ;
@@ -51,9 +51,9 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 TEST(ShaderIncludes, HeadersMapToExactlyThePassesThatIncludeThem) {
   const fs::path dir = tempDir("shader-includes");
   writeFile(dir / "lib/base.glsl", "// no includes\n");
-  writeFile(dir / "lib/mid.glsl", "#include \"base.glsl\"\n");
-  writeFile(dir / "p/a.comp", "#version 460\n#include \"mid.glsl\"\n");  // found through lib/
-  writeFile(dir / "p/local.glsl", "#ifndef L\n#define L\n  #  include \"base.glsl\"\n#endif\n");
+  writeFile(dir / "lib/mid.glsl", "#include \"base.glsl\"\n");  // beside it
+  writeFile(dir / "p/a.comp", "#version 460\n#include \"lib/mid.glsl\"\n");  // from the folder's root
+  writeFile(dir / "p/local.glsl", "#ifndef L\n#define L\n  #  include \"lib/base.glsl\"\n#endif\n");
   writeFile(dir / "p/b.comp", "#include \"local.glsl\"\n#include \"local.glsl\"\n");  // beside it, twice
   writeFile(dir / "q/c.comp", "#include \"../p/local.glsl\"\n#include \"missing.glsl\"\n");
   writeFile(dir / "d.comp", "void main() {}\n");
@@ -69,7 +69,7 @@ TEST(ShaderIncludes, HeadersMapToExactlyThePassesThatIncludeThem) {
 
   // The real tree: the spherical lights' header reaches the two gathers and its probe, not the path tracer.
   ShaderIncludeGraph real = scanShaderFolder(fs::path(MANYLIGHT_SOURCE_DIR) / "shaders");
-  Set vsl = passesReading(real, fs::path(MANYLIGHT_SOURCE_DIR) / "shaders/vpl/vsl.glsl");
+  Set vsl = passesReading(real, fs::path(MANYLIGHT_SOURCE_DIR) / "shaders/many_light/vsl.glsl");
   for (const char* pass : {"gather_vpls", "gather_rows", "vsl_probe"}) EXPECT_TRUE(vsl.count(pass)) << pass;
   EXPECT_FALSE(vsl.count("trace_paths"));
   EXPECT_EQ(passesReading(real, fs::path(MANYLIGHT_SOURCE_DIR) / "shaders/lib/resolve_image.comp"), (Set{"resolve_image"}));

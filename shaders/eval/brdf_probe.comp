@@ -2,9 +2,9 @@
 #extension GL_GOOGLE_include_directive : require
 // Numerical checks of brdf.glsl, run by the tests: energy (directional albedo), pdf normalisation, and a
 // histogram of sampled directions against the pdf integrated over the same bins (chi-square on the host).
-#include "brdf.glsl"
-#include "random.glsl"
-#include "eval_types.h"
+#include "lib/brdf.glsl"
+#include "lib/random.glsl"
+#include "eval/eval_types.h"
 layout(local_size_x = 64) in;
 layout(push_constant, scalar) uniform Push { BrdfProbePush pc; };
 layout(buffer_reference, scalar) readonly buffer ProbeInputs { BrdfProbeInput v[]; };

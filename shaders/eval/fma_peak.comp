@@ -4,8 +4,8 @@
 // latency of an FMA on a CPU's vector units, where lavapipe runs each vec4 as four 8-lane vectors), a
 // loop whose count and multiplier come from push constants so nothing folds, and a sum written out so
 // nothing is dead.
-#include "common.glsl"
-#include "eval_types.h"
+#include "lib/common.glsl"
+#include "eval/eval_types.h"
 layout(local_size_x = 64) in;
 layout(push_constant, scalar) uniform Push { FmaPeakPush pc; };
 

@@ -2,9 +2,9 @@
 #extension GL_GOOGLE_include_directive : require
 // Closest-hit and any-hit queries for a list of rays: the device side of the BVH tests and of
 // `manylight raybench`.
-#include "accumulate.glsl"
-#include "bvh.glsl"
-#include "eval_types.h"
+#include "lib/accumulate.glsl"
+#include "lib/bvh.glsl"
+#include "eval/eval_types.h"
 layout(local_size_x = 64) in;
 layout(push_constant, scalar) uniform Push { TraceRaysPush pc; };
 layout(buffer_reference, scalar) readonly buffer RayQueries { RayQuery v[]; };

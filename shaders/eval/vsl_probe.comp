@@ -3,8 +3,8 @@
 // Numerical checks of the virtual spherical light's cone integral (vsl.glsl), run by the tests: the
 // renderer's estimator, many times over for its mean and variance, against brute-force integration of the
 // same integrand by the midpoint rule on a fine grid in (theta, phi) over the cone.
-#include "../vpl/vsl.glsl"
-#include "eval_types.h"
+#include "many_light/vsl.glsl"
+#include "eval/eval_types.h"
 layout(local_size_x = 64) in;
 layout(push_constant, scalar) uniform Push { VslProbePush pc; };
 layout(buffer_reference, scalar) readonly buffer ProbeInputs { VslProbeInput v[]; };

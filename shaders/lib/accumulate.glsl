@@ -4,7 +4,7 @@
 #define ACCUMULATE_GLSL
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #extension GL_EXT_shader_atomic_float : require
-#include "common.glsl"
+#include "lib/common.glsl"
 
 struct SampleCounts {
   uint rays;

@@ -13,7 +13,7 @@
 // and is still pure Lambert for specularFactor 0.
 #ifndef BRDF_GLSL
 #define BRDF_GLSL
-#include "common.glsl"
+#include "lib/common.glsl"
 
 // GGX alpha never goes below this: alpha = 0 is a delta lobe that neither NEE nor VPLs can evaluate, and
 // D ~ 1 / alpha^2 would overflow float. 1e-3 keeps a near-mirror (peak D ~ 3e5) finite.

@@ -4,7 +4,7 @@
 // against a precomputed inverse direction, so there is no division in the loop.
 #ifndef BVH_GLSL
 #define BVH_GLSL
-#include "common.glsl"
+#include "lib/common.glsl"
 
 // Must be >= the depth the host builder allows (bvh.h: kMaxBvhDepth).
 #define BVH_STACK_SIZE 64

@@ -5,8 +5,8 @@
 #extension GL_EXT_buffer_reference2 : require
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 
-#include "scene_types.h"
-#include "render_types.h"
+#include "lib/scene_types.h"
+#include "lib/render_types.h"
 
 // The scene's features (scene_types.h): code for a feature the scene lacks is compiled out when the
 // host specialises the pipeline; unspecialised (the probes), every feature is there.

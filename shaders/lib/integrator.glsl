@@ -1,8 +1,8 @@
 // Pieces every camera-side estimator shares: camera rays and next-event estimation.
 #ifndef INTEGRATOR_GLSL
 #define INTEGRATOR_GLSL
-#include "lights.glsl"
-#include "random.glsl"
+#include "lib/lights.glsl"
+#include "lib/random.glsl"
 
 // The jitter of a pixel's sample `index` (counted over a progressive run's iterations): point `index` of
 // the R2 sequence (Roberts' lattice on the plastic number, whose every prefix covers the pixel evenly),

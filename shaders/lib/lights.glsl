@@ -1,7 +1,7 @@
 // Next-event estimation: pick a light in proportion to its power, then a point on it.
 #ifndef LIGHTS_GLSL
 #define LIGHTS_GLSL
-#include "scene.glsl"
+#include "lib/scene.glsl"
 
 // Light-type tests that fold to a constant when the scene has one kind of light only (SCENE_FEATURES).
 bool isTriangleLight(Light light) {

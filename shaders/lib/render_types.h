@@ -2,7 +2,7 @@
 #ifndef MANYLIGHT_RENDER_TYPES_H
 #define MANYLIGHT_RENDER_TYPES_H
 
-#include "shared_prelude.h"
+#include "lib/shared_prelude.h"
 
 GPU_NAMESPACE_BEGIN
 

@@ -3,7 +3,7 @@
 // Accumulated sums -> the mean of the finite samples of each pixel, as linear RGBA. A secondary
 // accumulation (VPL light, whose flux is normalised only once the light-path count is known, and whose
 // sample count may differ from the direct light's) is scaled to a mean by the host and added after.
-#include "common.glsl"
+#include "lib/common.glsl"
 layout(local_size_x = 64) in;
 layout(push_constant, scalar) uniform Push { ResolvePush pc; };
 

@@ -1,10 +1,10 @@
 // Surface attributes at a ray hit: position, frames, textured material, emission.
 #ifndef SCENE_GLSL
 #define SCENE_GLSL
-#include "common.glsl"
-#include "bvh.glsl"
-#include "scene_texels.glsl"
-#include "brdf.glsl"
+#include "lib/common.glsl"
+#include "lib/bvh.glsl"
+#include "lib/scene_texels.glsl"
+#include "lib/brdf.glsl"
 
 vec3 srgbToLinear(vec3 c) {
   return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), greaterThan(c, vec3(0.04045)));

@@ -5,7 +5,7 @@
 // compiled out.
 #ifndef SCENE_TEXELS_GLSL
 #define SCENE_TEXELS_GLSL
-#include "common.glsl"
+#include "lib/common.glsl"
 
 layout(set = 0, binding = 2) uniform usamplerBuffer shadingWords;     // R32UI: five words a triangle
 layout(set = 0, binding = 3) uniform usamplerBuffer vertexTexels;     // RGBA32UI: three texels a vertex

@@ -3,7 +3,7 @@
 #ifndef MANYLIGHT_SCENE_TYPES_H
 #define MANYLIGHT_SCENE_TYPES_H
 
-#include "shared_prelude.h"
+#include "lib/shared_prelude.h"
 
 GPU_NAMESPACE_BEGIN
 

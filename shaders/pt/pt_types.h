@@ -2,7 +2,7 @@
 #ifndef MANYLIGHT_PT_TYPES_H
 #define MANYLIGHT_PT_TYPES_H
 
-#include "render_types.h"
+#include "lib/render_types.h"
 
 GPU_NAMESPACE_BEGIN
 

@@ -3,9 +3,9 @@
 // Reference path tracer: one path per pixel for one sample index. Unidirectional, next-event estimation
 // with MIS (power heuristic) against BRDF sampling for area lights, NEE alone for punctual lights,
 // Russian roulette after `rouletteDepth` bounces and no depth cap unless `maxDepth` > 0.
-#include "accumulate.glsl"
-#include "integrator.glsl"
-#include "pt_types.h"
+#include "lib/accumulate.glsl"
+#include "lib/integrator.glsl"
+#include "pt/pt_types.h"
 
 layout(local_size_x = 64) in;
 layout(push_constant, scalar) uniform Push { PathTracePush pc; };

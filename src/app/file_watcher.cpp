@@ -1,4 +1,4 @@
-#include "file_watcher.h"
+#include "app/file_watcher.h"
 
 #include <poll.h>
 #include <sys/inotify.h>

@@ -1,5 +1,5 @@
-#include "watch.h"
-#include "stopwatch.h"
+#include "app/watch.h"
+#include "gpu/stopwatch.h"
 
 #include <atomic>
 #include <chrono>
@@ -7,11 +7,11 @@
 #include <cstdio>
 #include <optional>
 
-#include "file_watcher.h"
-#include "gpu_scene.h"
-#include "pass_runner.h"
-#include "shader_includes.h"
-#include "vk_check.h"
+#include "app/file_watcher.h"
+#include "scene/gpu_scene.h"
+#include "gpu/pass_runner.h"
+#include "gpu/shader_includes.h"
+#include "gpu/vk_check.h"
 
 namespace manylight {
 namespace fs = std::filesystem;

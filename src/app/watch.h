@@ -8,10 +8,10 @@
 #include <functional>
 #include <string>
 
-#include "cli_options.h"
-#include "gltf_loader.h"
-#include "methods.h"
-#include "programs.h"
+#include "render/cli_options.h"
+#include "scene/gltf_loader.h"
+#include "render/methods.h"
+#include "gpu/programs.h"
 
 namespace manylight {
 

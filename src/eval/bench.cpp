@@ -1,4 +1,4 @@
-#include "bench.h"
+#include "eval/bench.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,10 +8,10 @@
 #include <set>
 #include <sstream>
 
-#include "fma_peak.h"
-#include "gltf_loader.h"
-#include "methods.h"
-#include "stats.h"
+#include "eval/fma_peak.h"
+#include "scene/gltf_loader.h"
+#include "render/methods.h"
+#include "eval/stats.h"
 
 namespace manylight {
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "programs.h"
-#include "vulkan_context.h"
+#include "gpu/programs.h"
+#include "gpu/vulkan_context.h"
 
 namespace manylight {
 

@@ -1,10 +1,10 @@
-#include "fma_peak.h"
+#include "eval/fma_peak.h"
 
 #include <algorithm>
 
-#include "buffers.h"
-#include "eval_types.h"
-#include "pass_runner.h"
+#include "gpu/buffers.h"
+#include "shaders/eval/eval_types.h"
+#include "gpu/pass_runner.h"
 
 namespace manylight {
 

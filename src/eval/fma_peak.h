@@ -1,7 +1,7 @@
 // The device's peak fused multiply-add rate (shaders/eval/fma_peak.comp): what `raybench` and `bench`
 // hold each kernel's arithmetic against.
 #pragma once
-#include "programs.h"
+#include "gpu/programs.h"
 
 namespace manylight {
 

@@ -1,10 +1,10 @@
-#include "merge.h"
+#include "eval/merge.h"
 
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "cli_options.h"
-#include "reference.h"
+#include "render/cli_options.h"
+#include "eval/reference.h"
 
 namespace manylight {
 namespace {

@@ -1,9 +1,9 @@
-#include "ray_queries.h"
+#include "eval/ray_queries.h"
 
 #include <random>
 
-#include "pass_runner.h"
-#include "render_common.h"
+#include "gpu/pass_runner.h"
+#include "render/render_common.h"
 
 namespace manylight {
 

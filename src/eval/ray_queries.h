@@ -3,10 +3,10 @@
 #pragma once
 #include <vector>
 
-#include "eval_types.h"
-#include "render_types.h"
-#include "gpu_scene.h"
-#include "programs.h"
+#include "shaders/eval/eval_types.h"
+#include "shaders/lib/render_types.h"
+#include "scene/gpu_scene.h"
+#include "gpu/programs.h"
 
 namespace manylight {
 

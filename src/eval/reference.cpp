@@ -1,13 +1,13 @@
-#include "reference.h"
-#include "stopwatch.h"
+#include "eval/reference.h"
+#include "gpu/stopwatch.h"
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
-#include "methods.h"
-#include "progressive.h"
+#include "render/methods.h"
+#include "render/progressive.h"
 
 namespace manylight {
 namespace {

@@ -11,9 +11,9 @@
 #include <optional>
 #include <string>
 
-#include "gpu_scene.h"
-#include "image.h"
-#include "programs.h"
+#include "scene/gpu_scene.h"
+#include "render/image.h"
+#include "gpu/programs.h"
 
 namespace manylight {
 

@@ -1,8 +1,8 @@
-#include "stats.h"
+#include "eval/stats.h"
 
 #include <fstream>
 
-#include "vpl_types.h"
+#include "shaders/many_light/vpl_types.h"
 
 namespace manylight {
 

@@ -2,10 +2,10 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
-#include "gpu_scene.h"
-#include "programs.h"
-#include "render_output.h"
-#include "vulkan_context.h"
+#include "scene/gpu_scene.h"
+#include "gpu/programs.h"
+#include "render/render_output.h"
+#include "gpu/vulkan_context.h"
 
 namespace manylight {
 

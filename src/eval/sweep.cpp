@@ -1,13 +1,13 @@
-#include "sweep.h"
+#include "eval/sweep.h"
 
 #include <algorithm>
 #include <fstream>
 #include <set>
 #include <sstream>
 
-#include "image_compare.h"
-#include "methods.h"
-#include "progressive.h"
+#include "render/image_compare.h"
+#include "render/methods.h"
+#include "render/progressive.h"
 
 namespace manylight {
 

@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "gpu_scene.h"
-#include "image.h"
-#include "methods.h"
-#include "programs.h"
+#include "scene/gpu_scene.h"
+#include "render/image.h"
+#include "render/methods.h"
+#include "gpu/programs.h"
 
 namespace manylight {
 

@@ -1,9 +1,9 @@
-#include "buffers.h"
+#include "gpu/buffers.h"
 
 #include <cstring>
 #include <utility>
 
-#include "vk_check.h"
+#include "gpu/vk_check.h"
 
 namespace manylight {
 namespace {

@@ -1,9 +1,9 @@
-#include "pass_runner.h"
+#include "gpu/pass_runner.h"
 
 #include <algorithm>
 
-#include "buffers.h"
-#include "vk_check.h"
+#include "gpu/buffers.h"
+#include "gpu/vk_check.h"
 
 namespace manylight {
 

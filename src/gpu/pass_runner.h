@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "vulkan_context.h"
+#include "gpu/vulkan_context.h"
 
 namespace manylight {
 

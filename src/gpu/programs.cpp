@@ -1,5 +1,5 @@
-#include "programs.h"
-#include "stopwatch.h"
+#include "gpu/programs.h"
+#include "gpu/stopwatch.h"
 
 #include <unistd.h>
 
@@ -9,9 +9,9 @@
 #include <fstream>
 #include <span>
 
-#include "render_types.h"
-#include "subprocess.h"
-#include "vk_check.h"
+#include "shaders/lib/render_types.h"
+#include "gpu/subprocess.h"
+#include "gpu/vk_check.h"
 
 namespace manylight {
 
@@ -44,7 +44,7 @@ class FolderShaderSource : public ShaderSource {
     fs::path out = fs::temp_directory_path() / ("manylight-" + std::to_string(getpid()) + "-" + name + ".spv");
     fs::path log = out.string() + ".log";
     std::vector<std::string> args = {MANYLIGHT_GLSLANG, "--quiet", "--target-env", "vulkan1.2",
-                                     "-I" + (fs::path(folder_) / "lib").string(), "-o", out.string(), source.string()};
+                                     "-I" + folder_, "-o", out.string(), source.string()};
     int status = runProgram(args, log.string());
     std::ifstream logIn(log);
     std::string messages((std::istreambuf_iterator<char>(logIn)), {});

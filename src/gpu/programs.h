@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "spirv_reflect.h"
-#include "texel_buffer_set.h"
-#include "vulkan_context.h"
+#include "gpu/spirv_reflect.h"
+#include "gpu/texel_buffer_set.h"
+#include "gpu/vulkan_context.h"
 
 namespace manylight {
 

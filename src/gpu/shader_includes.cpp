@@ -1,4 +1,4 @@
-#include "shader_includes.h"
+#include "gpu/shader_includes.h"
 
 #include <fstream>
 #include <regex>
@@ -18,14 +18,14 @@ std::vector<std::string> includesOf(const fs::path& file) {
   return names;
 }
 
-void collect(const fs::path& file, const fs::path& libFolder, std::set<fs::path>& files) {
+void collect(const fs::path& file, const fs::path& folder, std::set<fs::path>& files) {
   std::error_code ec;
   const fs::path canonical = fs::weakly_canonical(file, ec);
   if (!files.insert(canonical).second) return;  // seen: include guards, or a cycle
   for (const std::string& name : includesOf(canonical)) {
-    for (const fs::path& candidate : {canonical.parent_path() / name, libFolder / name}) {
+    for (const fs::path& candidate : {canonical.parent_path() / name, folder / name}) {
       if (fs::is_regular_file(candidate, ec)) {
-        collect(candidate, libFolder, files);
+        collect(candidate, folder, files);
         break;
       }
     }
@@ -39,7 +39,7 @@ ShaderIncludeGraph scanShaderFolder(const fs::path& folder) {
   std::error_code ec;
   for (auto it = fs::recursive_directory_iterator(folder, ec); !ec && it != fs::recursive_directory_iterator(); ++it)
     if (it->path().extension() == ".comp")
-      collect(it->path(), folder / "lib", graph.filesOfPass[it->path().stem().string()]);
+      collect(it->path(), folder, graph.filesOfPass[it->path().stem().string()]);
   return graph;
 }
 

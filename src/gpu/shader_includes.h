@@ -1,7 +1,7 @@
 // Which files each pass of a shader folder reads: its .comp and, transitively, every header it includes,
 // so that a changed header rebuilds exactly the passes that use it (`manylight watch`). Found by reading
 // the sources' `#include "..."` lines, resolved as glslang resolves them for the build: relative to the
-// including file, then in <folder>/lib (the -I folder). No device.
+// including file, then in <folder> (the -I folder: includes name their folder, "lib/common.glsl"). No device.
 #pragma once
 #include <filesystem>
 #include <map>

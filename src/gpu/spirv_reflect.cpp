@@ -1,4 +1,4 @@
-#include "spirv_reflect.h"
+#include "gpu/spirv_reflect.h"
 
 #include <algorithm>
 #include <functional>

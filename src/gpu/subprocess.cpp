@@ -1,4 +1,4 @@
-#include "subprocess.h"
+#include "gpu/subprocess.h"
 
 #include <fcntl.h>
 #include <spawn.h>

@@ -1,6 +1,6 @@
-#include "texel_buffer_set.h"
+#include "gpu/texel_buffer_set.h"
 
-#include "vk_check.h"
+#include "gpu/vk_check.h"
 
 namespace manylight {
 

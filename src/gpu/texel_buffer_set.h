@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "buffers.h"
+#include "gpu/buffers.h"
 
 namespace manylight {
 

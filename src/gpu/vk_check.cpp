@@ -1,4 +1,4 @@
-#include "vk_check.h"
+#include "gpu/vk_check.h"
 
 #include <filesystem>
 

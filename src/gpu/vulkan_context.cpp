@@ -1,4 +1,4 @@
-#include "vulkan_context.h"
+#include "gpu/vulkan_context.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -9,7 +9,7 @@
 #include <sstream>
 #include <unistd.h>
 
-#include "vk_check.h"
+#include "gpu/vk_check.h"
 
 namespace manylight {
 namespace {

@@ -1,4 +1,4 @@
-#include "cli_options.h"
+#include "render/cli_options.h"
 
 #include <cmath>
 #include <sstream>

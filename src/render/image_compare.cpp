@@ -1,4 +1,4 @@
-#include "image_compare.h"
+#include "render/image_compare.h"
 
 #include <algorithm>
 #include <cmath>

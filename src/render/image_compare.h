@@ -3,7 +3,7 @@
 #include <array>
 #include <string>
 
-#include "image.h"
+#include "render/image.h"
 
 namespace manylight {
 

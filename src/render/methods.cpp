@@ -1,9 +1,9 @@
-#include "methods.h"
+#include "render/methods.h"
 
 #include <algorithm>
 #include <sstream>
 
-#include "progressive.h"
+#include "render/progressive.h"
 
 namespace manylight {
 

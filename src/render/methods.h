@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "cli_options.h"
-#include "gpu_scene.h"
-#include "render_output.h"
+#include "render/cli_options.h"
+#include "scene/gpu_scene.h"
+#include "render/render_output.h"
 
 namespace manylight {
 
@@ -76,7 +76,7 @@ MethodRun runMethod(const std::string& method, const ParsedOptions& options, Vul
                     PipelineLibrary& pipelines, GpuScene& scene, uint32_t width, uint32_t height,
                     const ProgressFn& progress = {});
 
-// The entries, each defined beside its method (render/pt, render/vpl, render/vsl, render/mrcs, render/auto).
+// The entries, each defined beside its method (render/pt, render/many_light, render/auto).
 const MethodEntry& pathTracerMethod();
 const MethodEntry& instantRadiosityMethod();
 const MethodEntry& rowColumnMethod();

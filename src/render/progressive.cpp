@@ -1,10 +1,10 @@
-#include "progressive.h"
-#include "stopwatch.h"
+#include "render/progressive.h"
+#include "gpu/stopwatch.h"
 
 #include <chrono>
 #include <cmath>
 
-#include "image_compare.h"
+#include "render/image_compare.h"
 
 namespace manylight {
 namespace {

@@ -11,8 +11,8 @@
 #pragma once
 #include <optional>
 
-#include "methods.h"
-#include "render_types.h"
+#include "render/methods.h"
+#include "shaders/lib/render_types.h"
 
 namespace manylight {
 

@@ -1,4 +1,4 @@
-#include "render_common.h"
+#include "render/render_common.h"
 
 #include <cctype>
 #include <cstring>

@@ -5,12 +5,12 @@
 #include <optional>
 #include <type_traits>
 
-#include "buffers.h"
-#include "image.h"
-#include "pass_runner.h"
-#include "programs.h"
-#include "render_types.h"
-#include "scene_types.h"
+#include "gpu/buffers.h"
+#include "render/image.h"
+#include "gpu/pass_runner.h"
+#include "gpu/programs.h"
+#include "shaders/lib/render_types.h"
+#include "shaders/lib/scene_types.h"
 
 namespace manylight {
 

@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "image.h"
-#include "pass_runner.h"
+#include "render/image.h"
+#include "gpu/pass_runner.h"
 
 namespace manylight {
 

@@ -7,7 +7,7 @@
 #include <span>
 #include <vector>
 
-#include "scene_types.h"
+#include "shaders/lib/scene_types.h"
 
 namespace manylight {
 

@@ -1,4 +1,4 @@
-#include "gltf_loader.h"
+#include "scene/gltf_loader.h"
 
 #include <tiny_gltf.h>
 

@@ -3,7 +3,7 @@
 #pragma once
 #include <string>
 
-#include "scene.h"
+#include "scene/scene.h"
 
 namespace manylight {
 

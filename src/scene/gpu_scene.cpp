@@ -1,10 +1,10 @@
-#include "gpu_scene.h"
-#include "stopwatch.h"
+#include "scene/gpu_scene.h"
+#include "gpu/stopwatch.h"
 
 #include <chrono>
 
-#include "scene_lights.h"
-#include "vk_check.h"
+#include "scene/scene_lights.h"
+#include "gpu/vk_check.h"
 
 namespace manylight {
 

@@ -1,12 +1,12 @@
 // The scene on the device: BVH, triangles, vertices, materials, textures and lights in storage buffers,
 // and a SceneData block holding their addresses (the one pointer every pass receives).
 #pragma once
-#include "buffers.h"
-#include "bvh.h"
-#include "texel_buffer_set.h"
-#include "programs.h"
-#include "scene.h"
-#include "scene_features.h"
+#include "gpu/buffers.h"
+#include "scene/bvh.h"
+#include "gpu/texel_buffer_set.h"
+#include "gpu/programs.h"
+#include "scene/scene.h"
+#include "scene/scene_features.h"
 
 namespace manylight {
 

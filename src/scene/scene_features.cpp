@@ -1,4 +1,4 @@
-#include "scene_features.h"
+#include "scene/scene_features.h"
 
 #include <algorithm>
 #include <cstdio>

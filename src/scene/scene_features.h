@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-#include "scene.h"
+#include "scene/scene.h"
 
 namespace manylight {
 

@@ -1,4 +1,4 @@
-#include "scene_lights.h"
+#include "scene/scene_lights.h"
 
 #include <cmath>
 

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <string>
 
-#include "gltf_loader.h"
-#include "gpu_scene.h"
+#include "scene/gltf_loader.h"
+#include "scene/gpu_scene.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::string bytes(reinterpret_cast<const char*>(data), size);

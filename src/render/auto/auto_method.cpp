@@ -6,9 +6,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "auto_method.h"
-#include "instant_radiosity.h"
-#include "progressive.h"
+#include "render/auto/auto_method.h"
+#include "render/many_light/instant_radiosity.h"
+#include "render/progressive.h"
 
 namespace manylight {
 

@@ -1,7 +1,7 @@
 // --method auto: the plan with its pilot, for the method's run and for `manylight explain`.
 #pragma once
-#include "auto_plan.h"
-#include "methods.h"
+#include "render/auto/auto_plan.h"
+#include "render/methods.h"
 
 namespace manylight {
 

@@ -1,4 +1,4 @@
-#include "auto_plan.h"
+#include "render/auto/auto_plan.h"
 
 #include <algorithm>
 #include <cstdio>

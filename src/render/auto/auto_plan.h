@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "pilot.h"
-#include "scene_features.h"
+#include "render/auto/pilot.h"
+#include "scene/scene_features.h"
 
 namespace manylight {
 

@@ -1,18 +1,18 @@
-#include "pilot.h"
-#include "stopwatch.h"
+#include "render/auto/pilot.h"
+#include "gpu/stopwatch.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <glm/gtc/packing.hpp>
 
-#include "instant_radiosity.h"
-#include "path_tracer.h"
-#include "light_set.h"
-#include "primary_hits.h"
-#include "progressive.h"
-#include "scene_features.h"
-#include "stage_context.h"
+#include "render/many_light/instant_radiosity.h"
+#include "render/pt/path_tracer.h"
+#include "render/many_light/light_set.h"
+#include "render/many_light/primary_hits.h"
+#include "render/progressive.h"
+#include "scene/scene_features.h"
+#include "render/many_light/stage_context.h"
 
 namespace manylight {
 

@@ -13,9 +13,9 @@
 //    residual scales as 1/N), and the time of each stage per light and per pair; and a few VPLs seen through
 //    shadow maps and shadow rays both: the share of the energy the maps get wrong (light leaks).
 #pragma once
-#include "gpu_scene.h"
-#include "programs.h"
-#include "render_output.h"
+#include "scene/gpu_scene.h"
+#include "gpu/programs.h"
+#include "render/render_output.h"
 
 namespace manylight {
 

@@ -1,11 +1,11 @@
-#include "path_tracer.h"
-#include "stopwatch.h"
+#include "render/pt/path_tracer.h"
+#include "gpu/stopwatch.h"
 
 #include <algorithm>
 #include <chrono>
 
-#include "pt_types.h"
-#include "render_common.h"
+#include "shaders/pt/pt_types.h"
+#include "render/render_common.h"
 
 namespace manylight {
 namespace {

@@ -2,10 +2,10 @@
 #pragma once
 #include <optional>
 
-#include "gpu_scene.h"
-#include "programs.h"
-#include "render_types.h"
-#include "render_output.h"
+#include "scene/gpu_scene.h"
+#include "gpu/programs.h"
+#include "shaders/lib/render_types.h"
+#include "render/render_output.h"
 
 namespace manylight {
 

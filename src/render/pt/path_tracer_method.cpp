@@ -1,7 +1,7 @@
 // --method pt in the method table: its options, settings, sweep ladder and bench cases.
-#include "methods.h"
-#include "path_tracer.h"
-#include "progressive.h"
+#include "render/methods.h"
+#include "render/pt/path_tracer.h"
+#include "render/progressive.h"
 
 namespace manylight {
 namespace {

@@ -1,0 +1,73 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Camera rays of one pixel sample for the many-light methods: emission seen directly plus direct light
+// by next-event estimation (as in the path tracer) go into `direct`; the hit itself is stored for the
+// gather passes, which add the indirect light. A near mirror's pixel follows its reflection
+// (PrimaryHit): the surface reached is stored, and its direct light added, times the mirror's weight.
+#include "lib/accumulate.glsl"
+#include "lib/integrator.glsl"
+#include "many_light/vpl.glsl"
+
+layout(local_size_x = 64) in;
+layout(push_constant, scalar) uniform Push { TracePrimaryPush pc; };
+
+// Next-event estimation at s, pc.directSamples light samples averaged.
+vec3 directLight(SceneData scene, Surface s, vec3 wo, inout Rng rng, inout uint rays) {
+  vec3 direct = vec3(0.0);
+  for (uint i = 0u; i < pc.directSamples; ++i) direct += estimateDirect(scene, s, wo, false, rng, rays);
+  return direct / float(max(pc.directSamples, 1u));
+}
+
+void main() {
+  uint local = gl_GlobalInvocationID.x;
+  uint pixelIndex = pc.pixelOffset + local;
+  SceneData scene = SceneRef(pc.scene).data;
+  SampleCounts counts = noCounts();
+  if (local < pc.pixelCount) {
+    uvec2 pixel = uvec2(pixelIndex % pc.imageSize.x, pixelIndex / pc.imageSize.x);
+    Rng rng = rngCreate(pixelIndex, pc.sampleIndex, pc.seed);
+    vec3 origin, dir;
+    vec2 jitter = pixelJitter(pixelIndex, pc.pixelSamples.first + pc.sampleIndex, pc.pixelSamples.seed);
+    cameraRay(scene.camera, pc.imageSize, pixel, jitter, origin, dir);
+    PrimaryHit record;
+    record.valid = HIT_NONE;
+    vec3 L = vec3(0.0);
+    Hit hit;
+    counts.rays++;
+    if (closestHit(scene, origin, dir, INF, hit)) {
+      Surface s = loadSurface(scene, hit, origin, dir);
+      vec3 wo = toLocal(s, -dir);
+      L = s.emission + directLight(scene, s, wo, rng, counts.rays);
+      uint seenAs = HIT_SEEN_DIRECTLY;
+      vec3 weight = vec3(1.0);
+      // Near mirrors: the pixel sees the gather of the surface its reflection reaches (PrimaryHit). The
+      // mirror's own direct light is next-event estimated above, so an emitter the reflection reaches
+      // adds nothing (it would count that light twice); the surface reached adds its direct light.
+      for (uint bounce = 0u; pc.throughNearMirrors != 0u && bounce < MAX_MIRROR_BOUNCES && isCausticCaster(s.brdf);
+           ++bounce) {
+        seenAs = HIT_NONE;  // until the reflection reaches a surface
+        BrdfSample bs = sampleBrdf(s.brdf, wo, vec3(rngNext(rng), rngNext2(rng)));
+        vec3 reflected = toWorld(s, bs.wi);
+        if (bs.pdf == 0.0 || dot(reflected, s.geometricNormal) <= 0.0) break;
+        origin = offsetRayOrigin(scene, s.position, s.geometricNormal);
+        counts.rays++;
+        if (!closestHit(scene, origin, reflected, INF, hit)) break;
+        dir = reflected;
+        weight *= bs.weight;
+        s = loadSurface(scene, hit, origin, dir);
+        wo = toLocal(s, -dir);
+        L += weight * directLight(scene, s, wo, rng, counts.rays);
+        seenAs = HIT_SEEN_INDIRECTLY;
+      }
+      if (seenAs != HIT_NONE) {
+        record.surface = toRecord(s);
+        record.wo = -dir;
+        record.weight = weight;
+      }
+      record.valid = seenAs;
+    }
+    PrimaryHits(pc.hits).v[pixelIndex] = record;
+    accumulateSample(Vec4s(pc.direct), pixelIndex, L, counts);
+  }
+  flushCounts(pc.counters, counts);
+}

@@ -1,0 +1,42 @@
+#include "render/many_light/many_light_frame.h"
+
+namespace manylight {
+
+ManyLightFrame::ManyLightFrame(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
+                               const ManyLightFrameSettings& settings)
+    : width(settings.width), height(settings.height), samplesPerPixel(settings.samplesPerPixel), runner(ctx),
+      counters(ctx, runner), stage{ctx, pipelines, scene, runner, counters},
+      primary(stage, settings.width, settings.height, settings.samplesPerPixel, settings.throughNearMirrors), lights(stage, settings.lights),
+      gather(stage, settings.gather), direct(createBuffer(ctx, sizeof(glm::vec4) * pixels(), "direct light")),
+      indirect(createBuffer(ctx, sizeof(glm::vec4) * pixels(), "VPL light")),
+      removed(createBuffer(ctx, sizeof(glm::vec4) * pixels(), "clamped-away light")) {
+  if (usesShadowMaps(settings.gather.visibility)) maps.emplace(stage, settings.shadowMapSize);
+  // Recorded into the first batch: no submission of its own.
+  runner.recordSetup([&](VkCommandBuffer cmd) {
+    for (Buffer* b : {&direct, &indirect, &removed}) vkCmdFillBuffer(cmd, b->buffer, 0, VK_WHOLE_SIZE, 0);
+  });
+  setImageSize(ctx, scene, width, height);
+}
+
+GatherTarget ManyLightFrame::pixelTarget(uint32_t sample) const {
+  return GatherTarget{primary.hits(sample), pixels(), false, indirect.address, removed.address, nearRadius};
+}
+
+void ManyLightFrame::mapAndGather(const gpu::LightSelection& batch, uint32_t sample) {
+  if (maps) maps->render(batch);
+  gather.gather("gather_vpls", batch, shadowMaps(), pixelTarget(sample));
+}
+
+void ManyLightFrame::resolveInto(RenderOutput& out) {
+  // The direct light's mean is over its own samples; the gathers' sum is over samplesPerPixel hits.
+  out.image = resolveImage(stage.ctx, stage.pipelines, runner, direct, &indirect,
+                           lights.fluxScale() / float(samplesPerPixel), width, height);
+  out.passes = runner.timings();
+  out.samplesPerPixel = samplesPerPixel;
+  out.nonFiniteSamples = counters.totals().nonFiniteSamples;
+  out.negativeSamples = counters.totals().negativeSamples;
+  out.raysTraced = counters.totals().rays;
+  out.counters = countersJson(counters.totals());
+}
+
+}  // namespace manylight

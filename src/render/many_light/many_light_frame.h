@@ -1,0 +1,53 @@
+// What every many-light render holds, built in one place: the pass runner and counters, the stage
+// context, the primary hits, the light set, the gather and (where visibility uses them) the shadow maps,
+// and the image's three per-pixel sums: direct light, VPL light, and what clamping removed. Each member
+// allocates as it is built; one that does not fit throws, and those before it are released.
+#pragma once
+#include <optional>
+
+#include "render/many_light/gather.h"
+#include "render/many_light/light_set.h"
+#include "render/many_light/primary_hits.h"
+#include "render/render_output.h"
+#include "render/many_light/visibility.h"
+
+namespace manylight {
+
+struct ManyLightFrameSettings {
+  uint32_t width = 0, height = 0, samplesPerPixel = 1;
+  LightSetSettings lights;
+  GatherSettings gather;
+  uint32_t shadowMapSize = 32;
+  bool throughNearMirrors = true;  // PrimaryHits' (vpl_types.h: PrimaryHit)
+};
+
+struct ManyLightFrame {
+  ManyLightFrame(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, const ManyLightFrameSettings& settings);
+  ManyLightFrame(const ManyLightFrame&) = delete;
+  ManyLightFrame& operator=(const ManyLightFrame&) = delete;
+
+  uint32_t pixels() const { return width * height; }
+  const ShadowMaps* shadowMaps() const { return maps ? &*maps : nullptr; }
+  // The pixels' primary hits of one sample, gathering into the image's VPL light.
+  GatherTarget pixelTarget(uint32_t sample) const;
+  // Records the shadow maps (where visibility uses them) and the gather into pixelTarget(sample) of a
+  // selection of at most ShadowMaps::kBatch lights.
+  void mapAndGather(const gpu::LightSelection& batch, uint32_t sample);
+  // Waits for the work recorded, resolves direct + fluxScale x VPL light into out.image and fills in
+  // the passes, the sample counts and the counters.
+  void resolveInto(RenderOutput& out);
+
+  const uint32_t width, height, samplesPerPixel;
+  PassRunner runner;
+  CounterBuffer counters;
+  StageContext stage;
+  PrimaryHits primary;
+  LightSet lights;
+  LightGather gather;
+  std::optional<ShadowMaps> maps;
+  Buffer direct, indirect, removed;
+  // Row-column sampling's near field (near_field.h): > 0, the pixels' gathers leave its pairs out.
+  float nearRadius = 0;
+};
+
+}  // namespace manylight

@@ -1,0 +1,36 @@
+#include "render/many_light/primary_hits.h"
+
+namespace manylight {
+
+PrimaryHits::PrimaryHits(StageContext& stage, uint32_t width, uint32_t height, uint32_t samplesPerPixel,
+                         bool throughNearMirrors)
+    : stage_(stage), width_(width), height_(height), pixels_(width * height), throughNearMirrors_(throughNearMirrors),
+      hits_(createBuffer(stage.ctx, sizeof(gpu::PrimaryHit) * pixels_ * samplesPerPixel, "primary hits")) {}
+
+void PrimaryHits::trace(uint32_t sample, uint32_t seed, gpu::PixelSamples pixels, uint32_t directSamples,
+                        VkDeviceAddress direct, std::optional<uint32_t> slot) {
+  const Pipeline& pipeline = stage_.pipelines.get("trace_primary", sceneFeatureConstants(stage_.scene));
+  // Each pixel sample traces up to 1 + 2 x directSamples rays at each of its hits, the mirrors' included
+  // (counted work: the runner waits before the ray counter could wrap).
+  const uint64_t rays = uint64_t(pixels_) * (1 + 2 * directSamples) * (1 + gpu::MAX_MIRROR_BOUNCES);
+  stage_.runner.record("trace_primary", rays, [&](VkCommandBuffer cmd) {
+    forEachPixelRange(pixels_, [&](uint32_t first, uint32_t count) {
+      gpu::TracePrimaryPush push{};
+      push.scene = stage_.scene.sceneData.address;
+      push.hits = hits(slot.value_or(sample));
+      push.direct = direct;
+      push.counters = stage_.counters.address();
+      push.imageSize = {width_, height_};
+      push.pixelOffset = first;
+      push.pixelCount = count;
+      push.sampleIndex = sample;
+      push.seed = seed;
+      push.directSamples = directSamples;
+      push.pixelSamples = pixels;
+      push.throughNearMirrors = throughNearMirrors_ ? 1u : 0u;
+      dispatch(cmd, pipeline, count, push, stage_.scene.sceneTexels.set());
+    });
+  });
+}
+
+}  // namespace manylight
