@@ -53,7 +53,7 @@ add_custom_target(manylight_build_info
 # eval (stats, sweep, bench) -> app (the command line). Includes name their layer from src/
 # ("render/many_light/gather.h"), and the host<->shader headers from the repository root
 # ("shaders/many_light/vpl_types.h"); those headers include each other from shaders/ ("lib/...").
-set(SOURCE_LAYERS gpu scene render render/pt render/many_light render/auto eval)
+set(SOURCE_LAYERS gpu scene render render/pt render/many_light render/settings render/auto render/methods eval)
 set(CORE_SOURCES "")
 foreach(layer ${SOURCE_LAYERS})
   file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${layer}/*.cpp)
@@ -68,7 +68,8 @@ target_compile_definitions(manylight_core PUBLIC GLM_FORCE_XYZW_ONLY
 target_link_libraries(manylight_core PUBLIC manylight_shaders Vulkan::Vulkan glm::glm
   tinygltf nlohmann_json::nlohmann_json OpenEXR::OpenEXR PkgConfig::STB)
 
-add_executable(manylight src/app/main.cpp src/app/watch.cpp src/app/file_watcher.cpp)
+file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
+add_executable(manylight ${APP_SOURCES})
 target_link_libraries(manylight PRIVATE manylight_core)
 target_compile_options(manylight PRIVATE -Wall -Wextra -Wno-missing-field-initializers $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 

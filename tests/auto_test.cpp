@@ -8,7 +8,6 @@
 
 #include "scene/gltf_loader.h"
 #include "render/image_compare.h"
-#include "render/methods.h"
 #include "scene_builder.h"
 #include "test_support.h"
 
@@ -24,11 +23,10 @@ struct Rendered {
 };
 
 Rendered renderWith(const std::string& path, const std::string& args, uint32_t width, uint32_t height) {
-  ParsedOptions options = parseMethodArgs(args);
   GpuScene gpuScene = uploadScene(context(), loadGltf(path));
   PipelineLibrary library(context());
-  Rendered r{runMethod(options.text("--method"), options, context(), library, gpuScene, width, height),
-             library.compileRecords(), sceneFeatureBits(gpuScene.features)};
+  MethodRun run = runArgs(gpuScene, args, width, height, library);
+  Rendered r{std::move(run), library.compileRecords(), sceneFeatureBits(gpuScene.features)};
   destroyGpuScene(context(), gpuScene);
   expectCleanRender(r.run.output);
   return r;

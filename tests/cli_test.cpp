@@ -11,7 +11,8 @@
 #include "render/image.h"
 #include "render/image_compare.h"
 #include "scene_builder.h"
-#include "render/methods.h"
+#include "render/methods/method_table.h"
+#include "render/settings/render_settings.h"
 #include "test_support.h"
 
 namespace manylight::test {
@@ -55,6 +56,8 @@ TEST(Cli, HelpListsEveryOptionWithItsDefault) {
     EXPECT_NE(r.output.find(option), std::string::npos) << option;
   EXPECT_NE(r.output.find("default: 64 for pt"), std::string::npos);
   EXPECT_NE(r.output.find("(default: 4096)"), std::string::npos);
+  // Only what a user sets: a progressive iteration's state is no option.
+  for (const char* internal : {"--iteration-index", "--pixel-seed"}) EXPECT_EQ(r.output.find(internal), std::string::npos);
 }
 
 TEST(Cli, SceneErrorsNameTheFileAndExitTwo) {
@@ -166,7 +169,46 @@ TEST(Cli, DefaultRenderFollowsTheAutomaticPlanAndSaysWhy) {
   CliRun piloted = manylight("explain " + scenePath("kitchen.gltf") + " --pilot-lights 256 --validate");
   ASSERT_EQ(piloted.exitCode, 0) << piloted.output;
   EXPECT_NE(piloted.output.find("pilot: "), std::string::npos) << piloted.output;
-  EXPECT_NE(piloted.output.find("render options: --method vsl --lights 4096"), std::string::npos) << piloted.output;
+  EXPECT_NE(piloted.output.find("render options: --method vsl"), std::string::npos) << piloted.output;
+}
+
+// What is said not to apply is what the render did not read: spherical lights read the caustics' and
+// the near mirrors' settings and run with them (before, both were called "ignored" and both ran), and
+// read no compensation, which is named.
+TEST(Cli, OptionsThatApplyAreNotCalledIgnored) {
+  const std::string dir = tempDir("cli-applies");
+  CliRun r = manylight("render " + kCornerLight + " --method vsl --caustics vpls --near-mirrors gather --lights 64 "
+                       "--width 8 --height 8 -o " + dir + "/vsl.exr --stats " + dir + "/stats.json");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  EXPECT_EQ(r.output.find("does not apply"), std::string::npos) << r.output;
+  nlohmann::json stats = nlohmann::json::parse(std::ifstream(dir + "/stats.json"));
+  EXPECT_EQ(stats["settings"]["caustics"], "vpls");
+  EXPECT_EQ(stats["settings"]["near_mirrors"], "gather");
+  EXPECT_EQ(stats["method_stats"]["caustics"]["light_traced"], false);
+  EXPECT_NE(r.output.find("render options: --method vsl "), std::string::npos) << r.output;
+  expectExit("render " + kCornerLight + " --method vsl --compensate --lights 64 --width 8 --height 8 -o " + dir + "/c.exr", 0,
+             "--compensate does not apply to --method vsl; ignored");
+  expectExit("render " + kCornell + " --method pt --spp 2 --lights 64 --width 8 --height 8 -o " + dir + "/pt.exr", 0,
+             "--lights does not apply to --method pt; ignored");
+}
+
+// The automatic plan with the user's --spp: what is printed is what runs. The plan's settings, the user's
+// options over them, are the "render options" printed, the stats' and the EXR header's (before, the
+// plan printed "--method pt --spp 946" and rendered the user's 4).
+TEST(Cli, ThePrintedPlanIsTheRenderThatRuns) {
+  const std::string dir = tempDir("cli-printed-plan");
+  CliRun r = manylight("render " + kCornell + " --spp 4 --lights 64 --pilot-lights 128 --width 16 --height 16 -o " + dir +
+                       "/auto.exr --stats " + dir + "/stats.json");
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  nlohmann::json stats = nlohmann::json::parse(std::ifstream(dir + "/stats.json"));
+  EXPECT_EQ(stats["settings"]["spp"], 4);
+  const std::string plan = stats["settings"]["auto"]["plan"];
+  EXPECT_NE(plan.find(" --spp 4"), std::string::npos) << plan;
+  EXPECT_NE(r.output.find("render options: " + plan + "\n"), std::string::npos) << r.output;
+  std::map<std::string, std::string> attributes;
+  readExr(dir + "/auto.exr", &attributes);
+  EXPECT_EQ(attributes["manylight.spp"], "4");
+  EXPECT_EQ(nlohmann::json::parse(attributes["manylight.settings"])["spp"], 4);
 }
 
 TEST(Cli, VplRenderReportsItsMethodStats) {
@@ -287,7 +329,9 @@ TEST(Cli, MergeAveragesTheLayersToo) {
 // used to measure an error as small as its own, and not for a larger one.
 TEST(Cli, ReferenceRecordsItsOwnErrorAndCompareWarnsWhenItIsNotWellBelow) {
   const std::string dir = tempDir("cli-reference");
-  CliRun r = manylight("reference " + kCornell + " -o " + dir + "/ref.exr --time 2 --width 16 --height 16 --validate");
+  // An iteration count, not a time: the same reference however busy the machine (with --time 2 a slow
+  // sanitizer run once managed one iteration, no estimate at all).
+  CliRun r = manylight("reference " + kCornell + " -o " + dir + "/ref.exr --iterations 40 --width 16 --height 16 --validate");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   std::map<std::string, std::string> header;
   readExr(dir + "/ref.exr", &header);
@@ -296,7 +340,7 @@ TEST(Cli, ReferenceRecordsItsOwnErrorAndCompareWarnsWhenItIsNotWellBelow) {
   EXPECT_LT(own, 0.05);
   nlohmann::json settings = nlohmann::json::parse(header["manylight.settings"]);
   EXPECT_EQ(settings["candidates"].size(), 2u);  // the path tracer and compensated VPLs tried
-  EXPECT_GE(settings["iterations"].get<int>(), 2);
+  EXPECT_EQ(settings["iterations"].get<int>(), 40);
   EXPECT_EQ(settings["seed"], 1);  // references of other seeds are independent: merge combines them
   CliRun noisy = manylight("render " + kCornell + " --method pt --spp 1 --width 16 --height 16 -o " + dir + "/one.exr");
   ASSERT_EQ(noisy.exitCode, 0) << noisy.output;
@@ -392,7 +436,9 @@ TEST(Cli, SweepResumesFromTheRowsItWroteAndKeepsThemWhenInterrupted) {
   EXPECT_GT(std::filesystem::file_size(big + "/sweep.png"), 100u);
 }
 
-// --progressive: one run per method, its first setting iterated, a row at growing times.
+// --progressive: one run per method, its first setting iterated, a row at growing times. What a time
+// budget guarantees at any speed: rows 1.25x apart in time but the last (the run's last iteration, always
+// written), at least two rows where the run had two iterations, and the last row at the budget.
 TEST(Cli, SweepProgressiveCurveIsOneRunSampledAtGrowingTimes) {
   const std::string dir = tempDir("cli-sweep-progressive");
   CliRun r = manylight("sweep " + kCornell + " --out " + dir +
@@ -402,14 +448,18 @@ TEST(Cli, SweepProgressiveCurveIsOneRunSampledAtGrowingTimes) {
   std::vector<nlohmann::json> curve;
   for (const auto& row : doc["results"])
     if (row["curve"] == "pt progressive") curve.push_back(row);
-  ASSERT_GE(curve.size(), 3u);
+  ASSERT_FALSE(curve.empty());
+  const int iterations = curve.back()["iterations"].get<int>();
+  EXPECT_GE(curve.size(), std::min<size_t>(2, size_t(iterations)));
+  EXPECT_GE(curve.back()["wall_ms"].get<double>(), 500.0);
   for (size_t i = 1; i < curve.size(); ++i) {
-    // 1.25x apart, but the last row, which is the run's last iteration whenever it came.
     const double spacing = i + 1 < curve.size() ? 1.2 : 1.0;
     EXPECT_GT(curve[i]["wall_ms"].get<double>(), spacing * curve[i - 1]["wall_ms"].get<double>());
     EXPECT_GT(curve[i]["iterations"].get<int>(), curve[i - 1]["iterations"].get<int>());
   }
-  EXPECT_LT(curve.back()["rel_mse"].get<double>(), curve.front()["rel_mse"].get<double>());
+  // Many more iterations at the end than at the start: a lower error (1 / iterations, here >= 8x fewer).
+  if (iterations >= 8 * curve.front()["iterations"].get<int>())
+    EXPECT_LT(curve.back()["rel_mse"].get<double>(), curve.front()["rel_mse"].get<double>());
 }
 
 TEST(Cli, BenchTinyNamesTheDeviceAndHasAMedianForEveryPass) {
@@ -423,9 +473,8 @@ TEST(Cli, BenchTinyNamesTheDeviceAndHasAMedianForEveryPass) {
     EXPECT_TRUE(j["device"].contains(key)) << key;
   EXPECT_FALSE(j["build"]["commit"].get<std::string>().empty());
   size_t tinyCases = 0;  // one a method
-  for (const MethodEntry* m : methodRegistry())
-    for (const MethodBenchCase& c : m->benchCases) tinyCases += c.suite == "tiny";
-  ASSERT_EQ(tinyCases, methodRegistry().size());
+  for (const MethodBenchCase& c : methodBenchCases()) tinyCases += c.suite == "tiny";
+  ASSERT_EQ(tinyCases, methodNames().size());
   ASSERT_EQ(j["cases"].size(), tinyCases);
   for (const auto& c : j["cases"]) {
     EXPECT_EQ(c["scene_hash"], hashFile(scenePath(c["scene"].get<std::string>()))) << c["name"];

@@ -5,8 +5,7 @@
 #include "scene/gltf_loader.h"
 #include "scene/gpu_scene.h"
 #include "render/image_compare.h"
-#include "render/many_light/instant_radiosity.h"
-#include "render/methods.h"
+#include "render/methods/run_method.h"
 #include "render/pt/path_tracer.h"
 #include "render/progressive.h"
 #include "scene_builder.h"
@@ -68,7 +67,7 @@ class Compensation : public GpuTest {
   GpuScene upload(const std::string& path) { return uploadScene(context(), loadGltf(path, {camera})); }
   int camera = -1;
 
-  std::vector<std::vector<double>> vplRenders(const std::string& path, InstantRadiositySettings s, uint32_t count) {
+  std::vector<std::vector<double>> vplRenders(const std::string& path, RenderSettings s, uint32_t count) {
     GpuScene scene = upload(path);
     std::vector<std::vector<double>> out;
     for (uint32_t i = 0; i < count; ++i) {
@@ -76,11 +75,11 @@ class Compensation : public GpuTest {
       // changed every render's random numbers: with 100 + i the Cornell box's bottom-left quadrant came
       // out 4.5 % high (z = 5.1 against the critical 3.93) while other seeds pass; a z-test whose standard
       // errors come from 12 heavy-tailed renders alarms more often than its nominal 0.1 %.
-      s.seed = 300 + i;
-      RenderOutput r = renderInstantRadiosity(context(), pipelines(), scene, s, kSize, kSize);
+      s.frame.seed = 300 + i;
+      RenderOutput r = renderSettings(scene, s, kSize, kSize);
       EXPECT_EQ(r.nonFiniteSamples, 0u);
       EXPECT_TRUE(allFinite(r.image));
-      if (s.compensate) {
+      if (s.manyLight.compensation.enabled) {
         EXPECT_EQ(r.methodStats["compensation"]["receiver_overflow"].get<uint64_t>(), 0u);
       }
       out.push_back(regionMeans(r.image));
@@ -102,12 +101,15 @@ class Compensation : public GpuTest {
     GpuScene scene = upload(path);
     std::vector<Image> means;
     for (uint32_t r = 0; r < runs; ++r) {
-      ParsedOptions options = parseMethodArgs(args + " --iterations " + std::to_string(iterations) + " --seed " +
-                                              std::to_string(firstSeed + r));
-      MethodRun run = runIterations(findMethod(options.text("--method")), options, context(), pipelines(), scene,
-                                    kSize, kSize, {}, [&](const Image& mean, double, uint32_t n) {
-                                      if (observe) observe(n, mean);
-                                    });
+      RenderSettings settings = parseRenderSettings(args);
+      settings.progressive.iterations = iterations;
+      settings.frame.seed = firstSeed + r;
+      settings.frame.width = settings.frame.height = kSize;
+      MethodCallbacks callbacks;
+      callbacks.observe = [&](const Image& mean, double, uint32_t n) {
+        if (observe) observe(n, mean);
+      };
+      MethodRun run = runMethod(settings, context(), pipelines(), scene, callbacks);
       EXPECT_EQ(run.output.nonFiniteSamples, 0u);
       means.push_back(run.output.image);
     }
@@ -119,26 +121,27 @@ class Compensation : public GpuTest {
     GpuScene scene = upload(path);
     std::vector<std::vector<double>> out;
     for (uint32_t i = 0; i < renders; ++i) {
-      PathTracerSettings pt;
+      PathTracerPlan pt;
+      pt.width = pt.height = kSize;
       pt.samplesPerPixel = spp;
       pt.seed = 5000 + i;
-      out.push_back(regionMeans(renderPathTraced(context(), pipelines(), scene, pt, kSize, kSize).image));
+      out.push_back(regionMeans(renderPathTraced(context(), pipelines(), scene, pt).image));
     }
     destroyGpuScene(context(), scene);
     return estimate(out);
   }
 };
 
-InstantRadiositySettings settings(float c, bool compensate, uint32_t primarySamples) {
-  InstantRadiositySettings s;
-  s.targetVpls = 512;
-  s.clampMode = ClampMode::Fixed;
-  s.clampValue = c;
-  s.compensate = compensate;
-  s.compensateSpp = 4;
-  s.visibility = VplVisibility::Ray;  // exact visibility: shadow maps have a (small) bias of their own
-  s.directSamples = 1;
-  s.samplesPerPixel = primarySamples;
+RenderSettings settings(float c, bool compensate, uint32_t primarySamples) {
+  RenderSettings s = presetSettings(Method::Vpl);
+  s.manyLight.lights.count = 512;
+  s.manyLight.clamp.clamp = Clamp{ClampMode::Fixed};
+  s.manyLight.clamp.clamp->value = c;
+  s.manyLight.compensation.enabled = compensate;
+  s.manyLight.compensation.pathsPerHit = 4;
+  s.manyLight.visibility.mode = VplVisibility::Ray;  // exact visibility: shadow maps have a (small) bias of their own
+  s.manyLight.direct.samples = 1;
+  s.frame.samplesPerPixel = primarySamples;
   return s;
 }
 
@@ -206,9 +209,9 @@ std::string causticOnTheFloor(const std::string& tag) {
 TEST_F(Compensation, LightTracedCausticsKeepItUnbiased) {
   const std::string scene = causticOnTheFloor("caustics-unbiased");
   RegionEstimate ref = reference(scene, 12, 256);
-  InstantRadiositySettings traced = settings(0.2f, true, 16);
-  InstantRadiositySettings leftOut = traced;
-  leftOut.caustics = CausticMode::LeftOut;
+  RenderSettings traced = settings(0.2f, true, 16);
+  RenderSettings leftOut = traced;
+  leftOut.manyLight.caustics.mode = CausticMode::LeftOut;  // no option sets it
   auto [tracedZ, critical] = worstZ(estimate(vplRenders(scene, traced, 8)), ref, 1e-3);
   auto [leftOutZ, unused] = worstZ(estimate(vplRenders(scene, leftOut, 8)), ref, 1e-3);
   RecordProperty("critical_z", std::to_string(critical));
@@ -311,19 +314,19 @@ TEST_F(Compensation, ProgressiveIsUnbiasedAndKeepsConvergingOnTheCornerLightScen
 // With the automatic clamp most compensation paths find w1 = 1 at their first hit and stop there.
 TEST_F(Compensation, MostPathsEndAfterOneSegment) {
   GpuScene scene = upload(kCornell);
-  InstantRadiositySettings s;
-  s.targetVpls = 1024;
-  s.compensate = true;
-  s.directSamples = 1;
-  RenderOutput out = renderInstantRadiosity(context(), pipelines(), scene, s, 32, 32);
+  RenderSettings s = presetSettings(Method::Vpl);
+  s.manyLight.lights.count = 1024;
+  s.manyLight.compensation.enabled = true;
+  s.manyLight.direct.samples = 1;
+  RenderOutput out = renderSettings(scene, s, 32, 32);
   destroyGpuScene(context(), scene);
   const auto& stats = out.methodStats["compensation"];
   double fraction = stats["first_segment_end_fraction"].get<double>();
   RecordProperty("first_segment_end_fraction", std::to_string(fraction));
   EXPECT_GE(fraction, 0.5);
   // compensateSpp paths per primary hit; the few pixels that look out of the open box have none.
-  EXPECT_LE(stats["paths"].get<uint64_t>(), 32u * 32u * s.compensateSpp);
-  EXPECT_GE(stats["paths"].get<uint64_t>(), 32u * 32u * s.compensateSpp * 8 / 10);
+  EXPECT_LE(stats["paths"].get<uint64_t>(), 32u * 32u * s.manyLight.compensation.pathsPerHit);
+  EXPECT_GE(stats["paths"].get<uint64_t>(), 32u * 32u * s.manyLight.compensation.pathsPerHit * 8 / 10);
   EXPECT_GE(stats["mean_segments_per_path"].get<double>(), 1.0);
   EXPECT_TRUE(out.layers.count("compensation"));
 }

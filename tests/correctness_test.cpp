@@ -6,12 +6,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "render/auto/auto_method.h"
+#include "render/auto/decide_plan.h"
+#include "render/pt/path_tracer.h"
 #include "scene/gltf_loader.h"
 #include "scene/gpu_scene.h"
-#include "render/many_light/instant_radiosity.h"
-#include "render/pt/path_tracer.h"
-#include "render/many_light/row_column.h"
 #include "scene_builder.h"
 #include "test_support.h"
 
@@ -57,15 +55,15 @@ json punctualLitSet(const std::string& type) {
   return b.document();
 }
 
-enum class Method { PathTracer, VplRays, VplShadowMaps, VplCompensated, Vsl, RowColumn };
+enum class Variant { PathTracer, VplRays, VplShadowMaps, VplCompensated, Vsl, RowColumn };
 
-const char* methodName(Method m) {
+const char* variantName(Variant m) {
   switch (m) {
-    case Method::PathTracer: return "pt";
-    case Method::VplRays: return "vpl (rays)";
-    case Method::VplShadowMaps: return "vpl (shadow maps)";
-    case Method::Vsl: return "vsl";
-    case Method::RowColumn: return "mrcs";
+    case Variant::PathTracer: return "pt";
+    case Variant::VplRays: return "vpl (rays)";
+    case Variant::VplShadowMaps: return "vpl (shadow maps)";
+    case Variant::Vsl: return "vsl";
+    case Variant::RowColumn: return "mrcs";
     default: return "vpl compensated";
   }
 }
@@ -73,43 +71,31 @@ const char* methodName(Method m) {
 class Correctness : public GpuTest {};
 
 // Every method with small, fixed settings: 32 spp for the path tracer, 256 VPLs for the others.
-RenderOutput render(const std::string& path, Method method, uint32_t size, uint32_t seed = 1, int camera = -1) {
+RenderOutput render(const std::string& path, Variant method, uint32_t size, uint32_t seed = 1, int camera = -1) {
     SceneLoadOptions options;
     options.camera = camera;
     GpuScene scene = uploadScene(context(), loadGltf(path, options));
-    RenderOutput out;
-    if (method == Method::PathTracer) {
-      PathTracerSettings s;
-      s.samplesPerPixel = 32;
-      s.seed = seed;
-      out = renderPathTraced(context(), pipelines(), scene, s, size, size);
+    RenderSettings s = presetSettings(Method::PathTracer);
+    s.frame.seed = seed;
+    if (method == Variant::PathTracer) {
+      s.frame.samplesPerPixel = 32;
     } else {
-      InstantRadiositySettings s;
-      s.targetVpls = 256;
-      s.seed = seed;
-      s.directSamples = 4;
-      bool maps = method == Method::VplShadowMaps || method == Method::Vsl;
-      s.visibility = maps ? VplVisibility::ShadowMap : VplVisibility::Ray;
-      s.compensate = method == Method::VplCompensated;
-      if (method == Method::Vsl) {  // radii relative to the lights' spacing: scale-free like the rest
-        s.sphericalLights = true;
-        s.clampMode = ClampMode::Off;
-      }
-      // Row-column sampling with more columns than lights (every light its own cluster): its rows, near
-      // field (whose radius follows the clamp, which follows the area), columns and near mirrors must be
-      // as invariant as the rest. With fewer columns a rounding difference in the rows may move a
-      // cluster's boundary, a different draw of the same unbiased estimate (64 columns: means 0.7-1.6 %
-      // apart when the corner light is scaled by 1e-3, 0.05 or 1e4, with the near field or without).
-      if (method == Method::RowColumn) {
-        RowColumnSettings rc;
-        rc.lights = s;
-        rc.rows = 64;
-        rc.columns = 4096;
-        out = renderRowColumn(context(), pipelines(), scene, rc, size, size);
-      } else {
-        out = renderInstantRadiosity(context(), pipelines(), scene, s, size, size);
-      }
+      s = manyLightSettings(256, method == Variant::Vsl ? Method::Vsl : method == Variant::RowColumn ? Method::RowColumn : Method::Vpl);
+      s.frame.seed = seed;
+      s.manyLight.direct.samples = 4;
+      bool maps = method == Variant::VplShadowMaps || method == Variant::Vsl;
+      s.manyLight.visibility.mode = maps ? VplVisibility::ShadowMap : VplVisibility::Ray;
+      s.manyLight.compensation.enabled = method == Variant::VplCompensated;
+      // (Spheres: radii relative to the lights' spacing, scale-free like the rest.) Row-column sampling
+      // with more columns than lights (every light its own cluster): its rows, near field (whose radius
+      // follows the clamp, which follows the area), columns and near mirrors must be as invariant as the
+      // rest. With fewer columns a rounding difference in the rows may move a cluster's boundary, a
+      // different draw of the same unbiased estimate (64 columns: means 0.7-1.6 % apart when the corner
+      // light is scaled by 1e-3, 0.05 or 1e4, with the near field or without).
+      s.manyLight.rowColumn.rows = 64;
+      s.manyLight.rowColumn.columns = 4096;
     }
+    RenderOutput out = renderSettings(scene, s, size, size);
     destroyGpuScene(context(), scene);
     expectCleanRender(out);
     return out;
@@ -134,19 +120,19 @@ struct Placement {
 };
 const Placement kPlacements[] = {{{1e5f, -3e4f, 7e4f}, 1.0}, {{0, 0, 0}, 1e-3}, {{0, 0, 0}, 0.05}, {{-40, 10, 5}, 1e4}};
 
-const std::vector<Method> kAllMethods = {Method::PathTracer, Method::VplRays, Method::VplShadowMaps,
-                                         Method::VplCompensated, Method::Vsl};
+const std::vector<Variant> kAllMethods = {Variant::PathTracer, Variant::VplRays, Variant::VplShadowMaps,
+                                         Variant::VplCompensated, Variant::Vsl};
 
 void checkInvariance(const json& doc, const std::string& name, int camera, uint32_t size,
-                     const std::vector<Method>& methods = kAllMethods) {
+                     const std::vector<Variant>& methods = kAllMethods) {
   std::string dir = tempDir("correctness-invariance-" + name);
   std::string basePath = GltfBuilder::write(doc, dir + "/base.gltf");
-  for (Method method : methods) {
+  for (Variant method : methods) {
     Image base = render(basePath, method, size, 1, camera).image;
     ASSERT_GT(imageMean(base), 0.0) << name;
     for (const Placement& p : kPlacements) {
       std::string path = GltfBuilder::write(transformed(doc, p.translation, p.scale), dir + "/moved.gltf");
-      std::string what = name + ", " + methodName(method) + ", translated by (" + std::to_string(p.translation.x) +
+      std::string what = name + ", " + variantName(method) + ", translated by (" + std::to_string(p.translation.x) +
                          ", ...), scaled by " + std::to_string(p.scale);
       expectSameImage(render(path, method, size, 1, camera).image, base, what);
     }
@@ -159,11 +145,11 @@ void checkInvariance(const json& doc, const std::string& name, int camera, uint3
 // to differ is only what the scene's position and units could change.
 void expectSamePlan(const std::string& path, const json& doc, const std::string& name) {
   const std::string dir = tempDir("correctness-plan-" + name);
-  ParsedOptions options = parseMethodArgs("--method auto --lights 1024");
+  RenderSettings options = parseRenderSettings("--method auto --lights 1024 --width 32 --height 32");
   auto pilotOf = [&](const std::string& gltf, AutoPlan& plan, SceneFeatures& features) {
     GpuScene scene = uploadScene(context(), loadGltf(gltf));
     PilotFacts pilot;
-    plan = decidePlan(options, context(), pipelines(), scene, 32, 32, pilot);
+    plan = decidePlan(options, context(), pipelines(), scene, pilot);
     features = scene.features;
     destroyGpuScene(context(), scene);
     return pilot;
@@ -188,7 +174,8 @@ void expectSamePlan(const std::string& path, const json& doc, const std::string&
     expectShare(moved.pathTracer.relMsePerSample, base.pathTracer.relMsePerSample, "path tracer relMSE per sample");
     moved.pathTracer.msPerPixelSample = base.pathTracer.msPerPixelSample;
     moved.cost = base.cost;
-    EXPECT_EQ(planRender(movedFeatures, moved, planRequest(options, 32, 32)).args, basePlan.args);
+    EXPECT_EQ(formatRenderArguments(planRender(movedFeatures, moved, options).settings),
+              formatRenderArguments(basePlan.settings));
   }
 }
 
@@ -212,7 +199,7 @@ TEST_F(Correctness, PunctualLightsGiveTheSameImageAnywhereAndAtAnyScale) {
 // which rounding sends elsewhere, and differs by more than the tolerance when scaled by 1e-3.)
 TEST_F(Correctness, LightTracedCausticsAreTheSameAnywhereAndAtAnyScale) {
   checkInvariance(readJson(kCornerLight), "corner-light", -1, 16,
-                  {Method::VplRays, Method::VplShadowMaps, Method::VplCompensated, Method::Vsl, Method::RowColumn});
+                  {Variant::VplRays, Variant::VplShadowMaps, Variant::VplCompensated, Variant::Vsl, Variant::RowColumn});
 }
 
 // A shadow ray's end point is offset like its origin, wherever the scene's centre is: here the room sits
@@ -246,11 +233,11 @@ TEST_F(Correctness, ShadowRaysMissTheirEmitterFarFromTheSceneCentre) {
   doc["nodes"].push_back({{"mesh", meshes}});
   doc["scenes"][doc.value("scene", 0)]["nodes"].push_back(doc["nodes"].size() - 1);
   std::string farPath = GltfBuilder::write(doc, dir + "/far.gltf");
-  for (Method method : {Method::PathTracer, Method::VplRays}) {
+  for (Variant method : {Variant::PathTracer, Variant::VplRays}) {
     Image base = render(basePath, method, 16, 1, 1).image;
     Image far = render(farPath, method, 16, 1, 1).image;
     for (int c = 0; c < 3; ++c)
-      EXPECT_NEAR(imageMean(far, c) / imageMean(base, c), 1.0, 0.01) << methodName(method) << ", channel " << c;
+      EXPECT_NEAR(imageMean(far, c) / imageMean(base, c), 1.0, 0.01) << variantName(method) << ", channel " << c;
   }
 }
 
@@ -280,22 +267,18 @@ TEST_F(Correctness, TwoAlbedoFurnaceSphereIsRightInEveryChannel) {
   std::string path = b.write(tempDir("correctness-furnace") + "/two-albedo.gltf");
 
   glm::vec3 S = glm::vec3(Le) / (1.0f - (a1 + a2) * 0.5f);
-  for (Method method : {Method::VplRays, Method::PathTracer}) {
+  for (Variant method : {Variant::VplRays, Variant::PathTracer}) {
     SceneLoadOptions options;
     GpuScene scene = uploadScene(context(), loadGltf(path, options));
-    RenderOutput out;
-    if (method == Method::PathTracer) {
-      PathTracerSettings s;
-      s.samplesPerPixel = 64;
-      out = renderPathTraced(context(), pipelines(), scene, s, 16, 16);
-    } else {
-      InstantRadiositySettings s;
-      s.targetVpls = 4096;
-      s.clampMode = ClampMode::Off;
-      s.visibility = VplVisibility::Ray;
-      s.samplesPerPixel = 4;
-      out = renderInstantRadiosity(context(), pipelines(), scene, s, 16, 16);
+    RenderSettings s = presetSettings(Method::PathTracer);
+    s.frame.samplesPerPixel = 64;
+    if (method != Variant::PathTracer) {
+      s = manyLightSettings(4096);
+      s.manyLight.clamp.clamp = Clamp{ClampMode::Off};
+      s.manyLight.visibility.mode = VplVisibility::Ray;
+      s.frame.samplesPerPixel = 4;
     }
+    RenderOutput out = renderSettings(scene, s, 16, 16);
     destroyGpuScene(context(), scene);
     expectCleanRender(out);
     // Which half each pixel sees follows from its camera ray; compare each half's mean with L_i.
@@ -322,7 +305,7 @@ TEST_F(Correctness, TwoAlbedoFurnaceSphereIsRightInEveryChannel) {
       glm::dvec3 mean = sum[half] / double(count[half]);
       for (int ch = 0; ch < 3; ++ch)
         EXPECT_NEAR(mean[ch] / expected[ch], 1.0, 0.025)
-            << methodName(method) << ", half " << half << ", channel " << ch << ": " << mean[ch] << " against " << expected[ch];
+            << variantName(method) << ", half " << half << ", channel " << ch << ": " << mean[ch] << " against " << expected[ch];
     }
   }
 }
@@ -346,20 +329,19 @@ TEST_F(Correctness, ClosedBoxLitFromOutsideStaysDark) {
   // Exactly 0 but for rays that slip through the shell's shared edges (Moller-Trumbore is not
   // watertight): the path tracer measured < 1e-6 and VPLs with shadow rays 5.0e-6, against pixels of
   // order 1 outside; shadow maps leak 1e-2 to 1 here.
-  for (Method method : {Method::PathTracer, Method::VplRays, Method::VplCompensated}) {
+  for (Variant method : {Variant::PathTracer, Variant::VplRays, Variant::VplCompensated}) {
     Image image = render(path, method, 16).image;
-    EXPECT_LT(imageMean(image), 1e-4) << methodName(method) << ": light reached the inside of a closed box";
+    EXPECT_LT(imageMean(image), 1e-4) << variantName(method) << ": light reached the inside of a closed box";
   }
   SceneLoadOptions options;
   GpuScene scene = uploadScene(context(), loadGltf(path, options));
-  InstantRadiositySettings s;
-  s.targetVpls = 256;
-  s.visibility = VplVisibility::Compare;
-  RenderOutput out = renderInstantRadiosity(context(), pipelines(), scene, s, 16, 16);
+  RenderSettings s = manyLightSettings(256);
+  s.manyLight.visibility.mode = VplVisibility::Compare;
+  RenderOutput out = renderSettings(scene, s, 16, 16);
   // Hybrid visibility traces a ray wherever the map's footprint disagrees: the leak must fall by more
   // than 10x (measured on scenes/closed-box.gltf: 17x at 32^2).
-  s.visibility = VplVisibility::Hybrid;
-  RenderOutput hybrid = renderInstantRadiosity(context(), pipelines(), scene, s, 16, 16);
+  s.manyLight.visibility.mode = VplVisibility::Hybrid;
+  RenderOutput hybrid = renderSettings(scene, s, 16, 16);
   destroyGpuScene(context(), scene);
   expectCleanRender(hybrid);
   EXPECT_GT(imageMean(out.image), 0.0) << "shadow maps are expected to leak into this shell";

@@ -1,18 +1,10 @@
-// Images rendered before the restructure of issue 9 (tests/golden/*.exr, written by the binary of commit
-// 3bd87cb with the arguments below), regenerated once since, when issue 16 made the camera's jitter
-// points stratified (integrator.glsl's pixelJitter: every pixel sample moved), and cornell-pt once more
-// when issue 14 gave the path tracer its Sobol' sampler (trace_paths.comp: the first bounces' light
-// points and BRDF directions moved), and corner-vpl-compensated once more when issue 16 light-traced the
-// caustics of its mirror box (caustics.h; with --caustics vpls the file before is rendered to relMSE
-// 5e-15), and once more when the pixels on that box began to gather where their reflection lands
-// (vpl_types.h's PrimaryHit; with --near-mirrors gather the file before is rendered to relMSE 1e-14):
-// every method must still render them. Refactoring must not change
-// what a method computes; a change that is meant to (a fix, a new estimator) regenerates these files
-// with `manylight render SCENE -o tests/golden/NAME.exr ARGS` in the same commit, and says why.
+// Images every method must still render (tests/golden/*.exr, rendered with the arguments below at 32 x 32).
+// Refactoring must not change what a method computes; a change that is meant to (a fix, a new estimator,
+// new sample points) regenerates these files with `manylight render scenes/SCENE -o tests/golden/NAME.exr
+// ARGS --width 32 --height 32` in the same commit, and says why there (the files' history is in git).
 #include "scene/gltf_loader.h"
 #include "scene/gpu_scene.h"
 #include "render/image_compare.h"
-#include "render/methods.h"
 #include "test_support.h"
 
 namespace manylight::test {
@@ -52,9 +44,8 @@ class Golden32 : public GpuTest {};
 TEST_F(Golden32, EveryMethodStillRendersWhatItRenderedBefore) {
   for (const Golden& g : kGoldens) {
     Image before = readExr(std::string(MANYLIGHT_SOURCE_DIR) + "/tests/golden/" + g.name + ".exr");
-    ParsedOptions options = parseMethodArgs(std::string(g.args) + " --width 32 --height 32");
     GpuScene scene = uploadScene(context(), loadGltf(scenePath(g.scene)));
-    MethodRun run = runMethod(options.text("--method"), options, context(), pipelines(), scene, 32, 32);
+    MethodRun run = runArgs(scene, g.args, 32, 32);
     destroyGpuScene(context(), scene);
     ASSERT_EQ(run.output.image.width, before.width) << g.name;
     ImageDifference d = compareImages(run.output.image, before);

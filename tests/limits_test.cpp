@@ -6,7 +6,6 @@
 
 #include "scene/gltf_loader.h"
 #include "scene/gpu_scene.h"
-#include "render/many_light/instant_radiosity.h"
 #include "render/pt/path_tracer.h"
 #include "test_support.h"
 #include "gpu/vk_check.h"
@@ -37,8 +36,10 @@ void expectSameBands(const Image& big, const Image& small, double tolerance) {
     }
 }
 
-PathTracerSettings directOnly(uint32_t spp) {
-  PathTracerSettings s;
+PathTracerPlan directOnly(uint32_t spp, uint32_t width, uint32_t height) {
+  PathTracerPlan s;
+  s.width = width;
+  s.height = height;
   s.samplesPerPixel = spp;
   s.maxDepth = 2;  // two segments, camera to surface to light: direct light only, low noise and cheap
   return s;
@@ -50,8 +51,8 @@ TEST_F(Limits, A4kFrameRendersEveryPixel) {
   Scene scene = loadGltf(kCornell);
   GpuScene g = uploadScene(context(), scene);
   ASSERT_GT(uint64_t(4096) * 2160 * sizeof(glm::vec4), kDescriptorLimit);
-  RenderOutput big = renderPathTraced(context(), pipelines(), g, directOnly(1), 4096, 2160);
-  RenderOutput small = renderPathTraced(context(), pipelines(), g, directOnly(16), 512, 270);
+  RenderOutput big = renderPathTraced(context(), pipelines(), g, directOnly(1, 4096, 2160));
+  RenderOutput small = renderPathTraced(context(), pipelines(), g, directOnly(16, 512, 270));
   expectCleanRender(big);
   expectCleanRender(small);
   // 64 one-sample pixels of the big frame against 16 samples of the small one's: same expectation.
@@ -76,10 +77,10 @@ TEST_F(Limits, AScenePastTheDescriptorLimitRendersAsItsCoarseVersion) {
   Scene coarse = loadGltf(denseMesh(dir, 2'000));
   GpuScene g = uploadScene(context(), dense);
   EXPECT_GT(g.triangles.size, kDescriptorLimit);
-  RenderOutput denseImage = renderPathTraced(context(), pipelines(), g, directOnly(64), 48, 48);
+  RenderOutput denseImage = renderPathTraced(context(), pipelines(), g, directOnly(64, 48, 48));
   destroyGpuScene(context(), g);
   g = uploadScene(context(), coarse);
-  RenderOutput coarseImage = renderPathTraced(context(), pipelines(), g, directOnly(64), 48, 48);
+  RenderOutput coarseImage = renderPathTraced(context(), pipelines(), g, directOnly(64, 48, 48));
   destroyGpuScene(context(), g);
   expectCleanRender(denseImage);
   expectSameBands(denseImage.image, coarseImage.image, 0.05);
@@ -90,7 +91,7 @@ TEST_F(Limits, AnImageTooBigForTheDeviceIsRefusedWithTheNumbers) {
   Scene scene = loadGltf(kCornell);
   GpuScene g = uploadScene(context(), scene);
   try {
-    renderPathTraced(context(), pipelines(), g, directOnly(1), 16384, 16384);
+    renderPathTraced(context(), pipelines(), g, directOnly(1, 16384, 16384));
     ADD_FAILURE() << "a 16384^2 accumulation (4 GiB) was accepted";
   } catch (const DeviceCapacityError& e) {
     std::string what = e.what();
@@ -98,11 +99,11 @@ TEST_F(Limits, AnImageTooBigForTheDeviceIsRefusedWithTheNumbers) {
     EXPECT_NE(what.find("largest buffer"), std::string::npos) << what;
   }
   // The VPL method keeps a primary hit per pixel and sample: 4K at 16 spp needs 26 GiB of them.
-  InstantRadiositySettings vpl;
-  vpl.samplesPerPixel = 16;
+  RenderSettings vpl = presetSettings(Method::Vpl);
+  vpl.frame.samplesPerPixel = 16;
   const uint64_t allocatedBefore = context().memory.current;
   try {
-    renderInstantRadiosity(context(), pipelines(), g, vpl, 4096, 4096);
+    renderSettings(g, vpl, 4096, 4096);
     ADD_FAILURE() << "4K at 16 spp of primary hits was accepted";
   } catch (const DeviceCapacityError& e) {
     EXPECT_NE(std::string(e.what()).find("'primary hits'"), std::string::npos) << e.what();
@@ -110,9 +111,9 @@ TEST_F(Limits, AnImageTooBigForTheDeviceIsRefusedWithTheNumbers) {
   // At 1 spp the primary hits fit (1.6 GiB) and the per-pixel sums after them pass a 2 GiB heap: the
   // buffers allocated before the one refused must be given back.
   if (context().info.deviceLocalHeapBytes < (2500ull << 20)) {
-    vpl.samplesPerPixel = 1;
+    vpl.frame.samplesPerPixel = 1;
     try {
-      renderInstantRadiosity(context(), pipelines(), g, vpl, 4096, 4096);
+      renderSettings(g, vpl, 4096, 4096);
       ADD_FAILURE() << "4K of VPL buffers was accepted on a " << (context().info.deviceLocalHeapBytes >> 20)
                     << " MiB heap";
     } catch (const DeviceCapacityError& e) {

@@ -96,6 +96,13 @@ TEST(RowColumnClustering, RowPixelsAreOnePerTileInsideTheImage) {
   EXPECT_EQ(tiles.size(), 128u);
 }
 
+// The brute-force image's settings: row-column sampling's, every light gathered.
+RenderSettings everyLight(RenderSettings s) {
+  s.method = Method::Vpl;
+  s.manyLight.selection.selection = LightSelection::All;
+  return s;
+}
+
 class RowColumn : public GpuTest {
  protected:
   GpuScene upload() {
@@ -105,24 +112,24 @@ class RowColumn : public GpuTest {
   }
 
   // What the tests that compare errors render: 2048 lights, 128 rows, 128 columns, small maps.
-  static RowColumnSettings smallSettings() {
-    RowColumnSettings s;
-    s.lights.targetVpls = 2048;
-    s.lights.shadowMapSize = 16;
-    s.lights.directSamples = 4;
-    s.rows = 128;
-    s.columns = 128;
+  static RenderSettings smallSettings() {
+    RenderSettings s = presetSettings(Method::RowColumn);
+    s.manyLight.lights.count = 2048;
+    s.manyLight.shadowMaps.size = 16;
+    s.manyLight.direct.samples = 4;
+    s.manyLight.rowColumn.rows = 128;
+    s.manyLight.rowColumn.columns = 128;
     return s;
   }
 
   // The mean relMSE against the brute-force image over choice seeds 1 to 3, every render clean.
-  double meanRelMse(GpuScene& scene, RowColumnSettings s, const Image& brute) {
+  double meanRelMse(GpuScene& scene, RenderSettings s, const Image& brute) {
     double sum = 0;
     for (uint32_t seed : {1u, 2u, 3u}) {
-      s.choiceSeed = seed;
-      RenderOutput out = renderRowColumn(context(), pipelines(), scene, s, brute.width, brute.height);
+      s.manyLight.rowColumn.choiceSeed = seed;
+      RenderOutput out = renderSettings(scene, s, brute.width, brute.height);
       expectCleanRender(out);
-      EXPECT_EQ(out.methodStats["row_visibility"], s.rowVisibility == RowVisibility::Ray ? "ray" : "shadow-map");
+      EXPECT_EQ(out.methodStats["row_visibility"], s.manyLight.rowColumn.rowVisibility == RowVisibility::Ray ? "ray" : "shadow-map");
       sum += compareImages(out.image, brute).relMse;
     }
     return sum / 3;
@@ -147,24 +154,24 @@ TEST_F(RowColumn, MeanOverChoicesIsTheBruteForceImage) {
                                         std::pair{VplVisibility::ShadowMap, false}}) {
     SCOPED_TRACE(std::string(compensate ? "compensated" : "clamped") +
                  (visibility == VplVisibility::Ray ? ", shadow rays" : ", shadow maps"));
-    RowColumnSettings s;
-    s.lights.targetVpls = 1024;
-    s.lights.visibility = visibility;
-    s.lights.shadowMapSize = 16;
-    s.lights.directSamples = 4;
-    s.lights.compensate = compensate;
-    s.lights.compensateSpp = 2;
+    RenderSettings s = presetSettings(Method::RowColumn);
+    s.manyLight.lights.count = 1024;
+    s.manyLight.visibility.mode = visibility;
+    s.manyLight.shadowMaps.size = 16;
+    s.manyLight.direct.samples = 4;
+    s.manyLight.compensation.enabled = compensate;
+    s.manyLight.compensation.pathsPerHit = 2;
     if (compensate) {  // a clamp 20 times below the automatic one: what compensation adds is then large
-      s.lights.clampMode = ClampMode::Fixed;
-      s.lights.clampValue = automaticClampValue(s.lights.targetVpls, scene.summary.surfaceArea) / 20;
+      s.manyLight.clamp.clamp = Clamp{ClampMode::Fixed};
+      s.manyLight.clamp.clamp->value = automaticClampValue(s.manyLight.lights.count, scene.summary.surfaceArea) / 20;
     }
-    s.rows = 64;
-    s.columns = 64;
-    RenderOutput brute = renderInstantRadiosity(context(), pipelines(), scene, s.lights, size, size);
+    s.manyLight.rowColumn.rows = 64;
+    s.manyLight.rowColumn.columns = 64;
+    RenderOutput brute = renderSettings(scene, everyLight(s), size, size);
     std::vector<Image> means;
     for (uint32_t t = 0; t < trials; ++t) {
-      s.choiceSeed = 1000 + t;
-      RenderOutput out = renderRowColumn(context(), pipelines(), scene, s, size, size);
+      s.manyLight.rowColumn.choiceSeed = 1000 + t;
+      RenderOutput out = renderSettings(scene, s, size, size);
       expectCleanRender(out);
       ASSERT_EQ(out.methodStats["vpl_count"], brute.methodStats["vpl_count"]);
       ASSERT_EQ(out.methodStats["columns"].get<uint32_t>(), 64u);
@@ -193,17 +200,64 @@ TEST_F(RowColumn, MeanOverChoicesIsTheBruteForceImage) {
   destroyGpuScene(context(), scene);
 }
 
+// The light model (points | spheres) and the light selection (all | row-column) are independent
+// settings: every combination renders the Cornell box, a combination set by options renders what its
+// preset renders, and row-column sampling with a column for every light and a row for every pixel
+// renders the brute-force image of the same light model, in every channel. Not bit for bit: the
+// clustering still merges the few lights whose columns the rows see as zero with others (9 of 711 here),
+// one draw of its unbiased estimate, and the near field sees its pairs through rays where the brute force
+// uses maps (measured: channel means within 0.23 %, relMSE 3e-5 for points, 3e-7 for spheres).
+TEST_F(RowColumn, EveryLightModelAndSelectionMatchesBruteForcePerChannel) {
+  GpuScene scene = upload();
+  for (LightModel model : {LightModel::Points, LightModel::Spheres}) {
+    const bool spheres = model == LightModel::Spheres;
+    SCOPED_TRACE(spheres ? "spherical lights" : "point lights");
+    RenderSettings all = manyLightSettings(512);
+    all.manyLight.model.model = model;
+    all.manyLight.shadowMaps.size = 16;
+    all.manyLight.direct.samples = 4;
+    RenderOutput brute = renderSettings(scene, all, 16, 16);
+    expectCleanRender(brute);
+    EXPECT_EQ(brute.methodStats["light_model"], spheres ? "vsl" : "vpl");
+    EXPECT_EQ(brute.methodStats["light_selection"], "all");
+    RenderSettings preset = manyLightSettings(512, spheres ? Method::Vsl : Method::Vpl);
+    preset.manyLight.shadowMaps.size = 16;
+    preset.manyLight.direct.samples = 4;
+    EXPECT_LT(compareImages(renderSettings(scene, preset, 16, 16).image, brute.image).relMse, 1e-10);
+
+    RenderSettings rows = all;
+    rows.manyLight.selection.selection = LightSelection::RowColumn;
+    rows.manyLight.rowColumn.rows = 256;  // every pixel a row: a column no row sees adds nothing
+    rows.manyLight.rowColumn.columns = 4096;  // more than the lights: each its own cluster, weight 1
+    RenderOutput clustered = renderSettings(scene, rows, 16, 16);
+    expectCleanRender(clustered);
+    EXPECT_EQ(clustered.methodStats["light_model"], spheres ? "vsl" : "vpl");
+    EXPECT_EQ(clustered.methodStats["light_selection"], "row-column");
+    ImageDifference d = compareImages(clustered.image, brute.image);
+    RecordProperty(spheres ? "relmse_spheres" : "relmse_points", std::to_string(d.relMse));
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(d.meanRatio[c], 1.0, 5e-3) << "channel " << c;
+    EXPECT_LT(d.relMse, 1e-4);
+    RenderSettings mrcs = manyLightSettings(512, Method::RowColumn);
+    mrcs.manyLight.model.model = model;
+    mrcs.manyLight.shadowMaps.size = 16;
+    mrcs.manyLight.direct.samples = 4;
+    mrcs.manyLight.rowColumn = rows.manyLight.rowColumn;
+    EXPECT_LT(compareImages(renderSettings(scene, mrcs, 16, 16).image, clustered.image).relMse, 1e-10);
+  }
+  destroyGpuScene(context(), scene);
+}
+
 // What the clustering buys: at the same number of rendered columns, the error against the brute-force
 // image is well below that of C lights drawn uniformly (weight L / C) or in proportion to their flux
 // (the two baselines), each the mean relMSE over three choice seeds. Measured at 64^2 with 4096 lights,
 // 256 rows and 256 columns: 0.0010 against 0.012 (flux) and 0.011 (uniform).
 TEST_F(RowColumn, ClusteringBeatsUniformAndFluxSelectionAtTheSameColumnCount) {
   GpuScene scene = upload();
-  RowColumnSettings s = smallSettings();
-  const Image brute = renderInstantRadiosity(context(), pipelines(), scene, s.lights, 32, 32).image;
+  RenderSettings s = smallSettings();
+  const Image brute = renderSettings(scene, everyLight(s), 32, 32).image;
   double error[3];
   for (ColumnSelection selection : {ColumnSelection::Clusters, ColumnSelection::Uniform, ColumnSelection::Power}) {
-    s.selection = selection;
+    s.manyLight.rowColumn.columnSelection = selection;
     error[int(selection)] = meanRelMse(scene, s, brute);
   }
   destroyGpuScene(context(), scene);
@@ -221,12 +275,12 @@ TEST_F(RowColumn, ClusteringBeatsUniformAndFluxSelectionAtTheSameColumnCount) {
 TEST_F(RowColumn, NearFieldTakesTheClosePairsSpikesOut) {
   SceneLoadOptions options;
   GpuScene scene = uploadScene(context(), loadGltf(kCornerLight, options));
-  RowColumnSettings s = smallSettings();
-  s.lights.targetVpls = 8192;
-  const Image brute = renderInstantRadiosity(context(), pipelines(), scene, s.lights, 32, 32).image;
+  RenderSettings s = smallSettings();
+  s.manyLight.lights.count = 8192;
+  const Image brute = renderSettings(scene, everyLight(s), 32, 32).image;
   double error[2];
   for (bool nearField : {false, true}) {
-    s.nearField = nearField;
+    s.manyLight.rowColumn.nearField = nearField;
     error[nearField] = meanRelMse(scene, s, brute);
   }
   destroyGpuScene(context(), scene);
@@ -239,11 +293,11 @@ TEST_F(RowColumn, NearFieldTakesTheClosePairsSpikesOut) {
 // image about as close to brute force as from rows seen through shadow rays.
 TEST_F(RowColumn, RowsSeenThroughMapsClusterAlmostAsWellAsThroughRays) {
   GpuScene scene = upload();
-  RowColumnSettings s = smallSettings();
-  const Image brute = renderInstantRadiosity(context(), pipelines(), scene, s.lights, 32, 32).image;
+  RenderSettings s = smallSettings();
+  const Image brute = renderSettings(scene, everyLight(s), 32, 32).image;
   double error[2];
   for (RowVisibility v : {RowVisibility::Ray, RowVisibility::ShadowMap}) {
-    s.rowVisibility = v;
+    s.manyLight.rowColumn.rowVisibility = v;
     error[int(v)] = meanRelMse(scene, s, brute);
   }
   destroyGpuScene(context(), scene);
@@ -259,10 +313,10 @@ TEST_F(RowColumn, RowsSeenThroughMapsClusterAlmostAsWellAsThroughRays) {
 // sums on the device.
 TEST_F(RowColumn, TheSameSettingsGiveTheSameImage) {
   GpuScene scene = upload();
-  RowColumnSettings s = smallSettings();
-  Image first = renderRowColumn(context(), pipelines(), scene, s, 24, 24).image;
+  RenderSettings s = smallSettings();
+  Image first = renderSettings(scene, s, 24, 24).image;
   for (int run = 0; run < 2; ++run) {
-    ImageDifference d = compareImages(renderRowColumn(context(), pipelines(), scene, s, 24, 24).image, first);
+    ImageDifference d = compareImages(renderSettings(scene, s, 24, 24).image, first);
     EXPECT_LT(d.relMse, 1e-8) << "run " << run;
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(d.meanRatio[c], 1.0, 1e-5) << "run " << run << ", channel " << c;
   }
@@ -274,17 +328,17 @@ TEST_F(RowColumn, TheSameSettingsGiveTheSameImage) {
 // reduced column; a chunk of 16384 slots holds at least 16352 lights).
 TEST_F(RowColumn, DeviceMemoryBeyondTheLightsDoesNotGrowWithTheirCount) {
   GpuScene scene = upload();
-  RowColumnSettings s;
-  s.lights.shadowMapSize = 8;
-  s.lights.directSamples = 1;
-  s.rows = 16;
-  s.rowMapSize = 8;
-  s.columns = 16;
+  RenderSettings s = presetSettings(Method::RowColumn);
+  s.manyLight.shadowMaps.size = 8;
+  s.manyLight.direct.samples = 1;
+  s.manyLight.rowColumn.rows = 16;
+  s.manyLight.rowColumn.rowMapSize = 8;
+  s.manyLight.rowColumn.columns = 16;
   std::vector<int64_t> beyond;
   for (uint32_t lights : {33000u, 1000000u}) {
-    s.lights.targetVpls = lights;
+    s.manyLight.lights.count = lights;
     context().memory.resetPeak();
-    RenderOutput out = renderRowColumn(context(), pipelines(), scene, s, 8, 8);
+    RenderOutput out = renderSettings(scene, s, 8, 8);
     expectCleanRender(out);
     const uint64_t chunks = out.methodStats["light_chunks"].get<uint64_t>();
     EXPECT_GE(out.methodStats["vpl_count"].get<uint64_t>(), lights);

@@ -14,15 +14,16 @@ namespace {
 class PathTracer : public GpuTest {
  protected:
   RenderOutput render(const std::string& path, uint32_t spp, uint32_t size, uint32_t seed = 1, uint32_t maxDepth = 0,
-                      uint32_t sobolBounces = PathTracerSettings{}.sobolBounces) {
+                      uint32_t sobolBounces = PathTracerPlan{}.sobolBounces) {
     Scene scene = loadGltf(path);
     GpuScene gpuScene = uploadScene(context(), scene);
-    PathTracerSettings settings;
+    PathTracerPlan settings;
     settings.samplesPerPixel = spp;
     settings.seed = seed;
     settings.maxDepth = maxDepth;
     settings.sobolBounces = sobolBounces;
-    RenderOutput out = renderPathTraced(context(), pipelines(), gpuScene, settings, size, size);
+    settings.width = settings.height = size;
+    RenderOutput out = renderPathTraced(context(), pipelines(), gpuScene, settings);
     destroyGpuScene(context(), gpuScene);
     expectCleanRender(out);
     return out;
@@ -161,7 +162,7 @@ TEST_F(PathTracer, CornellBoxErrorFallsAsInverseSqrtSpp) {
 // over 4 seeds, is below 0.85 of the independent sampler's (measured: 0.0042 against 0.0056, 0.75; over
 // 8 seeds against a 4096-spp reference, 0.69-0.77 seed by seed; at 128^2 and 128-320 spp, 0.61-0.63).
 TEST_F(PathTracer, SobolSamplerIsUnbiasedAndBeatsIndependentSamples) {
-  const uint32_t size = 48, tile = 8, renders = 12, sobol = PathTracerSettings{}.sobolBounces;
+  const uint32_t size = 48, tile = 8, renders = 12, sobol = PathTracerPlan{}.sobolBounces;
   ASSERT_GT(sobol, 0u);
   std::vector<Image> tiles[2];  // [0] independent, [1] Sobol'
   for (uint32_t i = 0; i < renders; ++i)

@@ -1,4 +1,4 @@
-// The automatic plan (issue 13), without a device: the facts a scene is analysed into, on the bundled
+// The automatic plan, without a device: the facts a scene is analysed into, on the bundled
 // scenes, and the plan function on synthetic facts (with and without a pilot), one case per branch.
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 
 #include "render/auto/auto_plan.h"
 #include "scene/gltf_loader.h"
-#include "render/methods.h"
+#include "render/methods/run_method.h"
 #include "test_support.h"
 
 namespace manylight::test {
@@ -65,11 +65,15 @@ TEST(SceneFeatures, CausticCastersAreTheNearMirrorsAndTheirBoundsHoldThem) {
   EXPECT_FALSE(mayCastCaustics(m));
 }
 
-PlanRequest lights(uint32_t count) {
-  PlanRequest request;
-  request.lights = count;
+RenderSettings lights(uint32_t count) {
+  RenderSettings request;
+  request.manyLight.lights.count = count;
   return request;
 }
+
+// The plan's settings as a command line (the options that differ from its method's preset).
+std::string argsOf(const AutoPlan& plan) { return formatRenderArguments(plan.settings); }
+Method methodOf(const AutoPlan& plan) { return plan.settings.method; }
 
 TEST(AutoPlan, WithoutAPilotTheSceneFileDecides) {
   const PilotFacts none;
@@ -78,8 +82,8 @@ TEST(AutoPlan, WithoutAPilotTheSceneFileDecides) {
   diffuse.pointLights = 1;
   diffuse.triangles = 100;
   AutoPlan plain = planRender(diffuse, none, lights(4096));
-  EXPECT_EQ(plain.args, "--method vpl --lights 4096");
-  EXPECT_EQ(plain.method, "vpl");
+  EXPECT_EQ(argsOf(plain), "--method vpl");
+  EXPECT_EQ(methodOf(plain), Method::Vpl);
   EXPECT_TRUE(plain.clampedPointLights);
   EXPECT_TRUE(hasDecision(plain, "light model", "point lights, clamped"));
   EXPECT_TRUE(hasDecision(plain, "compensation", "none"));  // not measured
@@ -90,33 +94,31 @@ TEST(AutoPlan, WithoutAPilotTheSceneFileDecides) {
   glossy.textures = glossy.textured = 1;
   glossy.textureSlots = gpu::SCENE_FEATURE_BASE_COLOR_TEXTURE;
   AutoPlan spheres = planRender(glossy, none, lights(4096));
-  EXPECT_EQ(spheres.args, "--method vsl --lights 4096");
+  EXPECT_EQ(argsOf(spheres), "--method vsl");
   EXPECT_FALSE(spheres.clampedPointLights);
   EXPECT_TRUE(hasDecision(spheres, "emission", "whole BRDF lobe"));
   EXPECT_TRUE(hasDecision(spheres, "shaders", "specialised to base colour textures, specular lobe, point lights"));
 
   SceneFeatures brushed = diffuse;  // anisotropic alone counts when nothing was measured
   brushed.anisotropic = 1;
-  EXPECT_EQ(planRender(brushed, none, lights(4096)).args, "--method vsl --lights 4096");
+  EXPECT_EQ(argsOf(planRender(brushed, none, lights(4096))), "--method vsl");
 
   AutoPlan many = planRender(glossy, none, lights(100000));
-  EXPECT_EQ(many.args, "--method mrcs --light-model vsl --lights 100000");
+  EXPECT_EQ(argsOf(many), "--method mrcs --lights 100000 --light-model vsl");
   EXPECT_TRUE(hasDecision(many, "lights", "row-column sampling"));
   EXPECT_FALSE(hasDecision(many, "warning", "near-mirror receivers"));
   glossy.nearMirror = 1;
   EXPECT_TRUE(hasDecision(planRender(glossy, none, lights(100000)), "warning", "near-mirror receivers"));
-  EXPECT_EQ(planRender(diffuse, none, lights(kRowColumnLights)).args, "--method mrcs --light-model vpl --lights 32768");
+  EXPECT_EQ(argsOf(planRender(diffuse, none, lights(kRowColumnLights))), "--method mrcs --lights 32768");
 
   SceneFeatures dark;
   dark.materials = dark.lambert = 1;
-  EXPECT_EQ(planRender(dark, none, lights(4096)).args, "--method pt");
+  EXPECT_EQ(argsOf(planRender(dark, none, lights(4096))), "--method pt");
 
-  // Every plan's options parse as the methods' own (no option of another method, values in range).
-  for (const AutoPlan& p : {plain, spheres, many}) {
-    ParsedOptions options = parseMethodArgs(p.args);
-    EXPECT_TRUE(validateMethodOptions(options.text("--method"), options).empty()) << p.args;
-  }
-  EXPECT_FALSE(describeAutoPlan(spheres).empty());
+  // Every plan's settings are its method's own: no option of another method.
+  for (const AutoPlan& p : {plain, spheres, many})
+    EXPECT_TRUE(planMethod(parseRenderSettings(argsOf(p)), diffuse).unused.empty()) << argsOf(p);
+  EXPECT_FALSE(describeAutoPlan(spheres, spheres.settings, {}).empty());
 }
 
 // Facts of a pilot over a scene with glossy materials: what it measured decides.
@@ -144,30 +146,30 @@ TEST(AutoPlan, ThePilotDecidesTheLightModelCompensationAndThePathTracer) {
 
   // Glossy materials that receive almost no light: point lights; clamping removes little: no compensation.
   AutoPlan dim = planRender(f, measured(0.001, 0.01, 0.6, 0.02), lights(4096));
-  EXPECT_EQ(dim.args, "--method vpl --lights 4096");
+  EXPECT_EQ(argsOf(dim), "--method vpl");
   EXPECT_TRUE(hasDecision(dim, "compensation", "none"));
   // ... removes much: compensation.
   AutoPlan lossy = planRender(f, measured(0.001, 0.01, 0.6, 0.2), lights(4096));
-  EXPECT_EQ(lossy.args, "--method vpl --lights 4096 --compensate");
+  EXPECT_EQ(argsOf(lossy), "--method vpl --compensate");
   EXPECT_TRUE(hasDecision(lossy, "compensation", "on"));
-  PlanRequest strict = lights(4096);
-  strict.compensationShare = 0.5;
-  EXPECT_EQ(planRender(f, measured(0.001, 0.01, 0.6, 0.2), strict).args, "--method vpl --lights 4096");
+  RenderSettings strict = lights(4096);
+  strict.autoPlan.compensationShare = 0.5;
+  EXPECT_EQ(argsOf(planRender(f, measured(0.001, 0.01, 0.6, 0.2), strict)), "--method vpl --compensation-share 0.5");
   // Lit glossy surfaces the camera hardly sees, which hold little light: point lights.
-  EXPECT_EQ(planRender(f, measured(0.3, 0.01, 0.6, 0.0, 0.01), lights(4096)).method, "vpl");
+  EXPECT_EQ(methodOf(planRender(f, measured(0.3, 0.01, 0.6, 0.0, 0.01), lights(4096))), Method::Vpl);
   // Glossy surfaces in view lit indirectly, or holding light they would emit as glossy VPLs (seen or
   // not): spherical lights, which are not clamped (no compensation decision).
   for (const PilotFacts& glossy : {measured(0.01, 0.01, 0.6, 0.2), measured(0.0, 0.3, 0.6, 0.2, 0.0)}) {
     AutoPlan plan = planRender(f, glossy, lights(4096));
-    EXPECT_EQ(plan.args, "--method vsl --lights 4096");
+    EXPECT_EQ(argsOf(plan), "--method vsl");
     EXPECT_TRUE(hasDecision(plan, "light model", "spherical lights"));
     EXPECT_FALSE(hasDecision(plan, "compensation", "on"));
   }
   // A small scene where a bounce keeps little light: the path tracer; a large one keeps its VPLs.
   SceneFeatures small = f;
   small.triangles = 12;
-  EXPECT_EQ(planRender(small, measured(0.0, 0.0, 0.01, 0.0), lights(4096)).args, "--method pt");
-  EXPECT_EQ(planRender(f, measured(0.0, 0.0, 0.01, 0.0), lights(4096)).method, "vpl");
+  EXPECT_EQ(argsOf(planRender(small, measured(0.0, 0.0, 0.01, 0.0), lights(4096))), "--method pt");
+  EXPECT_EQ(methodOf(planRender(f, measured(0.0, 0.0, 0.01, 0.0), lights(4096))), Method::Vpl);
   // Light paths that hit nothing: the path tracer.
   PilotFacts empty = measured(0, 0, 0, -1);
   empty.paths.vertices = 0;
@@ -188,19 +190,18 @@ TEST(AutoPlan, ThePathTracerWhereItsPilotPredictsASmallErrorAtTheVirtualLightsTi
   PilotFacts pilot = measured(0.0, 0.0, 0.6, 0.0);
   pilot.cost = {1e-6, 1e-7, 1e-4};  // ms per light texel, per pair, per pixel
   pilot.pathTracer.msPerPixelSample = 1e-4;
-  PlanRequest request = lights(4096);
-  request.width = request.height = 100;
+  RenderSettings request = lights(4096);
+  request.frame.width = request.frame.height = 100;
   // 4096 x 1024 texels x 1e-6 + 4096 x 1e4 pairs x 1e-7 + 1e4 x 1e-4 ms = 4.2 + 4.1 + 1 = 9.3 ms: 9.3 spp.
   pilot.pathTracer.relMsePerSample = 0.05;  // 0.0054 at 9.3 spp
   AutoPlan easy = planRender(f, pilot, request);
-  EXPECT_EQ(easy.args, "--method pt --spp 9");
+  EXPECT_EQ(argsOf(easy), "--method pt --width 100 --height 100 --spp 9");
   EXPECT_TRUE(hasDecision(easy, "method", "path tracer, 9 spp"));
   pilot.pathTracer.relMsePerSample = 0.5;  // 0.054
-  EXPECT_EQ(planRender(f, pilot, request).args, "--method vpl --lights 4096");
+  EXPECT_EQ(argsOf(planRender(f, pilot, request)), "--method vpl --width 100 --height 100");
   pilot.pathTracer.relMsePerSample = 0.05;
-  request.lightModel = "vpl";  // virtual lights asked for
-  request.methodGiven = true;
-  EXPECT_EQ(planRender(f, pilot, request).method, "vpl");
+  request.given.insert("--light-model");  // virtual lights asked for
+  EXPECT_EQ(methodOf(planRender(f, pilot, request)), Method::Vpl);
 }
 
 TEST(AutoPlan, VisibilityFollowsWhatTheShadowMapsGetWrong) {
@@ -208,29 +209,63 @@ TEST(AutoPlan, VisibilityFollowsWhatTheShadowMapsGetWrong) {
   PilotFacts pilot = measured(0.0, 0.0, 0.6, 0.0);
   for (auto [share, args] : {std::pair{0.01, ""}, std::pair{0.1, " --visibility hybrid"}, std::pair{0.9, " --visibility ray"}}) {
     pilot.shadowMapErrorShare = share;
-    EXPECT_EQ(planRender(f, pilot, lights(4096)).args, std::string("--method vpl --lights 4096") + args) << share;
+    EXPECT_EQ(argsOf(planRender(f, pilot, lights(4096))), std::string("--method vpl") + args) << share;
   }
-  PlanRequest given = lights(4096);
-  given.visibilityGiven = true;
-  EXPECT_EQ(planRender(f, pilot, given).args, "--method vpl --lights 4096");
+  RenderSettings given = lights(4096);
+  given.given.insert("--visibility");
+  EXPECT_EQ(argsOf(planRender(f, pilot, given)), "--method vpl");
 }
 
 TEST(AutoPlan, WhatTheUserGivesOverridesTheDecision) {
   const SceneFeatures f = lambertRoom(100);
   const PilotFacts lossy = measured(0.0, 0.0, 0.6, 0.2);
-  PlanRequest request = lights(4096);
-  request.lightModel = "vsl";
+  RenderSettings request = parseRenderSettings("--light-model vsl");
   AutoPlan spheres = planRender(f, lossy, request);
-  EXPECT_EQ(spheres.args, "--method vsl --lights 4096");
+  EXPECT_EQ(argsOf(spheres), "--method vsl");
   EXPECT_TRUE(hasDecision(spheres, "light model", "spherical lights"));
-  request.lightModel = "";
-  request.clampOff = true;
-  AutoPlan unclamped = planRender(f, lossy, request);
-  EXPECT_EQ(unclamped.args, "--method vpl --lights 4096");
+  AutoPlan unclamped = planRender(f, lossy, parseRenderSettings("--clamp off"));
+  EXPECT_EQ(argsOf(unclamped), "--method vpl --clamp off");
   EXPECT_FALSE(unclamped.clampedPointLights);
-  request.clampOff = false;
-  request.compensate = true;
-  EXPECT_EQ(planRender(f, measured(0.0, 0.0, 0.6, 0.0), request).args, "--method vpl --lights 4096 --compensate");
+  EXPECT_EQ(argsOf(planRender(f, measured(0.0, 0.0, 0.6, 0.0), parseRenderSettings("--compensate"))),
+            "--method vpl --compensate");
+}
+
+// What the user gives wins over the plan field by field, and what is printed is what runs: a path tracer
+// planned at its own spp renders the user's --spp 4, says the plan's was overridden, and its "render
+// options" line holds --spp 4 (before, the plan printed "--method pt --spp 946" and rendered 4 spp). The
+// user's --lights, --clamp and --visibility stand the same way; an option the planned method does not
+// read is named once.
+TEST(AutoPlan, TheUsersOptionsOverrideThePlanAndThePrintedPlanIsWhatRuns) {
+  const SceneFeatures f = lambertRoom(1u << 20);
+  PilotFacts pilot = measured(0.0, 0.0, 0.6, 0.0);
+  pilot.cost = {1e-6, 1e-7, 1e-4};
+  pilot.pathTracer.msPerPixelSample = 1e-4;
+  pilot.pathTracer.relMsePerSample = 0.05;
+  auto printed = [&](const AutoPlan& plan) {
+    const MethodPlan running = planMethod(plan.settings, f);
+    return describeAutoPlan(plan, running.settings, running.read);
+  };
+  const AutoPlan fewSamples = planRender(f, pilot, parseRenderSettings("--width 100 --height 100 --spp 4 --lights 2000"));
+  ASSERT_EQ(fewSamples.settings.method, Method::PathTracer);
+  EXPECT_EQ(fewSamples.settings.frame.samplesPerPixel, 4u);
+  const std::string text = printed(fewSamples);
+  EXPECT_NE(text.find("overridden: --spp 4 is yours (the plan's: "), std::string::npos) << text;
+  EXPECT_NE(text.find("render options: --method pt --width 100 --height 100 --spp 4\n"), std::string::npos) << text;
+  const MethodPlan ran = planMethod(fewSamples.settings, f);
+  GroupsRead read = ran.read;
+  read.insert(AutoPlanSettings::kGroup);
+  const std::vector<std::string> unused = unusedOptionWarnings(fewSamples.settings, read, "--method pt");
+  ASSERT_EQ(unused.size(), 1u);
+  EXPECT_NE(unused[0].find("--lights does not apply to --method pt"), std::string::npos) << unused[0];
+
+  pilot.pathTracer.relMsePerSample = 5;  // the path tracer would not converge: virtual lights
+  const AutoPlan given = planRender(f, pilot, parseRenderSettings("--lights 3000 --clamp 0.5 --visibility ray"));
+  EXPECT_EQ(given.settings.method, Method::Vpl);
+  EXPECT_EQ(given.settings.manyLight.lights.count, 3000u);
+  EXPECT_EQ(given.settings.manyLight.clamp.clamp, (Clamp{ClampMode::Fixed, 0.5f}));
+  EXPECT_EQ(given.settings.manyLight.visibility.mode, VplVisibility::Ray);
+  EXPECT_NE(printed(given).find("render options: --method vpl --spp 1 --lights 3000 --clamp 0.5 --visibility ray\n"), std::string::npos)
+      << printed(given);
 }
 
 TEST(SceneFeatures, FeatureBitsNameWhatTheShadersKeep) {

@@ -1,10 +1,9 @@
-// Progressive rendering (issue 16, its first part): iterations of their own seeds averaged, the budgets
-// that stop them, and the error they estimate from two halves checked against the true error.
+// Progressive rendering: iterations of their own seeds averaged, the budgets that stop them, and the error
+// they estimate from two halves checked against the true error.
 #include <gtest/gtest.h>
 
 #include "scene/gltf_loader.h"
 #include "render/image_compare.h"
-#include "render/methods.h"
 #include "render/progressive.h"
 #include "test_support.h"
 
@@ -19,8 +18,7 @@ class Progressive : public GpuTest {
     delete scene_;
   }
   static MethodRun render(const std::string& args, uint32_t size = 32) {
-    ParsedOptions options = parseMethodArgs(args);
-    MethodRun run = runMethod(options.text("--method"), options, context(), pipelines(), *scene_, size, size);
+    MethodRun run = runArgs(*scene_, args, size, size);
     expectCleanRender(run.output);
     return run;
   }
@@ -36,8 +34,10 @@ TEST_F(Progressive, IterationsAreTheMeanOfRendersWithTheirOwnSeeds) {
   MethodRun two = render("--method pt --spp 2 --seed 5 --iterations 2");
   Image a = render("--method pt --spp 2 --seed 5").output.image;
   // Iteration 1: its own seed, and the run's pixel jitter after the 2 points iteration 0 took.
-  Image b = render("--method pt --spp 2 --pixel-seed 5 --iteration-index 1 --seed " + std::to_string(iterationSeed(5, 1)))
-                .output.image;
+  RenderSettings second = parseRenderSettings("--method pt --spp 2 --width 32 --height 32");
+  second.frame.seed = iterationSeed(5, 1);
+  second.iteration = ProgressiveIteration{1, 5};
+  Image b = renderSettings(*scene_, second, 32, 32).image;
   for (size_t i = 0; i < a.pixels.size(); i += 17)
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(two.output.image.pixels[i][c], 0.5f * (a.pixels[i][c] + b.pixels[i][c]), 1e-5f);
   EXPECT_EQ(two.output.samplesPerPixel, 4u);
@@ -105,14 +105,20 @@ TEST(ProgressiveEstimate, ARareHugeSampleInOneHalfIsSeenNotHidden) {
   EXPECT_LT(estimate, trueError);
 }
 
-TEST_F(Progressive, TimeBudgetStopsWithinOneIterationOfIt) {
-  MethodRun run = render("--method pt --spp 16 --time 0.5");
+// What a time budget guarantees at any speed: the run stops after the iteration that crosses it, and
+// not later (the iteration before ended inside the budget).
+TEST_F(Progressive, TimeBudgetStopsAfterTheIterationThatCrossesIt) {
+  RenderSettings settings = parseRenderSettings("--method pt --spp 16 --time 0.5 --width 32 --height 32");
+  std::vector<double> ends;
+  MethodCallbacks callbacks;
+  callbacks.observe = [&](const Image&, double seconds, uint32_t) { ends.push_back(seconds); };
+  MethodRun run = runMethod(settings, context(), pipelines(), *scene_, callbacks);
   const nlohmann::json& p = run.output.methodStats["progressive"];
   EXPECT_EQ(p["stopped_by"], "time");
-  const double iterations = p["iterations"], wall = run.output.wallMs;
-  ASSERT_GE(iterations, 2);
-  EXPECT_GE(wall, 500.0);
-  EXPECT_LT(wall - 500.0, 2.0 * wall / iterations + 50.0) << "past the budget by more than an iteration";
+  ASSERT_EQ(ends.size(), p["iterations"].get<size_t>());
+  EXPECT_GE(ends.back(), 0.5);
+  if (ends.size() >= 2) EXPECT_LT(ends[ends.size() - 2], 0.5) << "it went on past the iteration that crossed the budget";
+  EXPECT_GE(run.output.wallMs, 500.0);
 }
 
 TEST_F(Progressive, TargetErrorStopsWhenTheEstimateCrossesItAndTheTrueErrorIsNear) {

@@ -31,10 +31,12 @@ class ShaderSourceTest : public GpuTest {
     std::ofstream(path) << text;
   }
   Image render(PipelineLibrary& library) {
-    PathTracerSettings settings;
+    PathTracerPlan settings;
     settings.samplesPerPixel = 2;
     GpuScene scene = uploadScene(context(), loadGltf(kCornell));
-    RenderOutput out = renderPathTraced(context(), library, scene, settings, 16, 16);
+    settings.width = 16;
+    settings.height = 16;
+    RenderOutput out = renderPathTraced(context(), library, scene, settings);
     destroyGpuScene(context(), scene);
     return out.image;
   }

@@ -49,7 +49,7 @@ TEST_F(Stages, AGatherOfWeightedListsSumsWhatTheRangesSum) {
   primary.trace(0, 7, {7, 0}, 1, direct.address);
 
   const uint32_t chunkCapacity = 64;
-  LightSet lights(stage_, LightSetSettings{300, 7, chunkCapacity, LightResidency::Resident});
+  LightSet lights(stage_, LightSetConfig{300, 7, chunkCapacity, LightResidency::Resident});
   lights.generate([](const LightChunk&) {});  // resident: nothing to do until every light exists
   ASSERT_GE(lights.chunks().size(), 4u);
   uint64_t inChunks = 0;
@@ -65,7 +65,7 @@ TEST_F(Stages, AGatherOfWeightedListsSumsWhatTheRangesSum) {
   EXPECT_GE(lights.lightCount(), 300u);
 
   ShadowMaps maps(stage_, 16);
-  LightGather gather(stage_, GatherSettings{VplVisibility::ShadowMap, {}, INFINITY});
+  LightGather gather(stage_, GatherConfig{VplVisibility::ShadowMap, {}, INFINITY});
   Buffer indirect = createBuffer(context(), sizeof(glm::vec4) * kPixels, "VPL light");
   Buffer removed = createBuffer(context(), sizeof(glm::vec4) * kPixels, "clamped-away light");
   auto gatherSelection = [&](const gpu::LightSelection& selection) {
@@ -101,7 +101,7 @@ TEST_F(Stages, AGatherOfWeightedListsSumsWhatTheRangesSum) {
   std::vector<glm::vec4> byWeights = gatherAll({lights.list(twiceList.address, uint32_t(twice.size()))});
   clearBuffer(context(), indirect);
   clearBuffer(context(), removed);
-  LightSet streamed(stage_, LightSetSettings{300, 7, chunkCapacity, LightResidency::Streamed});
+  LightSet streamed(stage_, LightSetConfig{300, 7, chunkCapacity, LightResidency::Streamed});
   streamed.generate([&](const LightChunk& chunk) { gatherSelection(streamed.all(chunk)); });
   runner_.flush();
   std::vector<glm::vec4> byStreaming = downloadAll<glm::vec4>(context(), indirect, kPixels);
@@ -144,7 +144,7 @@ class ShadowMapTiles : public GpuTest {
     PassRunner runner(context());
     CounterBuffer counters(context(), runner);
     StageContext stage{context(), pipelines(), scene, runner, counters};
-    LightSet lights(stage, LightSetSettings{kMaps, 11, 512, LightResidency::Resident});
+    LightSet lights(stage, LightSetConfig{kMaps, 11, 512, LightResidency::Resident});
     lights.generate([](const LightChunk&) {});
     gpu::LightSelection selection = lights.all(lights.chunks()[0]);
     selection.entryCount = std::min(selection.entryCount, kMaps);

@@ -1,5 +1,7 @@
 #include "test_support.h"
 
+#include "render/pt/path_tracer.h"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -40,6 +42,35 @@ void GpuTest::SetUp() { errorsBefore_ = context().validationErrors; }
 void GpuTest::TearDown() {
   uint32_t errors = context().validationErrors - errorsBefore_;
   EXPECT_EQ(errors, 0u) << "the validation layer reported errors (printed above)";
+}
+
+RenderSettings manyLightSettings(uint32_t lights, Method preset) {
+  RenderSettings s = presetSettings(preset);
+  s.manyLight.lights.count = lights;
+  return s;
+}
+
+ManyLightPlan manyLightPlan(const GpuScene& scene, RenderSettings settings, uint32_t width, uint32_t height) {
+  settings.frame.width = width;
+  settings.frame.height = height;
+  GroupsRead read;
+  return planManyLight(settings.frame, SettingsView(settings.manyLight, read), scene.features, settings.iteration);
+}
+
+RenderOutput renderSettings(GpuScene& scene, RenderSettings settings, uint32_t width, uint32_t height) {
+  if (settings.method == Method::PathTracer) {
+    settings.frame.width = width;
+    settings.frame.height = height;
+    return renderPathTraced(context(), pipelines(), scene, planPathTracer(settings.frame, settings.pathTracer, settings.iteration));
+  }
+  return renderManyLight(context(), pipelines(), scene, manyLightPlan(scene, settings, width, height));
+}
+
+MethodRun runArgs(GpuScene& scene, const std::string& args, uint32_t width, uint32_t height, PipelineLibrary& library) {
+  RenderSettings settings = parseRenderSettings(args);
+  settings.frame.width = width;
+  settings.frame.height = height;
+  return runMethod(settings, context(), library, scene);
 }
 
 std::string tempDir(const std::string& name) {

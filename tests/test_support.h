@@ -6,10 +6,14 @@
 #include <memory>
 #include <string>
 
-#include "render/image.h"
 #include "gpu/programs.h"
-#include "render/render_output.h"
 #include "gpu/vulkan_context.h"
+#include "render/image.h"
+#include "render/many_light/pipeline.h"
+#include "render/methods/run_method.h"
+#include "render/render_output.h"
+#include "render/settings/render_settings.h"
+#include "scene/gpu_scene.h"
 
 namespace manylight::test {
 
@@ -42,6 +46,19 @@ std::string cornellWithLightNearRedWall(const std::string& tag);
 // Every render a test makes must be clean: no sample dropped as non-finite, none negative, and no
 // non-finite pixel in the image.
 void expectCleanRender(const RenderOutput& out);
+
+// A many-light method's settings with `lights` virtual lights, the rest at its preset's defaults.
+RenderSettings manyLightSettings(uint32_t lights, Method preset = Method::Vpl);
+// The plan of a many-light render of `settings` at width x height in `scene` (tests that set what no
+// option sets: the light chunks' capacity, caustics left out).
+ManyLightPlan manyLightPlan(const GpuScene& scene, RenderSettings settings, uint32_t width, uint32_t height);
+// One render (no iterations) of the settings' method, pt or many-light, at width x height.
+RenderOutput renderSettings(GpuScene& scene, RenderSettings settings, uint32_t width, uint32_t height);
+
+// runMethod of render options written as on the command line ("--method vpl --lights 256"), at width x
+// height (its plan printed nowhere).
+MethodRun runArgs(GpuScene& scene, const std::string& args, uint32_t width, uint32_t height,
+                  PipelineLibrary& library = pipelines());
 
 // Means of block x block tiles (the image's size divided by block, rounded down).
 Image tileMeans(const Image& image, uint32_t block);

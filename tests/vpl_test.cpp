@@ -4,7 +4,6 @@
 #include "scene/gltf_loader.h"
 #include "scene/gpu_scene.h"
 #include "render/image_compare.h"
-#include "render/many_light/instant_radiosity.h"
 #include "render/pt/path_tracer.h"
 #include "test_support.h"
 
@@ -14,9 +13,12 @@ namespace {
 
 class InstantRadiosity : public GpuTest {
  protected:
-  RenderOutput render(const std::string& path, const InstantRadiositySettings& settings, uint32_t size) {
+  RenderOutput render(const std::string& path, const RenderSettings& settings, uint32_t size,
+                      uint32_t lightChunkCapacity = kDefaultLightChunkCapacity) {
     GpuScene scene = upload(path);
-    RenderOutput out = renderInstantRadiosity(context(), pipelines(), scene, settings, size, size);
+    ManyLightPlan plan = manyLightPlan(scene, settings, size, size);
+    plan.lights.chunkCapacity = lightChunkCapacity;
+    RenderOutput out = renderManyLight(context(), pipelines(), scene, plan);
     destroyGpuScene(context(), scene);
     expectCleanRender(out);
     return out;
@@ -24,10 +26,10 @@ class InstantRadiosity : public GpuTest {
 
   RenderOutput reference(const std::string& path, uint32_t spp, uint32_t size) {
     GpuScene scene = upload(path);
-    PathTracerSettings settings;
-    settings.samplesPerPixel = spp;
-    settings.seed = 4242;
-    RenderOutput out = renderPathTraced(context(), pipelines(), scene, settings, size, size);
+    RenderSettings settings = presetSettings(Method::PathTracer);
+    settings.frame.samplesPerPixel = spp;
+    settings.frame.seed = 4242;
+    RenderOutput out = renderSettings(scene, settings, size, size);
     destroyGpuScene(context(), scene);
     return out;
   }
@@ -40,10 +42,10 @@ class InstantRadiosity : public GpuTest {
   int camera = -1;
 };
 
-InstantRadiositySettings unclamped(uint32_t vpls) {
-  InstantRadiositySettings s;
-  s.targetVpls = vpls;
-  s.clampMode = ClampMode::Off;
+RenderSettings unclamped(uint32_t vpls) {
+  RenderSettings s = presetSettings(Method::Vpl);
+  s.manyLight.lights.count = vpls;
+  s.manyLight.clamp.clamp = Clamp{ClampMode::Off};
   return s;
 }
 
@@ -58,10 +60,10 @@ TEST_F(InstantRadiosity, UnclampedConvergesToThePathTracer) {
   RenderOutput ref = reference(kCornell, 4096, size);
   std::vector<double> errors;
   for (uint32_t vpls : {256u, 1024u, 16384u}) {
-    InstantRadiositySettings s = unclamped(vpls);
-    s.visibility = VplVisibility::Ray;
-    s.samplesPerPixel = 2;
-    s.directSamples = 64;
+    RenderSettings s = unclamped(vpls);
+    s.manyLight.visibility.mode = VplVisibility::Ray;
+    s.frame.samplesPerPixel = 2;
+    s.manyLight.direct.samples = 64;
     RenderOutput out = render(kCornell, s, size);
     // Tile means: VPL error is low-frequency (splotches), while the per-pixel noise of the primary hits
     // and the direct light averages away, so errors between tiles measure the VPL part.
@@ -76,13 +78,13 @@ TEST_F(InstantRadiosity, UnclampedConvergesToThePathTracer) {
 // image is nowhere brighter, the removed energy is positive and grows as c shrinks.
 TEST_F(InstantRadiosity, ClampingRemovesEnergyThatGrowsAsCShrinks) {
   const uint32_t size = 16;
-  InstantRadiositySettings s = unclamped(1024);
+  RenderSettings s = unclamped(1024);
   RenderOutput full = render(kCornell, s, size);
   EXPECT_EQ(full.methodStats["energy_removed_relative"].get<double>(), 0.0);
   double previousRemoved = 0;
   for (float c : {10.0f, 1.0f, 0.1f}) {
-    s.clampMode = ClampMode::Fixed;
-    s.clampValue = c;
+    s.manyLight.clamp.clamp = Clamp{ClampMode::Fixed};
+    s.manyLight.clamp.clamp->value = c;
     RenderOutput clamped = render(kCornell, s, size);
     double removed = clamped.methodStats["energy_removed_relative"].get<double>();
     SCOPED_TRACE("c = " + std::to_string(c));
@@ -104,11 +106,11 @@ TEST_F(InstantRadiosity, ClampingRemovesEnergyThatGrowsAsCShrinks) {
 // compensated one's where through the mirrors it falls 2 % (the compensation tests hold both unbiased).
 TEST_F(InstantRadiosity, NearMirrorPixelsGatherWhereTheirReflectionLands) {
   const uint32_t size = 32;
-  InstantRadiositySettings s;
-  s.targetVpls = 1024;
+  RenderSettings s = presetSettings(Method::Vpl);
+  s.manyLight.lights.count = 1024;
   double removed[2];
   for (bool through : {true, false}) {
-    s.throughNearMirrors = through;
+    s.manyLight.nearMirrors.through = through;
     RenderOutput out = render(kCornerLight, s, size);
     removed[through] = out.methodStats["energy_removed_relative"].get<double>();
   }
@@ -120,9 +122,9 @@ TEST_F(InstantRadiosity, NearMirrorPixelsGatherWhereTheirReflectionLands) {
 
 TEST_F(InstantRadiosity, AutomaticClampFollowsTheDocumentedFormula) {
   GpuScene scene = upload(kCornell);
-  InstantRadiositySettings s;
-  s.targetVpls = 4096;
-  EXPECT_NEAR(effectiveClampValue(s, scene.summary), 4096.0 / (M_PI * scene.summary.surfaceArea), 1e-3);
+  RenderSettings s = presetSettings(Method::Vpl);
+  s.manyLight.lights.count = 4096;
+  EXPECT_NEAR(clampValue(manyLightPlan(scene, s, 16, 16), scene.summary), 4096.0 / (M_PI * scene.summary.surfaceArea), 1e-3);
   EXPECT_NEAR(scene.summary.surfaceArea, 5 * 4.0 + 4 * 0.6 * 0.6 + 2 * 0.36 + 4 * 0.6 * 1.2 + 2 * 0.36 + 0.25, 1e-3);
   destroyGpuScene(context(), scene);
 }
@@ -131,10 +133,10 @@ TEST_F(InstantRadiosity, AutomaticClampFollowsTheDocumentedFormula) {
 // texels, at least 99% of (pixel, VPL) pairs must agree; lower resolutions blur shadow edges more
 // (measured in README.md).
 TEST_F(InstantRadiosity, ShadowMapsAgreeWithShadowRays) {
-  InstantRadiositySettings s = unclamped(256);
-  s.visibility = VplVisibility::Compare;
-  s.shadowMapSize = 128;
-  s.directSamples = 1;
+  RenderSettings s = unclamped(256);
+  s.manyLight.visibility.mode = VplVisibility::Compare;
+  s.manyLight.shadowMaps.size = 128;
+  s.manyLight.direct.samples = 1;
   RenderOutput out = render(kCornell, s, 32);
   double mismatch = out.methodStats["visibility_mismatch_fraction"].get<double>();
   RecordProperty("visibility_mismatch_fraction", std::to_string(mismatch));
@@ -152,19 +154,19 @@ TEST_F(InstantRadiosity, ShadowMapsAgreeWithShadowRays) {
 TEST_F(InstantRadiosity, DirectPixelSamplesAddDirectLightOnly) {
   for (bool compensate : {false, true}) {
     SCOPED_TRACE(compensate ? "compensated" : "clamped");
-    InstantRadiositySettings s;
-    s.targetVpls = 256;
-    s.directSamples = 1;
-    s.seed = 9;
+    RenderSettings s = presetSettings(Method::Vpl);
+    s.manyLight.lights.count = 256;
+    s.manyLight.direct.samples = 1;
+    s.frame.seed = 9;
     if (compensate) {
-      s.compensate = true;
-      s.compensateSpp = 16;
-      s.clampMode = ClampMode::Fixed;
-      s.clampValue = 0.02f;
+      s.manyLight.compensation.enabled = true;
+      s.manyLight.compensation.pathsPerHit = 16;
+      s.manyLight.clamp.clamp = Clamp{ClampMode::Fixed};
+      s.manyLight.clamp.clamp->value = 0.02f;
     }
-    InstantRadiositySettings both = s, sixteen = s;
-    both.directOnlyPixelSamples = 15;
-    sixteen.samplesPerPixel = 16;
+    RenderSettings both = s, sixteen = s;
+    both.manyLight.direct.pixelSamples = 16;
+    sixteen.frame.samplesPerPixel = 16;
     RenderOutput a = render(kCornell, both, 32), b = render(kCornell, sixteen, 32), c = render(kCornell, s, 32);
     if (compensate) {
       double share = a.methodStats["compensation"]["energy_share"].get<double>();
@@ -181,11 +183,11 @@ TEST_F(InstantRadiosity, DirectPixelSamplesAddDirectLightOnly) {
 // glossy VPLs, with clamping off and on and both emission models. Everything finite and non-negative.
 TEST_F(InstantRadiosity, HardCasesStayFiniteAndNonNegative) {
   for (bool diffuse : {false, true})
-    for (ClampMode mode : {ClampMode::Off, ClampMode::Automatic}) {
-      InstantRadiositySettings s = unclamped(1024);
-      s.clampMode = mode;
-      s.diffuseEmission = diffuse;
-      s.directSamples = 4;
+    for (ClampMode mode : {ClampMode::Off, ClampMode::Auto}) {
+      RenderSettings s = unclamped(1024);
+      s.manyLight.clamp.clamp = Clamp{mode};
+      s.manyLight.model.diffuseEmission = diffuse;
+      s.manyLight.direct.samples = 4;
       RenderOutput out = render(kCornerLight, s, 24);
       for (const auto& p : out.image.pixels) ASSERT_TRUE(p.x >= 0 && p.y >= 0 && p.z >= 0);
       EXPECT_GT(imageMean(out.image), 0.0);
@@ -197,9 +199,9 @@ TEST_F(InstantRadiosity, DeviceMemoryDoesNotGrowWithTheVplCount) {
   std::vector<uint64_t> peaks;
   for (uint32_t vpls : {1024u, 16384u}) {
     context().memory.resetPeak();
-    InstantRadiositySettings s = unclamped(vpls);
-    s.shadowMapSize = 8;
-    s.directSamples = 1;
+    RenderSettings s = unclamped(vpls);
+    s.manyLight.shadowMaps.size = 8;
+    s.manyLight.direct.samples = 1;
     RenderOutput out = render(kCornell, s, 8);
     EXPECT_GE(out.methodStats["vpl_count"].get<uint64_t>(), vpls);
     peaks.push_back(context().memory.peak);
@@ -212,26 +214,25 @@ TEST_F(InstantRadiosity, DeviceMemoryDoesNotGrowWithTheVplCount) {
 // random numbers come from its index), so the image stays that of the one-chunk render, but for the few
 // paths where the two stop apart: a light found in the wrong chunk or slot would change it everywhere.
 TEST_F(InstantRadiosity, ALightSetSpanningManyChunksUsesTheMemoryOfOne) {
-  InstantRadiositySettings s = unclamped(4096);
-  s.shadowMapSize = 8;
-  s.directSamples = 1;
+  RenderSettings s = unclamped(4096);
+  s.manyLight.shadowMaps.size = 8;
+  s.manyLight.direct.samples = 1;
   context().memory.resetPeak();
   RenderOutput oneChunk = render(kCornell, s, 16);
   const uint64_t onePeak = context().memory.peak;
   EXPECT_EQ(oneChunk.methodStats["light_chunks"].get<uint64_t>(), 1u);
 
-  s.lightChunkCapacity = 512;
   context().memory.resetPeak();
-  RenderOutput manyChunks = render(kCornell, s, 16);
+  RenderOutput manyChunks = render(kCornell, s, 16, 512);
   const uint64_t manyPeak = context().memory.peak;
   RecordProperty("light_chunks", std::to_string(manyChunks.methodStats["light_chunks"].get<uint64_t>()));
   EXPECT_GE(manyChunks.methodStats["light_chunks"].get<uint64_t>(), 8u);
   EXPECT_GE(manyChunks.methodStats["vpl_count"].get<uint64_t>(), 4096u);
   EXPECT_LT(manyPeak, onePeak);  // a chunk of 512 lights against one of kDefaultLightChunkCapacity
 
-  s.targetVpls = 256;  // fewer lights than one small chunk holds: the same memory again
+  s.manyLight.lights.count = 256;  // fewer lights than one small chunk holds: the same memory again
   context().memory.resetPeak();
-  RenderOutput fewLights = render(kCornell, s, 16);
+  RenderOutput fewLights = render(kCornell, s, 16, 512);
   EXPECT_EQ(fewLights.methodStats["light_chunks"].get<uint64_t>(), 1u);
   EXPECT_EQ(context().memory.peak, manyPeak);
 

@@ -7,7 +7,6 @@
 #include "shaders/eval/eval_types.h"
 #include "scene/gltf_loader.h"
 #include "render/image_compare.h"
-#include "render/methods.h"
 #include "gpu/pass_runner.h"
 #include "test_support.h"
 
@@ -225,9 +224,8 @@ TEST_F(VslIntegral, MeanDoesNotDependOnTheSampleCount) {
 // ---- renders against the path tracer --------------------------------------------------------------
 
 RenderOutput renderWith(const std::string& scene, const std::string& args, uint32_t width, uint32_t height) {
-  ParsedOptions options = parseMethodArgs(args);
   GpuScene gpuScene = uploadScene(context(), loadGltf(scenePath(scene)));
-  MethodRun run = runMethod(options.text("--method"), options, context(), pipelines(), gpuScene, width, height);
+  MethodRun run = runArgs(gpuScene, args, width, height);
   destroyGpuScene(context(), gpuScene);
   expectCleanRender(run.output);
   return run.output;

@@ -128,7 +128,7 @@ class Watcher {
         if (isRelevant(file)) throw RenderAbandoned{};
     });
     try {
-      MethodRun run = runMethod(s_.method, s_.options, *s_.ctx, *s_.pipelines, *gpuScene_, s_.width, s_.height);
+      MethodRun run = runMethod(s_.settings, *s_.ctx, *s_.pipelines, *gpuScene_, s_.callbacks);
       PassRunner::setInterruptCheck({});
       s_.writeOutputs(scene_, *gpuScene_, run);
       double pipelineMs = 0;

@@ -8,17 +8,15 @@
 #include <functional>
 #include <string>
 
-#include "render/cli_options.h"
-#include "scene/gltf_loader.h"
-#include "render/methods.h"
 #include "gpu/programs.h"
+#include "render/methods/run_method.h"
+#include "scene/gltf_loader.h"
 
 namespace manylight {
 
 struct WatchSession {
-  ParsedOptions options;  // the render options, as `render` takes them
-  std::string method;
-  uint32_t width = 0, height = 0;
+  RenderSettings settings;  // as `render` takes them
+  MethodCallbacks callbacks;
   std::filesystem::path scenePath, shaderFolder;
   SceneLoadOptions load;
   VulkanContext* ctx = nullptr;

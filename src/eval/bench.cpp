@@ -10,12 +10,13 @@
 
 #include "eval/fma_peak.h"
 #include "scene/gltf_loader.h"
-#include "render/methods.h"
+#include "render/methods/method_table.h"
+#include "render/methods/run_method.h"
 #include "eval/stats.h"
 
 namespace manylight {
 
-// The suites; their cases come from the method table (each method lists its own), in its order.
+// The suites; their cases come from the method table, in its order.
 const std::vector<BenchSuite>& benchSuites() {
   static const std::vector<BenchSuite> suites = [] {
     std::vector<BenchSuite> all = {
@@ -23,12 +24,11 @@ const std::vector<BenchSuite>& benchSuites() {
         {"standard", "256x256: the path tracer and instant radiosity on both bundled scenes (minutes on lavapipe)", {}},
         {"gpu", "1024x1024 and 64k VPLs: sized for discrete GPUs", {}},
     };
-    for (const MethodEntry* m : methodRegistry())
-      for (const MethodBenchCase& c : m->benchCases) {
-        auto suite = std::find_if(all.begin(), all.end(), [&](const BenchSuite& s) { return s.name == c.suite; });
-        if (suite == all.end()) throw std::logic_error(m->name + ": bench case " + c.name + " names no suite " + c.suite);
-        suite->cases.push_back({c.name, c.scene, c.args});
-      }
+    for (const MethodBenchCase& c : methodBenchCases()) {
+      auto suite = std::find_if(all.begin(), all.end(), [&](const BenchSuite& s) { return s.name == c.suite; });
+      if (suite == all.end()) throw std::logic_error("bench case " + c.name + " names no suite " + c.suite);
+      suite->cases.push_back({c.name, c.scene, c.args});
+    }
     return all;
   }();
   return suites;
@@ -81,29 +81,27 @@ nlohmann::json summarize(std::vector<double> values) {
 }
 
 // The work a pass did in one run, in the unit its speed is quoted in: camera samples for the path
-// tracer and the primary hits, shadow-map texels (one ray each) and (pixel, light) pairs for instant
-// radiosity's stages. Passes whose work the settings do not say (the row-column method's maps, which
-// serve rows and columns at once) have none.
-std::optional<std::pair<std::string, double>> passWork(const std::string& pass, const MethodRun& run, uint32_t width,
-                                                       uint32_t height) {
-  const nlohmann::json& s = run.settings;
-  const double pixelSamples = double(width) * height * s.value("spp", 1);
-  const std::string method = s.value("method", "");
-  const bool manyLights = method == "vpl" || method == "vsl";
-  const double lights = run.output.counters.contains("vpl") ? run.output.counters["vpl"].value("vpl_count", 0.0) : 0.0;
-  if (pass == "trace_paths" || pass == "trace_primary") return std::pair{std::string("samples"), pixelSamples};
-  if (pass == "render_shadow_maps" && manyLights && s.contains("shadow_map_size"))
-    return std::pair{std::string("texels"), lights * std::pow(s["shadow_map_size"].get<double>(), 2)};
-  if (pass == "gather_vpls" && manyLights) return std::pair{std::string("pairs"), pixelSamples * lights};
+// tracer and the primary hits, shadow-map texels (one ray each) and (pixel, light) pairs for the gather
+// of every light. Passes whose work the settings do not say (row-column sampling's maps, which serve rows
+// and columns at once) have none.
+std::optional<std::pair<std::string, double>> passWork(const std::string& pass, const MethodRun& run) {
+  const RenderSettings& s = run.ran;
+  const double pixelSamples = double(s.frame.width) * s.frame.height * s.frame.samplesPerPixel.value_or(1);
+  const bool everyLight = isManyLight(s.method) && s.manyLight.selection.selection == LightSelection::All;
+  const double lights = run.output.methodStats.value("vpl_count", 0.0);
+  if (pass == passName(Pass::TracePaths) || pass == passName(Pass::TracePrimary))
+    return std::pair{std::string("samples"), pixelSamples};
+  if (pass == passName(Pass::RenderShadowMaps) && everyLight && run.read.count(ShadowMapSettings::kGroup))
+    return std::pair{std::string("texels"), lights * std::pow(double(s.manyLight.shadowMaps.size), 2)};
+  if (pass == passName(Pass::GatherVpls) && everyLight) return std::pair{std::string("pairs"), pixelSamples * lights};
   return std::nullopt;
 }
 
 // One more run of a case with the pipelines that count their floating-point work (render_types.h:
 // SPEC_COUNT_WORK), each piece its own batch so that what is counted is known by pass: the operations of
 // each pass, by name. Not timed (counting and the extra waits slow it).
-std::map<std::string, double> countedFlopsByPass(VulkanContext& ctx, PipelineLibrary& pipelines, const std::string& method,
-                                                 const ParsedOptions& options, GpuScene& scene, uint32_t width,
-                                                 uint32_t height) {
+std::map<std::string, double> countedFlopsByPass(VulkanContext& ctx, PipelineLibrary& pipelines,
+                                                 const RenderSettings& settings, GpuScene& scene) {
   struct CountingRun {
     PipelineLibrary& pipelines;
     explicit CountingRun(PipelineLibrary& p) : pipelines(p) {
@@ -116,34 +114,34 @@ std::map<std::string, double> countedFlopsByPass(VulkanContext& ctx, PipelineLib
     }
   } counting(pipelines);
   std::map<std::string, double> flops;
-  for (const PassTiming& p : runMethod(method, options, ctx, pipelines, scene, width, height).output.passes)
-    flops[p.name] = p.countedFlops;
+  for (const PassTiming& p : runMethod(settings, ctx, pipelines, scene).output.passes) flops[p.name] = p.countedFlops;
   return flops;
 }
 
 nlohmann::json runCase(VulkanContext& ctx, PipelineLibrary& pipelines, const BenchCase& c, uint32_t repeat,
                        uint32_t warmup, double peakGflops) {
-  ParsedOptions options = parseMethodArgs(c.args);
-  std::string method = options.choice("--method", methodNames());
-  uint32_t width = options.integer("--width", 1, 16384), height = options.integer("--height", 1, 16384);
+  const RenderSettings settings = parseRenderSettings(c.args);
+  const uint32_t width = settings.frame.width, height = settings.frame.height;
   std::string path = std::string(MANYLIGHT_SOURCE_DIR) + "/scenes/" + c.scene;
   GpuScene scene = uploadScene(ctx, loadGltf(path));
   std::map<std::string, std::vector<double>> passMs;
   std::map<std::string, std::pair<std::string, double>> work;  // of the last run: every run does the same
   std::vector<std::string> passOrder;
   std::vector<double> wall, gpuTotal;
-  nlohmann::json settings;
+  nlohmann::json settingsRun;
+  RenderSettings ran;
   // Pipelines this case compiled first (a variant an earlier case built is reused): the LLVM JIT on lavapipe.
   const size_t compilesBefore = pipelines.compileRecords().size();
   for (uint32_t run = 0; run < warmup + repeat; ++run) {
-    MethodRun r = runMethod(method, options, ctx, pipelines, scene, width, height);
-    settings = r.settings;
+    MethodRun r = runMethod(settings, ctx, pipelines, scene);
+    settingsRun = r.settings;
+    ran = r.ran;
     if (run < warmup) continue;
     double total = 0;
     for (const PassTiming& p : r.output.passes) {
       if (!passMs.count(p.name)) passOrder.push_back(p.name);
       passMs[p.name].push_back(p.gpuMs);
-      if (auto w = passWork(p.name, r, width, height)) work[p.name] = *w;
+      if (auto w = passWork(p.name, r)) work[p.name] = *w;
       total += p.gpuMs;
     }
     wall.push_back(r.output.wallMs);
@@ -154,10 +152,7 @@ nlohmann::json runCase(VulkanContext& ctx, PipelineLibrary& pipelines, const Ben
   for (size_t i = compilesBefore; i < compilesAfter; ++i) compileMs += pipelines.compileRecords()[i].compileMs;
   // The automatic method decides from its pilot's timings, which counting changes: the counting run
   // renders the plan the timed runs rendered.
-  const bool automatic = settings.contains("auto") && settings["auto"].contains("plan");
-  const ParsedOptions counted = automatic ? parseMethodArgs(settings["auto"]["plan"].get<std::string>()) : options;
-  const std::map<std::string, double> flops =
-      countedFlopsByPass(ctx, pipelines, counted.text("--method"), counted, scene, width, height);
+  const std::map<std::string, double> flops = countedFlopsByPass(ctx, pipelines, ran, scene);
   destroyGpuScene(ctx, scene);
   nlohmann::json passes = nlohmann::json::array();
   for (const auto& name : passOrder) {
@@ -178,7 +173,7 @@ nlohmann::json runCase(VulkanContext& ctx, PipelineLibrary& pipelines, const Ben
     passes.push_back(p);
   }
   return {{"name", c.name}, {"scene", c.scene}, {"scene_hash", hashFile(path)}, {"args", c.args},
-          {"width", width}, {"height", height}, {"settings", settings}, {"passes", passes},
+          {"width", width}, {"height", height}, {"settings", settingsRun}, {"passes", passes},
           {"gpu_ms_total", summarize(gpuTotal)}, {"wall_ms", summarize(wall)},
           {"pipeline_compile_ms", compileMs}, {"pipelines_compiled", compilesAfter - compilesBefore}};
 }

@@ -3,7 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "render/cli_options.h"
+#include "render/options.h"
 #include "eval/reference.h"
 
 namespace manylight {

@@ -6,28 +6,57 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "render/methods.h"
+#include "render/methods/run_method.h"
 #include "render/progressive.h"
 
 namespace manylight {
 namespace {
 
 struct Trial {
-  std::string args;
+  RenderSettings settings;
+  std::string args;  // the settings as a command line
   MethodRun run;
   uint32_t iterations = 0;
   double seconds = 0, estimate = INFINITY;
   double cost() const { return estimate * seconds; }  // relMSE x time: lower converges faster
 };
 
-Trial runCandidate(const std::string& args, VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
-                   uint32_t width, uint32_t height, double seconds, uint32_t seed) {
+// The two unbiased candidates: the path tracer, and compensated VPLs seen through shadow rays.
+std::vector<RenderSettings> candidates(const GpuScene& scene) {
+  RenderSettings pt = presetSettings(Method::PathTracer);
+  pt.frame.samplesPerPixel = 16;
+  std::vector<RenderSettings> all = {pt};
+  // (16 direct-light pixel samples of one light sample each did not lower the compensated candidate's
+  // error: the corner light's error is compensation's rare paths onto the hot corner, not its glints.)
+  if (scene.features.lights() > 0) {
+    RenderSettings vpl = presetSettings(Method::Vpl);
+    vpl.manyLight.compensation.enabled = true;
+    vpl.manyLight.lights.count = 256;
+    vpl.manyLight.visibility.mode = VplVisibility::Ray;
+    all.push_back(vpl);
+  }
+  return all;
+}
+
+// Iterations of `candidate`: as many as `seconds` take (at least kMinEstimateIterations), or exactly
+// `iterations` where given.
+Trial runCandidate(const RenderSettings& candidate, VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
+                   uint32_t width, uint32_t height, double seconds, std::optional<uint32_t> iterations, uint32_t seed) {
   Trial trial;
-  trial.args = args;
-  char budget[96];
-  snprintf(budget, sizeof budget, " --time %g --seed %u --iterations %u", seconds, seed, 1u << 20);
-  ParsedOptions options = parseMethodArgs(args + budget);
-  trial.run = runMethod(options.text("--method"), options, ctx, pipelines, scene, width, height);
+  trial.settings = candidate;
+  trial.args = formatRenderArguments(candidate);
+  RenderSettings budgeted = candidate;
+  budgeted.frame.width = width;
+  budgeted.frame.height = height;
+  budgeted.frame.seed = seed;
+  if (iterations) {
+    budgeted.progressive.iterations = *iterations;
+  } else {
+    budgeted.progressive.seconds = seconds;
+    budgeted.progressive.iterations = 1u << 20;
+    budgeted.progressive.minimumIterations = kMinEstimateIterations;
+  }
+  trial.run = runMethod(budgeted, ctx, pipelines, scene);
   const nlohmann::json& p = trial.run.output.methodStats["progressive"];
   trial.iterations = p["iterations"];
   trial.seconds = trial.run.output.wallMs / 1000;
@@ -38,17 +67,15 @@ Trial runCandidate(const std::string& args, VulkanContext& ctx, PipelineLibrary&
 }  // namespace
 
 ReferenceRender renderReference(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, uint32_t width,
-                                uint32_t height, double seconds, uint32_t seed,
+                                uint32_t height, const ReferenceBudget& budget, uint32_t seed,
                                 const std::function<void(const std::string&)>& log) {
   const auto start = std::chrono::steady_clock::now();
-  std::vector<std::string> candidates = {"--method pt --spp 16"};
-  // (--direct-spp 16 --direct-samples 1 added to the compensated candidate did not lower its error: the
-  // corner light's error is compensation's rare paths onto the hot corner, not its glints; README.)
-  if (scene.features.lights() > 0) candidates.push_back("--method vpl --compensate --lights 256 --visibility ray");
   std::vector<Trial> trials;
-  for (const std::string& args : candidates) {
-    if (log) log("trying " + args);
-    trials.push_back(runCandidate(args, ctx, pipelines, scene, width, height, 0.1 * seconds, seed));
+  for (const RenderSettings& candidate : candidates(scene)) {
+    if (log) log("trying " + formatRenderArguments(candidate));
+    const std::optional<uint32_t> trialIterations =
+        budget.iterations ? std::optional<uint32_t>(std::max(kMinEstimateIterations, *budget.iterations / 10)) : std::nullopt;
+    trials.push_back(runCandidate(candidate, ctx, pipelines, scene, width, height, 0.1 * budget.seconds, trialIterations, seed));
   }
   ReferenceRender ref;
   for (const Trial& t : trials)
@@ -61,10 +88,13 @@ ReferenceRender renderReference(VulkanContext& ctx, PipelineLibrary& pipelines, 
   const double spent = millisecondsSince(start) / 1000;
   MethodRun rest;
   uint32_t restIterations = 0;
-  if (seconds > spent) {
-    if (log) log("rendering " + best.args + " for the remaining time");
+  const bool moreIterations = budget.iterations ? *budget.iterations > best.iterations : budget.seconds > spent;
+  if (moreIterations) {
+    if (log) log("rendering " + best.args + (budget.iterations ? " for the remaining iterations" : " for the remaining time"));
     // Its seeds follow the trial's (iterationSeed is linear in the iteration), so no iteration repeats one.
-    Trial more = runCandidate(best.args, ctx, pipelines, scene, width, height, seconds - spent,
+    const std::optional<uint32_t> remaining =
+        budget.iterations ? std::optional<uint32_t>(*budget.iterations - best.iterations) : std::nullopt;
+    Trial more = runCandidate(best.settings, ctx, pipelines, scene, width, height, budget.seconds - spent, remaining,
                               iterationSeed(seed, best.iterations));
     rest = std::move(more.run);
     restIterations = more.iterations;

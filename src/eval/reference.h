@@ -20,6 +20,12 @@ namespace manylight {
 // A reference is "well below" an error it measures when its own estimated relMSE is at most this share.
 constexpr double kReferenceErrorShare = 0.1;
 
+// Time, or (the same reference at any speed) iterations of the candidate chosen, its trial's included.
+struct ReferenceBudget {
+  double seconds = 60;
+  std::optional<uint32_t> iterations;
+};
+
 struct ReferenceRender {
   Image image;
   std::string args;              // the candidate chosen: "--method pt --spp 16"
@@ -30,8 +36,10 @@ struct ReferenceRender {
   nlohmann::json candidates = nlohmann::json::array();  // each trial: args, iterations, seconds, estimate
 };
 
+// Each trial runs at least kMinEstimateIterations iterations, so that its error is estimated however slow the
+// machine is: a time budget may then be overrun.
 ReferenceRender renderReference(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, uint32_t width,
-                                uint32_t height, double seconds, uint32_t seed,
+                                uint32_t height, const ReferenceBudget& budget, uint32_t seed,
                                 const std::function<void(const std::string&)>& log);
 
 // An image's own estimated relMSE in its EXR header (references, progressive renders, merges), written

@@ -6,38 +6,54 @@
 #include <sstream>
 
 #include "render/image_compare.h"
-#include "render/methods.h"
+#include "render/methods/run_method.h"
 #include "render/progressive.h"
 
 namespace manylight {
 
-std::vector<SweepSetting> sweepLadder(const std::vector<std::string>& names) {
-  std::vector<const MethodLadder*> ladders;
-  for (const MethodEntry* m : methodRegistry())
-    for (const MethodLadder& l : m->ladders) ladders.push_back(&l);
-  std::vector<SweepSetting> settings;
+std::vector<LadderRung> sweepLadder(const std::vector<std::string>& names) {
+  const std::vector<MethodLadder>& ladders = methodLadders();
+  std::vector<LadderRung> rungs;
   for (const std::string& name : names) {
-    auto it = std::find_if(ladders.begin(), ladders.end(), [&](const MethodLadder* l) { return l->name == name; });
+    auto it = std::find_if(ladders.begin(), ladders.end(), [&](const MethodLadder& l) { return l.name == name; });
     if (it == ladders.end()) {
       std::string known;
-      for (const MethodLadder* l : ladders) known += (known.empty() ? "" : ", ") + l->name;
+      for (const MethodLadder& l : ladders) known += (known.empty() ? "" : ", ") + l.name;
       throw UsageError("--methods: unknown method '" + name + "' (" + known + ")");
     }
-    settings.insert(settings.end(), (*it)->settings.begin(), (*it)->settings.end());
+    rungs.insert(rungs.end(), it->rungs.begin(), it->rungs.end());
   }
-  return settings;
+  return rungs;
 }
 
+namespace {
+
+// A rung as the sweep renders it: its settings at the sweep's size (and scene options).
+RenderSettings atSweepSize(RenderSettings s, const SweepOptions& options) {
+  s.frame.width = options.width;
+  s.frame.height = options.height;
+  return s;
+}
+
+nlohmann::json errorRow(const std::string& curve, const std::string& label, const std::string& args, double wallMs,
+                        const ImageDifference& d) {
+  return {{"curve", curve}, {"label", label}, {"args", args}, {"wall_ms", wallMs}, {"rmse", d.rmse}, {"rel_mse", d.relMse},
+          {"mean_ratio", {d.meanRatio[0], d.meanRatio[1], d.meanRatio[2]}}};
+}
+
+}  // namespace
+
 nlohmann::json runSweep(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, const Image& reference,
-                        const std::vector<SweepSetting>& ladder, const SweepOptions& options,
+                        const std::vector<LadderRung>& ladder, const SweepOptions& options,
                         const std::function<void(const std::string&)>& log, const nlohmann::json& done,
                         const std::function<void(const nlohmann::json&)>& onRow) {
   nlohmann::json rows = nlohmann::json::array();
   std::set<std::string> finishedCurves;
-  for (const SweepSetting& s : ladder) {
+  for (const LadderRung& s : ladder) {
     if (finishedCurves.count(s.curve)) continue;
+    const std::string args = formatRenderArguments(s.settings);
     auto measured = std::find_if(done.begin(), done.end(), [&](const nlohmann::json& row) {
-      return row.value("curve", "") == s.curve && row.value("label", "") == s.label && row.value("args", "") == s.args;
+      return row.value("curve", "") == s.curve && row.value("label", "") == s.label && row.value("args", "") == args;
     });
     if (measured != done.end()) {
       if (log) log(s.curve + ": " + s.label + " (measured before)");
@@ -46,22 +62,17 @@ nlohmann::json runSweep(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene
       continue;
     }
     if (log) log(s.curve + ": " + s.label);
-    ParsedOptions parsed = parseMethodArgs(s.args + " --width " + std::to_string(options.width) + " --height " +
-                                           std::to_string(options.height));
-    std::string method = parsed.choice("--method", methodNames());
-    MethodRun run = runMethod(method, parsed, ctx, pipelines, scene, options.width, options.height);
-    ImageDifference d = compareImages(run.output.image, reference);
+    MethodRun run = runMethod(atSweepSize(s.settings, options), ctx, pipelines, scene);
     nlohmann::json passes = nlohmann::json::object();
     double gpuMs = 0;
     for (const PassTiming& p : run.output.passes) {
       passes[p.name] = p.gpuMs;
       gpuMs += p.gpuMs;
     }
-    rows.push_back({{"curve", s.curve}, {"label", s.label}, {"args", s.args}, {"wall_ms", run.output.wallMs},
-                    {"gpu_ms", gpuMs}, {"rmse", d.rmse}, {"rel_mse", d.relMse},
-                    {"mean_ratio", {d.meanRatio[0], d.meanRatio[1], d.meanRatio[2]}}, {"passes", passes},
-                    {"settings", run.settings}, {"method_stats", run.output.methodStats},
-                    {"non_finite_samples", run.output.nonFiniteSamples}});
+    nlohmann::json row = errorRow(s.curve, s.label, args, run.output.wallMs, compareImages(run.output.image, reference));
+    row.update({{"gpu_ms", gpuMs}, {"passes", passes}, {"settings", run.settings}, {"method_stats", run.output.methodStats},
+                {"non_finite_samples", run.output.nonFiniteSamples}});
+    rows.push_back(std::move(row));
     if (run.output.wallMs > options.budgetSeconds * 1000) finishedCurves.insert(s.curve);
     if (onRow) onRow(rows);
   }
@@ -75,21 +86,19 @@ void runProgressiveCurves(VulkanContext& ctx, PipelineLibrary& pipelines, GpuSce
                           const std::vector<std::string>& ladderNames, const SweepOptions& options, nlohmann::json& rows,
                           const std::function<void(const std::string&)>& log,
                           const std::function<void(const nlohmann::json&)>& onRow) {
-  char budget[64];
-  snprintf(budget, sizeof budget, " --time %g", options.progressiveSeconds);
   for (const std::string& name : ladderNames) {
-    const SweepSetting first = sweepLadder({name}).front();
+    const LadderRung first = sweepLadder({name}).front();
     const std::string curve = name + " progressive";
-    if (log) log(curve + ": " + first.args + budget);
-    ParsedOptions parsed = parseMethodArgs(first.args + budget);
-    const MethodEntry& entry = findMethod(parsed.choice("--method", methodNames()));
-    specialiseShaders(scene, true);
+    RenderSettings settings = atSweepSize(first.settings, options);
+    settings.progressive.seconds = options.progressiveSeconds;
+    const std::string args = formatRenderArguments(first.settings) + " --time " +
+                             option_detail::formatNumber(options.progressiveSeconds);
+    if (log) log(curve + ": " + args);
     auto record = [&](const Image& mean, double seconds, uint32_t iterations) {
-      ImageDifference d = compareImages(mean, reference);
-      rows.push_back({{"curve", curve}, {"label", std::to_string(iterations) + " x " + first.label},
-                      {"args", first.args + budget}, {"wall_ms", seconds * 1000}, {"gpu_ms", 0.0}, {"rmse", d.rmse},
-                      {"rel_mse", d.relMse}, {"mean_ratio", {d.meanRatio[0], d.meanRatio[1], d.meanRatio[2]}},
-                      {"passes", nlohmann::json::object()}, {"iterations", iterations}});
+      nlohmann::json row = errorRow(curve, std::to_string(iterations) + " x " + first.label, args, seconds * 1000,
+                                    compareImages(mean, reference));
+      row.update({{"gpu_ms", 0.0}, {"passes", nlohmann::json::object()}, {"iterations", iterations}});
+      rows.push_back(std::move(row));
       if (onRow) onRow(rows);
     };
     // A row at times growing by kProgressiveRowSpacing at least (log-spaced, as the plot's axis), and the last.
@@ -97,15 +106,16 @@ void runProgressiveCurves(VulkanContext& ctx, PipelineLibrary& pipelines, GpuSce
     Image last;
     double lastSeconds = 0;
     uint32_t lastIterations = 0;
-    runIterations(entry, parsed, ctx, pipelines, scene, options.width, options.height, {},
-                  [&](const Image& mean, double seconds, uint32_t iterations) {
-                    last = mean;
-                    lastSeconds = seconds;
-                    lastIterations = iterations;
-                    if (recordedAt > 0 && seconds < kProgressiveRowSpacing * recordedAt) return;
-                    record(mean, seconds, iterations);
-                    recordedAt = seconds;
-                  });
+    MethodCallbacks callbacks;
+    callbacks.observe = [&](const Image& mean, double seconds, uint32_t iterations) {
+      last = mean;
+      lastSeconds = seconds;
+      lastIterations = iterations;
+      if (recordedAt > 0 && seconds < kProgressiveRowSpacing * recordedAt) return;
+      record(mean, seconds, iterations);
+      recordedAt = seconds;
+    };
+    runMethod(settings, ctx, pipelines, scene, callbacks);
     if (lastSeconds > recordedAt) record(last, lastSeconds, lastIterations);
   }
 }

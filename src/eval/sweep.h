@@ -7,18 +7,16 @@
 #include <string>
 #include <vector>
 
-#include "scene/gpu_scene.h"
-#include "render/image.h"
-#include "render/methods.h"
 #include "gpu/programs.h"
+#include "render/image.h"
+#include "render/methods/method_table.h"
+#include "scene/gpu_scene.h"
 
 namespace manylight {
 
-using SweepSetting = MethodSetting;
-
-// The ladders of the method table (methods.h), by name ("pt", "vpl", "vpl-compensated"), in the order
+// The ladders of the method table (method_table.h), by name ("pt", "vpl", "vpl-compensated"), in the order
 // given; UsageError naming the known ones for any other.
-std::vector<SweepSetting> sweepLadder(const std::vector<std::string>& names);
+std::vector<LadderRung> sweepLadder(const std::vector<std::string>& names);
 
 struct SweepOptions {
   uint32_t width = 128, height = 128;
@@ -35,11 +33,11 @@ void runProgressiveCurves(VulkanContext& ctx, PipelineLibrary& pipelines, GpuSce
                           const std::function<void(const nlohmann::json&)>& onRow = {});
 
 // Renders every setting (respecting the budget) and returns the results (one row per rendered setting).
-// Rows of `done` (a resumed sweep's) whose curve, label and args a setting has are kept instead of
-// rendered again, and count toward their curve's budget. `onRow` gets the rows so far after each new one
+// Rows of `done` (a resumed sweep's) whose curve, label and args (formatRenderArguments) a rung has are
+// kept instead of rendered again, and count toward their curve's budget. `onRow` gets the rows so far after each new one
 // (the sweep writes its files then, so an interrupted sweep keeps what it measured).
 nlohmann::json runSweep(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, const Image& reference,
-                        const std::vector<SweepSetting>& ladder, const SweepOptions& options,
+                        const std::vector<LadderRung>& ladder, const SweepOptions& options,
                         const std::function<void(const std::string&)>& log, const nlohmann::json& done = nlohmann::json::array(),
                         const std::function<void(const nlohmann::json&)>& onRow = {});
 

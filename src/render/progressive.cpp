@@ -1,9 +1,9 @@
 #include "render/progressive.h"
-#include "gpu/stopwatch.h"
 
 #include <chrono>
 #include <cmath>
 
+#include "gpu/stopwatch.h"
 #include "render/image_compare.h"
 
 namespace manylight {
@@ -31,35 +31,25 @@ void addPasses(std::vector<PassTiming>& total, const std::vector<PassTiming>& pa
   }
 }
 
-// Iteration i's options: its seeds (the pixels' and, for row-column sampling, the choices').
-ParsedOptions iterationOptions(const ParsedOptions& options, uint32_t i) {
-  ParsedOptions it = options;
-  it.set("--seed", std::to_string(iterationSeed(options.integer("--seed", 0, UINT32_MAX), i)));
-  it.set("--choice-seed", std::to_string(iterationSeed(options.integer("--choice-seed", 0, UINT32_MAX), i)));
-  it.set("--iteration-index", std::to_string(i));
-  it.set("--pixel-seed", options.text("--seed"));
-  return it;
-}
-
 }  // namespace
 
-ProgressiveBudget progressiveBudget(const ParsedOptions& options) {
+ProgressiveBudget progressiveBudget(const ProgressiveSettings& settings) {
   ProgressiveBudget budget;
-  budget.iterations = options.has("--iterations") ? options.integer("--iterations", 1, 1u << 20) : 1;
-  budget.seconds = options.has("--time") ? options.number("--time", 1e-3, 1e7) : 0;
-  budget.targetRelMse = options.has("--target-error") ? options.number("--target-error", 1e-12, 1e6) : 0;
-  // A budget of time or error alone runs as many iterations as it takes.
-  if (!options.has("--iterations") && (budget.seconds > 0 || budget.targetRelMse > 0)) budget.iterations = 1u << 20;
+  budget.seconds = settings.seconds.value_or(0);
+  budget.targetRelMse = settings.targetRelMse.value_or(0);
+  const bool openEnded = budget.seconds > 0 || budget.targetRelMse > 0;
+  budget.iterations = settings.iterations.value_or(openEnded ? 1u << 20 : 1u);
+  budget.minimumIterations = std::min(settings.minimumIterations, budget.iterations);
   return budget;
 }
 
 uint32_t iterationSeed(uint32_t seed, uint32_t iteration) { return seed + iteration * 0x9e3779b9u; }
 
-std::optional<gpu::PixelSamples> iterationPixelSamples(const ParsedOptions& options, uint32_t samplesPerRender) {
-  if (!options.has("--pixel-seed")) return std::nullopt;
-  const uint32_t seed = options.integer("--pixel-seed", 0, UINT32_MAX);
-  const uint32_t iteration = options.integer("--iteration-index", 0, UINT32_MAX);
-  return gpu::PixelSamples{seed, iteration * samplesPerRender};  // wraps after 2^32 samples, as the sequence does
+std::optional<gpu::PixelSamples> iterationPixelSamples(const std::optional<ProgressiveIteration>& iteration,
+                                                       uint32_t samplesPerRender) {
+  if (!iteration) return std::nullopt;
+  // Wraps after 2^32 samples, as the sequence does.
+  return gpu::PixelSamples{iteration->pixelSeed, iteration->index * samplesPerRender};
 }
 
 double estimatedRelMse(const Image& evenSum, uint32_t nEven, const Image& oddSum, uint32_t nOdd, bool guardRareSamples) {
@@ -81,14 +71,11 @@ double estimatedRelMse(const Image& evenSum, uint32_t nEven, const Image& oddSum
   return terms ? sum / terms : 0.0;
 }
 
-MethodRun runIterations(const MethodEntry& entry, const ParsedOptions& options, VulkanContext& ctx,
-                        PipelineLibrary& pipelines, GpuScene& scene, uint32_t width, uint32_t height,
-                        const ProgressFn& progress, const IterationObserver& observe) {
-  const ProgressiveBudget budget = progressiveBudget(options);
-  if (!budget.progressive()) return entry.run(options, ctx, pipelines, scene, width, height, progress);
+IterationsRun renderIterations(const ProgressiveBudget& budget, const IterationRender& render, const ProgressFn& progress,
+                               const IterationObserver& observe) {
   const auto start = std::chrono::steady_clock::now();
   auto elapsedSeconds = [&] { return millisecondsSince(start) / 1000; };
-  MethodRun total;
+  RenderOutput total;
   Image halves[2];
   uint32_t counts[2] = {0, 0};
   std::map<std::string, Image> layerSums;
@@ -96,29 +83,28 @@ MethodRun runIterations(const MethodEntry& entry, const ParsedOptions& options, 
   std::string stopped = "iterations";
   uint32_t n = 0;
   while (n < budget.iterations) {
-    MethodRun run = entry.run(iterationOptions(options, n), ctx, pipelines, scene, width, height, {});
+    RenderOutput run = render(n);
     if (n == 0) {
-      halves[0] = halves[1] = blackImage(run.output.image.width, run.output.image.height);
-      total = run;
-      total.output.passes.clear();
-      total.output.samplesPerPixel = total.output.nonFiniteSamples = total.output.negativeSamples = 0;
-      total.output.raysTraced = 0;
-      for (const auto& [name, layer] : run.output.layers) layerSums[name] = blackImage(layer.width, layer.height);
+      halves[0] = halves[1] = blackImage(run.image.width, run.image.height);
+      for (const auto& [name, layer] : run.layers) layerSums[name] = blackImage(layer.width, layer.height);
+      total.counters = run.counters;
     }
-    addScaled(halves[n % 2], run.output.image);
+    addScaled(halves[n % 2], run.image);
     counts[n % 2]++;
-    for (const auto& [name, layer] : run.output.layers) addScaled(layerSums[name], layer);
-    addPasses(total.output.passes, run.output.passes);
-    total.output.samplesPerPixel += run.output.samplesPerPixel;
-    total.output.nonFiniteSamples += run.output.nonFiniteSamples;
-    total.output.negativeSamples += run.output.negativeSamples;
-    total.output.raysTraced += run.output.raysTraced;
-    total.output.methodStats = run.output.methodStats;  // the last iteration's
+    for (const auto& [name, layer] : run.layers) addScaled(layerSums[name], layer);
+    addPasses(total.passes, run.passes);
+    total.samplesPerPixel += run.samplesPerPixel;
+    total.nonFiniteSamples += run.nonFiniteSamples;
+    total.negativeSamples += run.negativeSamples;
+    total.raysTraced += run.raysTraced;
+    total.methodStats = run.methodStats;  // the last iteration's
     ++n;
     estimate = estimatedRelMse(halves[0], counts[0], halves[1], counts[1]);
     if (observe) observe(meanOfHalves(halves, n), elapsedSeconds(), n);
-    if (progress) progress(budget.seconds > 0 ? std::min(1.0, elapsedSeconds() / budget.seconds) : double(n) / budget.iterations);
-    if (budget.seconds > 0 && elapsedSeconds() >= budget.seconds) {
+    if (progress)
+      progress(budget.seconds > 0 ? std::min(1.0, elapsedSeconds() / budget.seconds) : double(n) / budget.iterations,
+               "iteration " + std::to_string(n));
+    if (budget.seconds > 0 && elapsedSeconds() >= budget.seconds && n >= budget.minimumIterations) {
       stopped = "time";
       break;
     }
@@ -127,21 +113,19 @@ MethodRun runIterations(const MethodEntry& entry, const ParsedOptions& options, 
       break;
     }
   }
-  total.output.image = meanOfHalves(halves, n);
+  total.image = meanOfHalves(halves, n);
   for (auto& [name, sum] : layerSums) {
-    total.output.layers[name] = blackImage(sum.width, sum.height);
-    addScaled(total.output.layers[name], sum, 1.0 / n);
+    total.layers[name] = blackImage(sum.width, sum.height);
+    addScaled(total.layers[name], sum, 1.0 / n);
   }
-  total.output.wallMs = elapsedSeconds() * 1000;
-  total.output.methodStats["progressive"] = {
+  total.wallMs = elapsedSeconds() * 1000;
+  total.methodStats["progressive"] = {
       {"iterations", n},
       {"stopped_by", stopped},
       {"estimated_rel_mse", std::isfinite(estimate) ? nlohmann::json(estimate) : nlohmann::json(nullptr)},
       {"budget_seconds", budget.seconds},
       {"target_rel_mse", budget.targetRelMse}};
-  total.settings["seed"] = options.integer("--seed", 0, UINT32_MAX);
-  total.settings["iterations"] = n;
-  return total;
+  return {std::move(total), n};
 }
 
 }  // namespace manylight

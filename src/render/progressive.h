@@ -1,17 +1,20 @@
-// Progressive rendering (issue 16, its first part): a method's render repeated as iterations, each with
-// its own seed (new primary samples and, for the many-light methods, a new light set and clustering),
-// accumulated into their mean, until an iteration count, a wall-time budget or an estimated error is
-// reached. The mean of unbiased iterations (the path tracer, compensated VPLs) is unbiased; that of
-// clamped or spherical lights converges to their biased limit, which no iteration count removes.
+// Progressive rendering: a method's render repeated as iterations, each with its own seed (new primary
+// samples and, for the many-light methods, a new light set and clustering), accumulated into their mean,
+// until an iteration count, a wall-time budget or an estimated error is reached. The mean of unbiased
+// iterations (the path tracer, compensated VPLs) is unbiased; that of clamped or spherical lights
+// converges to their biased limit, which no iteration count removes.
 //
 // The error estimate comes from the render itself: the iterations are split into two halves (even and
 // odd), whose difference estimates the variance of their mean per pixel and channel, relative as
 // `compare` measures relMSE (epsilon 1e-2). It is the relMSE against the method's own limit: the true
 // error for unbiased methods, and for biased ones their noise only.
 #pragma once
+#include <functional>
 #include <optional>
 
-#include "render/methods.h"
+#include "render/frame_settings.h"
+#include "render/image.h"
+#include "render/render_output.h"
 #include "shaders/lib/render_types.h"
 
 namespace manylight {
@@ -20,14 +23,15 @@ struct ProgressiveBudget {
   uint32_t iterations = 1;      // at most (the default, 1, is a plain render)
   double seconds = 0;           // > 0: stop after the iteration that crosses this much wall time
   double targetRelMse = 0;      // > 0: stop once the estimate falls below it (after kMinEstimateIterations)
+  uint32_t minimumIterations = 1;  // the time budget stops no run before these
   bool progressive() const { return iterations > 1 || seconds > 0 || targetRelMse > 0; }
 };
 
 // An estimate from two halves of 2 iterations each is too noisy to stop on.
 constexpr uint32_t kMinEstimateIterations = 4;
 
-// --iterations, --time, --target-error (UsageError on a bad value).
-ProgressiveBudget progressiveBudget(const ParsedOptions& options);
+// A budget of time or error alone runs as many iterations as it takes.
+ProgressiveBudget progressiveBudget(const ProgressiveSettings& settings);
 
 // The seed of iteration i: the render's own for i = 0, so one iteration is the plain render.
 uint32_t iterationSeed(uint32_t seed, uint32_t iteration);
@@ -35,26 +39,34 @@ uint32_t iterationSeed(uint32_t seed, uint32_t iteration);
 // The pixel samples of a progressive iteration of `samplesPerRender` per pixel: iteration I takes the
 // points after the I x samplesPerRender of the iterations before it, rotated by the run's seed, so the
 // run's pixel samples are stratified as one render's would be. None for a plain render (its own seed's).
-std::optional<gpu::PixelSamples> iterationPixelSamples(const ParsedOptions& options, uint32_t samplesPerRender);
+std::optional<gpu::PixelSamples> iterationPixelSamples(const std::optional<ProgressiveIteration>& iteration,
+                                                       uint32_t samplesPerRender);
 
 // The relMSE of the mean of `even` and `odd` halves' iterations (their sums over nEven and nOdd
 // iterations), estimated from their difference. Each pixel channel's squared difference is divided by
 // the square of the mean (+ epsilon), or of twice the lesser half's mean where that is less: a rare
 // sample of a heavy tail (a caustic path worth thousands in a pixel worth 0.4) lands in one half and
-// inflates the mean with it, so the mean alone would hide the very error it caused (README, "References
-// you can trust"). Halves that agree within a factor of 3 keep the mean: there the estimate is as before.
-// Without `guardRareSamples`, always the mean: for halves of a few samples each (the pilot's two
-// images), whose dark pixels differ by more than 3x by plain noise.
+// inflates the mean with it, so the mean alone would hide the very error it caused (docs/methods/pt.md,
+// "references you can trust"). Halves that agree within a factor of 3 keep the mean. Without
+// `guardRareSamples`, always the mean: for halves of a few samples each (the pilot's two images), whose
+// dark pixels differ by more than 3x by plain noise.
 double estimatedRelMse(const Image& evenSum, uint32_t nEven, const Image& oddSum, uint32_t nOdd,
                        bool guardRareSamples = true);
 
 // Called after every iteration with the mean so far, the wall seconds since the first began and the
 // iterations in it (the sweep's progressive curves).
 using IterationObserver = std::function<void(const Image& mean, double seconds, uint32_t iterations)>;
+// Renders iteration i (its seeds and state are the caller's to set).
+using IterationRender = std::function<RenderOutput(uint32_t iteration)>;
 
-// Runs `entry` under the budget the options give; a plain render when they give none.
-MethodRun runIterations(const MethodEntry& entry, const ParsedOptions& options, VulkanContext& ctx,
-                        PipelineLibrary& pipelines, GpuScene& scene, uint32_t width, uint32_t height,
-                        const ProgressFn& progress, const IterationObserver& observe = {});
+struct IterationsRun {
+  RenderOutput output;  // the mean image and layers, passes and counts summed, the last iteration's stats
+  uint32_t iterations = 0;
+};
+
+// Runs iterations under the budget, at least one. output.methodStats["progressive"] says how many ran,
+// what stopped them and the estimated relMSE.
+IterationsRun renderIterations(const ProgressiveBudget& budget, const IterationRender& render,
+                               const ProgressFn& progress = {}, const IterationObserver& observe = {});
 
 }  // namespace manylight

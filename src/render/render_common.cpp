@@ -1,5 +1,7 @@
 #include "render/render_common.h"
 
+#include "render/passes.h"
+
 #include <cctype>
 #include <cstring>
 #include <map>
@@ -53,10 +55,10 @@ nlohmann::json countersJson(const CounterTotals& totals) {
 Image resolveImage(VulkanContext& ctx, PipelineLibrary& pipelines, PassRunner& runner, Buffer& accumulation,
                    const Buffer* secondary, float secondaryScale, uint32_t width, uint32_t height) {
   const uint32_t pixelCount = width * height;
-  const Pipeline& resolve = pipelines.get("resolve_image");
+  const Pipeline& resolve = pipelines.get(passShader(Pass::ResolveImage));
   // In place: each invocation reads its pixel's sums and then writes its mean there, so a frame needs no
   // second buffer of its size (which, allocated after the render, could fail after all the work).
-  runner.run("resolve_image", [&](VkCommandBuffer cmd) {
+  runner.run(passName(Pass::ResolveImage), [&](VkCommandBuffer cmd) {
     forEachPixelRange(pixelCount, [&](uint32_t first, uint32_t count) {
       const VkDeviceAddress offset = VkDeviceAddress(first) * sizeof(glm::vec4);  // every buffer is a vec4 per pixel
       dispatch(cmd, resolve, count,

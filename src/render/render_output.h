@@ -27,7 +27,7 @@ struct RenderOutput {
   std::map<std::string, Image> layers;                    // named parts of the image (e.g. "compensation")
 };
 
-// Called between submissions with the finished fraction in [0, 1].
-using ProgressFn = std::function<void(double)>;
+// Called between submissions with the finished fraction in [0, 1] and the stage the render is in.
+using ProgressFn = std::function<void(double fraction, const std::string& stage)>;
 
 }  // namespace manylight

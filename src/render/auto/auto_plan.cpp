@@ -6,6 +6,44 @@
 namespace manylight {
 namespace {
 
+// What the user said, which the plan follows instead of deciding.
+struct PlanRequest {
+  uint32_t width = 512, height = 512;
+  uint32_t samplesPerPixel = 1;  // primary hits per pixel of a many-light render
+  bool sppGiven = false;         // more than one: row-column sampling, one a pixel, is out
+  uint32_t shadowMapSize = 32;
+  bool visibilityGiven = false;
+  bool lightModelGiven = false;  // virtual lights asked for
+  LightModel lightModel = LightModel::Points;
+  bool selectionGiven = false;
+  LightSelection selection = LightSelection::All;
+  uint32_t lights = 4096;
+  bool compensate = false;  // --compensate given
+  bool clampOff = false;    // --clamp off: nothing to compensate
+  double compensationShare = 0.05;
+};
+
+PlanRequest requestOf(const RenderSettings& user) {
+  const ManyLightSettings& m = user.manyLight;
+  auto given = [&](const char* option) { return user.given.count(option) > 0; };  // by the name its group declares
+  PlanRequest r;
+  r.width = user.frame.width;
+  r.height = user.frame.height;
+  r.samplesPerPixel = user.frame.samplesPerPixel.value_or(1);
+  r.sppGiven = r.samplesPerPixel > 1;
+  r.shadowMapSize = m.shadowMaps.size;
+  r.visibilityGiven = given(VisibilitySettings::kOption);
+  r.lightModelGiven = given(LightModelSettings::kModelOption);
+  r.lightModel = m.model.model;
+  r.selectionGiven = given(LightSelectionSettings::kOption);
+  r.selection = m.selection.selection;
+  r.lights = m.lights.count;
+  r.compensate = m.compensation.enabled;
+  r.clampOff = m.clamp.clamp && m.clamp.clamp->mode == ClampMode::Off;
+  r.compensationShare = user.autoPlan.compensationShare;
+  return r;
+}
+
 std::string ofMaterials(uint32_t count, const SceneFeatures& f, const std::string& what) {
   return std::to_string(count) + " of " + std::to_string(f.materials) + " materials " + what;
 }
@@ -19,11 +57,21 @@ std::string percent(double share) {
 struct Planner {
   const SceneFeatures& f;
   const PilotFacts& pilot;
-  const PlanRequest& request;
+  const RenderSettings& user;
+  const PlanRequest request;
   AutoPlan plan;
 
-  void decide(std::string topic, std::string choice, std::string reason) {
-    plan.decisions.push_back({std::move(topic), std::move(choice), std::move(reason)});
+  void decide(std::string topic, std::string choice, std::string reason,
+              std::vector<std::pair<std::string, std::string>> options = {}) {
+    plan.decisions.push_back({std::move(topic), std::move(choice), std::move(reason), std::move(options)});
+  }
+
+  // The plan's method: its preset over the user's settings (the fields the plan does not decide).
+  void useMethod(Method method) {
+    const RenderSettings preset = presetSettings(method);
+    plan.settings.method = method;
+    plan.settings.manyLight.model = preset.manyLight.model;
+    plan.settings.manyLight.selection = preset.manyLight.selection;
   }
 
   // The path tracer instead of virtual lights: no light, no light-path vertex, or a small direct-lit scene.
@@ -36,16 +84,16 @@ struct Planner {
       why = "a small scene (" + std::to_string(f.triangles) + " triangles) lit directly: a bounce keeps " +
             percent(pilot.paths.indirectToDirect) + " of the pilot's light (< " + percent(kDirectLitShare) + ")";
     if (why.empty()) return false;
-    decide("method", "path tracer", why);
-    plan.method = "pt";
-    plan.args = "--method pt";
+    decide("method", "path tracer", why, {{"--method", "pt"}});
+    useMethod(Method::PathTracer);
     return true;
   }
 
   bool sphericalLights() {
-    if (!request.lightModel.empty()) {
-      const bool spherical = request.lightModel == "vsl";
-      decide("light model", spherical ? "spherical lights" : "point lights", "--light-model " + request.lightModel + " given");
+    if (request.lightModelGiven) {
+      const bool spherical = request.lightModel == LightModel::Spheres;
+      decide("light model", spherical ? "spherical lights" : "point lights",
+             std::string("--light-model ") + (spherical ? "vsl" : "vpl") + " given");
       return spherical;
     }
     const std::string glossyMaterials = ofMaterials(f.glossy, f, "are glossy (roughness <= 0.3)");
@@ -94,7 +142,9 @@ struct Planner {
     snprintf(clamp, sizeof clamp, "clamping at c = %g removes ", pilot.clamp);
     decide("compensation", on ? "on" : "none",
            clamp + percent(pilot.clampRemovedShare) + " of the pilot image's energy (" + (on ? "> " : "<= ") +
-               percent(request.compensationShare) + (on ? "): compensation paths add it back" : ")"));
+               percent(request.compensationShare) + (on ? "): compensation paths add it back" : ")"),
+           on ? std::vector<std::pair<std::string, std::string>>{{"--compensate", ""}}
+              : std::vector<std::pair<std::string, std::string>>{});
     return on;
   }
 
@@ -110,7 +160,9 @@ struct Planner {
   // After the many-light plan: the path tracer instead where its pilot predicts a small error in the time
   // that plan would take.
   void pathTracerAtEqualTime(bool spherical) {
-    if (!pilot.ran || pilot.pathTracer.msPerPixelSample <= 0 || request.methodGiven || plan.method == "mrcs") return;
+    if (!pilot.ran || pilot.pathTracer.msPerPixelSample <= 0 || request.lightModelGiven ||
+        plan.settings.method == Method::RowColumn)
+      return;
     const double ms = manyLightMs(spherical);
     const double spp = ms / (pilot.pathTracer.msPerPixelSample * request.width * request.height);
     const double predicted = pilot.pathTracer.relMsePerSample / std::max(spp, 1.0);
@@ -118,14 +170,15 @@ struct Planner {
     snprintf(measured, sizeof measured, "the path tracer's pilot predicts relMSE %.2g at %.0f spp, the %.1f s (GPU) %s would take",
              predicted, spp, ms / 1000, spherical ? "spherical lights" : "the point lights");
     if (predicted > kPathTracerEnoughRelMse) {
-      decide("method", plan.method, measured + std::string(" (> ") + percent(kPathTracerEnoughRelMse) + ")");
+      decide("method", methodName(plan.settings.method), measured + std::string(" (> ") + percent(kPathTracerEnoughRelMse) + ")");
       return;
     }
     const uint32_t samples = uint32_t(std::clamp(std::lround(spp), 1l, 65536l));
     decide("method", "path tracer, " + std::to_string(samples) + " spp",
-           measured + std::string(" (<= ") + percent(kPathTracerEnoughRelMse) + "): virtual lights' bias would not pay");
-    plan.method = "pt";
-    plan.args = "--method pt --spp " + std::to_string(samples);
+           measured + std::string(" (<= ") + percent(kPathTracerEnoughRelMse) + "): virtual lights' bias would not pay",
+           {{"--method", "pt"}, {"--spp", std::to_string(samples)}});
+    useMethod(Method::PathTracer);
+    plan.settings.frame.samplesPerPixel = samples;
   }
 
   void visibility() {
@@ -139,8 +192,9 @@ struct Planner {
     const bool hybrid = share <= kHybridErrorShare;
     decide("visibility", hybrid ? "hybrid" : "shadow rays",
            moved + (hybrid ? " (<= " + percent(kHybridErrorShare) + "): rays where a map's footprint disagrees"
-                           : " (> " + percent(kHybridErrorShare) + "): light leaks through the maps"));
-    plan.args += hybrid ? " --visibility hybrid" : " --visibility ray";
+                           : " (> " + percent(kHybridErrorShare) + "): light leaks through the maps"),
+           {{"--visibility", hybrid ? "hybrid" : "ray"}});
+    plan.settings.manyLight.visibility.mode = hybrid ? VplVisibility::Hybrid : VplVisibility::Ray;
   }
 
   void shaders() {
@@ -150,49 +204,90 @@ struct Planner {
            out == "none" ? "the scene uses every feature" : "no triangle of the scene uses " + out + ": compiled out");
   }
 
+  // Row-column sampling where the lights are many and nothing the user gave rules it out.
+  bool rowColumn() {
+    if (request.selectionGiven) {
+      const bool rows = request.selection == LightSelection::RowColumn;
+      decide("lights", rows ? "row-column sampling" : "every light gathered",
+             std::string("--light-selection ") + (rows ? "row-column" : "all") + " given");
+      return rows;
+    }
+    if (request.lights < kRowColumnLights) {
+      decide("lights", "every light gathered", std::to_string(request.lights) + " lights < " + std::to_string(kRowColumnLights));
+      return false;
+    }
+    if (request.sppGiven) {
+      decide("lights", "every light gathered",
+             "--spp " + std::to_string(request.samplesPerPixel) + " given: row-column sampling renders one primary hit a pixel");
+      return false;
+    }
+    decide("lights", "row-column sampling",
+           std::to_string(request.lights) + " lights >= " + std::to_string(kRowColumnLights) +
+               ": clustering them from sampled rows costs far less than gathering every one",
+           {{"--method", "mrcs"}});
+    return true;
+  }
+
   AutoPlan run() {
     shaders();
-    if (pathTracerSuffices()) return plan;
+    if (!pathTracerSuffices()) planVirtualLights();
+    overrideWithTheUsersOptions();
+    return plan;
+  }
+
+  void planVirtualLights() {
     const bool spherical = sphericalLights();
     if (f.metallic > 0 && spherical)
       decide("emission", "whole BRDF lobe",
              ofMaterials(f.metallic, f, "are metallic") + ": diffuse-only emission would drop all their light");
-    const std::string model = spherical ? "vsl" : "vpl";
-    const std::string count = " --lights " + std::to_string(request.lights);
-    if (request.lights >= kRowColumnLights) {
-      decide("lights", "row-column sampling",
-             std::to_string(request.lights) + " lights >= " + std::to_string(kRowColumnLights) +
-                 ": clustering them from sampled rows costs far less than gathering every one");
+    if (rowColumn()) {
       if (f.nearMirror > 0)
         decide("warning", "near-mirror receivers",
                ofMaterials(f.nearMirror, f, "are near-mirrors (roughness < 0.05)") +
-                   ": row-column sampling leaves blotches on them (README)");
-      plan.method = "mrcs";
-      plan.args = "--method mrcs --light-model " + model + count;
+                   ": row-column sampling leaves blotches on them (docs/methods/mrcs.md)");
+      useMethod(Method::RowColumn);
+      plan.settings.manyLight.model.model = spherical ? LightModel::Spheres : LightModel::Points;
     } else {
-      decide("lights", "every light gathered",
-             std::to_string(request.lights) + " lights < " + std::to_string(kRowColumnLights));
-      plan.method = model;
-      plan.args = "--method " + model + count;
+      useMethod(spherical ? Method::Vsl : Method::Vpl);
     }
     plan.clampedPointLights = !spherical && !request.clampOff;
-    if (!spherical && compensation()) plan.args += " --compensate";
+    if (!spherical && compensation()) plan.settings.manyLight.compensation.enabled = true;
     visibility();
     pathTracerAtEqualTime(spherical);
-    return plan;
+  }
+
+  // Options the user gave win over the plan's, field by field (--method aside: it asked for the plan).
+  void overrideWithTheUsersOptions() {
+    for (const Option<RenderSettings>& o : RenderSettings::options())
+      if (o.name != RenderSettings::kMethodOption && user.given.count(o.name)) {
+        const std::optional<std::string> value = o.format(user);
+        if (value) o.parse(plan.settings, *value);
+      }
   }
 };
 
 }  // namespace
 
-AutoPlan planRender(const SceneFeatures& features, const PilotFacts& pilot, const PlanRequest& request) {
-  return Planner{features, pilot, request, {}}.run();
+AutoPlan planRender(const SceneFeatures& features, const PilotFacts& pilot, const RenderSettings& user) {
+  AutoPlan start;
+  start.settings = user;
+  return Planner{features, pilot, user, requestOf(user), std::move(start)}.run();
 }
 
-std::string describeAutoPlan(const AutoPlan& plan) {
+std::string describeAutoPlan(const AutoPlan& plan, const RenderSettings& running, const GroupsRead& read) {
   std::string out;
-  for (const PlanDecision& d : plan.decisions) out += d.topic + ": " + d.choice + ", because " + d.reason + "\n";
-  return out + "render options: " + plan.args + "\n";
+  for (const PlanDecision& d : plan.decisions) {
+    out += d.topic + ": " + d.choice + ", because " + d.reason;
+    for (const auto& [option, planned] : d.options) {
+      if (!plan.settings.given.count(option)) continue;
+      for (const Option<RenderSettings>& o : RenderSettings::options())
+        if (o.name == option && o.format(plan.settings) != std::optional<std::string>(planned))
+          out += "; overridden: " + option + " " + o.format(plan.settings).value_or("") + " is yours (the plan's: " +
+                 (planned.empty() ? option : planned) + ")";
+    }
+    out += "\n";
+  }
+  return out + "render options: " + formatRenderArguments(running, read) + "\n";
 }
 
 }  // namespace manylight

@@ -1,11 +1,15 @@
-// The automatic plan (issue 13): a pure function from a scene's facts (scene_features.h), the pilot's
-// measurements (pilot.h) and the user's overrides to the many-light method and its settings, each decision
-// with the reason it was taken. `--method auto` (the default) runs it; `manylight explain SCENE` prints it.
+// The automatic plan: a pure function from a scene's facts (scene_features.h), the pilot's measurements
+// (pilot.h) and the user's settings to the method and its settings, each decision with the reason it was
+// taken. The options the user gave are followed where the plan decides (--light-model, --compensate,
+// --visibility, ...) and override its settings field by field where it would not. `--method auto` (the
+// default) runs it; `manylight explain SCENE` prints it.
 #pragma once
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "render/auto/pilot.h"
+#include "render/settings/render_settings.h"
 #include "scene/scene_features.h"
 
 namespace manylight {
@@ -22,8 +26,6 @@ constexpr uint32_t kRowColumnLights = 32768;
 constexpr double kGlossyLightShare = 0.02;
 constexpr double kGlossyPixelShare = 0.02;
 constexpr double kGlossyIndirectShare = 0.005;
-// Compensation when the pilot says clamping removes more than this share of the image's energy.
-constexpr double kDefaultCompensationShare = 0.05;
 // The path tracer for a small scene where a bounce keeps less than this share of the light: direct light
 // is then nearly all of the image, and next-event estimation renders it without any virtual light.
 constexpr double kDirectLitShare = 0.05;
@@ -44,34 +46,25 @@ struct PlanDecision {
   std::string topic;   // "light model", "lights", "compensation", ...
   std::string choice;  // "spherical lights"
   std::string reason;  // "3 of 12 materials are glossy (roughness <= 0.3) and receive 40 % of ..."
-};
-
-// What the user said on the command line, which the plan follows instead of deciding.
-struct PlanRequest {
-  uint32_t width = 512, height = 512;
-  uint32_t samplesPerPixel = 1;  // primary hits per pixel of a many-light render
-  uint32_t shadowMapSize = 32;
-  bool visibilityGiven = false;  // --visibility given
-  bool methodGiven = false;      // --light-model given: virtual lights asked for
-  uint32_t lights = 4096;
-  std::string lightModel;  // "vpl" or "vsl" (--light-model); empty: decide
-  bool compensate = false;  // --compensate given
-  bool clampOff = false;    // --clamp off: nothing to compensate
-  double compensationShare = kDefaultCompensationShare;
+  // The options the decision set, each with the plan's value ("--spp", "946"): where the user gave one
+  // too, the user's value runs and the printed plan says so.
+  std::vector<std::pair<std::string, std::string>> options = {};
 };
 
 struct AutoPlan {
-  std::string method;  // "vpl", "vsl", "mrcs", "pt"
+  RenderSettings settings;  // what runs: the plan's method and settings, the user's options over them
   bool clampedPointLights = false;  // the light model is clamped VPLs: what the clamping pilot measures
-  std::string args;    // render options: "--method vsl --lights 4096"
   std::vector<PlanDecision> decisions;
 };
 
 // `pilot.ran` false: the decisions the analysis alone supports (any glossy material: spherical lights;
 // no compensation).
-AutoPlan planRender(const SceneFeatures& features, const PilotFacts& pilot, const PlanRequest& request);
+AutoPlan planRender(const SceneFeatures& features, const PilotFacts& pilot, const RenderSettings& user);
 
-// One line per decision: "light model: spherical lights, because ..."
-std::string describeAutoPlan(const AutoPlan& plan);
+// One line per decision ("light model: spherical lights, because ..."), each option of it the user
+// overrode marked, then the settings that run as a command line ("render options: --method vsl ...":
+// `running`, the plan's settings as its method resolves them, with the options of the groups `read`,
+// which that method reads).
+std::string describeAutoPlan(const AutoPlan& plan, const RenderSettings& running, const GroupsRead& read);
 
 }  // namespace manylight

@@ -6,13 +6,13 @@
 #include <cmath>
 #include <glm/gtc/packing.hpp>
 
-#include "render/many_light/instant_radiosity.h"
-#include "render/pt/path_tracer.h"
 #include "render/many_light/light_set.h"
+#include "render/many_light/pipeline.h"
 #include "render/many_light/primary_hits.h"
-#include "render/progressive.h"
-#include "scene/scene_features.h"
 #include "render/many_light/stage_context.h"
+#include "render/progressive.h"
+#include "render/pt/path_tracer.h"
+#include "scene/scene_features.h"
 
 namespace manylight {
 
@@ -29,12 +29,6 @@ void addTiming(PilotFacts& pilot, const std::vector<PassTiming>& passes) {
     pilot.gpuMs += p.gpuMs;
     pilot.submissions += p.submissions;
   }
-}
-
-double passMs(const RenderOutput& out, const std::string& name) {
-  for (const PassTiming& p : out.passes)
-    if (p.name == name) return p.gpuMs;
-  return 0;
 }
 
 // The record's lobe as packLight (vpl.glsl) wrote it.
@@ -75,7 +69,7 @@ LightPathFacts measureTransport(VulkanContext& ctx, PipelineLibrary& pipelines, 
   PassRunner runner(ctx);
   CounterBuffer counters(ctx, runner);
   StageContext stage{ctx, pipelines, scene, runner, counters};
-  LightSetSettings settings;
+  LightSetConfig settings;
   settings.targetLights = lights;
   settings.seed = seed;
   settings.residency = LightResidency::Resident;
@@ -109,50 +103,66 @@ PathTracerFacts measurePathTracer(VulkanContext& ctx, PipelineLibrary& pipelines
                                   uint32_t height, uint32_t seed, PilotFacts& timing) {
   const auto start = std::chrono::steady_clock::now();
   const glm::uvec2 size = pilotImageSize(width, height);
-  PathTracerSettings settings;
+  PathTracerPlan settings;
+  settings.width = size.x;
+  settings.height = size.y;
   settings.samplesPerPixel = kPathTracerPilotSpp;
   settings.seed = seed;
-  RenderOutput a = renderPathTraced(ctx, pipelines, scene, settings, size.x, size.y);
+  RenderOutput a = renderPathTraced(ctx, pipelines, scene, settings);
   settings.seed = iterationSeed(seed, 1);  // an independent image, as a progressive render's second
-  RenderOutput b = renderPathTraced(ctx, pipelines, scene, settings, size.x, size.y);
+  RenderOutput b = renderPathTraced(ctx, pipelines, scene, settings);
   addTiming(timing, a.passes);
   addTiming(timing, b.passes);
   timing.wallMs += millisecondsSince(start);
   PathTracerFacts facts;
   // One image's relMSE is twice that of the mean of the two (progressive.h's estimate from two halves).
   facts.relMsePerSample = 2 * estimatedRelMse(a.image, 1, b.image, 1, false) * kPathTracerPilotSpp;
-  facts.msPerPixelSample = (passMs(a, "trace_paths") + passMs(b, "trace_paths")) /
+  facts.msPerPixelSample = (passMilliseconds(a.passes, Pass::TracePaths) + passMilliseconds(b.passes, Pass::TracePaths)) /
                            (2.0 * size.x * size.y * kPathTracerPilotSpp);
   return facts;
 }
+
+namespace {
+
+// A pilot's many-light render: `lights` point lights with maps of `mapSize`, clamped at c (+inf: off),
+// seen through `visibility`, over the pilot image.
+RenderOutput pilotManyLightRender(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, glm::uvec2 size,
+                                  uint32_t seed, uint32_t lights, uint32_t mapSize, float c, VplVisibility visibility) {
+  FrameSettings frame;
+  frame.width = size.x;
+  frame.height = size.y;
+  frame.seed = seed;
+  ManyLightSettings settings;
+  settings.lights.count = lights;
+  settings.shadowMaps.size = mapSize;
+  settings.clamp.clamp = std::isinf(c) ? Clamp{ClampMode::Off} : Clamp{ClampMode::Fixed, c};
+  settings.visibility.mode = visibility;
+  GroupsRead read;
+  return renderManyLight(ctx, pipelines, scene, planManyLight(frame, SettingsView(settings, read), scene.features));
+}
+
+}  // namespace
 
 void measureVirtualLights(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, uint32_t lights, float c,
                           uint32_t mapSize, uint32_t width, uint32_t height, uint32_t seed, PilotFacts& pilot) {
   const auto start = std::chrono::steady_clock::now();
   const glm::uvec2 size = pilotImageSize(width, height);
-  InstantRadiositySettings settings;
-  settings.targetVpls = std::min(lights, kClampPilotLights);
-  settings.shadowMapSize = kClampPilotMapSize;
-  settings.clampMode = std::isinf(c) ? ClampMode::Off : ClampMode::Fixed;
-  settings.clampValue = c;
-  settings.seed = seed;
-  RenderOutput clamped = renderInstantRadiosity(ctx, pipelines, scene, settings, size.x, size.y);
+  RenderOutput clamped = pilotManyLightRender(ctx, pipelines, scene, size, seed, std::min(lights, kClampPilotLights),
+                                              kClampPilotMapSize, c, VplVisibility::ShadowMap);
   addTiming(pilot, clamped.passes);
   // Of the image with clamping's loss added back: the share of the unclamped energy that was removed.
   const double removedOfClamped = clamped.methodStats.value("energy_removed_relative", 0.0);
   pilot.clamp = c;
   pilot.clampRemovedShare = removedOfClamped / (1 + removedOfClamped);
   const double vpls = std::max(1.0, clamped.methodStats.value("vpl_count", 1.0)), pixels = double(size.x) * size.y;
-  pilot.cost.mapMsPerLightTexel = passMs(clamped, "render_shadow_maps") / (vpls * kClampPilotMapSize * kClampPilotMapSize);
-  pilot.cost.gatherMsPerPair = passMs(clamped, "gather_vpls") / (vpls * pixels);
-  pilot.cost.primaryMsPerPixel = passMs(clamped, "trace_primary") / pixels;
+  pilot.cost.mapMsPerLightTexel =
+      passMilliseconds(clamped.passes, Pass::RenderShadowMaps) / (vpls * kClampPilotMapSize * kClampPilotMapSize);
+  pilot.cost.gatherMsPerPair = passMilliseconds(clamped.passes, Pass::GatherVpls) / (vpls * pixels);
+  pilot.cost.primaryMsPerPixel = passMilliseconds(clamped.passes, Pass::TracePrimary) / pixels;
 
   // Shadow maps of the render's size against shadow rays, pair by pair.
-  settings.targetVpls = std::min(lights, kVisibilityPilotLights);
-  settings.shadowMapSize = mapSize;
-  settings.clampMode = ClampMode::Off;
-  settings.visibility = VplVisibility::Compare;
-  RenderOutput compared = renderInstantRadiosity(ctx, pipelines, scene, settings, size.x, size.y);
+  RenderOutput compared = pilotManyLightRender(ctx, pipelines, scene, size, seed, std::min(lights, kVisibilityPilotLights),
+                                               mapSize, INFINITY, VplVisibility::Compare);
   addTiming(pilot, compared.passes);
   const double energy = sumRgb(compared.image.pixels);
   const double moved = std::abs(compared.methodStats.value("visibility_energy_moved", 0.0));

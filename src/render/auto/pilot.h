@@ -1,4 +1,4 @@
-// The automatic plan's pilot (issue 13): the facts about a scene that only light transport can tell, from
+// The automatic plan's pilot: the facts about a scene that only light transport can tell, from
 // cheap measurements on the device before the render, all over a small pilot image (at most
 // kPilotImageSide pixels a side, the render's aspect).
 //  - Light transport: a few thousand light-path vertices, exactly as instant radiosity deposits its VPLs,
@@ -13,13 +13,12 @@
 //    residual scales as 1/N), and the time of each stage per light and per pair; and a few VPLs seen through
 //    shadow maps and shadow rays both: the share of the energy the maps get wrong (light leaks).
 #pragma once
-#include "scene/gpu_scene.h"
 #include "gpu/programs.h"
 #include "render/render_output.h"
+#include "scene/gpu_scene.h"
 
 namespace manylight {
 
-constexpr uint32_t kDefaultPilotLights = 2048;
 constexpr uint32_t kPilotImageSide = 48;
 constexpr uint32_t kClampPilotLights = 1024;        // the clamping image's VPLs at most
 constexpr uint32_t kClampPilotMapSize = 16;         // its shadow maps' side: clamping needs no sharp shadows

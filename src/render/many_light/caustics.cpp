@@ -1,13 +1,15 @@
 #include "render/many_light/caustics.h"
 
+#include "render/passes.h"
+
 #include "render/render_common.h"
 
 namespace manylight {
 
-std::string whyCausticsStayWithTheVpls(CausticMode mode, const GpuScene& scene) {
+std::string whyCausticsStayWithTheVpls(CausticMode mode, const SceneFeatures& scene) {
   if (mode == CausticMode::Vpls) return "--caustics vpls";
-  if (scene.features.causticCasterTriangles == 0) return "no caustic casters";
-  if (scene.data.lightCount == 0) return "no lights";
+  if (scene.causticCasterTriangles == 0) return "no caustic casters";
+  if (scene.lights() == 0) return "no lights";
   return "";
 }
 
@@ -23,9 +25,9 @@ Caustics::Caustics(ManyLightFrame& frame, uint32_t seed, float directWeight)
 
 void Caustics::trace(uint32_t sample) {
   StageContext& stage = frame_.stage;
-  const Pipeline& pipeline = stage.pipelines.get("trace_caustics", sceneFeatureConstants(stage.scene));
+  const Pipeline& pipeline = stage.pipelines.get(passShader(Pass::TraceCaustics), sceneFeatureConstants(stage.scene));
   const uint32_t particles = particlesPerSample();
-  frame_.runner.record("trace_caustics", [&](VkCommandBuffer cmd) {
+  frame_.runner.record(passName(Pass::TraceCaustics), [&](VkCommandBuffer cmd) {
     forEachPixelRange(particles, [&](uint32_t first, uint32_t count) {
       gpu::CausticPush push{};
       push.scene = stage.scene.sceneData.address;
@@ -66,7 +68,7 @@ void Caustics::addTo(RenderOutput& out) const {
       {"energy_share", imageEnergy > 0 ? energy / imageEnergy : 0.0}};
 }
 
-void addCausticsNotTraced(RenderOutput& out, CausticMode mode, const GpuScene& scene) {
+void addCausticsNotTraced(RenderOutput& out, CausticMode mode, const SceneFeatures& scene) {
   std::string why = whyCausticsStayWithTheVpls(mode, scene);
   out.methodStats["caustics"] = {{"light_traced", false},
                                  {"why", why.empty() ? "left out (CausticMode::LeftOut)" : why}};

@@ -5,7 +5,7 @@
 // scene's mirror box: one such spot was 90 % of its reference's error), and a compensation path finds
 // the same light only when its light sample falls inside the lobe. Particles from the lights toward the
 // casters sample the lobe instead and are splatted into the pixel that sees where they land. The gather
-// leaves those VPLs out at primary hits (GatherSettings::causticsApart) and the compensation paths their
+// leaves those VPLs out at primary hits (GatherConfig::causticsApart) and the compensation paths their
 // light sample at a caster (CompensationPush::causticsApart), so every path is counted once and the sum
 // keeps the method's own expectation (unbiased with compensation); the caustics themselves come in
 // unclamped, since light tracing has no spike to clamp.
@@ -13,24 +13,14 @@
 #include <string>
 
 #include "render/many_light/many_light_frame.h"
+#include "render/many_light/settings.h"
 
 namespace manylight {
 
-// How a many-light render estimates its caustics.
-enum class CausticMode {
-  LightTraced,  // by this stage, where the scene has casters and lights (the default)
-  Vpls,         // by the VPLs on the casters and the compensation paths, as all the rest
-  LeftOut,      // by neither: the caustics are missing (tests, to show what the split carries)
-};
-
 // "" where caustics are apart from the VPLs in this scene (light-traced, or left out), else why not.
-std::string whyCausticsStayWithTheVpls(CausticMode mode, const GpuScene& scene);
-inline bool causticsApart(CausticMode mode, const GpuScene& scene) {
+std::string whyCausticsStayWithTheVpls(CausticMode mode, const SceneFeatures& scene);
+inline bool causticsApart(CausticMode mode, const SceneFeatures& scene) {
   return whyCausticsStayWithTheVpls(mode, scene).empty();
-}
-// Whether the Caustics stage runs: caustics apart, and light-traced rather than left out.
-inline bool lightTracesCaustics(CausticMode mode, const GpuScene& scene) {
-  return mode == CausticMode::LightTraced && causticsApart(mode, scene);
 }
 
 class Caustics {
@@ -61,6 +51,6 @@ class Caustics {
 };
 
 // The caustics' stats where the stage does not run: why (out.methodStats["caustics"]).
-void addCausticsNotTraced(RenderOutput& out, CausticMode mode, const GpuScene& scene);
+void addCausticsNotTraced(RenderOutput& out, CausticMode mode, const SceneFeatures& scene);
 
 }  // namespace manylight

@@ -1,5 +1,7 @@
 #include "render/many_light/compensation.h"
 
+#include "render/passes.h"
+
 #include <algorithm>
 
 namespace manylight {
@@ -29,11 +31,11 @@ Compensation::Compensation(ManyLightFrame& frame, uint32_t pathsPerHit, bool cau
 
 void Compensation::tracePaths(uint32_t sample) {
   StageContext& stage = frame_.stage;
-  const Pipeline& pipeline = stage.pipelines.get("trace_compensation", sceneFeatureConstants(stage.scene));
+  const Pipeline& pipeline = stage.pipelines.get(passShader(Pass::TraceCompensation), sceneFeatureConstants(stage.scene));
   // Each submission allocates receiver slots from zero, after those in use: wait for the count.
   frame_.runner.flush();
   const uint64_t receiversBefore = frame_.counters.totals().receiverCount;
-  frame_.runner.record("trace_compensation", [&](VkCommandBuffer cmd) {
+  frame_.runner.record(passName(Pass::TraceCompensation), [&](VkCommandBuffer cmd) {
     forEachPixelRange(frame_.pixels(), [&](uint32_t first, uint32_t count) {
       gpu::CompensationPush push{};
       push.scene = stage.scene.sceneData.address;
@@ -64,7 +66,7 @@ void Compensation::tracePaths(uint32_t sample) {
 
 void Compensation::gatherReceivers(const gpu::LightSelection& batch) {
   // The term's own VPL light goes into both of its sums: the image's VPL light and the layer's.
-  frame_.gather.gather("gather_compensation", batch, frame_.shadowMaps(),
+  frame_.gather.gather(passName(Pass::GatherCompensation), batch, frame_.shadowMaps(),
                        GatherTarget{receivers_.address, receiversUsed_, true, frame_.indirect.address, vpl_.address});
 }
 

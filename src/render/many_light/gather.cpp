@@ -1,5 +1,7 @@
 #include "render/many_light/gather.h"
 
+#include "render/passes.h"
+
 namespace manylight {
 namespace {
 
@@ -14,7 +16,7 @@ uint32_t visibilityMode(VplVisibility v) {
 
 }  // namespace
 
-void addLightModelConstants(const LightModelSettings& model, std::vector<SpecConstant>& constants) {
+void addLightModelConstants(const LightModelConfig& model, std::vector<SpecConstant>& constants) {
   constants.push_back({gpu::SPEC_VPL_EMISSION_DIFFUSE, model.diffuseEmission ? 1u : 0u});
   if (model.spherical) {
     constants.push_back({gpu::SPEC_SPHERICAL_LIGHTS, 1u});
@@ -22,7 +24,7 @@ void addLightModelConstants(const LightModelSettings& model, std::vector<SpecCon
   }
 }
 
-LightGather::LightGather(StageContext& stage, const GatherSettings& settings) : stage_(stage), settings_(settings) {}
+LightGather::LightGather(StageContext& stage, const GatherConfig& settings) : stage_(stage), settings_(settings) {}
 
 void LightGather::gather(const std::string& passName, const gpu::LightSelection& selection, const ShadowMaps* maps,
                          const GatherTarget& target) {
@@ -30,7 +32,7 @@ void LightGather::gather(const std::string& passName, const gpu::LightSelection&
   constants.push_back({gpu::SPEC_VISIBILITY_MODE, visibilityMode(settings_.visibility)});
   addLightModelConstants(settings_.model, constants);
   if (target.weightedReceivers) constants.push_back({gpu::SPEC_WEIGHTED_RECEIVERS, 1u});
-  const Pipeline& pipeline = stage_.pipelines.get("gather_vpls", constants);
+  const Pipeline& pipeline = stage_.pipelines.get(passShader(Pass::GatherVpls), constants);
   forEachSelectionPart(selection, kLightsPerDispatch, [&](const gpu::LightSelection& part) {
     stage_.runner.record(passName, uint64_t(target.count) * part.entryCount, [&](VkCommandBuffer cmd) {
       forEachPixelRange(target.count, [&](uint32_t first, uint32_t count) {

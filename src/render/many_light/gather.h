@@ -6,20 +6,14 @@
 #pragma once
 #include <string>
 
+#include "render/many_light/settings.h"
 #include "render/many_light/stage_context.h"
 #include "render/many_light/visibility.h"
 
 namespace manylight {
 
-// ShadowMap: depth maps only; Hybrid: depth maps, with an exact shadow ray for each pair whose 2x2 map
-// footprint disagrees (edges, where maps leak); Ray: shadow rays only; Compare: maps for the image, rays
-// to measure how they differ.
-enum class VplVisibility { ShadowMap, Hybrid, Ray, Compare };
-
-inline bool usesShadowMaps(VplVisibility v) { return v != VplVisibility::Ray; }
-
 // How a gather models each light (shared with row-column sampling's rows).
-struct LightModelSettings {
+struct LightModelConfig {
   bool diffuseEmission = false;  // lights emit through their Lambertian lobe only
   bool spherical = false;        // virtual spherical lights (each light's radius from the light set)
   uint32_t vslSamples = 1;       // VSL integral directions per sampling strategy (3 strategies)
@@ -27,11 +21,11 @@ struct LightModelSettings {
 };
 
 // The gather's specialization constants for a light model (gather_vpls, gather_rows).
-void addLightModelConstants(const LightModelSettings& model, std::vector<SpecConstant>& constants);
+void addLightModelConstants(const LightModelConfig& model, std::vector<SpecConstant>& constants);
 
-struct GatherSettings {
+struct GatherConfig {
   VplVisibility visibility = VplVisibility::ShadowMap;
-  LightModelSettings model;
+  LightModelConfig model;
   float clampValue = 0;          // c of min{c, f_r G}; +inf: no clamping
   // Primary hits that cast no caustics leave out the lights that start one (LIGHT_KEY_CAUSTIC): the
   // Caustics stage adds that light (caustics.h). Compensation receivers gather every light.
@@ -54,7 +48,8 @@ class LightGather {
   // loops), and llvmpipe allows 65535 loop iterations per invocation in total.
   static constexpr uint32_t kLightsPerDispatch = 64;
 
-  LightGather(StageContext& stage, const GatherSettings& settings);
+  LightGather(StageContext& stage, const GatherConfig& settings);
+  const GatherConfig& config() const { return settings_; }
 
   // Records pass `passName`: every receiver of `target` gathers `selection`. With shadow-map visibility
   // `maps` holds the maps of the selection's entries (at most ShadowMaps::kBatch of them, map 0 = the
@@ -64,7 +59,7 @@ class LightGather {
 
  private:
   StageContext& stage_;
-  const GatherSettings settings_;
+  const GatherConfig settings_;
 };
 
 }  // namespace manylight

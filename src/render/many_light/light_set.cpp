@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "gpu/vk_check.h"
+#include "render/passes.h"
 
 namespace manylight {
 namespace {
@@ -19,7 +20,7 @@ uint32_t checkedChunkShift(uint32_t capacity) {
 
 }  // namespace
 
-LightSet::LightSet(StageContext& stage, const LightSetSettings& settings)
+LightSet::LightSet(StageContext& stage, const LightSetConfig& settings)
     : stage_(stage), settings_(settings), chunkShift_(checkedChunkShift(settings.chunkCapacity)),
       table_(createHostBuffer(stage.ctx, kMaxChunks * sizeof(VkDeviceAddress), "light set chunk table")) {}
 
@@ -58,10 +59,10 @@ uint32_t LightSet::nextBatchPaths(uint32_t freeSlots) const {
 // The batch's light count is the host's to know (it sizes the passes that read the chunk): this is the one
 // wait of a batch, and it also runs the work recorded for the chunks before.
 uint32_t LightSet::traceBatch(uint32_t paths) {
-  const Pipeline& pipeline = stage_.pipelines.get("generate_vpls", sceneFeatureConstants(stage_.scene));
+  const Pipeline& pipeline = stage_.pipelines.get(passShader(Pass::GenerateVpls), sceneFeatureConstants(stage_.scene));
   const uint32_t capacity = paths * kMaxVplBounces;
   const uint64_t before = stage_.counters.totals().vplCount;
-  stage_.runner.record("generate_vpls", [&](VkCommandBuffer cmd) {
+  stage_.runner.record(passName(Pass::GenerateVpls), [&](VkCommandBuffer cmd) {
     const VkDeviceAddress freeSlots =
         storage_.back().address + VkDeviceAddress(current_.count) * kBytesPerLight;
     gpu::GenerateVplsPush push{stage_.scene.sceneData.address, freeSlots, stage_.counters.address(),
@@ -103,7 +104,7 @@ void LightSet::generate(const std::function<void(const LightChunk&)>& onChunk, c
     chunks_.back() = current_;
     lightCount_ += lights;
     if (lights == 0 && lightPaths_ > 64ull * settings_.targetLights) break;  // light escapes the scene
-    if (progress) progress(std::min(1.0, double(lightCount_) / settings_.targetLights));
+    if (progress) progress(std::min(1.0, double(lightCount_) / settings_.targetLights), passName(Pass::GenerateVpls));
   }
   if (current_.count > 0) onChunk(current_);
 }

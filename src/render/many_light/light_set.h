@@ -21,7 +21,7 @@ enum class LightResidency { Streamed, Resident };
 
 constexpr uint32_t kDefaultLightChunkCapacity = 1u << 14;  // 1.1 MB: a 4096-VPL render needs one
 
-struct LightSetSettings {
+struct LightSetConfig {
   uint64_t targetLights = 4096;  // light paths are traced until at least this many lights exist
   uint32_t seed = 1;
   uint32_t chunkCapacity = kDefaultLightChunkCapacity;  // a power of two, at least kMaxVplBounces
@@ -47,7 +47,7 @@ class LightSet {
   static constexpr uint32_t kMaxChunks = 1u << 16;  // the chunk table's entries
   static constexpr size_t kBytesPerLight = sizeof(gpu::LightRecord);
 
-  LightSet(StageContext& stage, const LightSetSettings& settings);
+  LightSet(StageContext& stage, const LightSetConfig& settings);
   LightSet(const LightSet&) = delete;
   LightSet& operator=(const LightSet&) = delete;
 
@@ -66,7 +66,8 @@ class LightSet {
   uint64_t lightCount() const { return lightCount_; }
   // The flux of a light is a sum over light paths: what the image's light is scaled by once all are traced.
   float fluxScale() const { return lightPaths_ ? float(1.0 / double(lightPaths_)) : 0.0f; }
-  const std::vector<LightChunk>& chunks() const { return chunks_; }  // Resident: every chunk so far
+  const std::vector<LightChunk>& chunks() const { return chunks_; }
+  uint32_t chunkCapacity() const { return settings_.chunkCapacity; }  // Resident: every chunk so far
   // The lights of a chunk, read back (Resident, or Streamed while the chunk is the current one).
   std::vector<gpu::LightRecord> download(const LightChunk& chunk) const;
   // Writes a chunk's lights back (the sphere radii stage): records.size() == chunk.count.
@@ -78,7 +79,7 @@ class LightSet {
   void startChunk();
 
   StageContext& stage_;
-  const LightSetSettings settings_;
+  const LightSetConfig settings_;
   const uint32_t chunkShift_;
   Buffer table_;                 // host-visible: DeviceAddress per chunk
   size_t storageIndex(const LightChunk& chunk) const;  // which storage_ holds the chunk

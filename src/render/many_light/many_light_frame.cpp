@@ -3,7 +3,7 @@
 namespace manylight {
 
 ManyLightFrame::ManyLightFrame(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
-                               const ManyLightFrameSettings& settings)
+                               const ManyLightFrameConfig& settings)
     : width(settings.width), height(settings.height), samplesPerPixel(settings.samplesPerPixel), runner(ctx),
       counters(ctx, runner), stage{ctx, pipelines, scene, runner, counters},
       primary(stage, settings.width, settings.height, settings.samplesPerPixel, settings.throughNearMirrors), lights(stage, settings.lights),

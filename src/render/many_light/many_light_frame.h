@@ -13,16 +13,16 @@
 
 namespace manylight {
 
-struct ManyLightFrameSettings {
+struct ManyLightFrameConfig {
   uint32_t width = 0, height = 0, samplesPerPixel = 1;
-  LightSetSettings lights;
-  GatherSettings gather;
+  LightSetConfig lights;
+  GatherConfig gather;
   uint32_t shadowMapSize = 32;
   bool throughNearMirrors = true;  // PrimaryHits' (vpl_types.h: PrimaryHit)
 };
 
 struct ManyLightFrame {
-  ManyLightFrame(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, const ManyLightFrameSettings& settings);
+  ManyLightFrame(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, const ManyLightFrameConfig& settings);
   ManyLightFrame(const ManyLightFrame&) = delete;
   ManyLightFrame& operator=(const ManyLightFrame&) = delete;
 

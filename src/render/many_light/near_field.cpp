@@ -1,5 +1,7 @@
 #include "render/many_light/near_field.h"
 
+#include "render/passes.h"
+
 #include <cmath>
 #include <unordered_map>
 
@@ -93,7 +95,7 @@ float NearField::radius(float clampValue) {
   return kReach / std::sqrt(float(M_PI) * clampValue);
 }
 
-NearField::NearField(ManyLightFrame& frame, float clampValue, const GatherSettings& gather,
+NearField::NearField(ManyLightFrame& frame, float clampValue, const GatherConfig& gather,
                      const std::vector<Light>& lights)
     : frame_(frame), gather_(gather), radius_(radius(clampValue)) {
   if (radius_ == 0) return;
@@ -127,10 +129,10 @@ void NearField::gather() {
   StageContext& stage = frame_.stage;
   std::vector<SpecConstant> constants = sceneFeatureConstants(stage.scene);
   addLightModelConstants(gather_.model, constants);
-  const Pipeline& pipeline = stage.pipelines.get("gather_near", constants);
+  const Pipeline& pipeline = stage.pipelines.get(passShader(Pass::GatherNear), constants);
   Buffer list = createBufferWith<gpu::NearCandidate>(stage.ctx, candidates_, "near candidates");
   const gpu::LightSelection lights = frame_.lights.range(0, 0);  // its chunk table: any light by index
-  frame_.runner.record("gather_near", uint64_t(candidates_.size()), [&](VkCommandBuffer cmd) {
+  frame_.runner.record(passName(Pass::GatherNear), uint64_t(candidates_.size()), [&](VkCommandBuffer cmd) {
     forEachPixelRange(uint32_t(candidates_.size()), [&](uint32_t first, uint32_t count) {
       gpu::NearPush push{};
       push.scene = stage.scene.sceneData.address;

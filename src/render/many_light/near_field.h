@@ -39,7 +39,7 @@ class NearField {
 
   // Lists the candidates: the frame's primary hits (sample 0) against `lights` (the whole set, resident,
   // as row-column sampling has read it back).
-  NearField(ManyLightFrame& frame, float clampValue, const GatherSettings& gather, const std::vector<Light>& lights);
+  NearField(ManyLightFrame& frame, float clampValue, const GatherConfig& gather, const std::vector<Light>& lights);
 
   float radiusUsed() const { return radius_; }
   // Records gather_near: the near pairs' light into the frame's VPL light.
@@ -49,7 +49,7 @@ class NearField {
 
  private:
   ManyLightFrame& frame_;
-  const GatherSettings gather_;
+  const GatherConfig gather_;
   float radius_ = 0;
   std::vector<gpu::NearCandidate> candidates_;
 };

@@ -1,5 +1,7 @@
 #include "render/many_light/primary_hits.h"
 
+#include "render/passes.h"
+
 namespace manylight {
 
 PrimaryHits::PrimaryHits(StageContext& stage, uint32_t width, uint32_t height, uint32_t samplesPerPixel,
@@ -9,11 +11,11 @@ PrimaryHits::PrimaryHits(StageContext& stage, uint32_t width, uint32_t height, u
 
 void PrimaryHits::trace(uint32_t sample, uint32_t seed, gpu::PixelSamples pixels, uint32_t directSamples,
                         VkDeviceAddress direct, std::optional<uint32_t> slot) {
-  const Pipeline& pipeline = stage_.pipelines.get("trace_primary", sceneFeatureConstants(stage_.scene));
+  const Pipeline& pipeline = stage_.pipelines.get(passShader(Pass::TracePrimary), sceneFeatureConstants(stage_.scene));
   // Each pixel sample traces up to 1 + 2 x directSamples rays at each of its hits, the mirrors' included
   // (counted work: the runner waits before the ray counter could wrap).
   const uint64_t rays = uint64_t(pixels_) * (1 + 2 * directSamples) * (1 + gpu::MAX_MIRROR_BOUNCES);
-  stage_.runner.record("trace_primary", rays, [&](VkCommandBuffer cmd) {
+  stage_.runner.record(passName(Pass::TracePrimary), rays, [&](VkCommandBuffer cmd) {
     forEachPixelRange(pixels_, [&](uint32_t first, uint32_t count) {
       gpu::TracePrimaryPush push{};
       push.scene = stage_.scene.sceneData.address;

@@ -7,10 +7,6 @@
 
 namespace manylight {
 
-// k: the paper's choice of neighbour; 10 here (README, "virtual spherical lights", says why and what
-// other values measured).
-constexpr uint32_t kDefaultVslNeighbours = 10;
-
 struct SphereRadiiStats {
   double milliseconds = 0;     // download, k-d tree, upload: all of it
   double medianRadius = 0;     // in scene units

@@ -1,5 +1,7 @@
 #include "render/many_light/visibility.h"
 
+#include "render/passes.h"
+
 #include <stdexcept>
 
 namespace manylight {
@@ -20,12 +22,12 @@ void ShadowMaps::renderAtPoints(VkDeviceAddress hits, VkDeviceAddress pointIndic
 
 void ShadowMaps::record(const gpu::LightSelection& selection, VkDeviceAddress points, VkDeviceAddress pointIndices) {
   if (selection.entryCount > kBatch) throw std::logic_error("more shadow maps than a batch holds");
-  const Pipeline& pipeline = stage_.pipelines.get("render_shadow_maps", sceneFeatureConstants(stage_.scene));
+  const Pipeline& pipeline = stage_.pipelines.get(passShader(Pass::RenderShadowMaps), sceneFeatureConstants(stage_.scene));
   const uint32_t texels = mapSize_ * mapSize_;
   // Maps per dispatch so that one dispatch stays within kMaxPixelsPerDispatch texels; one workgroup of
   // kThreadsPerMap invocations renders a map (render_shadow_maps.comp).
   const uint32_t mapsPerDispatch = std::max(1u, kMaxPixelsPerDispatch / texels);
-  stage_.runner.record("render_shadow_maps", uint64_t(selection.entryCount) * texels, [&](VkCommandBuffer cmd) {
+  stage_.runner.record(passName(Pass::RenderShadowMaps), uint64_t(selection.entryCount) * texels, [&](VkCommandBuffer cmd) {
     forEachSelectionPart(selection, mapsPerDispatch, [&](const gpu::LightSelection& part) {
       const VkDeviceAddress firstMap = VkDeviceAddress(part.entryOffset - selection.entryOffset) * texels;
       gpu::ShadowMapPush push{stage_.scene.sceneData.address, depths_.address + firstMap * sizeof(float),

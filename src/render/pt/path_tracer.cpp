@@ -1,11 +1,12 @@
 #include "render/pt/path_tracer.h"
-#include "gpu/stopwatch.h"
 
 #include <algorithm>
 #include <chrono>
 
-#include "shaders/pt/pt_types.h"
+#include "gpu/stopwatch.h"
+#include "render/progressive.h"
 #include "render/render_common.h"
+#include "shaders/pt/pt_types.h"
 
 namespace manylight {
 namespace {
@@ -22,13 +23,41 @@ uint32_t nextChunkSamples(uint32_t current, double lastMs) {
 
 }  // namespace
 
-RenderOutput renderPathTraced(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
-                              const PathTracerSettings& settings, uint32_t width, uint32_t height,
+const OptionTable<PathTracerSettings>& PathTracerSettings::options() {
+  static const OptionTable<PathTracerSettings> table = {
+      integerOption("--max-depth", &PathTracerSettings::maxDepth, 0, 1024, "N",
+                    "maximum path segments from the camera; 0 = unlimited (Russian roulette)"),
+      choiceOption("--sampler", &PathTracerSettings::sampler, {{"sobol", Sampler::Sobol}, {"independent", Sampler::Independent}},
+                   "the first bounces' light points and BRDF directions: Owen-scrambled Sobol' points, or independent"),
+  };
+  return table;
+}
+
+PathTracerPlan planPathTracer(const FrameSettings& frame, const PathTracerSettings& settings,
+                              const std::optional<ProgressiveIteration>& iteration) {
+  PathTracerPlan plan;
+  plan.width = frame.width;
+  plan.height = frame.height;
+  plan.samplesPerPixel = frame.samplesPerPixel.value_or(kDefaultPathTracerSpp);
+  plan.seed = frame.seed;
+  plan.maxDepth = settings.maxDepth;
+  if (settings.sampler == Sampler::Independent) plan.sobolBounces = 0;
+  plan.iterationPixels = iterationPixelSamples(iteration, plan.samplesPerPixel);
+  return plan;
+}
+
+std::string describePlan(const PathTracerPlan& plan) {
+  return std::string(passName(Pass::TracePaths)) + " (" + std::to_string(plan.samplesPerPixel) + " spp), " +
+         passName(Pass::ResolveImage);
+}
+
+RenderOutput renderPathTraced(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, const PathTracerPlan& settings,
                               const ProgressFn& progress) {
   auto start = std::chrono::steady_clock::now();
+  const uint32_t width = settings.width, height = settings.height;
   const uint32_t pixelCount = width * height;
   setImageSize(ctx, scene, width, height);
-  const Pipeline& trace = pipelines.get("trace_paths", sceneFeatureConstants(scene));
+  const Pipeline& trace = pipelines.get(passShader(Pass::TracePaths), sceneFeatureConstants(scene));
 
   Buffer accumulation = createBuffer(ctx, sizeof(glm::vec4) * pixelCount, "accumulation");
   PassRunner runner(ctx);
@@ -37,7 +66,7 @@ RenderOutput renderPathTraced(VulkanContext& ctx, PipelineLibrary& pipelines, Gp
   uint32_t chunk = 1;
   for (uint32_t sample = 0; sample < settings.samplesPerPixel;) {
     uint32_t count = std::min(chunk, settings.samplesPerPixel - sample);
-    double ms = runner.run("trace_paths", [&](VkCommandBuffer cmd) {
+    double ms = runner.run(passName(Pass::TracePaths), [&](VkCommandBuffer cmd) {
       for (uint32_t s = sample; s < sample + count; ++s) {
         forEachPixelRange(pixelCount, [&](uint32_t first, uint32_t count) {
           gpu::PathTracePush push{};
@@ -60,7 +89,7 @@ RenderOutput renderPathTraced(VulkanContext& ctx, PipelineLibrary& pipelines, Gp
     });
     sample += count;
     chunk = nextChunkSamples(count, ms);
-    if (progress) progress(double(sample) / settings.samplesPerPixel);
+    if (progress) progress(double(sample) / settings.samplesPerPixel, passName(Pass::TracePaths));
   }
 
   RenderOutput out;

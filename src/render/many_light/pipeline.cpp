@@ -1,0 +1,391 @@
+#include "render/many_light/pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "gpu/stopwatch.h"
+#include "render/many_light/caustics.h"
+#include "render/many_light/compensation.h"
+#include "render/many_light/many_light_frame.h"
+#include "render/many_light/near_field.h"
+#include "render/many_light/row_column.h"
+#include "render/many_light/sphere_radii.h"
+#include "render/progressive.h"
+#include "render/render_common.h"
+
+namespace manylight {
+
+const char* stageName(Stage stage) {
+  switch (stage) {
+    case Stage::PrimaryHits: return "primary hits";
+    case Stage::CompensationPaths: return "compensation paths";
+    case Stage::CausticPaths: return "caustic paths";
+    case Stage::LightSet: return "light set";
+    case Stage::SphereRadii: return "sphere radii";
+    case Stage::NearField: return "near field";
+    case Stage::Rows: return "rows";
+    case Stage::Clustering: return "clustering";
+    case Stage::ShadowMaps: return "shadow maps";
+    case Stage::Gather: return "gather";
+    case Stage::GatherCompensation: return "compensation gather";
+    case Stage::GatherNear: return "near-field gather";
+    case Stage::DirectOnlySamples: return "direct-light samples";
+    case Stage::Resolve: return "resolve";
+  }
+  return "?";
+}
+
+std::vector<Pass> stagePasses(Stage stage) {
+  switch (stage) {
+    case Stage::PrimaryHits: return {Pass::TracePrimary};
+    case Stage::CompensationPaths: return {Pass::TraceCompensation};
+    case Stage::CausticPaths: return {Pass::TraceCaustics};
+    case Stage::LightSet: return {Pass::GenerateVpls};
+    case Stage::Rows: return {Pass::RenderShadowMaps, Pass::GatherRows};
+    case Stage::ShadowMaps: return {Pass::RenderShadowMaps};
+    case Stage::Gather: return {Pass::GatherVpls};
+    case Stage::GatherCompensation: return {Pass::GatherCompensation};
+    case Stage::GatherNear: return {Pass::GatherNear};
+    case Stage::DirectOnlySamples: return {Pass::TracePrimary};
+    case Stage::Resolve: return {Pass::ResolveImage};
+    case Stage::SphereRadii:
+    case Stage::NearField:
+    case Stage::Clustering: return {};
+  }
+  return {};
+}
+
+bool ManyLightPlan::has(Stage stage) const { return std::find(stages.begin(), stages.end(), stage) != stages.end(); }
+
+namespace {
+
+bool perSample(Stage s) { return s == Stage::PrimaryHits || s == Stage::CompensationPaths || s == Stage::CausticPaths; }
+bool perBatch(Stage s) { return s == Stage::ShadowMaps || s == Stage::Gather || s == Stage::GatherCompensation; }
+
+std::string stageLabel(Stage stage) {
+  std::vector<Pass> passes = stagePasses(stage);
+  if (stage == Stage::Rows && passes.size() == 2) return "[render_shadow_maps at the rows,] gather_rows";
+  if (passes.empty()) return std::string(stageName(stage)) + " (host)";
+  std::string out;
+  for (Pass p : passes) out += (out.empty() ? "" : ", ") + std::string(passName(p));
+  if (stage == Stage::DirectOnlySamples) out += " (direct light only)";
+  return out;
+}
+
+// The settings' spp as the many-light pipeline reads it: primary hits, each kept for every gather.
+uint32_t manyLightSamplesPerPixel(const FrameSettings& frame, LightSelection selection) {
+  const uint32_t spp = frame.samplesPerPixel.value_or(1);
+  if (spp > kMaxManyLightSamplesPerPixel)
+    throw UsageError("--spp " + std::to_string(spp) + ": a many-light render keeps at most " +
+                     std::to_string(kMaxManyLightSamplesPerPixel) + " primary hits a pixel");
+  if (selection == LightSelection::RowColumn && spp != 1)
+    throw UsageError("--spp " + std::to_string(spp) + ": row-column sampling renders one primary hit per pixel");
+  return spp;
+}
+
+}  // namespace
+
+ManyLightPlan planManyLight(const FrameSettings& frame, const SettingsView<ManyLightSettings>& settings,
+                            const SceneFeatures& scene, const std::optional<ProgressiveIteration>& iteration) {
+  ManyLightPlan plan;
+  const LightSelectionSettings& selection = settings.get<LightSelectionSettings>();
+  const LightModelSettings& model = settings.get<LightModelSettings>();
+  const bool spheres = model.model == LightModel::Spheres;
+  const bool rowColumn = selection.selection == LightSelection::RowColumn;
+  plan.selection = selection.selection;
+  plan.width = frame.width;
+  plan.height = frame.height;
+  plan.seed = frame.seed;
+  plan.samplesPerPixel = manyLightSamplesPerPixel(frame, selection.selection);
+
+  const DirectLightSettings& direct = settings.get<DirectLightSettings>();
+  plan.directSamples = direct.samples;
+  if (direct.pixelSamples) {
+    if (*direct.pixelSamples < plan.samplesPerPixel)
+      throw UsageError("--direct-spp " + std::to_string(*direct.pixelSamples) + " is below --spp " +
+                       std::to_string(plan.samplesPerPixel) + ": every gathering sample is a direct-light sample too");
+    plan.directOnlyPixelSamples = *direct.pixelSamples - plan.samplesPerPixel;
+  }
+  // An iteration's pixel samples are its direct-light samples (the gathering ones are their first).
+  plan.iterationPixels = iterationPixelSamples(iteration, plan.directPixelSamples());
+  plan.throughNearMirrors = settings.get<NearMirrorSettings>().through;
+
+  plan.lights = LightSetConfig{settings.get<LightSetSettings>().count, frame.seed, kDefaultLightChunkCapacity,
+                               spheres || rowColumn ? LightResidency::Resident : LightResidency::Streamed};
+  plan.model = LightModelConfig{model.diffuseEmission, spheres, 1, frame.seed};
+  if (spheres) {
+    const SphericalLightSettings& s = settings.get<SphericalLightSettings>();
+    plan.sphereNeighbours = s.neighbours;
+    plan.model.vslSamples = s.samples;
+  }
+  plan.visibility = settings.get<VisibilitySettings>().mode;
+  if (usesShadowMaps(plan.visibility)) plan.shadowMapSize = settings.get<ShadowMapSettings>().size;
+  plan.clamp = settings.get<ClampSettings>().clamp.value_or(Clamp{spheres ? ClampMode::Off : ClampMode::Auto});
+  // Iteration I of a progressive render clamps as a render of (I + 1) times its lights would.
+  if (plan.clamp.mode == ClampMode::Progressive) plan.clampLightMultiple = (iteration ? iteration->index : 0) + 1;
+  plan.caustics = settings.get<CausticsSettings>().mode;
+  plan.causticsApart = causticsApart(plan.caustics, scene);
+  // Compensation adds back a point light's clamped f_r G; a sphere's clamp bounds its cone integral,
+  // whose residual no compensation path estimates: spheres never read it.
+  bool compensate = false;
+  if (!spheres && plan.clamp.mode != ClampMode::Off) {
+    const CompensationSettings& c = settings.get<CompensationSettings>();
+    compensate = c.enabled;
+    plan.compensationPathsPerHit = c.pathsPerHit;
+  }
+  bool nearField = false;
+  if (rowColumn) {
+    plan.rowColumn = settings.get<RowColumnSettings>();
+    nearField = plan.rowColumn.nearField && plan.clamp.mode != ClampMode::Off;  // its radius follows c
+  }
+
+  plan.stages.push_back(Stage::PrimaryHits);
+  if (compensate) plan.stages.push_back(Stage::CompensationPaths);
+  if (plan.caustics == CausticMode::LightTraced && plan.causticsApart) plan.stages.push_back(Stage::CausticPaths);
+  plan.stages.push_back(Stage::LightSet);
+  if (spheres) plan.stages.push_back(Stage::SphereRadii);
+  if (nearField) plan.stages.push_back(Stage::NearField);
+  if (rowColumn && plan.rowColumn.columnSelection == ColumnSelection::Clusters) plan.stages.push_back(Stage::Rows);
+  if (rowColumn) plan.stages.push_back(Stage::Clustering);
+  if (usesShadowMaps(plan.visibility)) plan.stages.push_back(Stage::ShadowMaps);
+  plan.stages.push_back(Stage::Gather);
+  if (compensate) plan.stages.push_back(Stage::GatherCompensation);
+  if (nearField) plan.stages.push_back(Stage::GatherNear);
+  if (plan.directOnlyPixelSamples > 0) plan.stages.push_back(Stage::DirectOnlySamples);
+  plan.stages.push_back(Stage::Resolve);
+  return plan;
+}
+
+std::string describePlan(const ManyLightPlan& plan) {
+  std::string out, batch;
+  auto add = [&](std::string& to, const std::string& what) { to += (to.empty() ? "" : ", ") + what; };
+  std::string samples;
+  for (Stage s : plan.stages) {
+    if (perSample(s)) add(samples, stageLabel(s));
+    else if (perBatch(s)) add(batch, stageLabel(s));
+  }
+  out = "per sample: " + samples;
+  bool batchWritten = false;
+  for (Stage s : plan.stages) {
+    if (perSample(s)) continue;
+    if (perBatch(s)) {
+      if (!batchWritten) out += "; per " + std::to_string(ShadowMaps::kBatch) + " lights: " + batch;
+      batchWritten = true;
+      continue;
+    }
+    out += "; " + stageLabel(s);
+  }
+  return out;
+}
+
+std::string describeStages(const ManyLightPlan& plan) {
+  std::string out;
+  for (Stage s : plan.stages) {
+    std::string what;
+    switch (s) {
+      case Stage::PrimaryHits:
+        what = std::to_string(plan.samplesPerPixel) + " a pixel, " + std::to_string(plan.directSamples) + " light samples each" +
+               (plan.throughNearMirrors ? ", through near mirrors" : "");
+        break;
+      case Stage::CompensationPaths: what = std::to_string(plan.compensationPathsPerHit) + " paths a primary hit"; break;
+      case Stage::LightSet:
+        what = std::to_string(plan.lights.targetLights) + (plan.model.spherical ? " spherical" : " point") + " lights, " +
+               (plan.lights.residency == LightResidency::Resident ? "resident" : "streamed");
+        break;
+      case Stage::SphereRadii: what = "each reaching its " + std::to_string(plan.sphereNeighbours) + "th nearest light"; break;
+      case Stage::Rows: what = std::to_string(plan.rowColumn.rows) + " rows"; break;
+      case Stage::Clustering: what = std::to_string(plan.rowColumn.columns) + " columns"; break;
+      case Stage::ShadowMaps: what = std::to_string(plan.shadowMapSize) + "^2 texels a light"; break;
+      case Stage::DirectOnlySamples: what = std::to_string(plan.directOnlyPixelSamples) + " a pixel"; break;
+      default: break;
+    }
+    out += "  " + std::string(stageName(s)) + ": " + stageLabel(s) + (what.empty() ? "" : " (" + what + ")") + "\n";
+  }
+  return out;
+}
+
+float automaticClampValue(double lights, double surfaceArea) {
+  return float(lights / (M_PI * std::max(surfaceArea, 1e-12)));
+}
+
+float clampValue(const ManyLightPlan& plan, const SceneSummary& summary) {
+  switch (plan.clamp.mode) {
+    case ClampMode::Off: return std::numeric_limits<float>::infinity();
+    case ClampMode::Fixed: return plan.clamp.value;
+    case ClampMode::Auto:
+    case ClampMode::Progressive: break;
+  }
+  return automaticClampValue(double(plan.lights.targetLights) * plan.clampLightMultiple, summary.surfaceArea);
+}
+
+nlohmann::json clampJson(float clampValue) {
+  return std::isinf(clampValue) ? nlohmann::json("off") : nlohmann::json(clampValue);
+}
+
+namespace {
+
+ManyLightFrameConfig frameConfig(const ManyLightPlan& plan, float clamp) {
+  return ManyLightFrameConfig{plan.width, plan.height, plan.samplesPerPixel, plan.lights,
+                              GatherConfig{plan.visibility, plan.model, clamp, plan.causticsApart},
+                              plan.shadowMapSize, plan.throughNearMirrors};
+}
+
+// Runs a plan's stages in their order (pipeline.h lists them).
+class ManyLightRenderer {
+ public:
+  ManyLightRenderer(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, const ManyLightPlan& plan)
+      : ctx_(ctx), plan_(plan), clamp_(clampValue(plan, scene.summary)),
+        frame_(ctx, pipelines, scene, frameConfig(plan, clamp_)) {
+    // The direct light's pixel samples per gathering sample: what the stages that add direct light scale by.
+    const float directWeight = float(plan.directPixelSamples()) / float(plan.samplesPerPixel);
+    if (plan.has(Stage::CompensationPaths))
+      compensation_.emplace(frame_, plan.compensationPathsPerHit, plan.causticsApart, clamp_, plan.seed, directWeight);
+    if (plan.has(Stage::CausticPaths)) caustics_.emplace(frame_, plan.seed, directWeight);
+  }
+
+  RenderOutput render(const ProgressFn& progress) {
+    const auto start = std::chrono::steady_clock::now();
+    for (uint32_t sample = 0; sample < plan_.samplesPerPixel; ++sample) traceSample(sample);
+    if (plan_.lights.residency == LightResidency::Resident) {
+      // Every light at once: the spheres' radii and the rows need the whole set.
+      frame_.lights.generate([](const LightChunk&) {}, progress);
+      if (plan_.has(Stage::SphereRadii)) radii_ = assignSphereRadii(frame_.stage, frame_.lights, plan_.sphereNeighbours);
+      if (plan_.selection == LightSelection::RowColumn) gatherRowColumnSelection();
+      else
+        for (const LightChunk& chunk : frame_.lights.chunks()) gatherSelection(frame_.lights.all(chunk));
+    } else {
+      frame_.lights.generate([&](const LightChunk& chunk) { gatherSelection(frame_.lights.all(chunk)); }, progress);
+    }
+    if (nearField_) nearField_->gather();
+    return finish(start);
+  }
+
+ private:
+  void traceSample(uint32_t sample) {
+    frame_.primary.trace(sample, plan_.seed, renderPixelSamples(plan_.iterationPixels, plan_.seed), plan_.directSamples,
+                         frame_.direct.address);
+    if (compensation_) compensation_->tracePaths(sample);
+    if (caustics_) caustics_->trace(sample);
+  }
+
+  // The per-batch stages over a selection of the light set, ShadowMaps::kBatch lights at a time.
+  void gatherSelection(const gpu::LightSelection& selection) {
+    forEachSelectionPart(selection, ShadowMaps::kBatch, [&](const gpu::LightSelection& batch) {
+      if (frame_.maps) frame_.maps->render(batch);
+      for (uint32_t sample = 0; sample < plan_.samplesPerPixel; ++sample)
+        frame_.gather.gather(passName(Pass::GatherVpls), batch, frame_.shadowMaps(), frame_.pixelTarget(sample));
+      // The receivers gather the same (weighted) lights: compensation stays unbiased for a selection too.
+      if (compensation_) compensation_->gatherReceivers(batch);
+    });
+  }
+
+  // Row-column sampling: the near field out of the matrix, the rows, the clustering, then the per-batch
+  // stages over the representatives.
+  void gatherRowColumnSelection() {
+    RowColumnSelection rowColumn(frame_, plan_.rowColumn, clamp_, plan_.seed);
+    if (plan_.has(Stage::NearField)) {
+      nearField_.emplace(frame_, clamp_, frame_.gather.config(), rowColumn.lightPoints());
+      frame_.nearRadius = nearField_->radiusUsed();
+    }
+    if (plan_.has(Stage::Rows)) rowColumn.measureRows();
+    const std::vector<gpu::LightEntry> entries = rowColumn.chooseColumns();
+    rowColumn.addTo(rowColumnStats_);
+    if (entries.empty()) return;
+    Buffer list = createBufferWith<gpu::LightEntry>(ctx_, entries, "representative lights");
+    gatherSelection(frame_.lights.list(list.address, uint32_t(entries.size())));
+    frame_.runner.flush();  // before `list` goes
+  }
+
+  // The pixel samples past samplesPerPixel add direct light only. Their hits are not gathered, so they
+  // are written over sample 0's once every gather has read those.
+  void traceDirectOnlySamples() {
+    if (plan_.directOnlyPixelSamples == 0) return;
+    frame_.runner.flush();
+    for (uint32_t sample = plan_.samplesPerPixel; sample < plan_.directPixelSamples(); ++sample)
+      frame_.primary.trace(sample, plan_.seed, renderPixelSamples(plan_.iterationPixels, plan_.seed), plan_.directSamples,
+                           frame_.direct.address, 0);
+  }
+
+  // How the shadow maps' visibility differs from shadow rays over the compared (pixel, light) pairs: the
+  // fraction that cross 0.5 either way, the mean |V_map - V_ray|, and the energy the maps add (negative:
+  // remove), as a sum over the image in its units and relative to the energy those pairs carry with
+  // exact visibility (null where that is 0: a closed box lit from outside).
+  void addVisibilityComparison(RenderOutput& out, float fluxScale) const {
+    const CounterTotals& c = frame_.counters.totals();
+    const double compared = double(c.visibilityCompared);
+    const double perImage = double(fluxScale) / plan_.samplesPerPixel;
+    out.methodStats["visibility_mismatch_fraction"] = compared ? c.visibilityMismatches / compared : 0.0;
+    out.methodStats["visibility_mean_abs_difference"] = compared ? c.visibilityAbsDifference / compared : 0.0;
+    out.methodStats["visibility_energy_moved"] = c.visibilityEnergyDifference * perImage;
+    out.methodStats["visibility_ray_energy"] = c.visibilityRayEnergy * perImage;
+    out.methodStats["visibility_energy_moved_relative"] =
+        c.visibilityRayEnergy > 0 ? nlohmann::json(c.visibilityEnergyDifference / c.visibilityRayEnergy) : nlohmann::json(nullptr);
+  }
+
+  RenderOutput finish(std::chrono::steady_clock::time_point start) {
+    frame_.runner.flush();  // the last batch's maps and gathers
+    // A light's flux is a sum over light paths: normalise by their number now that it is known.
+    const float fluxScale = frame_.lights.fluxScale();
+    RenderOutput out;
+    // The layer divides by the direct light's sample counts: before the direct-only samples add theirs.
+    Image compensation = compensation_ ? compensation_->layer(fluxScale) : Image{};
+    traceDirectOnlySamples();
+    frame_.resolveInto(out);
+    const double removed = sumRgb(downloadAll<glm::vec4>(ctx_, frame_.removed, frame_.pixels())) * fluxScale /
+                           plan_.samplesPerPixel;
+    const double imageEnergy = sumRgb(out.image.pixels);
+    const CounterTotals& c = frame_.counters.totals();
+    out.methodStats = {
+        {"vpl_count", frame_.lights.lightCount()},
+        {"light_paths", frame_.lights.lightPaths()},
+        {"light_chunks", frame_.lights.chunks().size()},
+        {"bytes_per_light", LightSet::kBytesPerLight},
+        {"stages", describePlan(plan_)},
+        {"light_model", plan_.model.spherical ? "vsl" : "vpl"},
+        {"light_selection", plan_.selection == LightSelection::RowColumn ? "row-column" : "all"},
+        {"clamp", clampJson(clamp_)},
+        {"pairs_contributing", c.pairsContributing},
+        {"pairs_clamped_fraction", c.pairsContributing ? double(c.pairsClamped) / c.pairsContributing : 0.0},
+        {"energy_removed_relative", imageEnergy > 0 ? removed / imageEnergy : 0.0},
+        {"direct_pixel_samples", plan_.directPixelSamples()},
+    };
+    out.methodStats.update(rowColumnStats_);
+    if (plan_.has(Stage::SphereRadii)) addSphereRadii(out.methodStats);
+    if (compensation_) compensation_->addTo(out, std::move(compensation));
+    if (caustics_) caustics_->addTo(out);
+    else addCausticsNotTraced(out, plan_.caustics, frame_.stage.scene.features);
+    if (nearField_) nearField_->addTo(out.methodStats);
+    if (plan_.visibility == VplVisibility::Compare) addVisibilityComparison(out, fluxScale);
+    out.wallMs = millisecondsSince(start);
+    return out;
+  }
+
+  void addSphereRadii(nlohmann::json& stats) const {
+    stats["vsl_neighbours"] = plan_.sphereNeighbours;
+    stats["vsl_samples_per_strategy"] = plan_.model.vslSamples;
+    stats["vsl_radius_ms"] = radii_.milliseconds;
+    stats["vsl_median_radius"] = radii_.medianRadius;
+    stats["vsl_median_radius_relative"] = radii_.medianRadiusRelative;
+  }
+
+  VulkanContext& ctx_;
+  const ManyLightPlan plan_;
+  const float clamp_;
+  ManyLightFrame frame_;
+  std::optional<Compensation> compensation_;
+  std::optional<Caustics> caustics_;
+  std::optional<NearField> nearField_;
+  nlohmann::json rowColumnStats_ = nlohmann::json::object();
+  SphereRadiiStats radii_;
+};
+
+}  // namespace
+
+RenderOutput renderManyLight(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, const ManyLightPlan& plan,
+                             const ProgressFn& progress) {
+  return ManyLightRenderer(ctx, pipelines, scene, plan).render(progress);
+}
+
+}  // namespace manylight

@@ -1,0 +1,104 @@
+#include "render/options.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace manylight {
+
+namespace option_detail {
+
+std::string integerRange(uint64_t lo, uint64_t hi) {
+  return "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+}
+
+uint64_t parseInteger(const std::string& option, const std::string& text, uint64_t lo, uint64_t hi) {
+  const std::string range = integerRange(lo, hi);
+  size_t used = 0;
+  unsigned long long parsed = 0;
+  try {
+    if (text.empty() || text[0] == '-') throw std::invalid_argument("sign");
+    parsed = std::stoull(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size())
+    throw UsageError(option + ": expected an integer in " + range + ", got '" + text + "'");
+  if (parsed < lo || parsed > hi) throw UsageError(option + ": " + text + " is outside " + range);
+  return parsed;
+}
+
+double parseNumber(const std::string& option, const std::string& text, double lo, double hi) {
+  const std::string range = "[" + formatNumber(lo) + ", " + formatNumber(hi) + "]";
+  size_t used = 0;
+  double parsed = 0;
+  try {
+    parsed = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(parsed))
+    throw UsageError(option + ": expected a number in " + range + ", got '" + text + "'");
+  if (parsed < lo || parsed > hi) throw UsageError(option + ": " + text + " is outside " + range);
+  return parsed;
+}
+
+std::string choiceList(const std::vector<std::string>& names, const char* separator) {
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : separator) + n;
+  return list;
+}
+
+void unknownChoice(const std::string& option, const std::string& text, const std::vector<std::string>& names) {
+  throw UsageError(option + ": unknown value '" + text + "' (choose from: " + choiceList(names, ", ") + ")");
+}
+
+ArgumentList splitArguments(const std::vector<OptionShape>& shapes, const std::vector<std::string>& words) {
+  ArgumentList args;
+  for (size_t i = 0; i < words.size(); ++i) {
+    std::string word = words[i];
+    if (word.size() < 2 || word[0] != '-') {
+      args.positional.push_back(word);
+      continue;
+    }
+    std::string value;
+    bool inlineValue = false;
+    if (auto eq = word.find('='); eq != std::string::npos && word.rfind("--", 0) == 0) {
+      value = word.substr(eq + 1);
+      word = word.substr(0, eq);
+      inlineValue = true;
+    }
+    const OptionShape* shape = nullptr;
+    for (const OptionShape& s : shapes)
+      if (s.name == word || (!s.shortName.empty() && s.shortName == word)) shape = &s;
+    if (!shape) throw UsageError("unknown option " + word + " (see --help)");
+    if (args.has(shape->name)) throw UsageError(shape->name + " given twice");
+    if (shape->flag) {
+      if (inlineValue) throw UsageError(shape->name + " takes no value");
+      args.given.emplace_back(shape->name, "");
+      continue;
+    }
+    if (!inlineValue) {
+      if (i + 1 >= words.size()) throw UsageError(shape->name + " needs a value");
+      value = words[++i];
+    }
+    args.given.emplace_back(shape->name, value);
+  }
+  return args;
+}
+
+std::vector<std::string> splitWords(const std::string& text) {
+  std::vector<std::string> words;
+  std::istringstream in(text);
+  for (std::string w; in >> w;) words.push_back(w);
+  return words;
+}
+
+}  // namespace option_detail
+
+bool ArgumentList::has(const std::string& option) const {
+  for (const auto& g : given)
+    if (g.first == option) return true;
+  return false;
+}
+
+}  // namespace manylight
