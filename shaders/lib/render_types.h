@@ -65,7 +65,7 @@ GPU_CONST FLOPS_CONE_TRIANGLE = 84u;
 GPU_CONST FLOPS_LIST_TRIANGLE = 17u;
 GPU_CONST FLOPS_LIST_TEXEL = 29u;
 // a BRDF evaluation (brdf.glsl's evalBrdf: Lambert alone, or with the GGX lobe: its half vector, two
-// Smith terms, D, two Schlick terms for each lobe); a (receiver, point light) pair (vpl.glsl's lightPair:
+// Smith terms, D, two Schlick terms for each lobe); a (receiver, point light) pair (light_pair.glsl's lightPair:
 // its geometry up to the cosine tests, then G, both ends' frames and the emission, BRDFs apart); a
 // shadow-map lookup (its frame, the receiver plane, four texels' directions and reference depths, the
 // bilinear weights). What is not counted (the shading of a hit, sampling, the cone integrals of spherical

@@ -5,7 +5,7 @@
 // are near (isNearPair: the rows and the columns leave exactly those out), seen through a shadow ray
 // (a near pair's visibility by its light's shadow map differs from the ray's by relMSE 1e-8: README).
 #include "lib/accumulate.glsl"
-#include "many_light/vpl.glsl"
+#include "many_light/light_pair.glsl"
 #include "many_light/mrcs_types.h"
 
 layout(local_size_x = 64) in;

@@ -5,7 +5,8 @@
 // the row's shadow map. Each invocation is one light and adds its block's part of |rho_j|^2 and P rho_j to its
 // reduced column; the blocks are dispatched one after another, so no atomics are needed.
 #include "lib/accumulate.glsl"
-#include "many_light/vpl.glsl"  // the VPL stages: the light set, the (receiver, light) pair
+#include "many_light/light_pair.glsl"
+#include "many_light/shadow_maps.glsl"
 #include "many_light/mrcs_types.h"
 
 layout(local_size_x = 64) in;

@@ -8,7 +8,8 @@
 // contribution without changing its colour, and what it removes, (1 - w1) * Phi f_r f_r G V, is summed
 // too (the energy loss the stats report, and what compensation must add back).
 #include "lib/accumulate.glsl"
-#include "many_light/vpl.glsl"
+#include "many_light/light_pair.glsl"
+#include "many_light/shadow_maps.glsl"
 
 layout(local_size_x = 64) in;
 layout(push_constant, scalar) uniform Push { GatherPush pc; };

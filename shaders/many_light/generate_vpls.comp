@@ -5,7 +5,8 @@
 // A VPL's emission is its cosine-weighted BRDF lobe (evaluated in gather_vpls), so it stores the
 // incident direction and the material, in the light set's compact record (packLight).
 #include "lib/accumulate.glsl"
-#include "many_light/vpl.glsl"
+#include "many_light/light_record.glsl"
+#include "many_light/emission.glsl"
 
 layout(local_size_x = 64) in;
 layout(push_constant, scalar) uniform Push { GenerateVplsPush pc; };

@@ -44,7 +44,7 @@ struct RowsPush {
 GPU_SIZE(RowsPush, 120)
 
 // gather_near.comp: row-column sampling's near field (near_field.h). The host lists the (pixel, light)
-// pairs closer than nearRadius; each that is a near pair (vpl.glsl's isNearPair) adds its clamped
+// pairs closer than nearRadius; each that is a near pair (light_pair.glsl's isNearPair) adds its clamped
 // contribution, seen through a shadow ray, to its pixel: exactly what the brute-force gather adds for it.
 struct NearCandidate {
   uint pixel;

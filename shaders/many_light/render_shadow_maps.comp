@@ -19,7 +19,8 @@
 // tile each, then the workgroup renders those tiles, SHADOW_TILE_SIDE² / TEXELS_PER_INVOCATION
 // invocations a tile (so a subgroup of up to 16 walks one list).
 #include "lib/accumulate.glsl"
-#include "many_light/vpl.glsl"
+#include "many_light/light_record.glsl"
+#include "many_light/shadow_maps.glsl"
 
 #define SHADOW_TILE_SIDE 8u
 #define SHADOW_ROUND_TILES 16u  // tiles a workgroup lists at once (a 32² map is one round)

@@ -16,7 +16,8 @@
 // so every path is counted once.
 #include "lib/accumulate.glsl"
 #include "lib/integrator.glsl"
-#include "many_light/vpl.glsl"
+#include "many_light/emission.glsl"
+#include "many_light/vpl_types.h"
 
 layout(local_size_x = 64) in;
 layout(push_constant, scalar) uniform Push { CausticPush pc; };

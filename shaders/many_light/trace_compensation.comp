@@ -10,7 +10,7 @@
 // carries the casters' light itself (carriesCasterLight).
 #include "lib/accumulate.glsl"
 #include "lib/integrator.glsl"
-#include "many_light/vpl.glsl"
+#include "many_light/light_record.glsl"
 
 layout(local_size_x = 64) in;
 layout(push_constant, scalar) uniform Push { CompensationPush pc; };

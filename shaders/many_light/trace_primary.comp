@@ -6,7 +6,7 @@
 // (PrimaryHit): the surface reached is stored, and its direct light added, times the mirror's weight.
 #include "lib/accumulate.glsl"
 #include "lib/integrator.glsl"
-#include "many_light/vpl.glsl"
+#include "many_light/light_record.glsl"
 
 layout(local_size_x = 64) in;
 layout(push_constant, scalar) uniform Push { TracePrimaryPush pc; };

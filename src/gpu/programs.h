@@ -51,7 +51,7 @@ std::unique_ptr<ShaderSource> folderShaderSource(const std::string& folder);
 
 // The descriptor sets a pass reads (vulkan_context.h): set 0, the scene's texels (GpuScene::sceneTexels),
 // for a shader that traces rays or shades; set 1, a batch of shadow maps' depths (ShadowMaps::set), for one that
-// looks them up. A shader declares them with its headers (bvh.glsl, vpl.glsl); the validation layer
+// looks them up. A shader declares them with its headers (bvh.glsl, shadow_maps.glsl); the validation layer
 // reports one that reads a set left unbound.
 struct PassSets {
   PassSets(VkDescriptorSet sceneSet = VK_NULL_HANDLE, VkDescriptorSet shadowMapSet = VK_NULL_HANDLE)

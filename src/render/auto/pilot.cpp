@@ -31,7 +31,7 @@ void addTiming(PilotFacts& pilot, const std::vector<PassTiming>& passes) {
   }
 }
 
-// The record's lobe as packLight (vpl.glsl) wrote it.
+// The record's lobe as packLight (light_record.glsl) wrote it.
 bool glossyRecord(const gpu::LightRecord& r) {
   const float metallic = glm::unpackUnorm2x16(r.baseColorBMetallic).y;
   const float specular = glm::unpackHalf2x16(r.specularColorBSpecular).y;

@@ -78,7 +78,7 @@ float receiverFactorBound(const gpu::PrimaryHit& hit) {
 }
 
 // A point light at p (shading normal n) can be a near pair of receiver x only if
-// bound(x) cos_p / d^2 > 1 / (pi r^2) (vpl.glsl's isNearPair): widened by 1e-3, for rounding.
+// bound(x) cos_p / d^2 > 1 / (pi r^2) (light_pair.glsl's isNearPair): widened by 1e-3, for rounding.
 bool mayBeNear(glm::vec3 p, glm::vec3 n, const gpu::PrimaryHit& x, float bound, float radius) {
   const glm::vec3 d = x.surface.position - p;
   const float dist2 = glm::dot(d, d);

@@ -27,7 +27,7 @@ class ShadowMaps {
 
   VkDeviceAddress depths() const { return depths_.address; }
   const Buffer& depthBuffer() const { return depths_; }  // map k's texel (x, y) at k * size² + y * size + x
-  // The depths as a texel buffer (set 1 of the passes that look the maps up: vpl.glsl's shadowDepths).
+  // The depths as a texel buffer (set 1 of the passes that look the maps up: shadow_maps.glsl's shadowDepths).
   VkDescriptorSet set() const { return depthTexels_.set(); }
   uint32_t mapSize() const { return mapSize_; }
 
