@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <memory>
 
 namespace manylight {
 
@@ -104,9 +105,12 @@ std::string formatSeconds(double s) {
 ProgressFn progressBar() {
   if (!isatty(STDERR_FILENO)) return {};
   const auto start = std::chrono::steady_clock::now();
-  return [start](double fraction, const std::string& stage) {
+  auto ended = std::make_shared<bool>(false);  // the bar's last line is written: 100 % once, not again
+  return [start, ended](double fraction, const std::string& stage) {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     fraction = std::clamp(fraction, 0.0, 1.0);
+    if (fraction >= 1 && *ended) return;
+    *ended = fraction >= 1;
     const int filled = int(fraction * 30);
     // The time left as the fraction done so far extrapolates it: only once there is a fraction to go by.
     const std::string left = fraction > 0.02 && fraction < 1 ? ", ~" + formatSeconds(elapsed * (1 - fraction) / fraction) + " left" : "";

@@ -194,10 +194,10 @@ int sweepCommand(int argc, char** argv) {
   try {
     auto log = [](const std::string& s) { fprintf(stderr, "sweep: %s\n", s.c_str()); };
     rows = runSweep(*ctx, pipelines, gpuScene, reference, ladder, sweep, log, done,
-                    [&](const nlohmann::json& soFar) { writeResults(soFar); });
+                    [&](const nlohmann::json& soFar) { writeResults(soFar); }, progressBar());
     if (sweep.progressiveSeconds > 0)
       runProgressiveCurves(*ctx, pipelines, gpuScene, reference, ladderNames, sweep, rows, log,
-                           [&](const nlohmann::json& soFar) { writeResults(soFar); });
+                           [&](const nlohmann::json& soFar) { writeResults(soFar); }, progressBar());
   } catch (const SweepInterrupted&) {
     PassRunner::setInterruptCheck({});
     destroyGpuScene(*ctx, gpuScene);
@@ -267,7 +267,8 @@ int referenceCommand(int argc, char** argv) {
   budget.seconds = c->seconds.value_or(60);
   budget.iterations = c->iterations;
   ReferenceRender ref = renderReference(*ctx, pipelines, gpuScene, c->frame.width, c->frame.height, budget, c->frame.seed,
-                                        [](const std::string& s) { fprintf(stderr, "reference: %s\n", s.c_str()); });
+                                        [](const std::string& s) { fprintf(stderr, "reference: %s\n", s.c_str()); },
+                                        progressBar());
   destroyGpuScene(*ctx, gpuScene);
   const std::string estimate = formatEstimatedRelMse(ref.estimatedRelMse);
   writeExr(c->output.exr, ref.image,

@@ -41,7 +41,8 @@ std::vector<RenderSettings> candidates(const GpuScene& scene) {
 // Iterations of `candidate`: as many as `seconds` take (at least kMinEstimateIterations), or exactly
 // `iterations` where given.
 Trial runCandidate(const RenderSettings& candidate, VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
-                   uint32_t width, uint32_t height, double seconds, std::optional<uint32_t> iterations, uint32_t seed) {
+                   uint32_t width, uint32_t height, double seconds, std::optional<uint32_t> iterations, uint32_t seed,
+                   const ProgressFn& progress) {
   Trial trial;
   trial.settings = candidate;
   trial.args = formatRenderArguments(candidate);
@@ -56,7 +57,9 @@ Trial runCandidate(const RenderSettings& candidate, VulkanContext& ctx, Pipeline
     budgeted.progressive.iterations = 1u << 20;
     budgeted.progressive.minimumIterations = kMinEstimateIterations;
   }
-  trial.run = runMethod(budgeted, ctx, pipelines, scene);
+  MethodCallbacks callbacks;
+  callbacks.progress = progress;
+  trial.run = runMethod(budgeted, ctx, pipelines, scene, callbacks);
   const nlohmann::json& p = trial.run.output.methodStats["progressive"];
   trial.iterations = p["iterations"];
   trial.seconds = trial.run.output.wallMs / 1000;
@@ -68,14 +71,22 @@ Trial runCandidate(const RenderSettings& candidate, VulkanContext& ctx, Pipeline
 
 ReferenceRender renderReference(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, uint32_t width,
                                 uint32_t height, const ReferenceBudget& budget, uint32_t seed,
-                                const std::function<void(const std::string&)>& log) {
+                                const std::function<void(const std::string&)>& log, const ProgressFn& progress) {
+  // The trials take a tenth of the budget each, the rest the remainder: progress over the whole.
+  auto span = [&](double from, double to, const std::string& what) -> ProgressFn {
+    if (!progress) return {};
+    return [=](double f, const std::string& stage) { progress(from + (to - from) * f, what + ", " + stage); };
+  };
   const auto start = std::chrono::steady_clock::now();
   std::vector<Trial> trials;
-  for (const RenderSettings& candidate : candidates(scene)) {
+  const std::vector<RenderSettings> tried = candidates(scene);
+  for (const RenderSettings& candidate : tried) {
+    const double from = 0.1 * double(trials.size());
     if (log) log("trying " + formatRenderArguments(candidate));
     const std::optional<uint32_t> trialIterations =
         budget.iterations ? std::optional<uint32_t>(std::max(kMinEstimateIterations, *budget.iterations / 10)) : std::nullopt;
-    trials.push_back(runCandidate(candidate, ctx, pipelines, scene, width, height, 0.1 * budget.seconds, trialIterations, seed));
+    trials.push_back(runCandidate(candidate, ctx, pipelines, scene, width, height, 0.1 * budget.seconds, trialIterations, seed,
+                                  span(from, from + 0.1, "trying " + std::string(methodName(candidate.method)))));
   }
   ReferenceRender ref;
   for (const Trial& t : trials)
@@ -95,7 +106,8 @@ ReferenceRender renderReference(VulkanContext& ctx, PipelineLibrary& pipelines, 
     const std::optional<uint32_t> remaining =
         budget.iterations ? std::optional<uint32_t>(*budget.iterations - best.iterations) : std::nullopt;
     Trial more = runCandidate(best.settings, ctx, pipelines, scene, width, height, budget.seconds - spent, remaining,
-                              iterationSeed(seed, best.iterations));
+                              iterationSeed(seed, best.iterations),
+                              span(0.1 * double(tried.size()), 1.0, std::string(methodName(best.settings.method))));
     rest = std::move(more.run);
     restIterations = more.iterations;
   }

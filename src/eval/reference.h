@@ -13,6 +13,7 @@
 
 #include "scene/gpu_scene.h"
 #include "render/image.h"
+#include "render/render_output.h"
 #include "gpu/programs.h"
 
 namespace manylight {
@@ -40,7 +41,7 @@ struct ReferenceRender {
 // machine is: a time budget may then be overrun.
 ReferenceRender renderReference(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, uint32_t width,
                                 uint32_t height, const ReferenceBudget& budget, uint32_t seed,
-                                const std::function<void(const std::string&)>& log);
+                                const std::function<void(const std::string&)>& log, const ProgressFn& progress = {});
 
 // An image's own estimated relMSE in its EXR header (references, progressive renders, merges), written
 // and read only through these.

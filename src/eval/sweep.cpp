@@ -46,10 +46,12 @@ nlohmann::json errorRow(const std::string& curve, const std::string& label, cons
 nlohmann::json runSweep(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, const Image& reference,
                         const std::vector<LadderRung>& ladder, const SweepOptions& options,
                         const std::function<void(const std::string&)>& log, const nlohmann::json& done,
-                        const std::function<void(const nlohmann::json&)>& onRow) {
+                        const std::function<void(const nlohmann::json&)>& onRow, const ProgressFn& progress) {
   nlohmann::json rows = nlohmann::json::array();
   std::set<std::string> finishedCurves;
-  for (const LadderRung& s : ladder) {
+  for (size_t rung = 0; rung < ladder.size(); ++rung) {
+    const LadderRung& s = ladder[rung];
+    if (progress) progress(double(rung) / double(ladder.size()), s.curve + ", " + s.label);
     if (finishedCurves.count(s.curve)) continue;
     const std::string args = formatRenderArguments(s.settings);
     auto measured = std::find_if(done.begin(), done.end(), [&](const nlohmann::json& row) {
@@ -76,6 +78,7 @@ nlohmann::json runSweep(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene
     if (run.output.wallMs > options.budgetSeconds * 1000) finishedCurves.insert(s.curve);
     if (onRow) onRow(rows);
   }
+  if (progress) progress(1.0, "ladders");
   return rows;
 }
 
@@ -85,7 +88,7 @@ constexpr double kProgressiveRowSpacing = 1.25;
 void runProgressiveCurves(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, const Image& reference,
                           const std::vector<std::string>& ladderNames, const SweepOptions& options, nlohmann::json& rows,
                           const std::function<void(const std::string&)>& log,
-                          const std::function<void(const nlohmann::json&)>& onRow) {
+                          const std::function<void(const nlohmann::json&)>& onRow, const ProgressFn& progress) {
   for (const std::string& name : ladderNames) {
     const LadderRung first = sweepLadder({name}).front();
     const std::string curve = name + " progressive";
@@ -107,6 +110,7 @@ void runProgressiveCurves(VulkanContext& ctx, PipelineLibrary& pipelines, GpuSce
     double lastSeconds = 0;
     uint32_t lastIterations = 0;
     MethodCallbacks callbacks;
+    if (progress) callbacks.progress = [&](double f, const std::string& stage) { progress(f, curve + ", " + stage); };
     callbacks.observe = [&](const Image& mean, double seconds, uint32_t iterations) {
       last = mean;
       lastSeconds = seconds;

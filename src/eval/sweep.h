@@ -30,16 +30,17 @@ struct SweepOptions {
 void runProgressiveCurves(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, const Image& reference,
                           const std::vector<std::string>& ladderNames, const SweepOptions& options, nlohmann::json& rows,
                           const std::function<void(const std::string&)>& log,
-                          const std::function<void(const nlohmann::json&)>& onRow = {});
+                          const std::function<void(const nlohmann::json&)>& onRow = {}, const ProgressFn& progress = {});
 
 // Renders every setting (respecting the budget) and returns the results (one row per rendered setting).
 // Rows of `done` (a resumed sweep's) whose curve, label and args (formatRenderArguments) a rung has are
 // kept instead of rendered again, and count toward their curve's budget. `onRow` gets the rows so far after each new one
 // (the sweep writes its files then, so an interrupted sweep keeps what it measured).
+// `progress` gets the share of the ladder's rungs done, and the rung in progress.
 nlohmann::json runSweep(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, const Image& reference,
                         const std::vector<LadderRung>& ladder, const SweepOptions& options,
                         const std::function<void(const std::string&)>& log, const nlohmann::json& done = nlohmann::json::array(),
-                        const std::function<void(const nlohmann::json&)>& onRow = {});
+                        const std::function<void(const nlohmann::json&)>& onRow = {}, const ProgressFn& progress = {});
 
 // results.csv: one row per setting; the columns: curve, label, args, wall_ms, gpu_ms, rmse, rel_mse,
 // mean_ratio_{r,g,b}, then gpu_ms of every pass (0 where a method has no such pass).

@@ -113,6 +113,7 @@ IterationsRun renderIterations(const ProgressiveBudget& budget, const IterationR
       break;
     }
   }
+  if (progress) progress(1.0, stopped);
   total.image = meanOfHalves(halves, n);
   for (auto& [name, sum] : layerSums) {
     total.layers[name] = blackImage(sum.width, sum.height);

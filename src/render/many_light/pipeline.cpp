@@ -247,18 +247,33 @@ class ManyLightRenderer {
 
   RenderOutput render(const ProgressFn& progress) {
     const auto start = std::chrono::steady_clock::now();
+    progress_ = progress;
     for (uint32_t sample = 0; sample < plan_.samplesPerPixel; ++sample) traceSample(sample);
     if (plan_.lights.residency == LightResidency::Resident) {
       // Every light at once: the spheres' radii and the rows need the whole set.
-      frame_.lights.generate([](const LightChunk&) {}, progress);
-      if (plan_.has(Stage::SphereRadii)) radii_ = assignSphereRadii(frame_.stage, frame_.lights, plan_.sphereNeighbours);
-      if (plan_.selection == LightSelection::RowColumn) gatherRowColumnSelection();
-      else
-        for (const LightChunk& chunk : frame_.lights.chunks()) gatherSelection(frame_.lights.all(chunk));
+      frame_.lights.generate([](const LightChunk&) {}, spanOf(0.0, 0.3, Stage::LightSet));
+      if (plan_.has(Stage::SphereRadii)) {
+        report(0.3, Stage::SphereRadii);
+        radii_ = assignSphereRadii(frame_.stage, frame_.lights, plan_.sphereNeighbours);
+      }
+      if (plan_.selection == LightSelection::RowColumn) {
+        gatherRowColumnSelection();
+      } else {
+        const size_t chunks = frame_.lights.chunks().size();
+        for (size_t c = 0; c < chunks; ++c) {
+          report(0.4 + 0.6 * double(c) / double(chunks), Stage::Gather);
+          gatherSelection(frame_.lights.all(frame_.lights.chunks()[c]));
+        }
+      }
     } else {
-      frame_.lights.generate([&](const LightChunk& chunk) { gatherSelection(frame_.lights.all(chunk)); }, progress);
+      // Each chunk is gathered as soon as it is complete: generation's progress is the render's.
+      frame_.lights.generate([&](const LightChunk& chunk) { gatherSelection(frame_.lights.all(chunk)); },
+                             spanOf(0.0, 1.0, Stage::Gather));
     }
-    if (nearField_) nearField_->gather();
+    if (nearField_) {
+      report(0.95, Stage::GatherNear);
+      nearField_->gather();
+    }
     return finish(start);
   }
 
@@ -268,6 +283,15 @@ class ManyLightRenderer {
                          frame_.direct.address);
     if (compensation_) compensation_->tracePaths(sample);
     if (caustics_) caustics_->trace(sample);
+  }
+
+  void report(double fraction, Stage stage) const {
+    if (progress_) progress_(fraction, stageName(stage));
+  }
+  // A progress callback that maps [0, 1] onto [from, to] of the render, in `stage`.
+  ProgressFn spanOf(double from, double to, Stage stage) const {
+    if (!progress_) return {};
+    return [this, from, to, stage](double f, const std::string&) { report(from + (to - from) * f, stage); };
   }
 
   // The per-batch stages over a selection of the light set, ShadowMaps::kBatch lights at a time.
@@ -286,11 +310,17 @@ class ManyLightRenderer {
   void gatherRowColumnSelection() {
     RowColumnSelection rowColumn(frame_, plan_.rowColumn, clamp_, plan_.seed);
     if (plan_.has(Stage::NearField)) {
+      report(0.35, Stage::NearField);
       nearField_.emplace(frame_, clamp_, frame_.gather.config(), rowColumn.lightPoints());
       frame_.nearRadius = nearField_->radiusUsed();
     }
-    if (plan_.has(Stage::Rows)) rowColumn.measureRows();
+    if (plan_.has(Stage::Rows)) {
+      report(0.4, Stage::Rows);
+      rowColumn.measureRows();
+    }
+    report(0.7, Stage::Clustering);
     const std::vector<gpu::LightEntry> entries = rowColumn.chooseColumns();
+    report(0.75, Stage::Gather);
     rowColumn.addTo(rowColumnStats_);
     if (entries.empty()) return;
     Buffer list = createBufferWith<gpu::LightEntry>(ctx_, entries, "representative lights");
@@ -359,6 +389,7 @@ class ManyLightRenderer {
     if (nearField_) nearField_->addTo(out.methodStats);
     if (plan_.visibility == VplVisibility::Compare) addVisibilityComparison(out, fluxScale);
     out.wallMs = millisecondsSince(start);
+    report(1.0, Stage::Resolve);
     return out;
   }
 
@@ -379,6 +410,7 @@ class ManyLightRenderer {
   std::optional<NearField> nearField_;
   nlohmann::json rowColumnStats_ = nlohmann::json::object();
   SphereRadiiStats radii_;
+  ProgressFn progress_;
 };
 
 }  // namespace
