@@ -83,18 +83,16 @@ template <class T>
 using ValueType = typename decltype(valueOf(std::declval<T>()))::value_type;
 }  // namespace option_detail
 
-// An integer field (uint32_t, or std::optional<uint32_t>: unset until given) in [lo, hi].
-template <class G, class F>
-Option<G> integerOption(std::string name, F G::*field, uint64_t lo, uint64_t hi, std::string valueName,
-                        std::string help) {
+// A field holding one value (or an optional one: unset until given), read by `parse` and written by
+// `format`: what integerOption and numberOption share.
+template <class G, class F, class Parse, class Format>
+Option<G> valueOption(std::string name, F G::*field, std::string valueName, std::string help, Parse parse, Format format) {
   using T = option_detail::ValueType<F>;
-  Option<G> o{std::move(name), std::move(valueName), std::move(help) + " " + option_detail::integerRange(lo, hi), G::kGroup};
-  o.parse = [field, lo, hi, n = o.name](G& g, const std::string& text) {
-    g.*field = T(option_detail::parseInteger(n, text, lo, hi));
-  };
-  o.format = [field](const G& g) -> std::optional<std::string> {
+  Option<G> o{std::move(name), std::move(valueName), std::move(help), G::kGroup};
+  o.parse = [field, parse, n = o.name](G& g, const std::string& text) { g.*field = T(parse(n, text)); };
+  o.format = [field, format](const G& g) -> std::optional<std::string> {
     auto v = option_detail::valueOf(g.*field);
-    return v ? std::optional<std::string>(std::to_string(*v)) : std::nullopt;
+    return v ? std::optional<std::string>(format(*v)) : std::nullopt;
   };
   o.json = [field](const G& g) {
     auto v = option_detail::valueOf(g.*field);
@@ -103,23 +101,23 @@ Option<G> integerOption(std::string name, F G::*field, uint64_t lo, uint64_t hi,
   return o;
 }
 
+// An integer field (uint32_t, or std::optional<uint32_t>: unset until given) in [lo, hi].
+template <class G, class F>
+Option<G> integerOption(std::string name, F G::*field, uint64_t lo, uint64_t hi, std::string valueName,
+                        std::string help) {
+  return valueOption(
+      std::move(name), field, std::move(valueName), std::move(help) + " " + option_detail::integerRange(lo, hi),
+      [lo, hi](const std::string& n, const std::string& text) { return option_detail::parseInteger(n, text, lo, hi); },
+      [](auto v) { return std::to_string(v); });
+}
+
 // A number field (float or double, or an optional one) in [lo, hi].
 template <class G, class F>
 Option<G> numberOption(std::string name, F G::*field, double lo, double hi, std::string valueName, std::string help) {
-  using T = option_detail::ValueType<F>;
-  Option<G> o{std::move(name), std::move(valueName), std::move(help), G::kGroup};
-  o.parse = [field, lo, hi, n = o.name](G& g, const std::string& text) {
-    g.*field = T(option_detail::parseNumber(n, text, lo, hi));
-  };
-  o.format = [field](const G& g) -> std::optional<std::string> {
-    auto v = option_detail::valueOf(g.*field);
-    return v ? std::optional<std::string>(option_detail::formatNumber(*v)) : std::nullopt;
-  };
-  o.json = [field](const G& g) {
-    auto v = option_detail::valueOf(g.*field);
-    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-  };
-  return o;
+  return valueOption(
+      std::move(name), field, std::move(valueName), std::move(help),
+      [lo, hi](const std::string& n, const std::string& text) { return option_detail::parseNumber(n, text, lo, hi); },
+      [](auto v) { return option_detail::formatNumber(v); });
 }
 
 // A field of a few named values (an enum, or bool for on|off); valueName lists them.
