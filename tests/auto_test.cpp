@@ -1,4 +1,4 @@
-// --method auto and the specialised pipelines (issue 13) on the device: a diffuse scene is planned without
+// --method auto and the specialised pipelines on the device: a diffuse scene is planned without
 // a glossy pass, with pipelines that hold no glossy, anisotropic or texture code, whose image matches the
 // general pipelines'; a glossy scene gets spherical lights; a small direct-lit scene the path tracer; every
 // bundled scene renders under the plan.

@@ -71,10 +71,10 @@ class Compensation : public GpuTest {
     GpuScene scene = upload(path);
     std::vector<std::vector<double>> out;
     for (uint32_t i = 0; i < count; ++i) {
-      // Independent VPLs, hits and compensation paths. Seeds 300 + i since issue 16's stratified jitter
-      // changed every render's random numbers: with 100 + i the Cornell box's bottom-left quadrant came
-      // out 4.5 % high (z = 5.1 against the critical 3.93) while other seeds pass; a z-test whose standard
-      // errors come from 12 heavy-tailed renders alarms more often than its nominal 0.1 %.
+      // Independent VPLs, hits and compensation paths, seeds 300 + i. (With 100 + i the Cornell box's
+      // bottom-left quadrant came out 4.5 % high, z = 5.1 against the critical 3.93, while other seeds
+      // pass: a z-test whose standard errors come from 12 heavy-tailed renders alarms more often than its
+      // nominal 0.1 %.)
       s.frame.seed = 300 + i;
       RenderOutput r = renderSettings(scene, s, kSize, kSize);
       EXPECT_EQ(r.nonFiniteSamples, 0u);
@@ -252,8 +252,8 @@ double logLogSlope(const std::vector<double>& x, const std::vector<double>& y) {
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
-// Progressive compensated VPLs (issue 16: every iteration new primary samples, light set and
-// compensation paths). kRuns independent runs of kIterations iterations each: their final means agree
+// Progressive compensated VPLs (every iteration new primary samples, light set and compensation
+// paths). kRuns independent runs of kIterations iterations each: their final means agree
 // with the path tracer by the z-test above, and their error, measured between pairs of runs
 // (trimmedRelMseBetween: no reference is needed, the z-test having shown them unbiased) and averaged
 // over the pairs at 1, 2, 4, ... 32 iterations, falls. `slopeBand`: the fitted slope of log error

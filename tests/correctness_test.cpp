@@ -1,4 +1,4 @@
-// The biases that outside references found (issue 8), each with the test that would have caught it:
+// The biases that outside references found, each with the test that would have caught it:
 // images that change when the whole scene moves or scales, VPL estimates checked per colour channel
 // against closed forms, and light that must not reach the inside of a closed box.
 #include <cmath>
@@ -312,7 +312,7 @@ TEST_F(Correctness, TwoAlbedoFurnaceSphereIsRightInEveryChannel) {
 
 // A camera inside a closed box, the only light outside it: nothing may reach the inside. With shadow
 // rays every method gives exactly 0; shadow maps leak (a texel's ray passes beside the outline that the
-// receiver's direction grazes: README, "What shadow maps cannot see"), --visibility compare must account
+// receiver's direction grazes: docs/methods/vpl.md, "What shadow maps cannot see"), --visibility compare must account
 // for all of that light, and hybrid visibility must remove most of it.
 TEST_F(Correctness, ClosedBoxLitFromOutsideStaysDark) {
   GltfBuilder b;

@@ -218,7 +218,7 @@ TEST(Gltf, NothingToRenderSaysWhatIsMissing) {
   expectError(doc, "only-lines", "/meshes", "only points or lines");
 }
 
-// ---- hostile and extreme files (issue 15): refused before anything reads outside a buffer, overflows or
+// ---- hostile and extreme files: refused before anything reads outside a buffer, overflows or
 // runs for minutes ----
 
 // Offsets and counts near 2^64 wrapped the bounds arithmetic (offset + length compared with the size):
@@ -362,7 +362,7 @@ TEST(Gltf, JsonSyntaxErrorsDoNotBlameFactors) {
 namespace manylight::test {
 namespace {
 
-// Every input that ever crashed the loader or the BVH builder (the findings of issue 15, and whatever
+// Every input that ever crashed the loader or the BVH builder (the fuzzer's findings, and whatever
 // the fuzzer finds: tools/run-sanitizers.sh leaves them as build-sanitize/fuzz-crash-*) is a file in
 // tests/fuzz/regressions. Each must be refused with a SceneError naming itself, or load, and then build
 // its BVH and light list (the fuzzer's path), with nothing else thrown. Under the sanitizer job any

@@ -20,9 +20,9 @@ struct Golden {
 
 // Two tolerances. Rendering the same image twice: VPL light and compensation are summed with float
 // atomics, whose order varies from run to run (relMSE about 1e-15, a few ulps per pixel); the path tracer
-// is held to that. VPL images also carry the compact light record of issue 9 (LightRecord: 16-bit
-// material, octahedral directions), which moves glossy VPL light by up to about 5e-4 of itself: measured
-// against these files, relMSE 1.5e-12 on the Cornell box and 6.8e-10, max difference 3.8e-4, on the
+// is held to that. VPL images also carry the compact light record (LightRecord: 16-bit material,
+// octahedral directions), which moves glossy VPL light by up to about 5e-4 of itself: measured against
+// the full-precision record's images, relMSE 1.5e-12 on the Cornell box and 6.8e-10, max difference 3.8e-4, on the
 // glossy corner-light scene with compensation. Those are held to relMSE 1e-8 and 1e-3, far below their
 // Monte Carlo noise (the sweeps' relMSE against converged references is 1e-2 and more).
 constexpr double kRerunRelMse = 1e-12;

@@ -1,4 +1,4 @@
-// The renderer's size limits on lavapipe (issue 15): every buffer is reached through its device address,
+// The renderer's size limits on lavapipe: every buffer is reached through its device address,
 // so images and scenes whose buffers pass the 128 MiB descriptor limit (maxStorageBufferRange) render;
 // what exceeds the device's largest buffer or its memory is refused before any work, with the numbers.
 #include <cstdlib>

@@ -131,7 +131,7 @@ TEST_F(InstantRadiosity, AutomaticClampFollowsTheDocumentedFormula) {
 
 // Shadow maps against exact shadow rays, pair by pair, on the Cornell box (two box occluders). At 128^2
 // texels, at least 99% of (pixel, VPL) pairs must agree; lower resolutions blur shadow edges more
-// (measured in README.md).
+// (measured: docs/measurements.md).
 TEST_F(InstantRadiosity, ShadowMapsAgreeWithShadowRays) {
   RenderSettings s = unclamped(256);
   s.manyLight.visibility.mode = VplVisibility::Compare;

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The automatic plan against the fixed methods on every bundled scene (issue 13).
+"""The automatic plan against the fixed methods on every bundled scene.
 
     tools/auto_plan_table.py BUILD/manylight OUT_DIR [--quick] [--scenes a,b] [--reference-spp N]
                              [--reference-time SECONDS] [--merge]

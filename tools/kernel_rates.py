@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Before and after, in one run: the kernels' rates (issue 14) for two builds of manylight on the same
+"""Before and after, in one run: the kernels' rates for two builds of manylight on the same
 machine, each command run by one build and then the other, so that a slower hour of a noisy machine
 slows both. Writes OUT/kernel-rates.json and prints a markdown table.
 

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Row-column sampling against brute force, and how its time grows (issue 10's benchmarks).
+"""Row-column sampling against brute force, and how its time grows.
 
     tools/row_column_bench.py BUILD/manylight OUT_DIR [--quick]
 

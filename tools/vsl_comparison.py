@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Virtual spherical lights against the point-light compromises, and the path tracer (issue 11).
+"""Virtual spherical lights against the point-light compromises, and the path tracer.
 
     tools/vsl_comparison.py BUILD/manylight OUT_DIR [--quick]
 

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The hot-reload latency of `manylight watch` (issue 12): from saving a one-line change to a shader (by
+"""The hot-reload latency of `manylight watch`: from saving a one-line change to a shader (by
 rename, as editors do) to the new image on disk.
 
     tools/watch_latency.py BUILD/manylight [--shader gather_vpls] [--replace FROM --by TO]

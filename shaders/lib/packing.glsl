@@ -28,7 +28,7 @@ float octCornerDot(vec3 n, vec2 base, vec2 corner) {
 
 // 2 x snorm16. The grid point nearest to octEncode(n) is not always the one that decodes nearest to n:
 // of the four around it, keep the best ("precise" octahedral encoding). The worst angle error is then
-// about 2e-5 rad. Written out, not looped (the loop budget, README).
+// about 2e-5 rad. Written out, not looped (the loop budget: docs/lavapipe.md).
 uint packDirection(vec3 n) {
   vec2 base = floor(octEncode(n) * OCT_STEPS);
   vec2 best = vec2(0.0);

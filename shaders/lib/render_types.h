@@ -76,7 +76,7 @@ GPU_CONST FLOPS_PAIR_GEOMETRY = 47u;
 GPU_CONST FLOPS_PAIR_POINT = 77u;
 GPU_CONST FLOPS_SHADOW_LOOKUP = 189u;
 
-// Which jitter points a render's camera rays take (issue 16): pixel sample k of a render is point
+// Which jitter points a render's camera rays take: pixel sample k of a render is point
 // first + k of one low-discrepancy sequence per pixel, rotated by a hash of `seed` (integrator.glsl's
 // pixelJitter). A progressive run keeps one seed for all its iterations and counts their samples on, so
 // the pixel samples of all its iterations together are stratified; another seed (an independent render,

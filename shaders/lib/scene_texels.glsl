@@ -1,6 +1,6 @@
 // The scene's shading data read as texels (set 0, bindings 2-5, over the same buffers SceneData points
 // to): lavapipe fetches a texel with vector gathers, where its buffer loads go a 32-bit word at a time,
-// lane by lane (README: "Reading memory on lavapipe"); a surface's shading reads ~80 words. Each fetch
+// lane by lane (docs/lavapipe.md); a surface's shading reads ~80 words. Each fetch
 // function rebuilds the scene_types.h struct from its words; the texels a caller leaves unused are
 // compiled out.
 #ifndef SCENE_TEXELS_GLSL

@@ -3,7 +3,7 @@
 // Row-column sampling's near field (near_field.h), gathered exactly: one invocation per candidate
 // (pixel, light) pair, the same clamped contribution the brute-force gather computes, for the pairs that
 // are near (isNearPair: the rows and the columns leave exactly those out), seen through a shadow ray
-// (a near pair's visibility by its light's shadow map differs from the ray's by relMSE 1e-8: README).
+// (a near pair's visibility by its light's shadow map differs from the ray's by relMSE 1e-8: docs/methods/mrcs.md).
 #include "lib/accumulate.glsl"
 #include "many_light/light_pair.glsl"
 #include "many_light/mrcs_types.h"

@@ -13,7 +13,7 @@
 // SHADOW_TILE_LIST triangles (a large scene, a wide cone) traces each of its texels through the BVH.
 // On lavapipe (Cornell box, 16k maps of 32²) the lists are about 6 triangles and this is 2x faster than
 // a ray per texel: what a ray costs there is its fetches, and a list's triangle is fetched once for
-// TEXELS_PER_INVOCATION texels (README: "Reading memory on lavapipe").
+// TEXELS_PER_INVOCATION texels (docs/lavapipe.md).
 //
 // A workgroup renders a whole map, in rounds of SHADOW_ROUND_TILES tiles: the first invocations list one
 // tile each, then the workgroup renders those tiles, SHADOW_TILE_SIDE² / TEXELS_PER_INVOCATION

@@ -39,7 +39,7 @@ const float NO_OCCLUDER = 3.4e38;
 // footprint (enough for the sag of a curved receiver between texel centres and for rounding), and at
 // most half the plane's distance (a VPL on the receiver's own plane). Texels whose direction does not
 // cross the plane in front compare with the receiver's distance. Measured against shadow rays this
-// disagrees less than the first version on the Cornell box and leaks less into a closed box (README).
+// disagrees less than the first version on the Cornell box and leaks less into a closed box (docs/methods/vpl.md).
 //
 // What no per-texel reference can fix: an occluder nearer to the receiver than the margin, and a texel
 // ray that passes beside an occluder the receiver's own direction grazes (the outline of an object seen
@@ -87,7 +87,7 @@ float texelVisibility(uint base, uint mapSize, ivec2 texel, ShadowReceiver r) {
 
 // Fraction of the 2x2 neighbourhood (bilinear weights) that sees the receiver. receiverLocal and
 // normalLocal are in the map's frame (z = the VPL's normal), relative to the VPL's ray origin.
-// Written out, not looped: see the loop budget note in README.md.
+// Written out, not looped: see the loop budget in docs/lavapipe.md.
 float shadowMapVisibility(uint base, uint mapSize, vec3 receiverLocal, vec3 normalLocal) {
   countFlops(FLOPS_SHADOW_LOOKUP);
   ShadowReceiver r = shadowReceiver(receiverLocal, normalLocal, mapSize);

@@ -1,5 +1,7 @@
 #include "eval/stats.h"
 
+#include "eval/bench.h"
+
 #include <fstream>
 
 #include "shaders/many_light/vpl_types.h"
@@ -73,6 +75,7 @@ nlohmann::json renderStatsJson(const VulkanContext& ctx, const nlohmann::json& s
   for (const auto& r : pipelines.compileRecords())
     compiles.push_back({{"pipeline", r.name}, {"pass", r.pass}, {"variant", variantJson(r.constants)}, {"ms", r.compileMs}});
   return {{"device", deviceJson(ctx.info)},
+          {"build", {{"commit", buildCommit()}}},
           {"scene", scene},
           {"settings", settings},
           {"image", {{"width", out.image.width}, {"height", out.image.height}}},

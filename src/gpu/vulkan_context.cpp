@@ -226,7 +226,7 @@ uint32_t chooseDevice(const std::vector<DeviceInfo>& devices, const std::string&
     }
   }
   if (best < 0)
-    // A Vulkan error (exit 3, as the README documents), not a usage one: the device list is the machine's.
+    // A Vulkan error (exit 3, as docs/guide.md documents), not a usage one: the device list is the machine's.
     throw VulkanError(devices.empty() ? "no Vulkan device found (is mesa-vulkan-drivers installed?)"
                                       : "no usable Vulkan device:" + why.str(),
                       VK_ERROR_INITIALIZATION_FAILED);

@@ -75,7 +75,7 @@ struct VulkanContext {
   PFN_vkCmdEndDebugUtilsLabelEXT cmdEndLabel = nullptr;
   DeviceMemoryCounter memory;
   // The descriptor sets of every pipeline layout, each a few texel buffers (lavapipe fetches texels with
-  // vector loads; see README, "Reading memory on lavapipe"): set 0, the scene's BVH and shading data
+  // vector loads; see docs/lavapipe.md): set 0, the scene's BVH and shading data
   // (kSceneTexelFormats), one set per uploaded scene; set 1, a batch of shadow maps' depths (shadow_maps.glsl),
   // one set per ShadowMaps. Both allocated from `descriptorPool`.
   VkDescriptorSetLayout sceneSetLayout = VK_NULL_HANDLE;

@@ -1,4 +1,4 @@
-// Scene analysis (issue 13, its first part): the facts about a scene that decide which effects a render
+// Scene analysis: the facts about a scene that decide which effects a render
 // must simulate, computed once on the host from the loaded scene, without a device. Materials are
 // counted when at least one triangle uses them.
 #pragma once
@@ -13,7 +13,7 @@ namespace manylight {
 // clamping then removes (the seed's "Glossy VPL emission: illumination spikes").
 constexpr float kGlossyRoughness = 0.3f;
 // Roughness below which a lobe is a near-mirror (alpha 2.5e-3): row-column sampling cannot cluster the
-// lights such a receiver reflects (README, row-column sampling of spherical lights).
+// lights such a receiver reflects (docs/methods/mrcs.md).
 constexpr float kNearMirrorRoughness = 0.05f;
 
 struct SceneFeatures {

@@ -15,7 +15,7 @@
 namespace manylight {
 
 // Light counts from which row-column sampling beats rendering every light: the brute-force gather grows
-// with pixels x lights, row-column sampling with rows x lights plus columns (README, row-column sampling:
+// with pixels x lights, row-column sampling with rows x lights plus columns (docs/methods/mrcs.md:
 // 11-23x at 100k lights).
 constexpr uint32_t kRowColumnLights = 32768;
 // Spherical lights where point lights would spike: glossy surfaces hold at least kGlossyLightShare of the
@@ -34,7 +34,7 @@ constexpr uint64_t kSmallSceneTriangles = 1u << 16;
 // take (it then renders for that time): a scene it converges on quickly (a large light in a closed room)
 // gains nothing from virtual lights' bias and fixed costs.
 constexpr double kPathTracerEnoughRelMse = 0.01;
-// The VSL gather's cost per pair over the VPL gather's (README, virtual spherical lights: 52.0 / 29.3 s).
+// The VSL gather's cost per pair over the VPL gather's (docs/methods/vsl.md: 52.0 / 29.3 s).
 constexpr double kSphericalGatherCost = 1.8;
 // Visibility: shadow maps while they move at most kShadowMapErrorShare of the pilot's energy, hybrid
 // (rays where a map's footprint disagrees) up to kHybridErrorShare, shadow rays beyond (a camera in a

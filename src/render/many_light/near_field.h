@@ -2,7 +2,7 @@
 // beside a wall's lights, a glossy lobe), the matrix's column is unlike anything the rows saw: the rows, a
 // tenth of the image away, see that light as one of hundreds alike, and its cluster's representative,
 // landing there, is weighted by the whole cluster (single pixels at 100 times their value on the corner
-// light: README). Its near pairs -- closer than r, with a receiver factor f_r G above 1 / (pi r^2)
+// light: docs/methods/mrcs.md). Its near pairs -- closer than r, with a receiver factor f_r G above 1 / (pi r^2)
 // (light_pair.glsl's isNearPair) -- are taken out of the matrix (the rows and the columns leave exactly those
 // out) and gathered exactly instead, pair by pair with shadow rays (gather_near). r = kReach / sqrt(pi c):
 // kReach times the distance below which clamping (c) bounds a white Lambertian receiver facing a light,

@@ -1,4 +1,4 @@
-// For virtual spherical lights (Hasan, Krivanek, Walter & Bala 2009; issue 11): each light's sphere has
+// For virtual spherical lights (Hasan, Krivanek, Walter & Bala 2009): each light's sphere has
 // the radius of the distance to its k-th nearest light. Found on the host with a k-d tree (n log n), with
 // no device; stages_test records the time a million lights take.
 #pragma once
