@@ -10,7 +10,7 @@ automatic render's time, and a path-traced reference. Each render's wall time co
 (--stats: the automatic render's includes its pilot), its error (relMSE) from `manylight compare`
 against the reference. "Best fixed at equal time" is the lowest error among the fixed renders that took
 at most EQUAL_TIME_SLACK times the automatic render's time. Writes OUT_DIR/results.json and
-OUT_DIR/results.md (the README's table, every scene measured so far with --merge); the renders and their stats go to OUT_DIR/renders (not kept in
+OUT_DIR/results.md (the table docs/measurements.md shows, every scene measured so far with --merge); the renders and their stats go to OUT_DIR/renders (not kept in
 the repository). --quick: small settings (a check that the tool works, not a measurement).
 """
 import argparse

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes scenes/closed-box.gltf: a camera inside a closed 0.6 m box (a double wall: white outside, red
 inside) floating in a 4 m room lit by a point light outside the box. Nothing may light the inside:
-shadow rays give 0, shadow maps leak (README, "What shadow maps cannot see").
+shadow rays give 0, shadow maps leak (docs/methods/vpl.md, "What shadow maps cannot see").
 
     python3 tools/make_closed_box.py [OUT.gltf]
 """

@@ -2,7 +2,7 @@
 """Writes scenes/colored-corner.gltf: a closed 2 m room, white walls (albedo 0.8) and one wall of
 (0.2, 0.3, 0.8), lit by a point light 5 cm from the corner that the coloured wall forms with two white
 ones; the camera looks into that corner. The case an outside review reported as a colour-dependent VPL bias
-(README, "Unclamped VPLs near a corner").
+(docs/methods/vpl.md).
 
     python3 tools/make_colored_corner.py [OUT.gltf]
 """

@@ -1,5 +1,5 @@
 """What the measuring tools share: run `manylight render` with stats, `manylight compare` against a
-reference, and write a tool's results.json and results.md (its README table)."""
+reference, and write a tool's results.json and results.md (the table docs/measurements.md shows)."""
 import json
 import os
 import subprocess

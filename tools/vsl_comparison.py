@@ -7,7 +7,7 @@ Per scene (the kitchen and the concert hall), at one light count: VPLs with the 
 with diffuse-only emission (clamped too: the seed's "practical version"), VSLs, VSLs clustered by
 row-column sampling, and the path-traced reference, side by side. Each render's wall time comes from its
 own stats (--stats), its error (relMSE) and energy (mean ratio per channel) from `manylight compare`
-against the reference. Writes OUT_DIR/results.json, OUT_DIR/results.md (the README's table),
+against the reference. Writes OUT_DIR/results.json, OUT_DIR/results.md (the table docs/measurements.md shows),
 OUT_DIR/<scene>-<method>.png and OUT_DIR/<scene>-side-by-side.png. --quick: small settings (a check
 that the tool works, not a measurement).
 """
