@@ -353,7 +353,8 @@ MEASUREMENTS = [
         f"$m render {CORNER} --method vpl --lights 4096 --compensate --width 192 --height 144 -o {{d}}/corner-vpl-compensated.exr --png {{d}}/corner-vpl-compensated.png --stats {{d}}/corner-vpl-compensated.json",
         f"$m render {CORNER} --method pt --spp 2048 --width 192 --height 144 -o {{d}}/corner-pt.exr --png {{d}}/corner-pt.png --stats {{d}}/corner-pt.json",
         "for v in unclamped clamped compensated; do $m compare {d}/corner-vpl-$v.exr {d}/corner-pt.exr --json > {d}/corner-vpl-$v-error.json; done",
-    ], clamping_table, "192×144, 4096 VPLs. The speckles of the unclamped render are glossy VPLs seen at close range."),
+    ], clamping_table, "192×144, 4096 VPLs, one render each, against a 2048-spp path-traced reference; on this scene both "
+       "are heavy-tailed (the light 3 cm from a corner), so a single render's mean is usually below its expectation."),
     Measurement("vpl-ladder", "Instant radiosity against the path tracer: the Cornell box", [
         "$m render scenes/cornell-box.gltf --method pt --spp 1024 --width 256 --height 256 -o {d}/cornell-pt.exr --stats {d}/cornell-pt.json",
         "for n in 1024 4096 16384; do $m render scenes/cornell-box.gltf --method vpl --lights $n --width 256 --height 256 -o {d}/cornell-vpl-$n.exr --stats {d}/cornell-vpl-$n.json; "

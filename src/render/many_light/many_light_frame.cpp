@@ -22,11 +22,6 @@ GatherTarget ManyLightFrame::pixelTarget(uint32_t sample) const {
   return GatherTarget{primary.hits(sample), pixels(), false, indirect.address, removed.address, nearRadius};
 }
 
-void ManyLightFrame::mapAndGather(const gpu::LightSelection& batch, uint32_t sample) {
-  if (maps) maps->render(batch);
-  gather.gather("gather_vpls", batch, shadowMaps(), pixelTarget(sample));
-}
-
 void ManyLightFrame::resolveInto(RenderOutput& out) {
   // The direct light's mean is over its own samples; the gathers' sum is over samplesPerPixel hits.
   out.image = resolveImage(stage.ctx, stage.pipelines, runner, direct, &indirect,

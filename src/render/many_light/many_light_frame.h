@@ -30,9 +30,6 @@ struct ManyLightFrame {
   const ShadowMaps* shadowMaps() const { return maps ? &*maps : nullptr; }
   // The pixels' primary hits of one sample, gathering into the image's VPL light.
   GatherTarget pixelTarget(uint32_t sample) const;
-  // Records the shadow maps (where visibility uses them) and the gather into pixelTarget(sample) of a
-  // selection of at most ShadowMaps::kBatch lights.
-  void mapAndGather(const gpu::LightSelection& batch, uint32_t sample);
   // Waits for the work recorded, resolves direct + fluxScale x VPL light into out.image and fills in
   // the passes, the sample counts and the counters.
   void resolveInto(RenderOutput& out);

@@ -201,7 +201,8 @@ std::string describeStages(const ManyLightPlan& plan) {
       case Stage::DirectOnlySamples: what = std::to_string(plan.directOnlyPixelSamples) + " a pixel"; break;
       default: break;
     }
-    out += "  " + std::string(stageName(s)) + ": " + stageLabel(s) + (what.empty() ? "" : " (" + what + ")") + "\n";
+    const std::string passes = stagePasses(s).empty() ? "on the host" : stageLabel(s);
+    out += "  " + std::string(stageName(s)) + ": " + passes + (what.empty() ? "" : " (" + what + ")") + "\n";
   }
   return out;
 }

@@ -71,7 +71,7 @@ MethodRun runAutomatic(const RenderSettings& user, VulkanContext& ctx, PipelineL
     run.output.wallMs += pilot.wallMs;
   }
   run.output.methodStats["auto_plan"] = decisionsJson(plan);
-  run.output.methodStats["auto_pilot"] = pilotJson(pilot);
+  run.output.methodStats[passName(Pass::AutoPilot)] = pilotJson(pilot);
   GroupsRead autoGroup = {AutoPlanSettings::kGroup};
   run.settings["auto"] = renderSettingsJson(user, autoGroup);
   run.settings["auto"]["plan"] = formatRenderArguments(planned.settings, planned.read);
