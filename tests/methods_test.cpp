@@ -103,7 +103,9 @@ TEST(Methods, EveryLadderAndBenchCaseUsesOnlyOptionsItsMethodReads) {
     const std::string path = std::string(MANYLIGHT_SOURCE_DIR) + "/scenes/" + c.scene;
     ASSERT_TRUE(std::filesystem::exists(path)) << c.scene;
     RenderSettings s = parseRenderSettings(c.args);
-    if (s.method != Method::Auto) EXPECT_TRUE(planMethod(s, analyseScene(loadGltf(path))).unused.empty()) << c.args;
+    if (s.method != Method::Auto) {
+      EXPECT_TRUE(planMethod(s, analyseScene(loadGltf(path))).unused.empty()) << c.args;
+    }
     const BenchSuite& suite = findBenchSuite(c.suite);
     EXPECT_EQ(std::count_if(suite.cases.begin(), suite.cases.end(), [&](const BenchCase& b) { return b.name == c.name; }), 1)
         << c.name;

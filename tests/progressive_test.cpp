@@ -117,7 +117,9 @@ TEST_F(Progressive, TimeBudgetStopsAfterTheIterationThatCrossesIt) {
   EXPECT_EQ(p["stopped_by"], "time");
   ASSERT_EQ(ends.size(), p["iterations"].get<size_t>());
   EXPECT_GE(ends.back(), 0.5);
-  if (ends.size() >= 2) EXPECT_LT(ends[ends.size() - 2], 0.5) << "it went on past the iteration that crossed the budget";
+  if (ends.size() >= 2) {
+    EXPECT_LT(ends[ends.size() - 2], 0.5) << "it went on past the iteration that crossed the budget";
+  }
   EXPECT_GE(run.output.wallMs, 500.0);
 }
 

@@ -38,10 +38,10 @@ std::vector<RenderSettings> candidates(const GpuScene& scene) {
   return all;
 }
 
-// Iterations of `candidate`: as many as `seconds` take (at least kMinEstimateIterations), or exactly
-// `iterations` where given.
+// Iterations of `candidate`: exactly `iterations`, or where that is 0 as many as `seconds` take (at least
+// kMinEstimateIterations).
 Trial runCandidate(const RenderSettings& candidate, VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
-                   uint32_t width, uint32_t height, double seconds, std::optional<uint32_t> iterations, uint32_t seed,
+                   uint32_t width, uint32_t height, double seconds, uint32_t iterations, uint32_t seed,
                    const ProgressFn& progress) {
   Trial trial;
   trial.settings = candidate;
@@ -50,8 +50,8 @@ Trial runCandidate(const RenderSettings& candidate, VulkanContext& ctx, Pipeline
   budgeted.frame.width = width;
   budgeted.frame.height = height;
   budgeted.frame.seed = seed;
-  if (iterations) {
-    budgeted.progressive.iterations = *iterations;
+  if (iterations > 0) {
+    budgeted.progressive.iterations = iterations;
   } else {
     budgeted.progressive.seconds = seconds;
     budgeted.progressive.iterations = 1u << 20;
@@ -83,8 +83,7 @@ ReferenceRender renderReference(VulkanContext& ctx, PipelineLibrary& pipelines, 
   for (const RenderSettings& candidate : tried) {
     const double from = 0.1 * double(trials.size());
     if (log) log("trying " + formatRenderArguments(candidate));
-    const std::optional<uint32_t> trialIterations =
-        budget.iterations ? std::optional<uint32_t>(std::max(kMinEstimateIterations, *budget.iterations / 10)) : std::nullopt;
+    const uint32_t trialIterations = budget.iterations ? std::max(kMinEstimateIterations, *budget.iterations / 10) : 0;
     trials.push_back(runCandidate(candidate, ctx, pipelines, scene, width, height, 0.1 * budget.seconds, trialIterations, seed,
                                   span(from, from + 0.1, "trying " + std::string(methodName(candidate.method)))));
   }
@@ -103,8 +102,7 @@ ReferenceRender renderReference(VulkanContext& ctx, PipelineLibrary& pipelines, 
   if (moreIterations) {
     if (log) log("rendering " + best.args + (budget.iterations ? " for the remaining iterations" : " for the remaining time"));
     // Its seeds follow the trial's (iterationSeed is linear in the iteration), so no iteration repeats one.
-    const std::optional<uint32_t> remaining =
-        budget.iterations ? std::optional<uint32_t>(*budget.iterations - best.iterations) : std::nullopt;
+    const uint32_t remaining = budget.iterations ? *budget.iterations - best.iterations : 0;
     Trial more = runCandidate(best.settings, ctx, pipelines, scene, width, height, budget.seconds - spent, remaining,
                               iterationSeed(seed, best.iterations),
                               span(0.1 * double(tried.size()), 1.0, std::string(methodName(best.settings.method))));

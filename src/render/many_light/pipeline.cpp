@@ -158,24 +158,25 @@ ManyLightPlan planManyLight(const FrameSettings& frame, const SettingsView<ManyL
   return plan;
 }
 
+// The per-sample stages lead (they come first), the per-batch ones stand together where the first of
+// them stands, every other stage in its place.
 std::string describePlan(const ManyLightPlan& plan) {
-  std::string out, batch;
-  auto add = [&](std::string& to, const std::string& what) { to += (to.empty() ? "" : ", ") + what; };
-  std::string samples;
-  for (Stage s : plan.stages) {
-    if (perSample(s)) add(samples, stageLabel(s));
-    else if (perBatch(s)) add(batch, stageLabel(s));
-  }
-  out = "per sample: " + samples;
+  auto labels = [&](bool (*in)(Stage)) {
+    std::string out;
+    for (Stage s : plan.stages)
+      if (in(s)) out += (out.empty() ? "" : ", ") + stageLabel(s);
+    return out;
+  };
+  std::string out = "per sample: " + labels(perSample);
   bool batchWritten = false;
   for (Stage s : plan.stages) {
-    if (perSample(s)) continue;
+    if (perSample(s) || (perBatch(s) && batchWritten)) continue;
     if (perBatch(s)) {
-      if (!batchWritten) out += "; per " + std::to_string(ShadowMaps::kBatch) + " lights: " + batch;
+      out += "; per " + std::to_string(ShadowMaps::kBatch) + " lights: " + labels(perBatch);
       batchWritten = true;
-      continue;
+    } else {
+      out += "; " + stageLabel(s);
     }
-    out += "; " + stageLabel(s);
   }
   return out;
 }

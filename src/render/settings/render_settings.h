@@ -5,7 +5,6 @@
 #include <optional>
 #include <set>
 #include <string>
-#include <tuple>
 #include <vector>
 
 #include "render/frame_settings.h"
@@ -55,10 +54,6 @@ struct RenderSettings {
   // The options the user gave, by name: the automatic plan follows them instead of deciding.
   std::set<std::string> given;
 
-  static constexpr auto groups() {
-    return std::tuple{&RenderSettings::frame, &RenderSettings::progressive, &RenderSettings::shaders,
-                      &RenderSettings::pathTracer, &RenderSettings::autoPlan};
-  }
   // --method, then every group's options, in the order --help lists them.
   static const OptionTable<RenderSettings>& options();
 };
