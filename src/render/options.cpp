@@ -48,6 +48,30 @@ std::string choiceList(const std::vector<std::string>& names, const char* separa
   return list;
 }
 
+std::string helpLines(const std::string& names, const std::string& help) {
+  constexpr size_t kIndent = 32, kWidth = 110;
+  std::string out = names, line;
+  std::istringstream words(help);
+  size_t column = names.size();
+  if (column + 1 > kIndent) {  // names too long to share a line with the help
+    out += "\n";
+    column = 0;
+  }
+  for (std::string word; words >> word;) {
+    // A range, "[1, 16384]", stays on one line.
+    for (std::string more; word.front() == '[' && word.find(']') == std::string::npos && words >> more;) word += " " + more;
+    const size_t start = std::max(column, kIndent);
+    if (!line.empty() && start + line.size() + 1 + word.size() > kWidth) {
+      out += std::string(start - column, ' ') + line + "\n";
+      line.clear();
+      column = 0;
+    }
+    line += (line.empty() ? "" : " ") + word;
+  }
+  if (!line.empty()) out += std::string(std::max(column, kIndent) - column, ' ') + line;
+  return out + "\n";
+}
+
 void unknownChoice(const std::string& option, const std::string& text, const std::vector<std::string>& names) {
   throw UsageError(option + ": unknown value '" + text + "' (choose from: " + choiceList(names, ", ") + ")");
 }

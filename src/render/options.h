@@ -8,6 +8,7 @@
 // the struct that holds it (lift), so one table covers a whole command.
 #pragma once
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -61,13 +62,20 @@ double parseNumber(const std::string& option, const std::string& text, double lo
 // The shortest text that parses back to the same T.
 template <class T>
 std::string formatNumber(T value) {
+  char text[40];
+  if (double(value) == double(int64_t(value)) && std::abs(double(value)) < 1e15) {  // 60, not 6e+01
+    snprintf(text, sizeof text, "%lld", (long long)value);
+    return text;
+  }
   for (int digits = 1;; ++digits) {
-    char text[40];
     snprintf(text, sizeof text, "%.*g", digits, double(value));
     if (T(strtod(text, nullptr)) == value || digits >= 17) return text;
   }
 }
 std::string choiceList(const std::vector<std::string>& names, const char* separator);
+// An option's help lines: its names, then its help wrapped at 110 columns beside them (below them where
+// they are long).
+std::string helpLines(const std::string& names, const std::string& help);
 [[noreturn]] void unknownChoice(const std::string& option, const std::string& text, const std::vector<std::string>& names);
 
 template <class T>
@@ -267,10 +275,10 @@ std::string formatHelp(const OptionTable<S>& table, const S& defaults) {
     }
     std::string left = "  " + (o.shortName.empty() ? "" : o.shortName + ", ") + o.name +
                        (o.isFlag() ? "" : " " + o.valueName);
-    out += left + std::string(left.size() < 32 ? 32 - left.size() : 1, ' ') + o.help;
+    std::string help = o.help;
     const std::optional<std::string> d = o.format(defaults);
-    if (d && !o.isFlag()) out += " (default: " + *d + ")";
-    out += "\n";
+    if (d && !o.isFlag()) help += " (default: " + *d + ")";
+    out += option_detail::helpLines(left, help);
   }
   return out;
 }
