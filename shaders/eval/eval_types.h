@@ -98,7 +98,7 @@ struct BrdfProbePush {
 };
 GPU_SIZE(BrdfProbePush, 48)
 
-// vsl_probe.comp: the virtual spherical light's cone integral (shaders/vpl/vsl.glsl) for one
+// vsl_probe.comp: the virtual spherical light's cone integral (shaders/many_light/vsl.glsl) for one
 // configuration of a receiver x and a light p, estimated as the renderer does, and integrated by brute force.
 struct VslProbeEnd {
   vec3 position;

@@ -44,9 +44,7 @@ std::optional<RenderCommand> parseRenderCommand(const char* usage, const char* c
   std::optional<RenderCommand> c = parseCommand(RenderCommand::options(), RenderCommand{}, usage, argc, argv, &args);
   if (!c) return c;
   if (args.positional.size() != 1) throw UsageError(std::string(command) + " takes exactly one scene file");
-  c->render.given.clear();
-  for (const Option<RenderSettings>& o : RenderSettings::options())
-    if (args.has(o.name)) c->render.given.insert(o.name);
+  recordGivenOptions(args, c->render);
   c->scenePath = args.positional[0];
   return c;
 }
@@ -194,8 +192,7 @@ int explainCommand(int argc, char** argv) {
                                                  "manylight explain SCENE.gltf [render options]", argc, argv, &args);
   if (!c) return 0;
   if (args.positional.size() != 1) throw UsageError("explain takes exactly one scene file");
-  for (const Option<RenderSettings>& o : RenderSettings::options())
-    if (args.has(o.name)) c->render.given.insert(o.name);
+  recordGivenOptions(args, c->render);
   Scene scene = loadGltf(args.positional[0], c->scene.load());
   printWarnings(scene);
   SceneFeatures features = analyseScene(scene);

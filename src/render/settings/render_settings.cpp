@@ -94,8 +94,14 @@ RenderSettings presetSettings(Method method) {
 RenderSettings parseRenderSettings(const ArgumentList& args, const RenderSettings& defaults) {
   RenderSettings s = defaults;
   applyArguments(RenderSettings::options(), args, s);
-  for (const auto& [name, text] : args.given) s.given.insert(name);
+  recordGivenOptions(args, s);
   return s;
+}
+
+void recordGivenOptions(const ArgumentList& args, RenderSettings& settings) {
+  settings.given.clear();
+  for (const Option<RenderSettings>& o : RenderSettings::options())
+    if (args.has(o.name)) settings.given.insert(o.name);
 }
 
 RenderSettings parseRenderSettings(const std::string& args) {

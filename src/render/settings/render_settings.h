@@ -65,6 +65,8 @@ RenderSettings presetSettings(Method method);
 // each option given over it; `given` records their names. `defaults` holds a command's own defaults
 // (a sweep's 128 x 128).
 RenderSettings parseRenderSettings(const ArgumentList& args, const RenderSettings& defaults = {});
+// Records in settings.given the render options among those given (a command's arguments hold its own too).
+void recordGivenOptions(const ArgumentList& args, RenderSettings& settings);
 // The same from one string ("--method vpl --lights 256"): tests, bench cases.
 RenderSettings parseRenderSettings(const std::string& args);
 
