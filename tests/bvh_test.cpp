@@ -257,7 +257,9 @@ TEST_F(DeviceBvh, CountedTraversalWorkIsTheHostTraversals) {
     const double expected =
         repeat * (double(steps.nodes) * gpu::FLOPS_BVH_NODE + double(steps.triangles) * gpu::FLOPS_BVH_TRIANGLE);
     EXPECT_NEAR(counted, expected, 2e-3 * expected) << "mode " << mode << ", repeat " << repeat;
-    if (mode == gpu::RAY_MODE_CLOSEST) EXPECT_GT(counted, 4294967296.0);
+    if (mode == gpu::RAY_MODE_CLOSEST) {
+      EXPECT_GT(counted, 4294967296.0);
+    }
   }
   destroyGpuScene(context(), gpuScene);
 }

@@ -458,8 +458,9 @@ TEST(Cli, SweepProgressiveCurveIsOneRunSampledAtGrowingTimes) {
     EXPECT_GT(curve[i]["iterations"].get<int>(), curve[i - 1]["iterations"].get<int>());
   }
   // Many more iterations at the end than at the start: a lower error (1 / iterations, here >= 8x fewer).
-  if (iterations >= 8 * curve.front()["iterations"].get<int>())
+  if (iterations >= 8 * curve.front()["iterations"].get<int>()) {
     EXPECT_LT(curve.back()["rel_mse"].get<double>(), curve.front()["rel_mse"].get<double>());
+  }
 }
 
 TEST(Cli, BenchTinyNamesTheDeviceAndHasAMedianForEveryPass) {
@@ -483,9 +484,10 @@ TEST(Cli, BenchTinyNamesTheDeviceAndHasAMedianForEveryPass) {
       EXPECT_GT(p["median_ms"].get<double>(), 0.0) << c["name"] << " " << p["name"];
       EXPECT_LE(p["min_ms"].get<double>(), p["median_ms"].get<double>());
       EXPECT_LE(p["median_ms"].get<double>(), p["max_ms"].get<double>());
-      if (p.contains("per_second"))  // the rate is the work over the median time
+      if (p.contains("per_second")) {  // the rate is the work over the median time
         EXPECT_NEAR(p["per_second"].get<double>() * p["median_ms"].get<double>() * 1e-3,
                     p["work"]["count"].get<double>(), 1e-6 * p["work"]["count"].get<double>());
+      }
     }
   }
   // The rates of the passes whose work the settings give: samples, (pixel, VPL) pairs, shadow-map texels.

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
+#include <type_traits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -62,13 +63,16 @@ double parseNumber(const std::string& option, const std::string& text, double lo
 // The shortest text that parses back to the same T.
 template <class T>
 std::string formatNumber(T value) {
+  if constexpr (std::is_integral_v<T>) return std::to_string(value);
   char text[40];
-  if (double(value) == double(int64_t(value)) && std::abs(double(value)) < 1e15) {  // 60, not 6e+01
+  const double number = double(value);
+  // The range test comes first: converting a float outside int64's range is undefined.
+  if (std::abs(number) < 1e15 && number == double(int64_t(number))) {  // 60, not 6e+01
     snprintf(text, sizeof text, "%lld", (long long)value);
     return text;
   }
   for (int digits = 1;; ++digits) {
-    snprintf(text, sizeof text, "%.*g", digits, double(value));
+    snprintf(text, sizeof text, "%.*g", digits, number);
     if (T(strtod(text, nullptr)) == value || digits >= 17) return text;
   }
 }
