@@ -174,6 +174,21 @@ void expectSamePlan(const std::string& path, const json& doc, const std::string&
     expectShare(moved.pathTracer.relMsePerSample, base.pathTracer.relMsePerSample, "path tracer relMSE per sample");
     moved.pathTracer.msPerPixelSample = base.pathTracer.msPerPixelSample;
     moved.cost = base.cost;
+    ASSERT_EQ(moved.candidates.size(), base.candidates.size());
+    moved.candidateBudgetMs = base.candidateBudgetMs;
+    for (size_t i = 0; i < base.candidates.size(); ++i) {
+      CandidateEstimate& c = moved.candidates[i];
+      const CandidateEstimate& b = base.candidates[i];
+      c.renderMs = b.renderMs;
+      if (c.settings.method == Method::PathTracer) {  // its samples a pixel are those of the budget's time
+        c.settings = b.settings;
+        c.name = b.name;
+        c.varianceRelMse = moved.pathTracer.relMsePerSample / c.settings.frame.samplesPerPixel.value_or(1);
+      } else {
+        expectShare(c.varianceRelMse, b.varianceRelMse, "candidate's variance");
+        expectShare(c.biasRelMse, b.biasRelMse, "candidate's bias");
+      }
+    }
     EXPECT_EQ(formatRenderArguments(planRender(movedFeatures, moved, options).settings),
               formatRenderArguments(basePlan.settings));
   }

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "render/auto/auto_plan.h"
+#include "render/auto/candidates.h"
 #include "scene/gltf_loader.h"
 #include "render/methods/run_method.h"
 #include "test_support.h"
@@ -266,6 +267,121 @@ TEST(AutoPlan, TheUsersOptionsOverrideThePlanAndThePrintedPlanIsWhatRuns) {
   EXPECT_EQ(given.settings.manyLight.visibility.mode, VplVisibility::Ray);
   EXPECT_NE(printed(given).find("render options: --method vpl --spp 1 --lights 3000 --clamp 0.5 --visibility ray\n"), std::string::npos)
       << printed(given);
+}
+
+// An image of `value` in every channel, each pixel times (1 + noise * u), u uniform in [-1, 1].
+Image noisyImage(uint32_t side, glm::vec3 value, double noise, uint32_t seed) {
+  Image image = blackImage(side, side);
+  uint32_t state = seed * 747796405u + 2891336453u;
+  for (glm::vec4& p : image.pixels) {
+    state = state * 747796405u + 2891336453u;
+    const float u = float(state >> 8) / float(1u << 24) * 2 - 1;
+    p = glm::vec4(value * float(1 + noise * u), 1);
+  }
+  return image;
+}
+
+TEST(Candidates, TheBiasIsTheMeanRatioBeyondWhatTheNoiseExplains) {
+  const glm::vec3 truth(0.5f, 0.25f, 1.0f);
+  const Image u0 = noisyImage(64, truth, 0.3, 1), u1 = noisyImage(64, truth, 0.3, 2);
+  // 10 % too dark in red only.
+  CandidateEstimate dark;
+  estimateBias(dark, noisyImage(64, truth * glm::vec3(0.9f, 1, 1), 0.1, 3),
+               noisyImage(64, truth * glm::vec3(0.9f, 1, 1), 0.1, 4), u0, u1);
+  EXPECT_NEAR(dark.meanRatio[0], 0.9, 0.01);
+  EXPECT_NEAR(dark.meanRatio[1], 1.0, 0.01);
+  EXPECT_NEAR(dark.meanRatio[2], 1.0, 0.01);
+  EXPECT_LT(dark.meanRatioError[0], 0.01);
+  // (0.1^2 - se^2) x 0.5^2 / (0.5^2 + 0.01), over three channels.
+  EXPECT_NEAR(dark.biasRelMse, 0.01 * 0.25 / 0.26 / 3, 0.0005);
+  // The same light: no bias beyond the noise.
+  CandidateEstimate same;
+  estimateBias(same, noisyImage(64, truth, 0.1, 5), noisyImage(64, truth, 0.1, 6), u0, u1);
+  EXPECT_LT(same.biasRelMse, 1e-5);
+  // An unbiased candidate has no bias whatever its ratio says.
+  CandidateEstimate unbiased;
+  unbiased.unbiased = true;
+  estimateBias(unbiased, noisyImage(64, truth * 0.9f, 0.1, 3), noisyImage(64, truth * 0.9f, 0.1, 4), u0, u1);
+  EXPECT_NEAR(unbiased.meanRatio[0], 0.9, 0.01);
+  EXPECT_EQ(unbiased.biasRelMse, 0.0);
+  // Two renders that differ: their noise, per render, from their difference.
+  EXPECT_GT(oneRenderRelMse(u0, u1, false), 0.01);
+  EXPECT_EQ(oneRenderRelMse(u0, u0, false), 0.0);
+}
+
+TEST(Candidates, TheLeastPredictedErrorInTheBudgetWins) {
+  CandidateEstimate biased, unbiased, slow;
+  biased.renderMs = 1000;
+  biased.varianceRelMse = 0.01;
+  biased.biasRelMse = 0.02;  // predicted 0.03
+  unbiased.renderMs = 1000;
+  unbiased.varianceRelMse = 0.025;  // predicted 0.025
+  slow.renderMs = 4000;
+  slow.varianceRelMse = 0.001;
+  EXPECT_EQ(chooseCandidate({biased, unbiased}, 1000), 1u);
+  // A longer budget averages renders: the unbiased one's noise falls, the bias does not.
+  EXPECT_EQ(rendersInBudget(unbiased, 3500), 3u);
+  EXPECT_NEAR(predictedRelMse(unbiased, 3500), 0.025 / 3, 1e-12);
+  EXPECT_NEAR(predictedRelMse(biased, 3500), 0.02 + 0.01 / 3, 1e-12);
+  // A render longer than the budget runs once, and takes its own time.
+  EXPECT_EQ(rendersInBudget(slow, 1000), 1u);
+  EXPECT_EQ(predictedMs(slow, 1000), 4000.0);
+  EXPECT_EQ(chooseCandidate({biased, unbiased, slow}, 1000), 2u);
+  // Equal errors: the faster.
+  CandidateEstimate fast = unbiased;
+  fast.renderMs = 500;
+  EXPECT_EQ(chooseCandidate({unbiased, fast}, 500), 1u);
+  const std::string table = describeCandidates({biased, unbiased}, 1000, 1);
+  EXPECT_NE(table.find("* "), std::string::npos) << table;
+  EXPECT_NE(table.find("bias 67 %"), std::string::npos) << table;  // 0.02 of 0.03
+}
+
+TEST(AutoPlan, TheCheckedCandidatesDecideTheMethodAndTheTableIsPrinted) {
+  SceneFeatures f;
+  f.materials = 4;
+  f.lambert = 2;
+  f.glossy = f.specularLobe = 2;
+  f.spotLights = 1;
+  f.triangles = 1u << 20;
+  PilotFacts pilot = measured(0.01, 0.01, 0.6, 0.2);  // glossy: spherical lights, as the analysis goes
+  RenderSettings user = lights(4096);
+  CandidateEstimate vsl, compensated, pt;
+  vsl.name = "--method vsl";
+  vsl.settings = planRender(f, pilot, user).settings;
+  vsl.renderMs = 1000;
+  vsl.varianceRelMse = 0.01;
+  vsl.biasRelMse = 0.05;
+  compensated.name = "--method vpl --compensate";
+  compensated.settings = vsl.settings;
+  compensated.settings.method = Method::Vpl;
+  compensated.settings.manyLight.model.model = LightModel::Points;
+  compensated.settings.manyLight.compensation.enabled = true;
+  compensated.unbiased = true;
+  compensated.renderMs = 1200;
+  compensated.varianceRelMse = 0.02;
+  pt.name = "--method pt --spp 40";
+  pt.settings = vsl.settings;
+  pt.settings.method = Method::PathTracer;
+  pt.settings.frame.samplesPerPixel = 40;
+  pt.unbiased = true;
+  pt.renderMs = 1000;
+  pt.varianceRelMse = 0.1;
+  pilot.candidates = {vsl, compensated, pt};
+  pilot.candidateBudgetMs = 1000;
+  AutoPlan plan = planRender(f, pilot, user);
+  EXPECT_EQ(argsOf(plan), "--method vpl --compensate");
+  EXPECT_TRUE(hasDecision(plan, "method", "--method vpl --compensate"));
+  EXPECT_EQ(plan.chosenCandidate, 1u);
+  GroupsRead read;
+  const std::string printed = describeAutoPlan(plan, plan.settings, read);
+  EXPECT_NE(printed.find("candidates"), std::string::npos) << printed;
+  EXPECT_NE(printed.find("* --method vpl --compensate"), std::string::npos) << printed;
+  // The path tracer where its error is least; the user's --spp still wins over the plan's.
+  pilot.candidates[2].varianceRelMse = 0.001;
+  EXPECT_EQ(argsOf(planRender(f, pilot, user)), "--method pt --spp 40");
+  user.frame.samplesPerPixel = 8;
+  user.given.insert("--spp");
+  EXPECT_EQ(argsOf(planRender(f, pilot, user)), "--method pt --spp 8");
 }
 
 TEST(SceneFeatures, FeatureBitsNameWhatTheShadersKeep) {

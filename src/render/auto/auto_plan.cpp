@@ -253,7 +253,31 @@ struct Planner {
     plan.clampedPointLights = !spherical && !request.clampOff;
     if (!spherical && compensation()) plan.settings.manyLight.compensation.enabled = true;
     visibility();
-    pathTracerAtEqualTime(spherical);
+    if (pilot.candidates.empty()) pathTracerAtEqualTime(spherical);
+    else chooseAmongCandidates();
+  }
+
+  // The candidate of least predicted error in the budget (candidates.h), its settings in the plan's place.
+  void chooseAmongCandidates() {
+    const size_t chosen = chooseCandidate(pilot.candidates, pilot.candidateBudgetMs);
+    const CandidateEstimate& c = pilot.candidates[chosen];
+    char reason[200];
+    snprintf(reason, sizeof reason, "of the %zu candidates below it has the least predicted relMSE, %.3g in %.1f s",
+             pilot.candidates.size(), predictedRelMse(c, pilot.candidateBudgetMs),
+             predictedMs(c, pilot.candidateBudgetMs) / 1000);
+    std::vector<std::pair<std::string, std::string>> options = {{"--method", methodName(c.settings.method)}};
+    if (c.settings.method == Method::PathTracer && c.settings.frame.samplesPerPixel)
+      options.push_back({"--spp", std::to_string(*c.settings.frame.samplesPerPixel)});
+    if (c.settings.manyLight.compensation.enabled && !plan.settings.manyLight.compensation.enabled)
+      options.push_back({"--compensate", ""});
+    decide("method", c.name, reason, options);
+    plan.settings = c.settings;
+    useMethod(c.settings.method);  // the method's own light model: the path tracer's has none
+    plan.clampedPointLights = c.settings.method != Method::PathTracer &&
+                              c.settings.manyLight.model.model == LightModel::Points && !request.clampOff;
+    plan.candidates = pilot.candidates;
+    plan.candidateBudgetMs = pilot.candidateBudgetMs;
+    plan.chosenCandidate = chosen;
   }
 
   // Options the user gave win over the plan's, field by field (--method aside: it asked for the plan).
@@ -286,6 +310,10 @@ std::string describeAutoPlan(const AutoPlan& plan, const RenderSettings& running
                  (planned.empty() ? option : planned) + ")";
     }
     out += "\n";
+  }
+  if (!plan.candidates.empty()) {
+    out += "candidates (predicted for this render from the pilot; * the plan's):\n";
+    out += describeCandidates(plan.candidates, plan.candidateBudgetMs, plan.chosenCandidate);
   }
   return out + "render options: " + formatRenderArguments(running, read) + "\n";
 }

@@ -55,6 +55,11 @@ struct AutoPlan {
   RenderSettings settings;  // what runs: the plan's method and settings, the user's options over them
   bool clampedPointLights = false;  // the light model is clamped VPLs: what the clamping pilot measures
   std::vector<PlanDecision> decisions;
+  // The candidates the pilot measured (empty: not checked), the budget they were compared in and the one
+  // the plan took.
+  std::vector<CandidateEstimate> candidates;
+  double candidateBudgetMs = 0;
+  size_t chosenCandidate = 0;
 };
 
 // `pilot.ran` false: the decisions the analysis alone supports (any glossy material: spherical lights;

@@ -1,5 +1,6 @@
 #include "render/auto/decide_plan.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "render/many_light/pipeline.h"
@@ -18,7 +19,126 @@ float plannedClamp(const RenderSettings& user, const GpuScene& scene) {
   return clampValue(planManyLight(frame, SettingsView(points, read), scene.features, user.iteration), scene.summary);
 }
 
+// The options that make a many-light candidate of its preset, for the candidates' table.
+std::string candidateName(const RenderSettings& s) {
+  std::string name = std::string("--method ") + methodName(s.method);
+  if (s.manyLight.compensation.enabled) name += " --compensate";
+  if (s.manyLight.visibility.mode != VisibilitySettings{}.mode)
+    name += std::string(" ") + VisibilitySettings::kOption + " " +
+            VisibilitySettings::options().front().format(s.manyLight.visibility).value_or("");
+  return name;
+}
+
+// A many-light candidate: its two pilot renders (kept for the bias check) and its noise and time.
+struct MeasuredCandidate {
+  CandidateEstimate estimate;
+  CandidatePilot pilot;
+};
+
+MeasuredCandidate manyLightCandidate(const RenderSettings& settings, bool unbiased, VulkanContext& ctx,
+                                     PipelineLibrary& pipelines, GpuScene& scene, PilotFacts& pilot) {
+  MeasuredCandidate m;
+  m.estimate.name = candidateName(settings);
+  m.estimate.settings = settings;
+  m.estimate.unbiased = unbiased;
+  m.pilot = measureCandidate(ctx, pipelines, scene, settings, pilot);
+  m.estimate.renderMs = m.pilot.renderMs;
+  m.estimate.varianceRelMse = oneRenderRelMse(m.pilot.images[0], m.pilot.images[1], false);
+  return m;
+}
+
+// The path tracer in the budget: as many samples a pixel as its pilot says fit.
+CandidateEstimate pathTracerCandidate(const RenderSettings& planned, const PilotFacts& pilot, double budgetMs) {
+  CandidateEstimate c;
+  c.settings = planned;
+  c.settings.method = Method::PathTracer;
+  const double pixels = double(planned.frame.width) * planned.frame.height;
+  const double msPerRender = pilot.pathTracer.msPerPixelSample * pixels;
+  const uint32_t spp = uint32_t(std::clamp(std::floor(budgetMs / std::max(msPerRender, 1e-9)), 1.0, 65536.0));
+  c.settings.frame.samplesPerPixel = spp;
+  c.name = "--method pt --spp " + std::to_string(spp);
+  c.unbiased = true;
+  c.renderMs = msPerRender * spp;
+  c.varianceRelMse = pilot.pathTracer.relMsePerSample / spp;
+  return c;
+}
+
+// The plan's many-light settings with point lights, clamped and compensated: unbiased in expectation.
+RenderSettings compensatedPointLights(const RenderSettings& planned) {
+  RenderSettings s = planned;
+  s.method = Method::Vpl;
+  s.manyLight.model = presetSettings(Method::Vpl).manyLight.model;
+  s.manyLight.clamp.clamp.reset();  // automatic
+  s.manyLight.compensation.enabled = true;
+  return s;
+}
+
+// The check runs where the analysis picked virtual lights gathered in full (row-column sampling's pilot
+// at its light counts would cost as much as the render).
+bool checkable(const AutoPlan& planned) {
+  return planned.settings.method == Method::Vpl || planned.settings.method == Method::Vsl;
+}
+
+void measureCandidates(const AutoPlan& planned, const RenderSettings& user, VulkanContext& ctx,
+                       PipelineLibrary& pipelines, GpuScene& scene, PilotFacts& pilot) {
+  auto given = [&](const char* option) { return user.given.count(option) > 0; };
+  const RenderSettings& h = planned.settings;
+  const bool hCompensated = h.manyLight.model.model == LightModel::Points && h.manyLight.compensation.enabled;
+  std::vector<MeasuredCandidate> measured;
+  measured.push_back(manyLightCandidate(h, hCompensated, ctx, pipelines, scene, pilot));
+  const bool clampOff = h.manyLight.clamp.clamp && h.manyLight.clamp.clamp->mode == ClampMode::Off;
+  const bool spheresAsked = given(LightModelSettings::kModelOption) && h.manyLight.model.model == LightModel::Spheres;
+  if (!hCompensated && !clampOff && !spheresAsked)
+    measured.push_back(manyLightCandidate(compensatedPointLights(h), true, ctx, pipelines, scene, pilot));
+
+  // The bias is measured against the unbiased pilot whose image mean is the least noisy: the path
+  // tracer's, or compensated VPLs' (a firefly in the path tracer's few samples would hide every bias).
+  const Image* reference = pilot.pathTracer.images;
+  CandidateEstimate referenceNoise;
+  estimateBias(referenceNoise, reference[0], reference[1], reference[0], reference[1]);
+  for (const MeasuredCandidate& m : measured) {
+    if (!m.estimate.unbiased) continue;
+    CandidateEstimate noise;
+    estimateBias(noise, m.pilot.images[0], m.pilot.images[1], m.pilot.images[0], m.pilot.images[1]);
+    if (noise.meanRatioError[0] + noise.meanRatioError[1] + noise.meanRatioError[2] <
+        referenceNoise.meanRatioError[0] + referenceNoise.meanRatioError[1] + referenceNoise.meanRatioError[2]) {
+      reference = m.pilot.images;
+      referenceNoise = noise;
+    }
+  }
+  for (MeasuredCandidate& m : measured) {
+    if (m.pilot.images != reference) estimateBias(m.estimate, m.pilot.images[0], m.pilot.images[1], reference[0], reference[1]);
+    pilot.candidates.push_back(m.estimate);
+  }
+  pilot.candidateBudgetMs = user.progressive.seconds ? *user.progressive.seconds * 1000 : pilot.candidates.front().renderMs;
+  const bool virtualLightsAsked = given(LightModelSettings::kModelOption) || given(LightSelectionSettings::kOption);
+  if (!virtualLightsAsked && pilot.pathTracer.msPerPixelSample > 0) {
+    CandidateEstimate pt = pathTracerCandidate(h, pilot, pilot.candidateBudgetMs);
+    if (reference != pilot.pathTracer.images)
+      estimateBias(pt, pilot.pathTracer.images[0], pilot.pathTracer.images[1], reference[0], reference[1]);
+    pilot.candidates.push_back(pt);
+  }
+}
+
 }  // namespace
+
+nlohmann::json candidatesJson(const AutoPlan& plan) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (size_t i = 0; i < plan.candidates.size(); ++i) {
+    const CandidateEstimate& c = plan.candidates[i];
+    rows.push_back({{"name", c.name},
+                    {"chosen", i == plan.chosenCandidate},
+                    {"unbiased", c.unbiased},
+                    {"predicted_rel_mse", predictedRelMse(c, plan.candidateBudgetMs)},
+                    {"bias_rel_mse", c.biasRelMse},
+                    {"variance_rel_mse_one_render", c.varianceRelMse},
+                    {"renders", rendersInBudget(c, plan.candidateBudgetMs)},
+                    {"mean_ratio", c.meanRatio},
+                    {"mean_ratio_error", c.meanRatioError},
+                    {"predicted_ms", predictedMs(c, plan.candidateBudgetMs)}});
+  }
+  return {{"budget_ms", plan.candidateBudgetMs}, {"candidates", rows}};
+}
 
 nlohmann::json pilotJson(const PilotFacts& pilot) {
   if (!pilot.ran) return nullptr;
@@ -55,6 +175,13 @@ AutoPlan decidePlan(const RenderSettings& user, VulkanContext& ctx, PipelineLibr
   measureVirtualLights(ctx, pipelines, scene, lights, clamp, user.manyLight.shadowMaps.size, width, height, seed, pilot);
   if (!plan.clampedPointLights) pilot.clampRemovedShare = -1;  // not what the render would clamp
   pilot.pathTracer = measurePathTracer(ctx, pipelines, scene, width, height, seed, pilot);
+  // The analysis' virtual-light plan (the path tracer left out: it is a candidate beside it), then
+  // the check of every candidate's error.
+  PilotFacts withoutPathTracer = pilot;
+  withoutPathTracer.pathTracer.msPerPixelSample = 0;
+  const AutoPlan analysed = planRender(scene.features, withoutPathTracer, user);
+  if (!checkable(analysed)) return planRender(scene.features, pilot, user);
+  measureCandidates(analysed, user, ctx, pipelines, scene, pilot);
   return planRender(scene.features, pilot, user);
 }
 

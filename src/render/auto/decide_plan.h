@@ -15,5 +15,7 @@ AutoPlan decidePlan(const RenderSettings& user, VulkanContext& ctx, PipelineLibr
 // method_stats.auto_plan).
 nlohmann::json pilotJson(const PilotFacts& pilot);
 nlohmann::json decisionsJson(const AutoPlan& plan);
+// The candidates' table (method_stats.auto_candidates): null when the plan did not check them.
+nlohmann::json candidatesJson(const AutoPlan& plan);
 
 }  // namespace manylight

@@ -115,11 +115,48 @@ PathTracerFacts measurePathTracer(VulkanContext& ctx, PipelineLibrary& pipelines
   addTiming(timing, b.passes);
   timing.wallMs += millisecondsSince(start);
   PathTracerFacts facts;
-  // One image's relMSE is twice that of the mean of the two (progressive.h's estimate from two halves).
-  facts.relMsePerSample = 2 * estimatedRelMse(a.image, 1, b.image, 1, false) * kPathTracerPilotSpp;
+  facts.images[0] = std::move(a.image);
+  facts.images[1] = std::move(b.image);
+  facts.relMsePerSample = oneRenderRelMse(facts.images[0], facts.images[1], true) * kPathTracerPilotSpp;
   facts.msPerPixelSample = (passMilliseconds(a.passes, Pass::TracePaths) + passMilliseconds(b.passes, Pass::TracePaths)) /
                            (2.0 * size.x * size.y * kPathTracerPilotSpp);
   return facts;
+}
+
+namespace {
+
+// Passes whose work is per pixel sample; the rest (light paths, shadow maps, rows) is per light.
+bool perPixelPass(const std::string& name) {
+  for (Pass p : {Pass::TracePrimary, Pass::TraceCompensation, Pass::GatherVpls, Pass::GatherCompensation,
+                 Pass::GatherNear, Pass::ResolveImage, Pass::TracePaths})
+    if (name == passName(p)) return true;
+  return false;
+}
+
+}  // namespace
+
+CandidatePilot measureCandidate(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
+                                const RenderSettings& settings, PilotFacts& timing) {
+  const auto start = std::chrono::steady_clock::now();
+  const glm::uvec2 size = pilotImageSize(settings.frame.width, settings.frame.height);
+  const double pixelScale = double(settings.frame.width) * settings.frame.height / (double(size.x) * size.y);
+  CandidatePilot pilot;
+  for (uint32_t i = 0; i < 2; ++i) {
+    FrameSettings frame = settings.frame;
+    frame.width = size.x;
+    frame.height = size.y;
+    frame.seed = iterationSeed(settings.frame.seed, i);  // independent light sets and pixel samples
+    ManyLightSettings manyLight = settings.manyLight;
+    manyLight.rowColumn.choiceSeed = iterationSeed(manyLight.rowColumn.choiceSeed, i);
+    GroupsRead read;
+    RenderOutput out =
+        renderManyLight(ctx, pipelines, scene, planManyLight(frame, SettingsView(manyLight, read), scene.features));
+    addTiming(timing, out.passes);
+    for (const PassTiming& p : out.passes) pilot.renderMs += p.gpuMs * (perPixelPass(p.name) ? pixelScale : 1.0) / 2;
+    pilot.images[i] = std::move(out.image);
+  }
+  timing.wallMs += millisecondsSince(start);
+  return pilot;
 }
 
 namespace {

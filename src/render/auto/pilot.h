@@ -15,6 +15,8 @@
 #pragma once
 #include "gpu/programs.h"
 #include "render/render_output.h"
+#include "render/auto/candidates.h"
+#include "render/settings/render_settings.h"
 #include "scene/gpu_scene.h"
 
 namespace manylight {
@@ -36,6 +38,15 @@ struct LightPathFacts {
 struct PathTracerFacts {
   double relMsePerSample = 0;  // relMSE of a 1-spp image (that of an N-spp image is this / N)
   double msPerPixelSample = 0;  // wall time of one sample of one pixel
+  Image images[2];              // the two pilot images: an unbiased estimate of the pilot's pixels
+};
+
+// A candidate's pilot: two independent renders of its settings over the pilot image, and the GPU time
+// one render of the full image would take (the passes over pixels scaled to its pixels, those over
+// lights as they are).
+struct CandidatePilot {
+  Image images[2];
+  double renderMs = 0;
 };
 
 // The many-light stages' cost, from the clamped pilot render: what a render of other sizes would take.
@@ -53,6 +64,10 @@ struct PilotFacts {
   double clampRemovedShare = -1;  // of the clamped pilot image's energy; < 0 when not measured
   float clamp = 0;                // the c it was measured at
   double shadowMapErrorShare = -1;  // |maps - rays| energy over the image's; < 0 when not measured
+  // The plan's check: each candidate's predicted error and time (candidates.h), and the budget they are
+  // compared in; empty when the check did not run.
+  std::vector<CandidateEstimate> candidates;
+  double candidateBudgetMs = 0;
   double gpuMs = 0, wallMs = 0;
   uint32_t submissions = 0;
 };
@@ -71,6 +86,10 @@ LightPathFacts measureTransport(VulkanContext& ctx, PipelineLibrary& pipelines, 
 
 PathTracerFacts measurePathTracer(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, uint32_t width,
                                   uint32_t height, uint32_t seed, PilotFacts& timing);
+
+// `settings` (a many-light method's), rendered twice over the pilot image of its frame.
+CandidatePilot measureCandidate(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
+                                const RenderSettings& settings, PilotFacts& timing);
 
 // The virtual-light pilot: min(lights, kClampPilotLights) VPLs clamped at `c` (+inf: unclamped) into
 // pilot.clampRemovedShare and pilot.cost; kVisibilityPilotLights VPLs through maps of `mapSize` and rays

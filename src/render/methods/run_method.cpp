@@ -71,6 +71,7 @@ MethodRun runAutomatic(const RenderSettings& user, VulkanContext& ctx, PipelineL
     run.output.wallMs += pilot.wallMs;
   }
   run.output.methodStats["auto_plan"] = decisionsJson(plan);
+  if (!plan.candidates.empty()) run.output.methodStats["auto_candidates"] = candidatesJson(plan);
   run.output.methodStats[passName(Pass::AutoPilot)] = pilotJson(pilot);
   GroupsRead autoGroup = {AutoPlanSettings::kGroup};
   run.settings["auto"] = renderSettingsJson(user, autoGroup);

@@ -1,0 +1,130 @@
+#include "render/auto/candidates.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "render/image_compare.h"
+#include "render/progressive.h"
+
+namespace manylight {
+
+uint32_t rendersInBudget(const CandidateEstimate& c, double budgetMs) {
+  if (!(c.renderMs > 0) || !(budgetMs > c.renderMs)) return 1;
+  return uint32_t(std::min(65536.0, std::floor(budgetMs / c.renderMs)));
+}
+
+double predictedRelMse(const CandidateEstimate& c, double budgetMs) {
+  return c.biasRelMse + c.varianceRelMse / rendersInBudget(c, budgetMs);
+}
+
+double predictedMs(const CandidateEstimate& c, double budgetMs) { return c.renderMs * rendersInBudget(c, budgetMs); }
+
+double oneRenderRelMse(const Image& a, const Image& b, bool guardRareSamples) {
+  // The relMSE of the two renders' mean is half that of one.
+  return 2 * estimatedRelMse(a, 1, b, 1, guardRareSamples);
+}
+
+namespace {
+
+struct ChannelSums {
+  std::array<double, 3> mean{};      // of the two images' mean, per channel
+  std::array<double, 3> variance{};  // of that mean
+};
+
+// The image mean of two independent renders, per channel, and its variance: the larger of what the
+// pixels' differences say (independent pixels, as a path tracer's) and what the two means' difference
+// says (pixels that share their noise, as all those a virtual light reaches).
+ChannelSums meanOfTwo(const Image& a, const Image& b) {
+  if (a.pixels.size() != b.pixels.size() || a.pixels.empty()) throw std::logic_error("pilot images of different sizes");
+  ChannelSums s;
+  const double n = double(a.pixels.size());
+  for (int c = 0; c < 3; ++c) {
+    double sumA = 0, sumB = 0, pixelVariance = 0;
+    for (size_t i = 0; i < a.pixels.size(); ++i) {
+      const double x = a.pixels[i][c], y = b.pixels[i][c];
+      if (!std::isfinite(x) || !std::isfinite(y)) continue;
+      sumA += x;
+      sumB += y;
+      pixelVariance += (x - y) * (x - y) / 4;  // var((x + y) / 2) = var(x) / 2, var(x) ~ (x - y)^2 / 2
+    }
+    s.mean[c] = (sumA + sumB) / (2 * n);
+    const double meansDiffer = (sumA - sumB) * (sumA - sumB) / (4 * n * n);
+    s.variance[c] = std::max(pixelVariance / (n * n), meansDiffer);
+  }
+  return s;
+}
+
+// What a relative bias b of every pixel adds to the relMSE: b^2 v^2 / (v^2 + epsilon), averaged.
+std::array<double, 3> relMsePerSquaredBias(const Image& reference) {
+  std::array<double, 3> weight{};
+  for (int c = 0; c < 3; ++c) {
+    double sum = 0;
+    for (const glm::vec4& p : reference.pixels) {
+      const double v = std::isfinite(p[c]) ? p[c] : 0.0;
+      sum += v * v / (v * v + kRelMseEpsilon);
+    }
+    weight[c] = reference.pixels.empty() ? 0 : sum / reference.pixels.size();
+  }
+  return weight;
+}
+
+}  // namespace
+
+void estimateBias(CandidateEstimate& c, const Image& a, const Image& b, const Image& unbiasedA, const Image& unbiasedB) {
+  const ChannelSums candidate = meanOfTwo(a, b), unbiased = meanOfTwo(unbiasedA, unbiasedB);
+  Image reference = blackImage(unbiasedA.width, unbiasedA.height);
+  addScaled(reference, unbiasedA, 0.5);
+  addScaled(reference, unbiasedB, 0.5);
+  const std::array<double, 3> weight = relMsePerSquaredBias(reference);
+  c.biasRelMse = 0;
+  for (int ch = 0; ch < 3; ++ch) {
+    const double m = candidate.mean[ch], u = unbiased.mean[ch];
+    if (!(u > 0)) {  // a black channel: no ratio, and nothing to lose
+      c.meanRatio[ch] = 1;
+      c.meanRatioError[ch] = 0;
+      continue;
+    }
+    const double ratio = m / u;
+    const double relativeVariance = candidate.variance[ch] / std::max(m * m, 1e-30) + unbiased.variance[ch] / (u * u);
+    c.meanRatio[ch] = ratio;
+    c.meanRatioError[ch] = std::abs(ratio) * std::sqrt(relativeVariance);
+    if (c.unbiased) continue;
+    const double beyondNoise = (ratio - 1) * (ratio - 1) - c.meanRatioError[ch] * c.meanRatioError[ch];
+    c.biasRelMse += std::max(0.0, beyondNoise) * weight[ch] / 3;
+  }
+}
+
+size_t chooseCandidate(const std::vector<CandidateEstimate>& candidates, double budgetMs) {
+  if (candidates.empty()) throw std::logic_error("no candidate to choose from");
+  size_t best = 0;
+  for (size_t i = 1; i < candidates.size(); ++i) {
+    const double e = predictedRelMse(candidates[i], budgetMs), bestError = predictedRelMse(candidates[best], budgetMs);
+    if (e < bestError || (e == bestError && predictedMs(candidates[i], budgetMs) < predictedMs(candidates[best], budgetMs)))
+      best = i;
+  }
+  return best;
+}
+
+std::string describeCandidates(const std::vector<CandidateEstimate>& candidates, double budgetMs, size_t chosen) {
+  std::string out;
+  char line[320];
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    const CandidateEstimate& c = candidates[i];
+    const double error = predictedRelMse(c, budgetMs);
+    const uint32_t renders = rendersInBudget(c, budgetMs);
+    char renderCount[48] = "";
+    if (renders > 1) snprintf(renderCount, sizeof renderCount, ", %u renders averaged", renders);
+    snprintf(line, sizeof line,
+             "  %s %-44s predicted relMSE %.3g (bias %.0f %% of it), mean %.3f / %.3f / %.3f (+-%.3f), %.1f s%s\n",
+             i == chosen ? "*" : " ", c.name.c_str(), error, error > 0 ? 100 * c.biasRelMse / error : 0.0,
+             c.meanRatio[0], c.meanRatio[1], c.meanRatio[2],
+             std::max({c.meanRatioError[0], c.meanRatioError[1], c.meanRatioError[2]}), predictedMs(c, budgetMs) / 1000,
+             renderCount);
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace manylight

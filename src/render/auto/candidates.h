@@ -1,0 +1,57 @@
+// The automatic plan's check of what it would pick: every candidate it considers (the many-light
+// settings its analysis of the scene chose, point lights with compensation where those are biased, the
+// path tracer), each with the error its pilot predicts for one render of the full image, bias included,
+// and the time that render would take. The plan then picks the least predicted error in the budget.
+//
+// Variance: from two independent pilot renders of the candidate (their difference). Bias: from the
+// ratio of the candidate's pilot image mean to that of an unbiased estimate of the same pixels (the
+// path tracer's pilot), per channel, less what the two images' own noise explains. A bias that only
+// moves light within the image (a blur) does not change the mean and is not seen: what is predicted is
+// a lower bound of the bias, the part that loses or adds light.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "render/image.h"
+#include "render/settings/render_settings.h"
+
+namespace manylight {
+
+struct CandidateEstimate {
+  std::string name;         // the render options that make it ("--method vsl", "--method pt --spp 410")
+  RenderSettings settings;  // what it would run
+  bool unbiased = false;    // an estimator whose expectation is the image (the path tracer, compensated VPLs)
+  double renderMs = 0;      // one render of the full image, GPU time as the pilot's passes predict it
+  double varianceRelMse = 0;  // one render's noise
+  std::array<double, 3> meanRatio{1, 1, 1};  // its image's mean over the unbiased estimate's, per channel
+  std::array<double, 3> meanRatioError{0, 0, 0};  // the standard error of each ratio (both images' noise)
+  double biasRelMse = 0;    // the relMSE the ratios explain beyond their standard errors (0 when unbiased)
+};
+
+// The error and time of a candidate run for a budget of budgetMs: as many renders as fit, averaged (at
+// least one, which may take longer than the budget).
+uint32_t rendersInBudget(const CandidateEstimate& c, double budgetMs);
+double predictedRelMse(const CandidateEstimate& c, double budgetMs);
+double predictedMs(const CandidateEstimate& c, double budgetMs);
+
+// The noise of one render from two independent renders a and b of it. guardRareSamples (progressive.h)
+// for renders of many samples a pixel (the path tracer's): a firefly in one of two small renders is the
+// heavy tail that rules a longer render's error, and measured against the mean it lifts it would hardly
+// count; the guard overstates the error of such renders (2-12x on the bundled scenes, docs/methods/auto.md)
+// rather than hide it. Not for renders of one sample a pixel, whose edge pixels differ by far more than
+// 3x between any two renders.
+double oneRenderRelMse(const Image& a, const Image& b, bool guardRareSamples);
+
+// Fills meanRatio, meanRatioError and biasRelMse of `c` from its two pilot images and the unbiased
+// pilot's two (independent renders of the same pixels).
+void estimateBias(CandidateEstimate& c, const Image& a, const Image& b, const Image& unbiasedA, const Image& unbiasedB);
+
+// The index of the candidate of least predicted relMSE in the budget (the faster where they tie).
+size_t chooseCandidate(const std::vector<CandidateEstimate>& candidates, double budgetMs);
+
+// A table, one line a candidate: predicted relMSE, its bias share, the mean ratios, the time.
+std::string describeCandidates(const std::vector<CandidateEstimate>& candidates, double budgetMs, size_t chosen);
+
+}  // namespace manylight
