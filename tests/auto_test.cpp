@@ -22,8 +22,11 @@ struct Rendered {
   uint32_t sceneFeatureBits = 0;
 };
 
-Rendered renderWith(const std::string& path, const std::string& args, uint32_t width, uint32_t height) {
-  GpuScene gpuScene = uploadScene(context(), loadGltf(path));
+Rendered renderWith(const std::string& path, const std::string& args, uint32_t width, uint32_t height,
+                    int camera = -1) {
+  SceneLoadOptions load;
+  load.camera = camera;
+  GpuScene gpuScene = uploadScene(context(), loadGltf(path, load));
   PipelineLibrary library(context());
   MethodRun run = runArgs(gpuScene, args, width, height, library);
   Rendered r{std::move(run), library.compileRecords(), sceneFeatureBits(gpuScene.features)};
@@ -107,9 +110,14 @@ TEST_F(AutoMethod, SpecialisedPipelinesKeepTheFeaturesUsedAndRenderAsTheGeneralO
   }
 }
 
+// The analysis gives the kitchen spherical lights; the check then weighs them against the others.
 TEST_F(AutoMethod, GlossySceneGetsSphericalLights) {
   Rendered kitchen = renderWith(scenePath("kitchen.gltf"), "--method auto --lights 256 --pilot-lights 1024", 24, 16);
-  EXPECT_EQ(kitchen.run.settings["method"], "vsl");
+  const nlohmann::json& candidates = kitchen.run.output.methodStats["auto_candidates"]["candidates"];
+  ASSERT_EQ(candidates.size(), 3u) << candidates;
+  EXPECT_EQ(candidates[0]["name"], "--method vsl");
+  EXPECT_EQ(candidates[1]["name"], "--method vpl --compensate");
+  EXPECT_EQ(candidates[2]["name"].get<std::string>().rfind("--method pt --spp ", 0), 0u);
   // The user's light model wins over the plan's.
   Rendered points = renderWith(scenePath("kitchen.gltf"), "--method auto --lights 256 --pilot-lights 1024 --light-model vpl", 24, 16);
   EXPECT_EQ(points.run.settings["method"], "vpl");
@@ -125,6 +133,33 @@ TEST_F(AutoMethod, SmallDirectLitSceneGetsThePathTracer) {
   EXPECT_EQ(floor.run.settings["method"], "pt");
   EXPECT_EQ(floor.run.output.methodStats["auto_pilot"]["indirect_to_direct"], 0.0);
   EXPECT_GT(imageMean(floor.run.output.image, 0), imageMean(floor.run.output.image, 2));  // the floor's red
+}
+
+// Point lights clamped far too hard lose much of the indirect light (the Cornell box's camera 1, its
+// light out of view): the check sees it in the image mean against the unbiased pilots. In a budget of
+// several compensated renders their averaged noise is less than that bias, and the plan picks them,
+// keeping the user's clamp (the analysis, told to compensate no loss, chose the clamped lights).
+TEST_F(AutoMethod, TheCheckSeesTheLightAClampLosesAndPicksTheUnbiasedCandidate) {
+  Rendered r = renderWith(scenePath("cornell-box.gltf"),
+                          "--method auto --lights 1024 --pilot-lights 256 --light-model vpl --clamp 0.001 "
+                          "--compensation-share 1 --time 2",
+                          32, 32, /*camera=*/1);
+  const nlohmann::json& table = r.run.output.methodStats["auto_candidates"]["candidates"];
+  ASSERT_EQ(table.size(), 2u) << table;  // virtual lights asked for: no path tracer
+  const nlohmann::json &clamped = table[0], &compensated = table[1];
+  EXPECT_EQ(clamped["name"], "--method vpl");
+  EXPECT_EQ(compensated["name"], "--method vpl --compensate");
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_LT(clamped["mean_ratio"][c].get<double>(), 0.8) << c;  // measured 0.54 / 0.57 / 0.67
+    EXPECT_NEAR(compensated["mean_ratio"][c].get<double>(), 1.0, 0.1) << c;
+  }
+  EXPECT_GT(clamped["bias_rel_mse"].get<double>(), 0.5 * clamped["predicted_rel_mse"].get<double>());
+  EXPECT_EQ(compensated["bias_rel_mse"].get<double>(), 0.0);
+  EXPECT_GT(compensated["renders"].get<int>(), 1);
+  EXPECT_TRUE(compensated["chosen"].get<bool>()) << table;
+  EXPECT_EQ(r.run.settings["method"], "vpl");
+  EXPECT_EQ(r.run.settings["compensate"], true) << r.run.settings;
+  EXPECT_NEAR(r.run.settings["clamp"].get<double>(), 0.001, 1e-6) << r.run.settings;
 }
 
 TEST_F(AutoMethod, EveryBundledSceneRendersUnderThePlan) {

@@ -26,6 +26,42 @@ double oneRenderRelMse(const Image& a, const Image& b, bool guardRareSamples) {
   return 2 * estimatedRelMse(a, 1, b, 1, guardRareSamples);
 }
 
+double oneRenderRelMse(const Image& a, const Image& b, const Image& scale) {
+  if (a.pixels.size() != b.pixels.size() || a.pixels.size() != scale.pixels.size())
+    throw std::logic_error("pilot images of different sizes");
+  double sum = 0;
+  size_t terms = 0;
+  for (size_t i = 0; i < a.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      const double x = a.pixels[i][c], y = b.pixels[i][c], s = scale.pixels[i][c];
+      if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(s)) continue;
+      sum += (x - y) * (x - y) / 2 / (s * s + kRelMseEpsilon);  // E[(x - y)^2] = 2 var
+      terms++;
+    }
+  return terms ? sum / terms : 0.0;
+}
+
+Image meanImage(const Image& a, const Image& b) {
+  Image mean = blackImage(a.width, a.height);
+  addScaled(mean, a, 0.5);
+  addScaled(mean, b, 0.5);
+  return mean;
+}
+
+Image medianImage(const std::vector<const Image*>& images) {
+  if (images.empty()) throw std::logic_error("the median of no image");
+  Image median = blackImage(images.front()->width, images.front()->height);
+  std::vector<float> values(images.size());
+  for (size_t i = 0; i < median.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      for (size_t k = 0; k < images.size(); ++k) values[k] = images[k]->pixels.at(i)[c];
+      std::sort(values.begin(), values.end());
+      const size_t n = values.size();
+      median.pixels[i][c] = n % 2 ? values[n / 2] : 0.5f * (values[n / 2 - 1] + values[n / 2]);
+    }
+  return median;
+}
+
 namespace {
 
 struct ChannelSums {
@@ -74,10 +110,7 @@ std::array<double, 3> relMsePerSquaredBias(const Image& reference) {
 
 void estimateBias(CandidateEstimate& c, const Image& a, const Image& b, const Image& unbiasedA, const Image& unbiasedB) {
   const ChannelSums candidate = meanOfTwo(a, b), unbiased = meanOfTwo(unbiasedA, unbiasedB);
-  Image reference = blackImage(unbiasedA.width, unbiasedA.height);
-  addScaled(reference, unbiasedA, 0.5);
-  addScaled(reference, unbiasedB, 0.5);
-  const std::array<double, 3> weight = relMsePerSquaredBias(reference);
+  const std::array<double, 3> weight = relMsePerSquaredBias(meanImage(unbiasedA, unbiasedB));
   c.biasRelMse = 0;
   for (int ch = 0; ch < 3; ++ch) {
     const double m = candidate.mean[ch], u = unbiased.mean[ch];

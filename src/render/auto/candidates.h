@@ -43,6 +43,13 @@ double predictedMs(const CandidateEstimate& c, double budgetMs);
 // rather than hide it. Not for renders of one sample a pixel, whose edge pixels differ by far more than
 // 3x between any two renders.
 double oneRenderRelMse(const Image& a, const Image& b, bool guardRareSamples);
+// The same, each pixel's difference relative to an independent estimate of it (`scale`: another
+// method's pilot image) rather than to the two renders' mean: a spike in a or b then counts as the
+// error it is instead of lifting the value it is measured against. What the plan predicts with.
+double oneRenderRelMse(const Image& a, const Image& b, const Image& scale);
+Image meanImage(const Image& a, const Image& b);
+// Per pixel and channel, the median of images of one size (of two: their mean).
+Image medianImage(const std::vector<const Image*>& images);
 
 // Fills meanRatio, meanRatioError and biasRelMse of `c` from its two pilot images and the unbiased
 // pilot's two (independent renders of the same pixels).

@@ -43,7 +43,6 @@ MeasuredCandidate manyLightCandidate(const RenderSettings& settings, bool unbias
   m.estimate.unbiased = unbiased;
   m.pilot = measureCandidate(ctx, pipelines, scene, settings, pilot);
   m.estimate.renderMs = m.pilot.renderMs;
-  m.estimate.varianceRelMse = oneRenderRelMse(m.pilot.images[0], m.pilot.images[1], false);
   return m;
 }
 
@@ -64,11 +63,11 @@ CandidateEstimate pathTracerCandidate(const RenderSettings& planned, const Pilot
 }
 
 // The plan's many-light settings with point lights, clamped and compensated: unbiased in expectation.
-RenderSettings compensatedPointLights(const RenderSettings& planned) {
+RenderSettings compensatedPointLights(const RenderSettings& planned, bool clampGiven) {
   RenderSettings s = planned;
   s.method = Method::Vpl;
   s.manyLight.model = presetSettings(Method::Vpl).manyLight.model;
-  s.manyLight.clamp.clamp.reset();  // automatic
+  if (!clampGiven) s.manyLight.clamp.clamp.reset();  // automatic, where spheres had none
   s.manyLight.compensation.enabled = true;
   return s;
 }
@@ -89,7 +88,23 @@ void measureCandidates(const AutoPlan& planned, const RenderSettings& user, Vulk
   const bool clampOff = h.manyLight.clamp.clamp && h.manyLight.clamp.clamp->mode == ClampMode::Off;
   const bool spheresAsked = given(LightModelSettings::kModelOption) && h.manyLight.model.model == LightModel::Spheres;
   if (!hCompensated && !clampOff && !spheresAsked)
-    measured.push_back(manyLightCandidate(compensatedPointLights(h), true, ctx, pipelines, scene, pilot));
+    measured.push_back(manyLightCandidate(compensatedPointLights(h, given(ClampSettings::kOption)), true, ctx, pipelines, scene, pilot));
+
+  // Each candidate's noise relative to the unbiased pilot images of the others (the path tracer's and
+  // compensated VPLs'), which are independent of its own spikes: their per-pixel median, which one
+  // image's spike does not move.
+  auto othersUnbiased = [&](const Image* own) {
+    std::vector<const Image*> others;
+    auto add = [&](const Image* pair) {
+      if (pair != own) others.insert(others.end(), {&pair[0], &pair[1]});
+    };
+    add(pilot.pathTracer.images);
+    for (const MeasuredCandidate& m : measured)
+      if (m.estimate.unbiased) add(m.pilot.images);
+    return medianImage(others);
+  };
+  for (MeasuredCandidate& m : measured)
+    m.estimate.varianceRelMse = oneRenderRelMse(m.pilot.images[0], m.pilot.images[1], othersUnbiased(m.pilot.images));
 
   // The bias is measured against the unbiased pilot whose image mean is the least noisy: the path
   // tracer's, or compensated VPLs' (a firefly in the path tracer's few samples would hide every bias).
@@ -113,7 +128,12 @@ void measureCandidates(const AutoPlan& planned, const RenderSettings& user, Vulk
   pilot.candidateBudgetMs = user.progressive.seconds ? *user.progressive.seconds * 1000 : pilot.candidates.front().renderMs;
   const bool virtualLightsAsked = given(LightModelSettings::kModelOption) || given(LightSelectionSettings::kOption);
   if (!virtualLightsAsked && pilot.pathTracer.msPerPixelSample > 0) {
-    CandidateEstimate pt = pathTracerCandidate(h, pilot, pilot.candidateBudgetMs);
+    PilotFacts scaled = pilot;
+    if (measured.size() > 1 || measured.front().estimate.unbiased)
+      scaled.pathTracer.relMsePerSample =
+          oneRenderRelMse(pilot.pathTracer.images[0], pilot.pathTracer.images[1], othersUnbiased(pilot.pathTracer.images)) *
+          kPathTracerPilotSpp;
+    CandidateEstimate pt = pathTracerCandidate(h, scaled, pilot.candidateBudgetMs);
     if (reference != pilot.pathTracer.images)
       estimateBias(pt, pilot.pathTracer.images[0], pilot.pathTracer.images[1], reference[0], reference[1]);
     pilot.candidates.push_back(pt);

@@ -78,7 +78,7 @@ const OptionTable<ShadowMapSettings>& ShadowMapSettings::options() {
 namespace {
 
 Option<ClampSettings> clampOption() {
-  Option<ClampSettings> o{"--clamp", "C|off|auto|progressive",
+  Option<ClampSettings> o{ClampSettings::kOption, "C|off|auto|progressive",
                           "c of min{c, f_r G}; auto = N / (pi * scene area); progressive: auto for all the "
                           "iterations' lights so far (default: auto for point lights, off for spherical lights)",
                           ClampSettings::kGroup};
@@ -86,7 +86,7 @@ Option<ClampSettings> clampOption() {
     if (text == "off") s.clamp = Clamp{ClampMode::Off};
     else if (text == "auto") s.clamp = Clamp{ClampMode::Auto};
     else if (text == "progressive") s.clamp = Clamp{ClampMode::Progressive};
-    else s.clamp = Clamp{ClampMode::Fixed, float(option_detail::parseNumber("--clamp", text, 1e-6, 1e30))};
+    else s.clamp = Clamp{ClampMode::Fixed, float(option_detail::parseNumber(ClampSettings::kOption, text, 1e-6, 1e30))};
   };
   o.format = [](const ClampSettings& s) -> std::optional<std::string> {
     if (!s.clamp) return std::nullopt;

@@ -97,6 +97,7 @@ struct Clamp {
 
 struct ClampSettings {
   static constexpr const char* kGroup = "clamp";
+  static constexpr const char* kOption = "--clamp";  // the automatic plan's candidates keep it where given
   // Unset: automatic for point lights, off for spherical lights (the spheres remove the spikes clamping
   // is for: docs/methods/vsl.md).
   std::optional<Clamp> clamp;
