@@ -11,8 +11,9 @@
 namespace manylight {
 
 uint32_t rendersInBudget(const CandidateEstimate& c, double budgetMs) {
-  if (!(c.renderMs > 0) || !(budgetMs > c.renderMs)) return 1;
-  return uint32_t(std::min(65536.0, std::floor(budgetMs / c.renderMs)));
+  const double fit = budgetMs / c.renderMs;
+  if (!(c.renderMs > 0) || !(fit > 1) || !std::isfinite(fit)) return 1;
+  return uint32_t(std::min(65536.0, std::floor(fit)));
 }
 
 double predictedRelMse(const CandidateEstimate& c, double budgetMs) {

@@ -53,7 +53,8 @@ CandidateEstimate pathTracerCandidate(const RenderSettings& planned, const Pilot
   c.settings.method = Method::PathTracer;
   const double pixels = double(planned.frame.width) * planned.frame.height;
   const double msPerRender = pilot.pathTracer.msPerPixelSample * pixels;
-  const uint32_t spp = uint32_t(std::clamp(std::floor(budgetMs / std::max(msPerRender, 1e-9)), 1.0, 65536.0));
+  const double fit = std::floor(budgetMs / std::max(msPerRender, 1e-9));
+  const uint32_t spp = std::isfinite(fit) ? uint32_t(std::clamp(fit, 1.0, 65536.0)) : 1u;
   c.settings.frame.samplesPerPixel = spp;
   c.name = "--method pt --spp " + std::to_string(spp);
   c.unbiased = true;
@@ -78,66 +79,82 @@ bool checkable(const AutoPlan& planned) {
   return planned.settings.method == Method::Vpl || planned.settings.method == Method::Vsl;
 }
 
-void measureCandidates(const AutoPlan& planned, const RenderSettings& user, VulkanContext& ctx,
-                       PipelineLibrary& pipelines, GpuScene& scene, PilotFacts& pilot) {
+// The many-light candidates: the analysis' settings, and compensated point lights unless those are
+// them or the user ruled them out (spheres asked for, --clamp off).
+std::vector<MeasuredCandidate> measureManyLightCandidates(const RenderSettings& h, const RenderSettings& user,
+                                                          VulkanContext& ctx, PipelineLibrary& pipelines,
+                                                          GpuScene& scene, PilotFacts& pilot) {
   auto given = [&](const char* option) { return user.given.count(option) > 0; };
-  const RenderSettings& h = planned.settings;
   const bool hCompensated = h.manyLight.model.model == LightModel::Points && h.manyLight.compensation.enabled;
   std::vector<MeasuredCandidate> measured;
   measured.push_back(manyLightCandidate(h, hCompensated, ctx, pipelines, scene, pilot));
   const bool clampOff = h.manyLight.clamp.clamp && h.manyLight.clamp.clamp->mode == ClampMode::Off;
   const bool spheresAsked = given(LightModelSettings::kModelOption) && h.manyLight.model.model == LightModel::Spheres;
-  if (!hCompensated && !clampOff && !spheresAsked)
-    measured.push_back(manyLightCandidate(compensatedPointLights(h, given(ClampSettings::kOption)), true, ctx, pipelines, scene, pilot));
-
-  // Each candidate's noise relative to the unbiased pilot images of the others (the path tracer's and
-  // compensated VPLs'), which are independent of its own spikes: their per-pixel median, which one
-  // image's spike does not move.
-  auto othersUnbiased = [&](const Image* own) {
-    std::vector<const Image*> others;
-    auto add = [&](const Image* pair) {
-      if (pair != own) others.insert(others.end(), {&pair[0], &pair[1]});
-    };
-    add(pilot.pathTracer.images);
-    for (const MeasuredCandidate& m : measured)
-      if (m.estimate.unbiased) add(m.pilot.images);
-    return medianImage(others);
-  };
-  for (MeasuredCandidate& m : measured)
-    m.estimate.varianceRelMse = oneRenderRelMse(m.pilot.images[0], m.pilot.images[1], othersUnbiased(m.pilot.images));
-
-  // The bias is measured against the unbiased pilot whose image mean is the least noisy: the path
-  // tracer's, or compensated VPLs' (a firefly in the path tracer's few samples would hide every bias).
-  const Image* reference = pilot.pathTracer.images;
-  CandidateEstimate referenceNoise;
-  estimateBias(referenceNoise, reference[0], reference[1], reference[0], reference[1]);
-  for (const MeasuredCandidate& m : measured) {
-    if (!m.estimate.unbiased) continue;
-    CandidateEstimate noise;
-    estimateBias(noise, m.pilot.images[0], m.pilot.images[1], m.pilot.images[0], m.pilot.images[1]);
-    if (noise.meanRatioError[0] + noise.meanRatioError[1] + noise.meanRatioError[2] <
-        referenceNoise.meanRatioError[0] + referenceNoise.meanRatioError[1] + referenceNoise.meanRatioError[2]) {
-      reference = m.pilot.images;
-      referenceNoise = noise;
-    }
+  if (!hCompensated && !clampOff && !spheresAsked) {
+    const RenderSettings compensated = compensatedPointLights(h, given(ClampSettings::kOption));
+    measured.push_back(manyLightCandidate(compensated, true, ctx, pipelines, scene, pilot));
   }
+  return measured;
+}
+
+// The unbiased pilot renders (pairs of independent images): the path tracer's, then compensated VPLs'.
+std::vector<const Image*> unbiasedPairs(const PilotFacts& pilot, const std::vector<MeasuredCandidate>& measured) {
+  std::vector<const Image*> pairs = {pilot.pathTracer.images};
+  for (const MeasuredCandidate& m : measured)
+    if (m.estimate.unbiased) pairs.push_back(m.pilot.images);
+  return pairs;
+}
+
+// What a render's noise is measured against: the per-pixel median of the unbiased pilot images but its
+// own, which are independent of its spikes and which one image's spike does not move.
+Image othersUnbiased(const Image* own, const std::vector<const Image*>& unbiased) {
+  std::vector<const Image*> others;
+  for (const Image* pair : unbiased)
+    if (pair != own) {
+      others.push_back(&pair[0]);
+      others.push_back(&pair[1]);
+    }
+  return medianImage(others);
+}
+
+// The standard error of a pair's image mean, relative, summed over the channels.
+double meanNoise(const Image* pair) {
+  CandidateEstimate noise;
+  estimateBias(noise, pair[0], pair[1], pair[0], pair[1]);
+  return noise.meanRatioError[0] + noise.meanRatioError[1] + noise.meanRatioError[2];
+}
+
+// The bias is measured against the unbiased pilot whose image mean is the least noisy: a firefly in the
+// path tracer's few samples would hide every bias that compensated VPLs can show, and the other way round.
+const Image* biasReference(const std::vector<const Image*>& unbiased) {
+  return *std::min_element(unbiased.begin(), unbiased.end(),
+                           [](const Image* a, const Image* b) { return meanNoise(a) < meanNoise(b); });
+}
+
+void measureCandidates(const AutoPlan& planned, const RenderSettings& user, VulkanContext& ctx,
+                       PipelineLibrary& pipelines, GpuScene& scene, PilotFacts& pilot) {
+  const RenderSettings& h = planned.settings;
+  std::vector<MeasuredCandidate> measured = measureManyLightCandidates(h, user, ctx, pipelines, scene, pilot);
+  const std::vector<const Image*> unbiased = unbiasedPairs(pilot, measured);
+  const Image* reference = biasReference(unbiased);
   for (MeasuredCandidate& m : measured) {
-    if (m.pilot.images != reference) estimateBias(m.estimate, m.pilot.images[0], m.pilot.images[1], reference[0], reference[1]);
+    const Image* own = m.pilot.images;
+    m.estimate.varianceRelMse = oneRenderRelMse(own[0], own[1], othersUnbiased(own, unbiased));
+    if (own != reference) estimateBias(m.estimate, own[0], own[1], reference[0], reference[1]);
     pilot.candidates.push_back(m.estimate);
   }
   pilot.candidateBudgetMs = user.progressive.seconds ? *user.progressive.seconds * 1000 : pilot.candidates.front().renderMs;
-  const bool virtualLightsAsked = given(LightModelSettings::kModelOption) || given(LightSelectionSettings::kOption);
-  if (!virtualLightsAsked && pilot.pathTracer.msPerPixelSample > 0) {
-    PilotFacts scaled = pilot;
-    if (measured.size() > 1 || measured.front().estimate.unbiased)
-      scaled.pathTracer.relMsePerSample =
-          oneRenderRelMse(pilot.pathTracer.images[0], pilot.pathTracer.images[1], othersUnbiased(pilot.pathTracer.images)) *
-          kPathTracerPilotSpp;
-    CandidateEstimate pt = pathTracerCandidate(h, scaled, pilot.candidateBudgetMs);
-    if (reference != pilot.pathTracer.images)
-      estimateBias(pt, pilot.pathTracer.images[0], pilot.pathTracer.images[1], reference[0], reference[1]);
-    pilot.candidates.push_back(pt);
-  }
+
+  const bool virtualLightsAsked =
+      user.given.count(LightModelSettings::kModelOption) || user.given.count(LightSelectionSettings::kOption);
+  if (virtualLightsAsked || !(pilot.pathTracer.msPerPixelSample > 0)) return;
+  const Image* own = pilot.pathTracer.images;
+  PilotFacts scaled = pilot;  // the path tracer's noise, against the others where there are any
+  if (unbiased.size() > 1)
+    scaled.pathTracer.relMsePerSample = oneRenderRelMse(own[0], own[1], othersUnbiased(own, unbiased)) * kPathTracerPilotSpp;
+  CandidateEstimate pt = pathTracerCandidate(h, scaled, pilot.candidateBudgetMs);
+  if (own != reference) estimateBias(pt, own[0], own[1], reference[0], reference[1]);
+  pilot.candidates.push_back(pt);
 }
 
 }  // namespace
