@@ -3,7 +3,8 @@
 // path tracer), each with the error its pilot predicts for one render of the full image, bias included,
 // and the time that render would take. The plan then picks the least predicted error in the budget.
 //
-// Variance: from two independent pilot renders of the candidate (their difference). Bias: from the
+// Variance: from two independent pilot renders of the candidate (their difference, each pixel relative
+// to a scale that its own spikes do not lift: decide_plan.cpp's noiseScale). Bias: from the
 // ratio of the candidate's pilot image mean to that of an unbiased estimate of the same pixels (the
 // path tracer's pilot), per channel, less what the two images' own noise explains. A bias that only
 // moves light within the image (a blur) does not change the mean and is not seen: what is predicted is

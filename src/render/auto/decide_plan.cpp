@@ -105,16 +105,26 @@ std::vector<const Image*> unbiasedPairs(const PilotFacts& pilot, const std::vect
   return pairs;
 }
 
-// What a render's noise is measured against: the per-pixel median of the unbiased pilot images but its
-// own, which are independent of its spikes and which one image's spike does not move.
-Image othersUnbiased(const Image* own, const std::vector<const Image*>& unbiased) {
-  std::vector<const Image*> others;
+// What a render's noise is measured against, per pixel: the median of its own two renders' mean and the
+// other unbiased pilot images (independent of its spikes: one image's spike does not move a median), or,
+// where that is less, its own mean guarded against a rare sample (the lesser render's, twice: where both
+// of its renders agree, as the path tracer's many samples do on the edge of a light that the others' one
+// sample a pixel happens to miss, a difference there is not made to look huge).
+Image noiseScale(const Image* own, const std::vector<const Image*>& unbiased) {
+  const Image ownMean = meanImage(own[0], own[1]);
+  std::vector<const Image*> values = {&ownMean};
   for (const Image* pair : unbiased)
     if (pair != own) {
-      others.push_back(&pair[0]);
-      others.push_back(&pair[1]);
+      values.push_back(&pair[0]);
+      values.push_back(&pair[1]);
     }
-  return medianImage(others);
+  Image scale = medianImage(values);
+  for (size_t i = 0; i < scale.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      const float lesser = std::max(0.0f, std::min(own[0].pixels[i][c], own[1].pixels[i][c]));
+      scale.pixels[i][c] = std::max(scale.pixels[i][c], std::min(ownMean.pixels[i][c], 2 * lesser));
+    }
+  return scale;
 }
 
 // The standard error of a pair's image mean, relative, summed over the channels.
@@ -139,7 +149,7 @@ void measureCandidates(const AutoPlan& planned, const RenderSettings& user, Vulk
   const Image* reference = biasReference(unbiased);
   for (MeasuredCandidate& m : measured) {
     const Image* own = m.pilot.images;
-    m.estimate.varianceRelMse = oneRenderRelMse(own[0], own[1], othersUnbiased(own, unbiased));
+    m.estimate.varianceRelMse = oneRenderRelMse(own[0], own[1], noiseScale(own, unbiased));
     if (own != reference) estimateBias(m.estimate, own[0], own[1], reference[0], reference[1]);
     pilot.candidates.push_back(m.estimate);
   }
@@ -151,7 +161,7 @@ void measureCandidates(const AutoPlan& planned, const RenderSettings& user, Vulk
   const Image* own = pilot.pathTracer.images;
   PilotFacts scaled = pilot;  // the path tracer's noise, against the others where there are any
   if (unbiased.size() > 1)
-    scaled.pathTracer.relMsePerSample = oneRenderRelMse(own[0], own[1], othersUnbiased(own, unbiased)) * kPathTracerPilotSpp;
+    scaled.pathTracer.relMsePerSample = oneRenderRelMse(own[0], own[1], noiseScale(own, unbiased)) * kPathTracerPilotSpp;
   CandidateEstimate pt = pathTracerCandidate(h, scaled, pilot.candidateBudgetMs);
   if (own != reference) estimateBias(pt, own[0], own[1], reference[0], reference[1]);
   pilot.candidates.push_back(pt);
