@@ -114,10 +114,14 @@ TEST_F(AutoMethod, SpecialisedPipelinesKeepTheFeaturesUsedAndRenderAsTheGeneralO
 TEST_F(AutoMethod, GlossySceneGetsSphericalLights) {
   Rendered kitchen = renderWith(scenePath("kitchen.gltf"), "--method auto --lights 256 --pilot-lights 1024", 24, 16);
   const nlohmann::json& candidates = kitchen.run.output.methodStats["auto_candidates"]["candidates"];
-  ASSERT_EQ(candidates.size(), 3u) << candidates;
+  ASSERT_EQ(candidates.size(), 4u) << candidates;
   EXPECT_EQ(candidates[0]["name"], "--method vsl");
   EXPECT_EQ(candidates[1]["name"], "--method vpl --compensate");
-  EXPECT_EQ(candidates[2]["name"].get<std::string>().rfind("--method pt --spp ", 0), 0u);
+  EXPECT_EQ(candidates[2]["name"], "--method vsl --near-mirrors gather --caustics vpls");  // its splash panel
+  EXPECT_EQ(candidates[3]["name"].get<std::string>().rfind("--method pt --spp ", 0), 0u);
+  size_t chosen = 0;
+  for (size_t i = 0; i < candidates.size(); ++i) chosen += candidates[i]["chosen"].get<bool>() ? 1 : 0;
+  EXPECT_EQ(chosen, 1u);
   // The user's light model wins over the plan's.
   Rendered points = renderWith(scenePath("kitchen.gltf"), "--method auto --lights 256 --pilot-lights 1024 --light-model vpl", 24, 16);
   EXPECT_EQ(points.run.settings["method"], "vpl");

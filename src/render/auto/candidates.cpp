@@ -143,7 +143,9 @@ size_t chooseCandidate(const std::vector<CandidateEstimate>& candidates, double 
 
 std::string describeCandidates(const std::vector<CandidateEstimate>& candidates, double budgetMs, size_t chosen) {
   std::string out;
-  char line[320];
+  char line[400];
+  int width = 0;
+  for (const CandidateEstimate& c : candidates) width = std::max(width, int(c.name.size()));
   for (size_t i = 0; i < candidates.size(); ++i) {
     const CandidateEstimate& c = candidates[i];
     const double error = predictedRelMse(c, budgetMs);
@@ -151,8 +153,8 @@ std::string describeCandidates(const std::vector<CandidateEstimate>& candidates,
     char renderCount[48] = "";
     if (renders > 1) snprintf(renderCount, sizeof renderCount, ", %u renders averaged", renders);
     snprintf(line, sizeof line,
-             "  %s %-44s predicted relMSE %.3g (bias %.0f %% of it), mean %.3f / %.3f / %.3f (+-%.3f), %.1f s%s\n",
-             i == chosen ? "*" : " ", c.name.c_str(), error, error > 0 ? 100 * c.biasRelMse / error : 0.0,
+             "  %s %-*s  predicted relMSE %.3g (bias %.0f %% of it), mean %.3f / %.3f / %.3f (+-%.3f), %.1f s%s\n",
+             i == chosen ? "*" : " ", width, c.name.c_str(), error, error > 0 ? 100 * c.biasRelMse / error : 0.0,
              c.meanRatio[0], c.meanRatio[1], c.meanRatio[2],
              std::max({c.meanRatioError[0], c.meanRatioError[1], c.meanRatioError[2]}), predictedMs(c, budgetMs) / 1000,
              renderCount);

@@ -23,6 +23,8 @@ float plannedClamp(const RenderSettings& user, const GpuScene& scene) {
 std::string candidateName(const RenderSettings& s) {
   std::string name = std::string("--method ") + methodName(s.method);
   if (s.manyLight.compensation.enabled) name += " --compensate";
+  if (!s.manyLight.nearMirrors.through) name += std::string(" ") + NearMirrorSettings::kOption + " gather";
+  if (s.manyLight.caustics.mode == CausticMode::Vpls) name += std::string(" ") + CausticsSettings::kOption + " vpls";
   if (s.manyLight.visibility.mode != VisibilitySettings{}.mode)
     name += std::string(" ") + VisibilitySettings::kOption + " " +
             VisibilitySettings::options().front().format(s.manyLight.visibility).value_or("");
@@ -93,6 +95,16 @@ std::vector<MeasuredCandidate> measureManyLightCandidates(const RenderSettings& 
   if (!hCompensated && !clampOff && !spheresAsked) {
     const RenderSettings compensated = compensatedPointLights(h, given(ClampSettings::kOption));
     measured.push_back(manyLightCandidate(compensated, true, ctx, pipelines, scene, pilot));
+  }
+  // Near mirrors, where the scene has them: gathered on the mirror with their caustics carried by the
+  // VPLs, against followed through one sampled reflection with light-traced caustics (the defaults),
+  // whose single reflection a pixel and sparse splats can speckle more than the first's bias costs.
+  const bool mirrorsGiven = given(NearMirrorSettings::kOption) || given(CausticsSettings::kOption);
+  if (scene.features.causticCasterTriangles > 0 && !mirrorsGiven && h.manyLight.nearMirrors.through) {
+    RenderSettings gathered = h;
+    gathered.manyLight.nearMirrors.through = false;
+    gathered.manyLight.caustics.mode = CausticMode::Vpls;
+    measured.push_back(manyLightCandidate(gathered, false, ctx, pipelines, scene, pilot));
   }
   return measured;
 }

@@ -124,7 +124,7 @@ const OptionTable<CompensationSettings>& CompensationSettings::options() {
 
 const OptionTable<CausticsSettings>& CausticsSettings::options() {
   static const OptionTable<CausticsSettings> table = {
-      choiceOption("--caustics", &CausticsSettings::mode, {{"light", CausticMode::LightTraced}, {"vpls", CausticMode::Vpls}},
+      choiceOption(CausticsSettings::kOption, &CausticsSettings::mode, {{"light", CausticMode::LightTraced}, {"vpls", CausticMode::Vpls}},
                    "caustics (light -> near-mirror -> seen surface): light-traced, or by the VPLs (and "
                    "compensation) as the rest"),
   };
@@ -133,7 +133,7 @@ const OptionTable<CausticsSettings>& CausticsSettings::options() {
 
 const OptionTable<NearMirrorSettings>& NearMirrorSettings::options() {
   static const OptionTable<NearMirrorSettings> table = {
-      choiceOption("--near-mirrors", &NearMirrorSettings::through, {{"through", true}, {"gather", false}},
+      choiceOption(NearMirrorSettings::kOption, &NearMirrorSettings::through, {{"through", true}, {"gather", false}},
                    "a pixel on a near mirror gathers where its reflection lands, or on the mirror (its few "
                    "lights, clamped)"),
   };

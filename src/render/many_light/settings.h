@@ -122,6 +122,7 @@ enum class CausticMode {
 
 struct CausticsSettings {
   static constexpr const char* kGroup = "caustics";
+  static constexpr const char* kOption = "--caustics";  // the automatic plan's candidates keep it where given
   CausticMode mode = CausticMode::LightTraced;
   static const OptionTable<CausticsSettings>& options();
 };
@@ -130,6 +131,7 @@ struct CausticsSettings {
 // (through), or on the mirror itself (a few lights in its narrow lobe, their light mostly clamped away).
 struct NearMirrorSettings {
   static constexpr const char* kGroup = "near mirrors";
+  static constexpr const char* kOption = "--near-mirrors";  // the automatic plan's candidates keep it where given
   bool through = true;
   static const OptionTable<NearMirrorSettings>& options();
 };
