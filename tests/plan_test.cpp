@@ -137,13 +137,19 @@ PilotFacts measured(double glossyIndirect, double glossyLit, double indirectToDi
   return pilot;
 }
 
-TEST(AutoPlan, ThePilotDecidesTheLightModelCompensationAndThePathTracer) {
+// Two Lambert and two glossy materials over 2^20 triangles (not small), lit by a spot light.
+SceneFeatures glossySpotScene() {
   SceneFeatures f;
   f.materials = 4;
   f.lambert = 2;
   f.glossy = f.specularLobe = 2;
   f.spotLights = 1;
-  f.triangles = 1u << 20;  // not small
+  f.triangles = 1u << 20;
+  return f;
+}
+
+TEST(AutoPlan, ThePilotDecidesTheLightModelCompensationAndThePathTracer) {
+  const SceneFeatures f = glossySpotScene();
 
   // Glossy materials that receive almost no light: point lights; clamping removes little: no compensation.
   AutoPlan dim = planRender(f, measured(0.001, 0.01, 0.6, 0.02), lights(4096));
@@ -305,8 +311,12 @@ TEST(Candidates, TheBiasIsTheMeanRatioBeyondWhatTheNoiseExplains) {
   EXPECT_NEAR(unbiased.meanRatio[0], 0.9, 0.01);
   EXPECT_EQ(unbiased.biasRelMse, 0.0);
   // Two renders that differ: their noise, per render, from their difference.
-  EXPECT_GT(oneRenderRelMse(u0, u1, false), 0.01);
-  EXPECT_EQ(oneRenderRelMse(u0, u0, false), 0.0);
+  EXPECT_GT(oneRenderRelMse(u0, u1), 0.01);
+  EXPECT_EQ(oneRenderRelMse(u0, u0), 0.0);
+  // The mean's standard error: none for one image twice, about noise / sqrt(3 pixels) a channel otherwise.
+  EXPECT_EQ(relativeMeanError(u0, u0), 0.0);
+  EXPECT_GT(relativeMeanError(u0, u1), 0.0);
+  EXPECT_LT(relativeMeanError(u0, u1), 3 * 0.05);
 }
 
 TEST(Candidates, TheLeastPredictedErrorInTheBudgetWins) {
@@ -337,12 +347,7 @@ TEST(Candidates, TheLeastPredictedErrorInTheBudgetWins) {
 }
 
 TEST(AutoPlan, TheCheckedCandidatesDecideTheMethodAndTheTableIsPrinted) {
-  SceneFeatures f;
-  f.materials = 4;
-  f.lambert = 2;
-  f.glossy = f.specularLobe = 2;
-  f.spotLights = 1;
-  f.triangles = 1u << 20;
+  const SceneFeatures f = glossySpotScene();
   PilotFacts pilot = measured(0.01, 0.01, 0.6, 0.2);  // glossy: spherical lights, as the analysis goes
   RenderSettings user = lights(4096);
   CandidateEstimate vsl, compensated, pt;

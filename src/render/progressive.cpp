@@ -52,7 +52,7 @@ std::optional<gpu::PixelSamples> iterationPixelSamples(const std::optional<Progr
   return gpu::PixelSamples{iteration->pixelSeed, iteration->index * samplesPerRender};
 }
 
-double estimatedRelMse(const Image& evenSum, uint32_t nEven, const Image& oddSum, uint32_t nOdd, bool guardRareSamples) {
+double estimatedRelMse(const Image& evenSum, uint32_t nEven, const Image& oddSum, uint32_t nOdd) {
   if (nEven == 0 || nOdd == 0) return INFINITY;
   const double n = double(nEven) + nOdd, weight = double(nEven) * nOdd / (n * n);
   double sum = 0;
@@ -62,7 +62,7 @@ double estimatedRelMse(const Image& evenSum, uint32_t nEven, const Image& oddSum
       const double a = evenSum.pixels[i][c] / nEven, b = oddSum.pixels[i][c] / nOdd;
       const double mean = (evenSum.pixels[i][c] + oddSum.pixels[i][c]) / n;
       const double lesser = std::max(0.0, std::min(a, b));
-      const double scale = guardRareSamples ? std::min(mean, 2 * lesser) : mean;  // the header says why
+      const double scale = std::min(mean, 2 * lesser);  // the header says why
       if (!std::isfinite(a) || !std::isfinite(b)) continue;
       // E[(a - b)^2] = var(one iteration) (1/nEven + 1/nOdd); the mean's variance is var / n.
       sum += (a - b) * (a - b) * weight / (scale * scale + kRelMseEpsilon);

@@ -47,11 +47,8 @@ std::optional<gpu::PixelSamples> iterationPixelSamples(const std::optional<Progr
 // the square of the mean (+ epsilon), or of twice the lesser half's mean where that is less: a rare
 // sample of a heavy tail (a caustic path worth thousands in a pixel worth 0.4) lands in one half and
 // inflates the mean with it, so the mean alone would hide the very error it caused (docs/methods/pt.md,
-// "references you can trust"). Halves that agree within a factor of 3 keep the mean. Without
-// `guardRareSamples`, always the mean: for halves of a few samples each (the pilot's two images), whose
-// dark pixels differ by more than 3x by plain noise.
-double estimatedRelMse(const Image& evenSum, uint32_t nEven, const Image& oddSum, uint32_t nOdd,
-                       bool guardRareSamples = true);
+// "references you can trust"). Halves that agree within a factor of 3 keep the mean.
+double estimatedRelMse(const Image& evenSum, uint32_t nEven, const Image& oddSum, uint32_t nOdd);
 
 // Called after every iteration with the mean so far, the wall seconds since the first began and the
 // iterations in it (the sweep's progressive curves).

@@ -22,9 +22,8 @@ double predictedRelMse(const CandidateEstimate& c, double budgetMs) {
 
 double predictedMs(const CandidateEstimate& c, double budgetMs) { return c.renderMs * rendersInBudget(c, budgetMs); }
 
-double oneRenderRelMse(const Image& a, const Image& b, bool guardRareSamples) {
-  // The relMSE of the two renders' mean is half that of one.
-  return 2 * estimatedRelMse(a, 1, b, 1, guardRareSamples);
+double oneRenderRelMse(const Image& a, const Image& b) {
+  return 2 * estimatedRelMse(a, 1, b, 1);  // the relMSE of the two renders' mean is half that of one
 }
 
 double oneRenderRelMse(const Image& a, const Image& b, const Image& scale) {
@@ -108,6 +107,14 @@ std::array<double, 3> relMsePerSquaredBias(const Image& reference) {
 }
 
 }  // namespace
+
+double relativeMeanError(const Image& a, const Image& b) {
+  const ChannelSums s = meanOfTwo(a, b);
+  double error = 0;
+  for (int c = 0; c < 3; ++c)
+    if (s.mean[c] > 0) error += std::sqrt(s.variance[c]) / s.mean[c];
+  return error;
+}
 
 void estimateBias(CandidateEstimate& c, const Image& a, const Image& b, const Image& unbiasedA, const Image& unbiasedB) {
   const ChannelSums candidate = meanOfTwo(a, b), unbiased = meanOfTwo(unbiasedA, unbiasedB);

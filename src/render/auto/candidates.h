@@ -37,13 +37,13 @@ uint32_t rendersInBudget(const CandidateEstimate& c, double budgetMs);
 double predictedRelMse(const CandidateEstimate& c, double budgetMs);
 double predictedMs(const CandidateEstimate& c, double budgetMs);
 
-// The noise of one render from two independent renders a and b of it. guardRareSamples (progressive.h)
-// for renders of many samples a pixel (the path tracer's): a firefly in one of two small renders is the
-// heavy tail that rules a longer render's error, and measured against the mean it lifts it would hardly
-// count; the guard overstates the error of such renders (2-12x on the bundled scenes, docs/methods/auto.md)
+// The noise of one render from two independent renders a and b of it, guarded against rare samples
+// (progressive.h): for renders of many samples a pixel (the path tracer's), where a firefly in one of two
+// small renders is the heavy tail that rules a longer render's error, and measured against the mean it
+// lifts it would hardly count. The guard overstates such renders' error (2-12x on the bundled scenes)
 // rather than hide it. Not for renders of one sample a pixel, whose edge pixels differ by far more than
 // 3x between any two renders.
-double oneRenderRelMse(const Image& a, const Image& b, bool guardRareSamples);
+double oneRenderRelMse(const Image& a, const Image& b);
 // The same, each pixel's difference relative to an independent estimate of it (`scale`: another
 // method's pilot image) rather than to the two renders' mean: a spike in a or b then counts as the
 // error it is instead of lifting the value it is measured against. What the plan predicts with.
@@ -51,6 +51,9 @@ double oneRenderRelMse(const Image& a, const Image& b, const Image& scale);
 Image meanImage(const Image& a, const Image& b);
 // Per pixel and channel, the median of images of one size (of two: their mean).
 Image medianImage(const std::vector<const Image*>& images);
+// The standard error of the image mean of two independent renders, relative to it, summed over the
+// channels: how far their mean can be trusted.
+double relativeMeanError(const Image& a, const Image& b);
 
 // Fills meanRatio, meanRatioError and biasRelMse of `c` from its two pilot images and the unbiased
 // pilot's two (independent renders of the same pixels).

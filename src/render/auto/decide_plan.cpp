@@ -139,18 +139,11 @@ Image noiseScale(const Image* own, const std::vector<const Image*>& unbiased) {
   return scale;
 }
 
-// The standard error of a pair's image mean, relative, summed over the channels.
-double meanNoise(const Image* pair) {
-  CandidateEstimate noise;
-  estimateBias(noise, pair[0], pair[1], pair[0], pair[1]);
-  return noise.meanRatioError[0] + noise.meanRatioError[1] + noise.meanRatioError[2];
-}
-
 // The bias is measured against the unbiased pilot whose image mean is the least noisy: a firefly in the
 // path tracer's few samples would hide every bias that compensated VPLs can show, and the other way round.
 const Image* biasReference(const std::vector<const Image*>& unbiased) {
   return *std::min_element(unbiased.begin(), unbiased.end(),
-                           [](const Image* a, const Image* b) { return meanNoise(a) < meanNoise(b); });
+                           [](const Image* a, const Image* b) { return relativeMeanError(a[0], a[1]) < relativeMeanError(b[0], b[1]); });
 }
 
 void measureCandidates(const AutoPlan& planned, const RenderSettings& user, VulkanContext& ctx,

@@ -117,7 +117,7 @@ PathTracerFacts measurePathTracer(VulkanContext& ctx, PipelineLibrary& pipelines
   PathTracerFacts facts;
   facts.images[0] = std::move(a.image);
   facts.images[1] = std::move(b.image);
-  facts.relMsePerSample = oneRenderRelMse(facts.images[0], facts.images[1], true) * kPathTracerPilotSpp;
+  facts.relMsePerSample = oneRenderRelMse(facts.images[0], facts.images[1]) * kPathTracerPilotSpp;
   facts.msPerPixelSample = (passMilliseconds(a.passes, Pass::TracePaths) + passMilliseconds(b.passes, Pass::TracePaths)) /
                            (2.0 * size.x * size.y * kPathTracerPilotSpp);
   return facts;
