@@ -100,11 +100,14 @@ IterationsRun renderIterations(const ProgressiveBudget& budget, const IterationR
     total.methodStats = run.methodStats;  // the last iteration's
     ++n;
     estimate = estimatedRelMse(halves[0], counts[0], halves[1], counts[1]);
-    if (observe) observe(meanOfHalves(halves, n), elapsedSeconds(), n);
+    // One reading of the clock per iteration: the time an observer is told is the time the budget is checked
+    // against, so the iteration that stops the run is seen at or past the budget.
+    const double seconds = elapsedSeconds();
+    if (observe) observe(meanOfHalves(halves, n), seconds, n);
     if (progress)
-      progress(budget.seconds > 0 ? std::min(1.0, elapsedSeconds() / budget.seconds) : double(n) / budget.iterations,
+      progress(budget.seconds > 0 ? std::min(1.0, seconds / budget.seconds) : double(n) / budget.iterations,
                "iteration " + std::to_string(n));
-    if (budget.seconds > 0 && elapsedSeconds() >= budget.seconds && n >= budget.minimumIterations) {
+    if (budget.seconds > 0 && seconds >= budget.seconds && n >= budget.minimumIterations) {
       stopped = "time";
       break;
     }
