@@ -67,8 +67,8 @@ TEST_F(AutoMethod, DiffuseScenePlansNoGlossyPassAndSpecialisedPipelinesThatMatch
   EXPECT_TRUE(isSceneVariant(featureVariants(planned), gpu::SCENE_FEATURE_TRIANGLE_LIGHTS));
 
   // Point lights asked for: the plan's VPLs are plain clamped VPLs, which render the same with the
-  // general pipelines.
-  Rendered points = renderWith(kCornell, "--method auto --light-model vpl" + options, 48, 48);
+  // general pipelines (one render of them: the plan would average as many as its time fits).
+  Rendered points = renderWith(kCornell, "--method auto --light-model vpl --iterations 1" + options, 48, 48);
   EXPECT_EQ(points.run.settings["method"], "vpl");
   EXPECT_EQ(points.run.settings["compensate"], false);  // the automatic clamp removes ~0.3 % here
   Rendered specialised = renderWith(kCornell, "--method vpl" + options, 48, 48);

@@ -197,7 +197,7 @@ TEST(Cli, OptionsThatApplyAreNotCalledIgnored) {
 // plan printed "--method pt --spp 946" and rendered the user's 4).
 TEST(Cli, ThePrintedPlanIsTheRenderThatRuns) {
   const std::string dir = tempDir("cli-printed-plan");
-  CliRun r = manylight("render " + kCornell + " --spp 4 --lights 64 --pilot-lights 128 --width 16 --height 16 -o " + dir +
+  CliRun r = manylight("render " + kCornell + " --spp 4 --iterations 1 --lights 64 --pilot-lights 128 --width 16 --height 16 -o " + dir +
                        "/auto.exr --stats " + dir + "/stats.json");
   ASSERT_EQ(r.exitCode, 0) << r.output;
   nlohmann::json stats = nlohmann::json::parse(std::ifstream(dir + "/stats.json"));

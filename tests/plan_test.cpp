@@ -389,6 +389,36 @@ TEST(AutoPlan, TheCheckedCandidatesDecideTheMethodAndTheTableIsPrinted) {
   EXPECT_EQ(argsOf(planRender(f, pilot, user)), "--method pt --spp 8");
 }
 
+// A budget that fits several renders of a many-light candidate runs them, averaged, as its prediction
+// assumed; the user's --time is the whole plan's, so the render gets what the pilot left of it.
+TEST(AutoPlan, TheChosenCandidateRunsTheRendersItsBudgetFitsAndTheTimeCountsThePilot) {
+  const SceneFeatures f = glossySpotScene();
+  PilotFacts pilot = measured(0.01, 0.01, 0.6, 0.2);
+  RenderSettings user = lights(4096);
+  CandidateEstimate vsl;
+  vsl.name = "--method vsl";
+  vsl.settings = planRender(f, pilot, user).settings;
+  vsl.renderMs = 1000;
+  vsl.varianceRelMse = 0.01;
+  pilot.candidates = {vsl};
+  pilot.candidateBudgetMs = 3500;
+  pilot.wallMs = 1500;
+  AutoPlan plan = planRender(f, pilot, user);
+  EXPECT_EQ(plan.settings.progressive.iterations, 3u);
+  EXPECT_TRUE(hasDecision(plan, "method", "--method vsl, 3 renders averaged"));
+  EXPECT_FALSE(plan.settings.progressive.seconds);
+
+  user.progressive.seconds = 4.0;
+  user.given.insert("--time");
+  plan = planRender(f, pilot, user);
+  ASSERT_TRUE(plan.settings.progressive.seconds);
+  EXPECT_DOUBLE_EQ(*plan.settings.progressive.seconds, 2.5);
+  EXPECT_FALSE(plan.settings.progressive.iterations);  // --time runs until it, not a count
+  EXPECT_TRUE(hasDecision(plan, "time", "--time 2.5 for the render"));
+  pilot.wallMs = 9000;  // a pilot past the time asked for: one render
+  EXPECT_DOUBLE_EQ(*planRender(f, pilot, user).settings.progressive.seconds, 0.01);
+}
+
 TEST(SceneFeatures, FeatureBitsNameWhatTheShadersKeep) {
   SceneFeatures cornell = analyseScene(loadGltf(scenePath("cornell-box.gltf")));
   EXPECT_EQ(sceneFeatureBits(cornell), gpu::SCENE_FEATURE_TRIANGLE_LIGHTS);  // Lambert, untextured, one area light

@@ -1,6 +1,7 @@
 #include "render/auto/auto_plan.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace manylight {
@@ -232,6 +233,7 @@ struct Planner {
     shaders();
     if (!pathTracerSuffices()) planVirtualLights();
     overrideWithTheUsersOptions();
+    timeLeftAfterThePilot();
     return plan;
   }
 
@@ -270,14 +272,32 @@ struct Planner {
       options.push_back({"--spp", std::to_string(*c.settings.frame.samplesPerPixel)});
     if (c.settings.manyLight.compensation.enabled && !plan.settings.manyLight.compensation.enabled)
       options.push_back({"--compensate", ""});
-    decide("method", c.name, reason, options);
-    plan.settings = c.settings;
+    RenderSettings chosenSettings = c.settings;
+    const uint32_t renders = rendersInBudget(c, pilot.candidateBudgetMs);
+    if (renders > 1 && !user.progressive.seconds) {  // a --time given runs until it, not a count
+      chosenSettings.progressive.iterations = renders;
+      options.push_back({"--iterations", std::to_string(renders)});
+    }
+    decide("method", c.name + (renders > 1 ? ", " + std::to_string(renders) + " renders averaged" : ""), reason, options);
+    plan.settings = chosenSettings;
     useMethod(c.settings.method);  // the method's own light model: the path tracer's has none
     plan.clampedPointLights = c.settings.method != Method::PathTracer &&
                               c.settings.manyLight.model.model == LightModel::Points && !request.clampOff;
     plan.candidates = pilot.candidates;
     plan.candidateBudgetMs = pilot.candidateBudgetMs;
     plan.chosenCandidate = chosen;
+  }
+
+  // The user's --time is the whole plan's: the render gets what the pilot left of it.
+  void timeLeftAfterThePilot() {
+    if (!pilot.ran || !user.progressive.seconds) return;
+    const double seconds = *user.progressive.seconds;
+    const double left = std::max(0.01, std::round(timeLeftAfterPilotMs(seconds, pilot) / 10) / 100);  // to 10 ms
+    plan.settings.progressive.seconds = left;
+    char reason[160];
+    snprintf(reason, sizeof reason, "the pilot took %.2f s of the %s s asked for", pilot.wallMs / 1000,
+             option_detail::formatNumber(seconds).c_str());
+    decide("time", "--time " + option_detail::formatNumber(left) + " for the render", reason);
   }
 
   // Options the user gave win over the plan's, field by field (--method aside: it asked for the plan).

@@ -146,6 +146,14 @@ const Image* biasReference(const std::vector<const Image*>& unbiased) {
                            [](const Image* a, const Image* b) { return relativeMeanError(a[0], a[1]) < relativeMeanError(b[0], b[1]); });
 }
 
+// The render's time: what is left of the user's --time after the pilot, or, where none was given, one
+// render of the analysis' settings but at least kRenderTimePerPilotTime times the pilot's, so that the
+// pilot never takes most of the plan's time (at 64x48 it is several renders' worth).
+double renderBudgetMs(const RenderSettings& user, const PilotFacts& pilot) {
+  if (user.progressive.seconds) return timeLeftAfterPilotMs(*user.progressive.seconds, pilot);
+  return std::max(pilot.candidates.front().renderMs, kRenderTimePerPilotTime * pilot.wallMs);
+}
+
 void measureCandidates(const AutoPlan& planned, const RenderSettings& user, VulkanContext& ctx,
                        PipelineLibrary& pipelines, GpuScene& scene, PilotFacts& pilot) {
   const RenderSettings& h = planned.settings;
@@ -158,7 +166,7 @@ void measureCandidates(const AutoPlan& planned, const RenderSettings& user, Vulk
     if (own != reference) estimateBias(m.estimate, own[0], own[1], reference[0], reference[1]);
     pilot.candidates.push_back(m.estimate);
   }
-  pilot.candidateBudgetMs = user.progressive.seconds ? *user.progressive.seconds * 1000 : pilot.candidates.front().renderMs;
+  pilot.candidateBudgetMs = renderBudgetMs(user, pilot);
 
   const bool virtualLightsAsked =
       user.given.count(LightModelSettings::kModelOption) || user.given.count(LightSelectionSettings::kOption);

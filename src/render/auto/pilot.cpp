@@ -58,6 +58,10 @@ double glossyPixelShare(StageContext& stage, glm::uvec2 size, uint32_t seed) {
 
 }  // namespace
 
+double timeLeftAfterPilotMs(double seconds, const PilotFacts& pilot) {
+  return std::max(1.0, seconds * 1000 - pilot.wallMs);
+}
+
 glm::uvec2 pilotImageSize(uint32_t width, uint32_t height) {
   const double scale = std::min(1.0, double(kPilotImageSide) / std::max(width, height));
   return {std::max(1u, uint32_t(std::lround(scale * width))), std::max(1u, uint32_t(std::lround(scale * height)))};

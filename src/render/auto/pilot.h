@@ -72,6 +72,15 @@ struct PilotFacts {
   uint32_t submissions = 0;
 };
 
+// Where the user set no time, the plan's render takes at least this many times the pilot's: the pilot is
+// then at most a quarter of the plan's time. Its renders are not reused, so where the path tracer wins,
+// the plan's error is at most 4/3 of the path tracer's given the plan's whole time.
+constexpr double kRenderTimePerPilotTime = 3;
+
+// What a render's --time leaves after the pilot took its part (the time counts the whole plan), at least
+// a millisecond: one iteration.
+double timeLeftAfterPilotMs(double seconds, const PilotFacts& pilot);
+
 // A light-path vertex's lobe counts as glossy as the scene analysis counts a material (scene_features.h):
 // a specular lobe (metallic or specular > 0) with GGX alpha <= kGlossyRoughness^2 along some axis.
 bool glossyLobe(float metallic, float specular, glm::vec2 alpha);
