@@ -2,7 +2,7 @@
 """The automatic plan against every method, on every bundled scene, each against a trusted reference.
 
     tools/auto_plan_table.py BUILD/manylight OUT_DIR [--quick] [--scenes a,b] [--size WxH]
-                             [--reference-time SECONDS] [--merge]
+                             [--reference-time SECONDS] [--merge] [--keep-references]
 
 Per scene: `manylight reference` (the path tracer or compensated VPLs, whichever converges faster
 there; its own estimated relMSE recorded), then `--method auto` (the pilot, the candidates it checked and
@@ -63,8 +63,8 @@ def measure(binary, row, ref):
     return row
 
 
-def measure_scene(binary, out_dir, scene, size, reference_time):
-    ref = reference(binary, out_dir, scene, size, reference_time)
+def measure_scene(binary, out_dir, scene, size, reference_time, kept_reference=None):
+    ref = kept_reference or reference(binary, out_dir, scene, size, reference_time)
     auto = measure(binary, render(binary, out_dir, scene + "-auto", scene, "--method auto", size), ref)
     seconds = auto["wall_ms"] / 1000
     rows = {}
@@ -117,18 +117,28 @@ def main():
     parser.add_argument("--reference-time", type=float, default=120)
     parser.add_argument("--merge", action="store_true",
                         help="keep the other scenes of OUT_DIR/results.json (rerun some scenes only)")
+    parser.add_argument("--keep-references", action="store_true",
+                        help="measure against the references OUT_DIR/results.json names, where their EXR is there "
+                             "and of this size and time (a reference depends on the scene, not on the plan)")
     a = parser.parse_args()
     os.makedirs(os.path.join(a.out_dir, "renders"), exist_ok=True)
     size = (24, 18) if a.quick else tuple(int(v) for v in a.size.split("x"))
     seconds = 10 if a.quick else a.reference_time
     results = {"size": size, "reference_time_s": seconds, "scenes": {}}
     path = os.path.join(a.out_dir, "results.json")
-    if a.merge and os.path.exists(path):
+    earlier = {}
+    if os.path.exists(path):
         with open(path) as f:
-            results["scenes"] = json.load(f)["scenes"]
+            earlier = json.load(f)
+    if a.merge:
+        results["scenes"] = earlier.get("scenes", {})
+    same_references = tuple(earlier.get("size", ())) == size and earlier.get("reference_time_s") == seconds
     for scene in a.scenes.split(","):
         print(scene, flush=True)
-        results["scenes"][scene] = measure_scene(a.binary, a.out_dir, scene, size, seconds)
+        kept = earlier.get("scenes", {}).get(scene, {}).get("reference") if a.keep_references and same_references else None
+        if kept and not os.path.exists(kept["exr"]):
+            kept = None
+        results["scenes"][scene] = measure_scene(a.binary, a.out_dir, scene, size, seconds, kept)
         with open(path, "w") as f:  # what is done so far
             json.dump(results, f, indent=1)
     write_results(a.out_dir, results, table(results))

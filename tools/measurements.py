@@ -394,7 +394,7 @@ MEASUREMENTS = [
         "/usr/bin/python3 tools/vsl_comparison.py $m {d}",
     ], embedded_table, "128×96, 4096 lights, against a 2048-spp path-traced reference."),
     Measurement("auto", "The automatic plan against every method, every bundled scene", [
-        "/usr/bin/python3 tools/auto_plan_table.py $m {d} --size 64x48 --reference-time 60",
+        "/usr/bin/python3 tools/auto_plan_table.py $m {d} --size 64x48 --reference-time 60 --keep-references",
     ], embedded_table, "64×48, each against a 60-s `manylight reference`; the automatic render's time includes "
        "its pilot, and is the time the equal-time renders get."),
     Measurement("bench", "The benchmark's standard suite", [
