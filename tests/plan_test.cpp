@@ -319,6 +319,31 @@ TEST(Candidates, TheBiasIsTheMeanRatioBeyondWhatTheNoiseExplains) {
   EXPECT_LT(relativeMeanError(u0, u1), 3 * 0.05);
 }
 
+// Renders whose light set swings each image's whole light (x0.8, x1.25: the concert hall's light sets
+// swing its mean by 20 %) hide a 5 % loss from the ratio of independent means; paired with the unbiased
+// renders of the same light sets, the loss is seen, its error the pairs' disagreement.
+TEST(Candidates, APairedUnbiasedRenderOfTheSameLightSetSeesTheBiasTheSwingHides) {
+  const glm::vec3 truth(0.5f, 0.25f, 1.0f);
+  const Image u0 = noisyImage(64, truth * 0.8f, 0.05, 1), u1 = noisyImage(64, truth * 1.25f, 0.05, 2);
+  const Image a = noisyImage(64, truth * 0.8f * 0.95f, 0.05, 3), b = noisyImage(64, truth * 1.25f * 0.95f, 0.05, 4);
+  CandidateEstimate independent, paired;
+  estimateBias(independent, a, b, u0, u1);
+  estimatePairedBias(paired, a, b, u0, u1);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_GT(independent.meanRatioError[c], 0.1) << c;  // the swing: the 5 % is within the noise
+    EXPECT_NEAR(paired.meanRatio[c], 0.95, 0.005) << c;
+    EXPECT_LT(paired.meanRatioError[c], 0.005) << c;
+  }
+  EXPECT_LT(independent.biasRelMse, 1e-4);
+  // 0.05^2 less the error's square, x v^2 / (v^2 + epsilon) averaged over the three channels.
+  EXPECT_GT(paired.biasRelMse, 0.8 * 0.0025 * 0.9);
+  EXPECT_LT(paired.biasRelMse, 0.0025);
+  // Pairs that disagree as much as the loss: not counted as bias.
+  CandidateEstimate disagreeing;
+  estimatePairedBias(disagreeing, a, noisyImage(64, truth * 1.25f * 1.05f, 0.05, 4), u0, u1);
+  EXPECT_LT(disagreeing.biasRelMse, 1e-4);
+}
+
 TEST(Candidates, TheLeastPredictedErrorInTheBudgetWins) {
   CandidateEstimate biased, unbiased, slow;
   biased.renderMs = 1000;

@@ -116,10 +116,30 @@ double relativeMeanError(const Image& a, const Image& b) {
   return error;
 }
 
+namespace {
+
+double channelSum(const Image& image, int channel) {
+  double sum = 0;
+  for (const glm::vec4& p : image.pixels)
+    if (std::isfinite(p[channel])) sum += p[channel];
+  return sum;
+}
+
+// The relMSE that mean ratios off 1 by more than their standard errors explain (0 for an unbiased one).
+void addBiasOfRatios(CandidateEstimate& c, const Image& unbiasedMean) {
+  const std::array<double, 3> weight = relMsePerSquaredBias(unbiasedMean);
+  c.biasRelMse = 0;
+  if (c.unbiased) return;
+  for (int ch = 0; ch < 3; ++ch) {
+    const double off = c.meanRatio[ch] - 1, error = c.meanRatioError[ch];
+    c.biasRelMse += std::max(0.0, off * off - error * error) * weight[ch] / 3;
+  }
+}
+
+}  // namespace
+
 void estimateBias(CandidateEstimate& c, const Image& a, const Image& b, const Image& unbiasedA, const Image& unbiasedB) {
   const ChannelSums candidate = meanOfTwo(a, b), unbiased = meanOfTwo(unbiasedA, unbiasedB);
-  const std::array<double, 3> weight = relMsePerSquaredBias(meanImage(unbiasedA, unbiasedB));
-  c.biasRelMse = 0;
   for (int ch = 0; ch < 3; ++ch) {
     const double m = candidate.mean[ch], u = unbiased.mean[ch];
     if (!(u > 0)) {  // a black channel: no ratio, and nothing to lose
@@ -131,10 +151,24 @@ void estimateBias(CandidateEstimate& c, const Image& a, const Image& b, const Im
     const double relativeVariance = candidate.variance[ch] / std::max(m * m, 1e-30) + unbiased.variance[ch] / (u * u);
     c.meanRatio[ch] = ratio;
     c.meanRatioError[ch] = std::abs(ratio) * std::sqrt(relativeVariance);
-    if (c.unbiased) continue;
-    const double beyondNoise = (ratio - 1) * (ratio - 1) - c.meanRatioError[ch] * c.meanRatioError[ch];
-    c.biasRelMse += std::max(0.0, beyondNoise) * weight[ch] / 3;
   }
+  addBiasOfRatios(c, meanImage(unbiasedA, unbiasedB));
+}
+
+void estimatePairedBias(CandidateEstimate& c, const Image& a, const Image& b, const Image& unbiasedA,
+                        const Image& unbiasedB) {
+  for (int ch = 0; ch < 3; ++ch) {
+    const double a0 = channelSum(a, ch), a1 = channelSum(b, ch), u0 = channelSum(unbiasedA, ch),
+                 u1 = channelSum(unbiasedB, ch);
+    if (!(u0 > 0) || !(u1 > 0)) {  // a black channel: no ratio, and nothing to lose
+      c.meanRatio[ch] = 1;
+      c.meanRatioError[ch] = 0;
+      continue;
+    }
+    c.meanRatio[ch] = (a0 + a1) / (u0 + u1);
+    c.meanRatioError[ch] = std::abs(a0 / u0 - a1 / u1) / 2;  // the standard error of the mean of two ratios
+  }
+  addBiasOfRatios(c, meanImage(unbiasedA, unbiasedB));
 }
 
 size_t chooseCandidate(const std::vector<CandidateEstimate>& candidates, double budgetMs) {

@@ -5,8 +5,10 @@
 //
 // Variance: from two independent pilot renders of the candidate (their difference, each pixel relative
 // to a scale that its own spikes do not lift: decide_plan.cpp's noiseScale). Bias: from the
-// ratio of the candidate's pilot image mean to that of an unbiased estimate of the same pixels (the
-// path tracer's pilot), per channel, less what the two images' own noise explains. A bias that only
+// ratio of the candidate's pilot image mean to that of an unbiased estimate of the same pixels, per
+// channel, less what the two images' own noise explains: compensated point lights of the same light
+// sets, render by render, where those were measured (the noise the two share cancels), else the least
+// noisy unbiased pilot (the path tracer's, or compensated VPLs'). A bias that only
 // moves light within the image (a blur) does not change the mean and is not seen: what is predicted is
 // a lower bound of the bias, the part that loses or adds light.
 #pragma once
@@ -58,6 +60,13 @@ double relativeMeanError(const Image& a, const Image& b);
 // Fills meanRatio, meanRatioError and biasRelMse of `c` from its two pilot images and the unbiased
 // pilot's two (independent renders of the same pixels).
 void estimateBias(CandidateEstimate& c, const Image& a, const Image& b, const Image& unbiasedA, const Image& unbiasedB);
+// The same where the candidate's render a and the unbiased one's unbiasedA share their light set and pixel
+// seeds (and b and unbiasedB theirs): each pair's noise is mostly the same (a light set's light swings an
+// image mean by 20 % on the concert hall, the two estimators' ratio by 0.3 %), so the ratio of each
+// pair's means sees a bias that the means of independent renders hide; its standard error is the two
+// pairs' ratios' difference.
+void estimatePairedBias(CandidateEstimate& c, const Image& a, const Image& b, const Image& unbiasedA,
+                        const Image& unbiasedB);
 
 // The index of the candidate of least predicted relMSE in the budget (the faster where they tie).
 size_t chooseCandidate(const std::vector<CandidateEstimate>& candidates, double budgetMs);

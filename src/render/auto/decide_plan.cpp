@@ -146,6 +146,20 @@ const Image* biasReference(const std::vector<const Image*>& unbiased) {
                            [](const Image* a, const Image* b) { return relativeMeanError(a[0], a[1]) < relativeMeanError(b[0], b[1]); });
 }
 
+// Two many-light candidates whose pilot renders share their light sets and pixel seeds (each pilot render
+// i of both has the seed iterationSeed(seed, i); spheres and points are made of the same light paths).
+bool sameLightSet(const RenderSettings& a, const RenderSettings& b) {
+  return a.manyLight.lights.count == b.manyLight.lights.count && a.frame.seed == b.frame.seed &&
+         a.frame.samplesPerPixel == b.frame.samplesPerPixel;
+}
+
+// An unbiased candidate of the same light set as m (compensated point lights), if one was measured.
+const MeasuredCandidate* pairedReference(const MeasuredCandidate& m, const std::vector<MeasuredCandidate>& measured) {
+  for (const MeasuredCandidate& r : measured)
+    if (&r != &m && r.estimate.unbiased && sameLightSet(r.estimate.settings, m.estimate.settings)) return &r;
+  return nullptr;
+}
+
 // The render's time: what is left of the user's --time after the pilot, or, where none was given, one
 // render of the analysis' settings but at least kRenderTimePerPilotTime times the pilot's, so that the
 // pilot never takes most of the plan's time (at 64x48 it is several renders' worth).
@@ -163,7 +177,9 @@ void measureCandidates(const AutoPlan& planned, const RenderSettings& user, Vulk
   for (MeasuredCandidate& m : measured) {
     const Image* own = m.pilot.images;
     m.estimate.varianceRelMse = oneRenderRelMse(own[0], own[1], noiseScale(own, unbiased));
-    if (own != reference) estimateBias(m.estimate, own[0], own[1], reference[0], reference[1]);
+    const MeasuredCandidate* paired = m.estimate.unbiased ? nullptr : pairedReference(m, measured);
+    if (paired) estimatePairedBias(m.estimate, own[0], own[1], paired->pilot.images[0], paired->pilot.images[1]);
+    else if (own != reference) estimateBias(m.estimate, own[0], own[1], reference[0], reference[1]);
     pilot.candidates.push_back(m.estimate);
   }
   pilot.candidateBudgetMs = renderBudgetMs(user, pilot);
