@@ -381,6 +381,9 @@ TEST(AutoPlan, TheCheckedCandidatesDecideTheMethodAndTheTableIsPrinted) {
   vsl.renderMs = 1000;
   vsl.varianceRelMse = 0.01;
   vsl.biasRelMse = 0.05;
+  vsl.meanRatio = {0.9, 0.91, 0.92};
+  vsl.meanRatioError = {0.001, 0.002, 0.003};
+  vsl.meanRatioOf = "--method vpl --compensate's renders of the same lights";
   compensated.name = "--method vpl --compensate";
   compensated.settings = vsl.settings;
   compensated.settings.method = Method::Vpl;
@@ -406,6 +409,10 @@ TEST(AutoPlan, TheCheckedCandidatesDecideTheMethodAndTheTableIsPrinted) {
   const std::string printed = describeAutoPlan(plan, plan.settings, read);
   EXPECT_NE(printed.find("candidates"), std::string::npos) << printed;
   EXPECT_NE(printed.find("* --method vpl --compensate"), std::string::npos) << printed;
+  // Each mean ratio names what it is of; the candidate the others are measured against says so.
+  EXPECT_NE(printed.find("mean 0.900 / 0.910 / 0.920 (+-0.003) of --method vpl --compensate's renders of the same lights"),
+            std::string::npos) << printed;
+  EXPECT_NE(printed.find("the means' reference"), std::string::npos) << printed;
   // The path tracer where its error is least; the user's --spp still wins over the plan's.
   pilot.candidates[2].varianceRelMse = 0.001;
   EXPECT_EQ(argsOf(planRender(f, pilot, user)), "--method pt --spp 40");

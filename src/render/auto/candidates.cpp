@@ -193,12 +193,14 @@ std::string describeCandidates(const std::vector<CandidateEstimate>& candidates,
     const uint32_t renders = rendersInBudget(c, budgetMs);
     char renderCount[48] = "";
     if (renders > 1) snprintf(renderCount, sizeof renderCount, ", %u renders averaged", renders);
-    snprintf(line, sizeof line,
-             "  %s %-*s  predicted relMSE %.3g (bias %.0f %% of it), mean %.3f / %.3f / %.3f (+-%.3f), %.1f s%s\n",
+    char mean[160] = "the means' reference";
+    if (!c.meanRatioOf.empty())
+      snprintf(mean, sizeof mean, "mean %.3f / %.3f / %.3f (+-%.3f) of %s", c.meanRatio[0], c.meanRatio[1],
+               c.meanRatio[2], std::max({c.meanRatioError[0], c.meanRatioError[1], c.meanRatioError[2]}),
+               c.meanRatioOf.c_str());
+    snprintf(line, sizeof line, "  %s %-*s  predicted relMSE %.3g (bias %.0f %% of it), %.1f s%s; %s\n",
              i == chosen ? "*" : " ", width, c.name.c_str(), error, error > 0 ? 100 * c.biasRelMse / error : 0.0,
-             c.meanRatio[0], c.meanRatio[1], c.meanRatio[2],
-             std::max({c.meanRatioError[0], c.meanRatioError[1], c.meanRatioError[2]}), predictedMs(c, budgetMs) / 1000,
-             renderCount);
+             predictedMs(c, budgetMs) / 1000, renderCount, mean);
     out += line;
   }
   return out;

@@ -30,6 +30,7 @@ struct CandidateEstimate {
   double varianceRelMse = 0;  // one render's noise
   std::array<double, 3> meanRatio{1, 1, 1};  // its image's mean over the unbiased estimate's, per channel
   std::array<double, 3> meanRatioError{0, 0, 0};  // the standard error of each ratio (both images' noise)
+  std::string meanRatioOf;  // what the ratios are of: another candidate's name, or the path tracer's pilot; empty: itself
   double biasRelMse = 0;    // the relMSE the ratios explain beyond their standard errors (0 when unbiased)
 };
 

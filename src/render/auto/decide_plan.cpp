@@ -160,6 +160,14 @@ const MeasuredCandidate* pairedReference(const MeasuredCandidate& m, const std::
   return nullptr;
 }
 
+// The name of the candidate whose pilot renders `images` are, for the table's mean ratios.
+std::string nameOfPilot(const Image* images, const PilotFacts& pilot, const std::vector<MeasuredCandidate>& measured) {
+  if (images == pilot.pathTracer.images) return "the path tracer's pilot";
+  for (const MeasuredCandidate& m : measured)
+    if (images == m.pilot.images) return m.estimate.name;
+  return "an unbiased pilot";
+}
+
 // The render's time: what is left of the user's --time after the pilot, or, where none was given, one
 // render of the analysis' settings but at least kRenderTimePerPilotTime times the pilot's, so that the
 // pilot never takes most of the plan's time (at 64x48 it is several renders' worth).
@@ -178,8 +186,13 @@ void measureCandidates(const AutoPlan& planned, const RenderSettings& user, Vulk
     const Image* own = m.pilot.images;
     m.estimate.varianceRelMse = oneRenderRelMse(own[0], own[1], noiseScale(own, unbiased));
     const MeasuredCandidate* paired = m.estimate.unbiased ? nullptr : pairedReference(m, measured);
-    if (paired) estimatePairedBias(m.estimate, own[0], own[1], paired->pilot.images[0], paired->pilot.images[1]);
-    else if (own != reference) estimateBias(m.estimate, own[0], own[1], reference[0], reference[1]);
+    if (paired) {
+      estimatePairedBias(m.estimate, own[0], own[1], paired->pilot.images[0], paired->pilot.images[1]);
+      m.estimate.meanRatioOf = paired->estimate.name + "'s renders of the same lights";
+    } else if (own != reference) {
+      estimateBias(m.estimate, own[0], own[1], reference[0], reference[1]);
+      m.estimate.meanRatioOf = nameOfPilot(reference, pilot, measured);
+    }
     pilot.candidates.push_back(m.estimate);
   }
   pilot.candidateBudgetMs = renderBudgetMs(user, pilot);
@@ -192,7 +205,10 @@ void measureCandidates(const AutoPlan& planned, const RenderSettings& user, Vulk
   if (unbiased.size() > 1)
     scaled.pathTracer.relMsePerSample = oneRenderRelMse(own[0], own[1], noiseScale(own, unbiased)) * kPathTracerPilotSpp;
   CandidateEstimate pt = pathTracerCandidate(h, scaled, pilot.candidateBudgetMs);
-  if (own != reference) estimateBias(pt, own[0], own[1], reference[0], reference[1]);
+  if (own != reference) {
+    estimateBias(pt, own[0], own[1], reference[0], reference[1]);
+    pt.meanRatioOf = nameOfPilot(reference, pilot, measured);
+  }
   pilot.candidates.push_back(pt);
 }
 
@@ -211,6 +227,7 @@ nlohmann::json candidatesJson(const AutoPlan& plan) {
                     {"renders", rendersInBudget(c, plan.candidateBudgetMs)},
                     {"mean_ratio", c.meanRatio},
                     {"mean_ratio_error", c.meanRatioError},
+                    {"mean_ratio_of", c.meanRatioOf},
                     {"predicted_ms", predictedMs(c, plan.candidateBudgetMs)}});
   }
   return {{"budget_ms", plan.candidateBudgetMs}, {"candidates", rows}};
