@@ -449,6 +449,10 @@ TEST(AutoPlan, TheChosenCandidateRunsTheRendersItsBudgetFitsAndTheTimeCountsTheP
   EXPECT_TRUE(hasDecision(plan, "time", "--time 2.5 for the render"));
   pilot.wallMs = 9000;  // a pilot past the time asked for: one render
   EXPECT_DOUBLE_EQ(*planRender(f, pilot, user).settings.progressive.seconds, 0.01);
+  // A render without noise (a camera that sees no light) is not repeated.
+  pilot.candidates[0].varianceRelMse = 0;
+  EXPECT_EQ(rendersInBudget(pilot.candidates[0], 3500), 1u);
+  EXPECT_EQ(rendersInBudget(vsl, 3500), 3u);
 }
 
 TEST(SceneFeatures, FeatureBitsNameWhatTheShadersKeep) {

@@ -11,6 +11,7 @@
 namespace manylight {
 
 uint32_t rendersInBudget(const CandidateEstimate& c, double budgetMs) {
+  if (!(c.varianceRelMse > 0)) return 1;  // a render with no noise (a black image): more would add nothing
   const double fit = budgetMs / c.renderMs;
   if (!(c.renderMs > 0) || !(fit > 1) || !std::isfinite(fit)) return 1;
   return uint32_t(std::min(65536.0, std::floor(fit)));

@@ -35,7 +35,7 @@ struct CandidateEstimate {
 };
 
 // The error and time of a candidate run for a budget of budgetMs: as many renders as fit, averaged (at
-// least one, which may take longer than the budget).
+// least one, which may take longer than the budget; one where a render has no noise).
 uint32_t rendersInBudget(const CandidateEstimate& c, double budgetMs);
 double predictedRelMse(const CandidateEstimate& c, double budgetMs);
 double predictedMs(const CandidateEstimate& c, double budgetMs);
