@@ -328,7 +328,7 @@ TEST(Candidates, APairedUnbiasedRenderOfTheSameLightSetSeesTheBiasTheSwingHides)
   const Image a = noisyImage(64, truth * 0.8f * 0.95f, 0.05, 3), b = noisyImage(64, truth * 1.25f * 0.95f, 0.05, 4);
   CandidateEstimate independent, paired;
   estimateBias(independent, a, b, u0, u1);
-  estimatePairedBias(paired, a, b, u0, u1);
+  estimatePairedBias(paired, a, b, u0, u1, meanImage(u0, u1));
   for (int c = 0; c < 3; ++c) {
     EXPECT_GT(independent.meanRatioError[c], 0.1) << c;  // the swing: the 5 % is within the noise
     EXPECT_NEAR(paired.meanRatio[c], 0.95, 0.005) << c;
@@ -340,8 +340,30 @@ TEST(Candidates, APairedUnbiasedRenderOfTheSameLightSetSeesTheBiasTheSwingHides)
   EXPECT_LT(paired.biasRelMse, 0.0025);
   // Pairs that disagree as much as the loss: not counted as bias.
   CandidateEstimate disagreeing;
-  estimatePairedBias(disagreeing, a, noisyImage(64, truth * 1.25f * 1.05f, 0.05, 4), u0, u1);
+  estimatePairedBias(disagreeing, a, noisyImage(64, truth * 1.25f * 1.05f, 0.05, 4), u0, u1, meanImage(u0, u1));
   EXPECT_LT(disagreeing.biasRelMse, 1e-4);
+}
+
+// A bias that moves light within the image (10 % from the right half to the left: the mean unchanged)
+// is seen pixel by pixel against the paired unbiased renders, not by the mean ratio.
+TEST(Candidates, APairedRenderSeesABiasThatMovesLightWithinTheImage) {
+  const glm::vec3 truth(0.5f, 0.5f, 0.5f);
+  const Image u0 = noisyImage(64, truth * 0.8f, 0.05, 1), u1 = noisyImage(64, truth * 1.25f, 0.05, 2);
+  auto moved = [](Image image) {
+    for (size_t i = 0; i < image.pixels.size(); ++i) image.pixels[i] *= glm::vec4(glm::vec3(i % 64 < 32 ? 1.1f : 0.9f), 1);
+    return image;
+  };
+  CandidateEstimate blurred;
+  estimatePairedBias(blurred, moved(noisyImage(64, truth * 0.8f, 0.05, 1)), moved(noisyImage(64, truth * 1.25f, 0.05, 2)),
+                     u0, u1, meanImage(u0, u1));
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(blurred.meanRatio[c], 1.0, 0.002) << c;
+  // Per pixel 10 % off: about 0.1^2 of the squared value (~0.96 of it past the epsilon), the noise taken out.
+  EXPECT_GT(blurred.biasRelMse, 0.007);
+  EXPECT_LT(blurred.biasRelMse, 0.013);
+  CandidateEstimate same;
+  estimatePairedBias(same, noisyImage(64, truth * 0.8f, 0.05, 3), noisyImage(64, truth * 1.25f, 0.05, 4), u0, u1,
+                     meanImage(u0, u1));
+  EXPECT_LT(same.biasRelMse, 5e-4);
 }
 
 TEST(Candidates, TheLeastPredictedErrorInTheBudgetWins) {

@@ -156,8 +156,33 @@ void estimateBias(CandidateEstimate& c, const Image& a, const Image& b, const Im
   addBiasOfRatios(c, meanImage(unbiasedA, unbiasedB));
 }
 
+namespace {
+
+// Per pixel and channel, the square of the two estimators' mean difference less what the two pairs'
+// disagreement says of its noise, relative to scale: an unbiased estimate of the candidate's squared bias,
+// summed over the image (not clamped per pixel, which would count noise as bias).
+double pixelBiasRelMse(const Image& a, const Image& b, const Image& unbiasedA, const Image& unbiasedB, const Image& scale) {
+  if (a.pixels.size() != unbiasedA.pixels.size() || a.pixels.size() != scale.pixels.size())
+    throw std::logic_error("pilot images of different sizes");
+  double sum = 0;
+  size_t terms = 0;
+  for (size_t i = 0; i < a.pixels.size(); ++i)
+    for (int ch = 0; ch < 3; ++ch) {
+      const double d0 = double(a.pixels[i][ch]) - unbiasedA.pixels[i][ch];
+      const double d1 = double(b.pixels[i][ch]) - unbiasedB.pixels[i][ch];
+      const double v = scale.pixels[i][ch];
+      if (!std::isfinite(d0) || !std::isfinite(d1) || !std::isfinite(v)) continue;
+      const double mean = (d0 + d1) / 2, noise = (d0 - d1) * (d0 - d1) / 4;  // var(mean) = var(d) / 2
+      sum += (mean * mean - noise) / (v * v + kRelMseEpsilon);
+      terms++;
+    }
+  return terms ? std::max(0.0, sum / terms) : 0.0;
+}
+
+}  // namespace
+
 void estimatePairedBias(CandidateEstimate& c, const Image& a, const Image& b, const Image& unbiasedA,
-                        const Image& unbiasedB) {
+                        const Image& unbiasedB, const Image& scale) {
   for (int ch = 0; ch < 3; ++ch) {
     const double a0 = channelSum(a, ch), a1 = channelSum(b, ch), u0 = channelSum(unbiasedA, ch),
                  u1 = channelSum(unbiasedB, ch);
@@ -170,6 +195,7 @@ void estimatePairedBias(CandidateEstimate& c, const Image& a, const Image& b, co
     c.meanRatioError[ch] = std::abs(a0 / u0 - a1 / u1) / 2;  // the standard error of the mean of two ratios
   }
   addBiasOfRatios(c, meanImage(unbiasedA, unbiasedB));
+  if (!c.unbiased) c.biasRelMse = std::max(c.biasRelMse, pixelBiasRelMse(a, b, unbiasedA, unbiasedB, scale));
 }
 
 size_t chooseCandidate(const std::vector<CandidateEstimate>& candidates, double budgetMs) {

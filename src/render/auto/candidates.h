@@ -65,9 +65,11 @@ void estimateBias(CandidateEstimate& c, const Image& a, const Image& b, const Im
 // seeds (and b and unbiasedB theirs): each pair's noise is mostly the same (a light set's light swings an
 // image mean by 20 % on the concert hall, the two estimators' ratio by 0.3 %), so the ratio of each
 // pair's means sees a bias that the means of independent renders hide; its standard error is the two
-// pairs' ratios' difference.
+// pairs' ratios' difference. The same pairing sees a bias that moves light within the image (the
+// spheres' blur, light gathered on a glossy floor): per pixel, the two estimators' mean difference
+// squared less its noise, relative to `scale` (as the variance is); the bias is the larger of the two.
 void estimatePairedBias(CandidateEstimate& c, const Image& a, const Image& b, const Image& unbiasedA,
-                        const Image& unbiasedB);
+                        const Image& unbiasedB, const Image& scale);
 
 // The index of the candidate of least predicted relMSE in the budget (the faster where they tie).
 size_t chooseCandidate(const std::vector<CandidateEstimate>& candidates, double budgetMs);

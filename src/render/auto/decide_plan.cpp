@@ -184,10 +184,11 @@ void measureCandidates(const AutoPlan& planned, const RenderSettings& user, Vulk
   const Image* reference = biasReference(unbiased);
   for (MeasuredCandidate& m : measured) {
     const Image* own = m.pilot.images;
-    m.estimate.varianceRelMse = oneRenderRelMse(own[0], own[1], noiseScale(own, unbiased));
+    const Image scale = noiseScale(own, unbiased);
+    m.estimate.varianceRelMse = oneRenderRelMse(own[0], own[1], scale);
     const MeasuredCandidate* paired = m.estimate.unbiased ? nullptr : pairedReference(m, measured);
     if (paired) {
-      estimatePairedBias(m.estimate, own[0], own[1], paired->pilot.images[0], paired->pilot.images[1]);
+      estimatePairedBias(m.estimate, own[0], own[1], paired->pilot.images[0], paired->pilot.images[1], scale);
       m.estimate.meanRatioOf = paired->estimate.name + "'s renders of the same lights";
     } else if (own != reference) {
       estimateBias(m.estimate, own[0], own[1], reference[0], reference[1]);
