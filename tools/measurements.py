@@ -397,6 +397,10 @@ MEASUREMENTS = [
         "/usr/bin/python3 tools/auto_plan_table.py $m {d} --size 64x48 --reference-time 60 --keep-references",
     ], embedded_table, "64×48, each against a 60-s `manylight reference`; the automatic render's time includes "
        "its pilot, and is the time the equal-time renders get."),
+    Measurement("auto-prediction", "The automatic plan's predicted error against the measured one", [
+        "/usr/bin/python3 tools/auto_prediction_check.py $m {d}",
+    ], embedded_table, "24×18, 256 lights, three seeds a scene, each against a reference of the unbiased estimator "
+       "that converges there."),
     Measurement("bench", "The benchmark's standard suite", [
         "$m bench --suite standard --repeat 3 --json {d}/standard-lavapipe.json",
     ], lambda m: bench_table(m, "standard-lavapipe"), "Each pass's rate, and its counted floating-point work's share of the FMA peak."),
