@@ -66,17 +66,20 @@ TEST_F(AutoMethod, DiffuseScenePlansNoGlossyPassAndSpecialisedPipelinesThatMatch
   // One variant, the Cornell box's: triangle lights, no texture, anisotropy, specular lobe or punctual light.
   EXPECT_TRUE(isSceneVariant(featureVariants(planned), gpu::SCENE_FEATURE_TRIANGLE_LIGHTS));
 
-  // Point lights asked for: the plan's VPLs are plain clamped VPLs, which render the same with the
-  // general pipelines (one render of them: the plan would average as many as its time fits).
+  // Point lights asked for: the plan's render (one: it would average as many as its time fits) is the
+  // render of the settings it prints, clamped VPLs or, where its check predicts less error for them,
+  // compensated ones.
   Rendered points = renderWith(kCornell, "--method auto --light-model vpl --iterations 1" + options, 48, 48);
   EXPECT_EQ(points.run.settings["method"], "vpl");
-  EXPECT_EQ(points.run.settings["compensate"], false);  // the automatic clamp removes ~0.3 % here
+  const std::string plan = points.run.settings["auto"]["plan"];
+  Rendered replayed = renderWith(kCornell, plan, 48, 48);
+  expectSameImage(points.run.output.image, replayed.run.output.image, 2e-3, 1e-4);
+  // Plain clamped VPLs render the same with the general pipelines.
   Rendered specialised = renderWith(kCornell, "--method vpl" + options, 48, 48);
   Rendered general = renderWith(kCornell, "--method vpl --shader-variants general" + options, 48, 48);
   EXPECT_TRUE(isSceneVariant(featureVariants(general), gpu::SCENE_FEATURES_ALL));
   // The same light paths and gather: equal up to float rounding, which may flip a few roulette choices.
   expectSameImage(specialised.run.output.image, general.run.output.image, 2e-3, 1e-4);
-  expectSameImage(points.run.output.image, specialised.run.output.image, 2e-3, 1e-4);
 }
 
 // A textured, anisotropic metal and a Lambert floor under a point light: the variant keeps exactly the
