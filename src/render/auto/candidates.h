@@ -8,9 +8,10 @@
 // ratio of the candidate's pilot image mean to that of an unbiased estimate of the same pixels, per
 // channel, less what the two images' own noise explains: compensated point lights of the same light
 // sets, render by render, where those were measured (the noise the two share cancels), else the least
-// noisy unbiased pilot (the path tracer's, or compensated VPLs'). A bias that only
-// moves light within the image (a blur) does not change the mean and is not seen: what is predicted is
-// a lower bound of the bias, the part that loses or adds light.
+// noisy unbiased pilot (the path tracer's, or compensated VPLs'). Against the paired renders the bias is
+// also measured pixel by pixel, so one that only moves light within the image (a blur) is seen; against
+// the others only the mean is compared, and such a bias is not seen: what is predicted there is a lower
+// bound of the bias, the part that loses or adds light.
 #pragma once
 #include <array>
 #include <cstdint>
