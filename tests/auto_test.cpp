@@ -143,12 +143,11 @@ TEST_F(AutoMethod, SmallDirectLitSceneGetsThePathTracer) {
 }
 
 // Point lights clamped far too hard lose much of the indirect light (the Cornell box's camera 1, its
-// light out of view): the check sees it in the image mean against the unbiased pilots, and the plan runs
-// the candidate of least predicted error in the 2-s budget, keeping the user's clamp (the analysis, told
-// to compensate no loss, chose the clamped lights). How many compensated renders fit the budget, and so
-// which candidate wins, depends on the machine's speed (on this one 3 fit and they won: plan_test holds
-// that averaging logic): what is asserted here holds at any speed.
-TEST_F(AutoMethod, TheCheckSeesTheLightAClampLosesAndRunsTheLeastPredictedError) {
+// light out of view): the check sees it in the image mean against compensated renders of the same
+// lights, and the plan, whatever either's predicted error in the 2-s budget (it depends on the machine's
+// speed: how many renders fit), runs the compensated ones, keeping the user's clamp (the analysis, told
+// to compensate no loss, chose the clamped lights): a default loses no light.
+TEST_F(AutoMethod, TheCheckSeesTheLightAClampLosesAndRunsTheCompensatedLights) {
   Rendered r = renderWith(scenePath("cornell-box.gltf"),
                           "--method auto --lights 1024 --pilot-lights 256 --light-model vpl --clamp 0.001 "
                           "--compensation-share 1 --time 2",
@@ -167,12 +166,10 @@ TEST_F(AutoMethod, TheCheckSeesTheLightAClampLosesAndRunsTheLeastPredictedError)
   // An unbiased candidate's predicted error is its noise averaged over the renders that fit.
   EXPECT_NEAR(compensated["predicted_rel_mse"].get<double>(),
               compensated["variance_rel_mse_one_render"].get<double>() / compensated["renders"].get<int>(), 1e-12);
-  const bool compensatedWins =
-      compensated["predicted_rel_mse"].get<double>() < clamped["predicted_rel_mse"].get<double>();
-  EXPECT_EQ(compensated["chosen"].get<bool>(), compensatedWins) << table;
-  EXPECT_EQ(clamped["chosen"].get<bool>(), !compensatedWins) << table;
+  EXPECT_TRUE(compensated["chosen"].get<bool>()) << table;
+  EXPECT_FALSE(clamped["chosen"].get<bool>()) << table;
   EXPECT_EQ(r.run.settings["method"], "vpl");
-  EXPECT_EQ(r.run.settings["compensate"], compensatedWins) << r.run.settings;
+  EXPECT_EQ(r.run.settings["compensate"], true) << r.run.settings;
   EXPECT_NEAR(r.run.settings["clamp"].get<double>(), 0.001, 1e-6) << r.run.settings;
 }
 

@@ -393,6 +393,37 @@ TEST(Candidates, TheLeastPredictedErrorInTheBudgetWins) {
   EXPECT_NE(table.find("bias 67 %"), std::string::npos) << table;  // 0.02 of 0.03
 }
 
+// A darker image of less noise would win on relMSE alone; a default loses no light, so a biased candidate
+// whose pilot does not show its mean within the bound is left out, and one that does is taken.
+TEST(Candidates, ABiasedCandidateWhoseMeanIsNotShownWithinTheBoundIsLeftOut) {
+  CandidateEstimate darker, unbiased;
+  darker.renderMs = unbiased.renderMs = 1000;
+  darker.varianceRelMse = 0.001;
+  darker.biasRelMse = 0.0025;  // predicted 0.0035, against the unbiased 0.01
+  darker.meanRatio = {0.95, 0.95, 0.95};
+  darker.meanRatioError = {0.005, 0.005, 0.005};
+  unbiased.unbiased = true;
+  unbiased.varianceRelMse = 0.01;
+  EXPECT_FALSE(meanWithinBound(darker));
+  EXPECT_TRUE(meanWithinBound(unbiased));
+  EXPECT_EQ(chooseCandidate({darker, unbiased}, 1000), 1u);
+  EXPECT_NE(describeCandidates({darker, unbiased}, 1000, 1).find("left out"), std::string::npos);
+  // Within 1 % by two standard errors in every channel: taken; one channel out, or too uncertain: not.
+  CandidateEstimate close = darker;
+  close.meanRatio = {0.995, 0.996, 0.997};
+  close.meanRatioError = {0.002, 0.002, 0.001};
+  EXPECT_TRUE(meanWithinBound(close));
+  EXPECT_EQ(chooseCandidate({close, unbiased}, 1000), 0u);
+  CandidateEstimate oneChannel = close;
+  oneChannel.meanRatio[2] = 1.02;
+  EXPECT_FALSE(meanWithinBound(oneChannel));
+  CandidateEstimate uncertain = close;
+  uncertain.meanRatioError = {0.01, 0.01, 0.01};
+  EXPECT_FALSE(meanWithinBound(uncertain));
+  // Where no candidate is within the bound, the least error of all.
+  EXPECT_EQ(chooseCandidate({darker, oneChannel}, 1000), 0u);
+}
+
 TEST(AutoPlan, TheCheckedCandidatesDecideTheMethodAndTheTableIsPrinted) {
   const SceneFeatures f = glossySpotScene();
   PilotFacts pilot = measured(0.01, 0.01, 0.6, 0.2);  // glossy: spherical lights, as the analysis goes

@@ -263,9 +263,14 @@ struct Planner {
   void chooseAmongCandidates() {
     const size_t chosen = chooseCandidate(pilot.candidates, pilot.candidateBudgetMs);
     const CandidateEstimate& c = pilot.candidates[chosen];
-    char reason[200];
-    snprintf(reason, sizeof reason, "of the %zu candidates below it has the least predicted relMSE, %.3g in %.1f s",
-             pilot.candidates.size(), predictedRelMse(c, pilot.candidateBudgetMs),
+    const size_t within = std::count_if(pilot.candidates.begin(), pilot.candidates.end(), meanWithinBound);
+    char eligible[160] = "";
+    if (within < pilot.candidates.size() && within > 0)
+      snprintf(eligible, sizeof eligible, " whose image mean the pilot shows within %.0f %% of an unbiased one's (%zu)",
+               100 * kMeanBiasBound, within);
+    char reason[360];
+    snprintf(reason, sizeof reason, "of the %zu candidates below%s it has the least predicted relMSE, %.3g in %.1f s",
+             pilot.candidates.size(), eligible, predictedRelMse(c, pilot.candidateBudgetMs),
              predictedMs(c, pilot.candidateBudgetMs) / 1000);
     std::vector<std::pair<std::string, std::string>> options = {{"--method", methodName(c.settings.method)}};
     if (c.settings.method == Method::PathTracer && c.settings.frame.samplesPerPixel)

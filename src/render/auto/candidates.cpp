@@ -198,10 +198,23 @@ void estimatePairedBias(CandidateEstimate& c, const Image& a, const Image& b, co
   if (!c.unbiased) c.biasRelMse = std::max(c.biasRelMse, pixelBiasRelMse(a, b, unbiasedA, unbiasedB, scale));
 }
 
+bool meanWithinBound(const CandidateEstimate& c) {
+  if (c.unbiased) return true;
+  for (int ch = 0; ch < 3; ++ch) {
+    const double off = std::abs(c.meanRatio[ch] - 1) + kMeanBiasStandardErrors * c.meanRatioError[ch];
+    if (!(off <= kMeanBiasBound)) return false;
+  }
+  return true;
+}
+
 size_t chooseCandidate(const std::vector<CandidateEstimate>& candidates, double budgetMs) {
   if (candidates.empty()) throw std::logic_error("no candidate to choose from");
+  const bool anyWithin = std::any_of(candidates.begin(), candidates.end(), meanWithinBound);
+  auto eligible = [&](const CandidateEstimate& c) { return !anyWithin || meanWithinBound(c); };
   size_t best = 0;
-  for (size_t i = 1; i < candidates.size(); ++i) {
+  while (!eligible(candidates[best])) best++;
+  for (size_t i = best + 1; i < candidates.size(); ++i) {
+    if (!eligible(candidates[i])) continue;
     const double e = predictedRelMse(candidates[i], budgetMs), bestError = predictedRelMse(candidates[best], budgetMs);
     if (e < bestError || (e == bestError && predictedMs(candidates[i], budgetMs) < predictedMs(candidates[best], budgetMs)))
       best = i;
@@ -211,7 +224,7 @@ size_t chooseCandidate(const std::vector<CandidateEstimate>& candidates, double 
 
 std::string describeCandidates(const std::vector<CandidateEstimate>& candidates, double budgetMs, size_t chosen) {
   std::string out;
-  char line[400];
+  char line[512];
   int width = 0;
   for (const CandidateEstimate& c : candidates) width = std::max(width, int(c.name.size()));
   for (size_t i = 0; i < candidates.size(); ++i) {
@@ -225,9 +238,13 @@ std::string describeCandidates(const std::vector<CandidateEstimate>& candidates,
       snprintf(mean, sizeof mean, "mean %.3f / %.3f / %.3f (+-%.3f) of %s", c.meanRatio[0], c.meanRatio[1],
                c.meanRatio[2], std::max({c.meanRatioError[0], c.meanRatioError[1], c.meanRatioError[2]}),
                c.meanRatioOf.c_str());
-    snprintf(line, sizeof line, "  %s %-*s  predicted relMSE %.3g (bias %.0f %% of it), %.1f s%s; %s\n",
+    char outOfBound[96] = "";
+    if (!meanWithinBound(c))
+      snprintf(outOfBound, sizeof outOfBound, "; left out: not within %.0f %% by %.0f standard errors",
+               100 * kMeanBiasBound, kMeanBiasStandardErrors);
+    snprintf(line, sizeof line, "  %s %-*s  predicted relMSE %.3g (bias %.0f %% of it), %.1f s%s; %s%s\n",
              i == chosen ? "*" : " ", width, c.name.c_str(), error, error > 0 ? 100 * c.biasRelMse / error : 0.0,
-             predictedMs(c, budgetMs) / 1000, renderCount, mean);
+             predictedMs(c, budgetMs) / 1000, renderCount, mean, outOfBound);
     out += line;
   }
   return out;

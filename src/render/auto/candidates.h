@@ -72,10 +72,20 @@ void estimateBias(CandidateEstimate& c, const Image& a, const Image& b, const Im
 void estimatePairedBias(CandidateEstimate& c, const Image& a, const Image& b, const Image& unbiasedA,
                         const Image& unbiasedB, const Image& scale);
 
-// The index of the candidate of least predicted relMSE in the budget (the faster where they tie).
+// A default loses no light: a biased candidate is taken only where its pilot shows its image mean within
+// kMeanBiasBound of the unbiased estimate's in every channel, by kMeanBiasStandardErrors of the ratio's
+// standard error (as two pilot renders estimate it). A bias that the relMSE would accept (a darker image
+// whose noise is lower) is then still left out: the plan's image mean is within the bound it states.
+constexpr double kMeanBiasBound = 0.01;
+constexpr double kMeanBiasStandardErrors = 2;
+bool meanWithinBound(const CandidateEstimate& c);
+
+// The index of the candidate of least predicted relMSE in the budget (the faster where they tie) of
+// those whose mean is within the bound (unbiased ones always are); of all where none is.
 size_t chooseCandidate(const std::vector<CandidateEstimate>& candidates, double budgetMs);
 
-// A table, one line a candidate: predicted relMSE, its bias share, the mean ratios, the time.
+// A table, one line a candidate: predicted relMSE, its bias share, the mean ratios, the time, and whether
+// its mean was out of the bound.
 std::string describeCandidates(const std::vector<CandidateEstimate>& candidates, double budgetMs, size_t chosen);
 
 }  // namespace manylight
