@@ -169,7 +169,9 @@ TEST(Cli, DefaultRenderFollowsTheAutomaticPlanAndSaysWhy) {
   CliRun piloted = manylight("explain " + scenePath("kitchen.gltf") + " --pilot-lights 256 --validate");
   ASSERT_EQ(piloted.exitCode, 0) << piloted.output;
   EXPECT_NE(piloted.output.find("pilot: "), std::string::npos) << piloted.output;
-  EXPECT_NE(piloted.output.find("render options: --method vsl"), std::string::npos) << piloted.output;
+  // The analysis gives the glossy kitchen spherical lights; the check then weighs them against the others.
+  EXPECT_NE(piloted.output.find("light model: spherical lights"), std::string::npos) << piloted.output;
+  EXPECT_NE(piloted.output.find("\n  * --method "), std::string::npos) << piloted.output;
 }
 
 // What is said not to apply is what the render did not read: spherical lights read the caustics' and

@@ -175,7 +175,7 @@ void expectSamePlan(const std::string& path, const json& doc, const std::string&
     moved.pathTracer.msPerPixelSample = base.pathTracer.msPerPixelSample;
     moved.cost = base.cost;
     ASSERT_EQ(moved.candidates.size(), base.candidates.size());
-    moved.candidateBudgetMs = base.candidateBudgetMs;
+    moved.candidateBudget = base.candidateBudget;
     for (size_t i = 0; i < base.candidates.size(); ++i) {
       CandidateEstimate& c = moved.candidates[i];
       const CandidateEstimate& b = base.candidates[i];

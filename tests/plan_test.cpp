@@ -453,7 +453,7 @@ TEST(AutoPlan, TheCheckedCandidatesDecideTheMethodAndTheTableIsPrinted) {
   pt.renderMs = 1000;
   pt.varianceRelMse = 0.1;
   pilot.candidates = {vsl, compensated, pt};
-  pilot.candidateBudgetMs = 1000;
+  pilot.candidateBudget = 1000;
   AutoPlan plan = planRender(f, pilot, user);
   EXPECT_EQ(argsOf(plan), "--method vpl --compensate");
   EXPECT_TRUE(hasDecision(plan, "method", "--method vpl --compensate"));
@@ -486,7 +486,7 @@ TEST(AutoPlan, TheChosenCandidateRunsTheRendersItsBudgetFitsAndTheTimeCountsTheP
   vsl.renderMs = 1000;
   vsl.varianceRelMse = 0.01;
   pilot.candidates = {vsl};
-  pilot.candidateBudgetMs = 3500;
+  pilot.candidateBudget = 3500;
   pilot.wallMs = 1500;
   AutoPlan plan = planRender(f, pilot, user);
   EXPECT_EQ(plan.settings.progressive.iterations, 3u);
@@ -506,6 +506,68 @@ TEST(AutoPlan, TheChosenCandidateRunsTheRendersItsBudgetFitsAndTheTimeCountsTheP
   pilot.candidates[0].varianceRelMse = 0;
   EXPECT_EQ(rendersInBudget(pilot.candidates[0], 3500), 1u);
   EXPECT_EQ(rendersInBudget(vsl, 3500), 3u);
+}
+
+// To --target-error, the candidates are compared by the time each is predicted to take to reach it (its
+// bias leaves its noise less room); the path tracer's samples are split into iterations the progressive
+// estimate can stop, and a biased pick runs until its noise is what its bias leaves of the target.
+TEST(AutoPlan, ToATargetErrorTheFastestToReachItRuns) {
+  const SceneFeatures f = glossySpotScene();
+  PilotFacts pilot = measured(0.01, 0.01, 0.6, 0.2);
+  RenderSettings user = lights(4096);
+  user.progressive.targetRelMse = 0.004;
+  user.given.insert("--target-error");
+  CandidateEstimate vsl, compensated, pt;
+  vsl.name = "--method vsl";
+  vsl.settings = planRender(f, pilot, user).settings;
+  vsl.renderMs = 1000;
+  vsl.varianceRelMse = 0.01;
+  vsl.biasRelMse = 0.002;  // 5 renders to 0.004: 5 s
+  vsl.meanRatio = {0.996, 0.997, 0.998};
+  vsl.meanRatioError = {0.001, 0.001, 0.001};
+  compensated = vsl;
+  compensated.name = "--method vpl --compensate";
+  compensated.settings.method = Method::Vpl;
+  compensated.settings.manyLight.model.model = LightModel::Points;
+  compensated.settings.manyLight.compensation.enabled = true;
+  compensated.unbiased = true;
+  compensated.biasRelMse = 0;
+  compensated.renderMs = 1200;
+  compensated.varianceRelMse = 0.02;  // 5 renders: 6 s
+  pt = compensated;
+  pt.name = "--method pt --spp 40";
+  pt.settings = vsl.settings;
+  pt.settings.method = Method::PathTracer;
+  pt.settings.frame.samplesPerPixel = 40;
+  pt.renderMs = 4000;
+  pt.varianceRelMse = 0.004;  // one render: 4 s
+  pilot.candidates = {vsl, compensated, pt};
+  pilot.candidateBudget = CandidateBudget(1000, 0.004);
+  AutoPlan plan = planRender(f, pilot, user);
+  EXPECT_EQ(plan.chosenCandidate, 2u);
+  EXPECT_EQ(argsOf(plan), "--method pt --spp 5 --target-error 0.004");  // 40 spp in kTargetIterations iterations
+  ASSERT_TRUE(plan.settings.progressive.targetRelMse);
+  EXPECT_DOUBLE_EQ(*plan.settings.progressive.targetRelMse, 0.004);
+  EXPECT_FALSE(plan.settings.progressive.iterations);
+  // The path tracer slower: the spheres reach it first, and run to the noise their bias leaves.
+  pilot.candidates[2].renderMs = 8000;
+  plan = planRender(f, pilot, user);
+  EXPECT_EQ(plan.chosenCandidate, 0u);
+  EXPECT_TRUE(hasDecision(plan, "method", "--method vsl, 5 renders averaged (predicted)"));
+  EXPECT_TRUE(hasDecision(plan, "target", "--target-error 0.002 for the render"));
+  EXPECT_DOUBLE_EQ(*plan.settings.progressive.targetRelMse, 0.002);
+  // A target below the spheres' bias: of those that reach it, the fastest (compensated: 20 renders, 24 s;
+  // the path tracer: 4, 32 s); the table says which do not reach it.
+  user.progressive.targetRelMse = 0.001;
+  pilot.candidateBudget = CandidateBudget(1000, 0.001);
+  plan = planRender(f, pilot, user);
+  EXPECT_EQ(plan.chosenCandidate, 1u);
+  EXPECT_DOUBLE_EQ(*plan.settings.progressive.targetRelMse, 0.001);
+  EXPECT_TRUE(std::none_of(plan.decisions.begin(), plan.decisions.end(),
+                           [](const PlanDecision& d) { return d.topic == "target"; }));
+  EXPECT_NE(describeCandidates(plan.candidates, plan.candidateBudget, 1).find("does not reach relMSE 0.001"),
+            std::string::npos);
+  EXPECT_EQ(rendersInBudget(pilot.candidates[0], pilot.candidateBudget), kMaxRenders);
 }
 
 TEST(SceneFeatures, FeatureBitsNameWhatTheShadersKeep) {

@@ -34,9 +34,10 @@ const OptionTable<ProgressiveSettings>& ProgressiveSettings::options() {
       integerOption("--iterations", &ProgressiveSettings::iterations, 1, 1u << 20, "N",
                     "renders of their own seeds, averaged (default: 1, or what --time or --target-error takes)"),
       numberOption("--time", &ProgressiveSettings::seconds, 1e-3, 1e7, "SECONDS",
-                   "stop after the iteration that crosses this wall time"),
+                   "stop after the iteration that crosses this wall time (--method auto: the pilot's included)"),
       numberOption("--target-error", &ProgressiveSettings::targetRelMse, 1e-12, 1e6, "E",
-                   "stop once the relMSE estimated from two halves of the iterations is below E"),
+                   "stop once the relMSE estimated from two halves of the iterations is below E (--method auto: "
+                   "runs the candidate predicted to reach E soonest, its predicted bias counted in E)"),
   };
   return table;
 }

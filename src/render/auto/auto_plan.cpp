@@ -234,6 +234,7 @@ struct Planner {
     if (!pathTracerSuffices()) planVirtualLights();
     overrideWithTheUsersOptions();
     timeLeftAfterThePilot();
+    noiseTargetLeftByTheBias();
     return plan;
   }
 
@@ -261,36 +262,86 @@ struct Planner {
 
   // The candidate of least predicted error in the budget (candidates.h), its settings in the plan's place.
   void chooseAmongCandidates() {
-    const size_t chosen = chooseCandidate(pilot.candidates, pilot.candidateBudgetMs);
+    const CandidateBudget& budget = pilot.candidateBudget;
+    const size_t chosen = chooseCandidate(pilot.candidates, budget);
     const CandidateEstimate& c = pilot.candidates[chosen];
+    decide("method", c.name + rendersOf(c), reasonForCandidate(c), chosenOptions(c));
+    plan.settings = c.settings;
+    if (c.settings.method == Method::PathTracer) plan.settings.frame.samplesPerPixel = samplesPerIteration(c);
+    if (!budget.toTarget() && rendersInBudget(c, budget) > 1 && !user.progressive.seconds)  // --time runs until it
+      plan.settings.progressive.iterations = rendersInBudget(c, budget);
+    useMethod(c.settings.method);  // the method's own light model: the path tracer's has none
+    plan.clampedPointLights = c.settings.method != Method::PathTracer &&
+                              c.settings.manyLight.model.model == LightModel::Points && !request.clampOff;
+    plan.candidates = pilot.candidates;
+    plan.candidateBudget = budget;
+    plan.chosenCandidate = chosen;
+  }
+
+  std::string rendersOf(const CandidateEstimate& c) const {
+    const uint32_t renders = rendersInBudget(c, pilot.candidateBudget);
+    if (c.settings.method == Method::PathTracer)
+      return pilot.candidateBudget.toTarget()
+                 ? ", in iterations of " + std::to_string(samplesPerIteration(c)) + " spp until the target"
+                 : "";
+    if (renders <= 1) return "";
+    return ", " + std::to_string(renders) + " renders averaged" + (pilot.candidateBudget.toTarget() ? " (predicted)" : "");
+  }
+
+  std::string reasonForCandidate(const CandidateEstimate& c) const {
+    const CandidateBudget& budget = pilot.candidateBudget;
     const size_t within = std::count_if(pilot.candidates.begin(), pilot.candidates.end(), meanWithinBound);
     char eligible[160] = "";
     if (within < pilot.candidates.size() && within > 0)
       snprintf(eligible, sizeof eligible, " whose image mean the pilot shows within %.0f %% of an unbiased one's (%zu)",
                100 * kMeanBiasBound, within);
-    char reason[360];
-    snprintf(reason, sizeof reason, "of the %zu candidates below%s it has the least predicted relMSE, %.3g in %.1f s",
-             pilot.candidates.size(), eligible, predictedRelMse(c, pilot.candidateBudgetMs),
-             predictedMs(c, pilot.candidateBudgetMs) / 1000);
+    char reason[400];
+    if (budget.toTarget() && reachesTarget(c, budget))
+      snprintf(reason, sizeof reason, "of the %zu candidates below%s it is predicted to reach relMSE %.3g soonest, in %.1f s",
+               pilot.candidates.size(), eligible, budget.targetRelMse, predictedMs(c, budget) / 1000);
+    else
+      snprintf(reason, sizeof reason, "of the %zu candidates below%s %sit has the least predicted relMSE, %.3g in %.1f s",
+               pilot.candidates.size(), eligible, budget.toTarget() ? "none is predicted to reach the target: " : "",
+               predictedRelMse(c, budget), predictedMs(c, budget) / 1000);
+    return reason;
+  }
+
+  std::vector<std::pair<std::string, std::string>> chosenOptions(const CandidateEstimate& c) const {
     std::vector<std::pair<std::string, std::string>> options = {{"--method", methodName(c.settings.method)}};
     if (c.settings.method == Method::PathTracer && c.settings.frame.samplesPerPixel)
-      options.push_back({"--spp", std::to_string(*c.settings.frame.samplesPerPixel)});
+      options.push_back({"--spp", std::to_string(samplesPerIteration(c))});
     if (c.settings.manyLight.compensation.enabled && !plan.settings.manyLight.compensation.enabled)
       options.push_back({"--compensate", ""});
-    RenderSettings chosenSettings = c.settings;
-    const uint32_t renders = rendersInBudget(c, pilot.candidateBudgetMs);
-    if (renders > 1 && !user.progressive.seconds) {  // a --time given runs until it, not a count
-      chosenSettings.progressive.iterations = renders;
+    const uint32_t renders = rendersInBudget(c, pilot.candidateBudget);
+    if (renders > 1 && !user.progressive.seconds && !pilot.candidateBudget.toTarget())
       options.push_back({"--iterations", std::to_string(renders)});
-    }
-    decide("method", c.name + (renders > 1 ? ", " + std::to_string(renders) + " renders averaged" : ""), reason, options);
-    plan.settings = chosenSettings;
-    useMethod(c.settings.method);  // the method's own light model: the path tracer's has none
-    plan.clampedPointLights = c.settings.method != Method::PathTracer &&
-                              c.settings.manyLight.model.model == LightModel::Points && !request.clampOff;
-    plan.candidates = pilot.candidates;
-    plan.candidateBudgetMs = pilot.candidateBudgetMs;
-    plan.chosenCandidate = chosen;
+    return options;
+  }
+
+  // Running to a target, the path tracer's samples are split into iterations so that the progressive
+  // estimate (which needs kMinEstimateIterations) can stop it near the predicted count.
+  uint32_t samplesPerIteration(const CandidateEstimate& c) const {
+    const uint32_t spp = c.settings.frame.samplesPerPixel.value_or(1);
+    if (!pilot.candidateBudget.toTarget() || c.settings.method != Method::PathTracer) return spp;
+    return std::max(1u, (spp + kTargetIterations - 1) / kTargetIterations);
+  }
+
+  // To a target, the render runs until its own estimate of its noise, which cannot see its bias, is below
+  // what the chosen candidate's predicted bias leaves of it (the user's --target-error is the whole
+  // image's error, as --time is the whole plan's time).
+  void noiseTargetLeftByTheBias() {
+    if (plan.candidates.empty() || !plan.candidateBudget.toTarget()) return;
+    const CandidateEstimate& c = plan.candidates[plan.chosenCandidate];
+    if (!(c.biasRelMse > 0)) return;
+    const double target = plan.candidateBudget.targetRelMse, left = target - c.biasRelMse;
+    const double noiseTarget = left > 0 ? left : target / 4;  // unreachable: its noise a quarter of it
+    const std::string value = option_detail::formatNumber(std::round(noiseTarget * 1e6) / 1e6);
+    plan.settings.progressive.targetRelMse = std::stod(value);
+    char reason[200];
+    snprintf(reason, sizeof reason,
+             "its bias is predicted at relMSE %.3g of the %.3g asked for, and the render's estimate sees its noise only",
+             c.biasRelMse, target);
+    decide("target", "--target-error " + value + " for the render", reason);
   }
 
   // The user's --time is the whole plan's: the render gets what the pilot left of it.
@@ -338,7 +389,7 @@ std::string describeAutoPlan(const AutoPlan& plan, const RenderSettings& running
   }
   if (!plan.candidates.empty()) {
     out += "candidates (predicted for this render from the pilot; * the plan's):\n";
-    out += describeCandidates(plan.candidates, plan.candidateBudgetMs, plan.chosenCandidate);
+    out += describeCandidates(plan.candidates, plan.candidateBudget, plan.chosenCandidate);
   }
   return out + "render options: " + formatRenderArguments(running, read) + "\n";
 }

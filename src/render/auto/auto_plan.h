@@ -42,6 +42,11 @@ constexpr double kSphericalGatherCost = 1.8;
 constexpr double kShadowMapErrorShare = 0.02;
 constexpr double kHybridErrorShare = 0.2;
 
+// Running to --target-error, the path tracer's predicted samples are split into this many iterations:
+// the progressive estimate needs kMinEstimateIterations before it can stop the render, and stops it
+// within an iteration of the prediction.
+constexpr uint32_t kTargetIterations = 8;
+
 struct PlanDecision {
   std::string topic;   // "light model", "lights", "compensation", ...
   std::string choice;  // "spherical lights"
@@ -58,7 +63,7 @@ struct AutoPlan {
   // The candidates the pilot measured (empty: not checked), the budget they were compared in and the one
   // the plan took.
   std::vector<CandidateEstimate> candidates;
-  double candidateBudgetMs = 0;
+  CandidateBudget candidateBudget;
   size_t chosenCandidate = 0;
 };
 

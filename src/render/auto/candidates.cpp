@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
+#include <tuple>
 #include <stdexcept>
 
 #include "render/image_compare.h"
@@ -10,18 +12,30 @@
 
 namespace manylight {
 
-uint32_t rendersInBudget(const CandidateEstimate& c, double budgetMs) {
+uint32_t rendersInBudget(const CandidateEstimate& c, const CandidateBudget& budget) {
   if (!(c.varianceRelMse > 0)) return 1;  // a render with no noise (a black image): more would add nothing
-  const double fit = budgetMs / c.renderMs;
-  if (!(c.renderMs > 0) || !(fit > 1) || !std::isfinite(fit)) return 1;
-  return uint32_t(std::min(65536.0, std::floor(fit)));
+  double fit = 1;
+  if (budget.toTarget()) {
+    const double left = budget.targetRelMse - c.biasRelMse;
+    fit = left > 0 ? std::ceil(c.varianceRelMse / left) : kMaxRenders;
+  } else if (c.renderMs > 0) {
+    fit = std::floor(budget.ms / c.renderMs);
+  }
+  if (!(fit > 1) || !std::isfinite(fit)) return 1;
+  return uint32_t(std::min(double(kMaxRenders), fit));
 }
 
-double predictedRelMse(const CandidateEstimate& c, double budgetMs) {
-  return c.biasRelMse + c.varianceRelMse / rendersInBudget(c, budgetMs);
+double predictedRelMse(const CandidateEstimate& c, const CandidateBudget& budget) {
+  return c.biasRelMse + c.varianceRelMse / rendersInBudget(c, budget);
 }
 
-double predictedMs(const CandidateEstimate& c, double budgetMs) { return c.renderMs * rendersInBudget(c, budgetMs); }
+double predictedMs(const CandidateEstimate& c, const CandidateBudget& budget) {
+  return c.renderMs * rendersInBudget(c, budget);
+}
+
+bool reachesTarget(const CandidateEstimate& c, const CandidateBudget& budget) {
+  return budget.toTarget() && predictedRelMse(c, budget) <= budget.targetRelMse * (1 + 1e-9);
+}
 
 double oneRenderRelMse(const Image& a, const Image& b) {
   return 2 * estimatedRelMse(a, 1, b, 1);  // the relMSE of the two renders' mean is half that of one
@@ -207,30 +221,34 @@ bool meanWithinBound(const CandidateEstimate& c) {
   return true;
 }
 
-size_t chooseCandidate(const std::vector<CandidateEstimate>& candidates, double budgetMs) {
+size_t chooseCandidate(const std::vector<CandidateEstimate>& candidates, const CandidateBudget& budget) {
   if (candidates.empty()) throw std::logic_error("no candidate to choose from");
   const bool anyWithin = std::any_of(candidates.begin(), candidates.end(), meanWithinBound);
-  auto eligible = [&](const CandidateEstimate& c) { return !anyWithin || meanWithinBound(c); };
-  size_t best = 0;
-  while (!eligible(candidates[best])) best++;
-  for (size_t i = best + 1; i < candidates.size(); ++i) {
-    if (!eligible(candidates[i])) continue;
-    const double e = predictedRelMse(candidates[i], budgetMs), bestError = predictedRelMse(candidates[best], budgetMs);
-    if (e < bestError || (e == bestError && predictedMs(candidates[i], budgetMs) < predictedMs(candidates[best], budgetMs)))
-      best = i;
+  // Lexicographic: reaching the target (where there is one) first, then the least error or, among those
+  // that reach it, the least time, then the least time.
+  auto key = [&](const CandidateEstimate& c) {
+    const bool reaches = reachesTarget(c, budget);
+    const double error = predictedRelMse(c, budget), ms = predictedMs(c, budget);
+    return std::make_tuple(budget.toTarget() && !reaches, reaches ? ms : error, ms);
+  };
+  std::optional<size_t> best;
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    if (anyWithin && !meanWithinBound(candidates[i])) continue;
+    if (!best || key(candidates[i]) < key(candidates[*best])) best = i;
   }
-  return best;
+  return *best;
 }
 
-std::string describeCandidates(const std::vector<CandidateEstimate>& candidates, double budgetMs, size_t chosen) {
+std::string describeCandidates(const std::vector<CandidateEstimate>& candidates, const CandidateBudget& budget,
+                               size_t chosen) {
   std::string out;
   char line[512];
   int width = 0;
   for (const CandidateEstimate& c : candidates) width = std::max(width, int(c.name.size()));
   for (size_t i = 0; i < candidates.size(); ++i) {
     const CandidateEstimate& c = candidates[i];
-    const double error = predictedRelMse(c, budgetMs);
-    const uint32_t renders = rendersInBudget(c, budgetMs);
+    const double error = predictedRelMse(c, budget);
+    const uint32_t renders = rendersInBudget(c, budget);
     char renderCount[48] = "";
     if (renders > 1) snprintf(renderCount, sizeof renderCount, ", %u renders averaged", renders);
     char mean[160] = "the means' reference";
@@ -242,9 +260,11 @@ std::string describeCandidates(const std::vector<CandidateEstimate>& candidates,
     if (!meanWithinBound(c))
       snprintf(outOfBound, sizeof outOfBound, "; left out: not within %.0f %% by %.0f standard errors",
                100 * kMeanBiasBound, kMeanBiasStandardErrors);
+    else if (budget.toTarget() && !reachesTarget(c, budget))
+      snprintf(outOfBound, sizeof outOfBound, "; does not reach relMSE %.3g", budget.targetRelMse);
     snprintf(line, sizeof line, "  %s %-*s  predicted relMSE %.3g (bias %.0f %% of it), %.1f s%s; %s%s\n",
              i == chosen ? "*" : " ", width, c.name.c_str(), error, error > 0 ? 100 * c.biasRelMse / error : 0.0,
-             predictedMs(c, budgetMs) / 1000, renderCount, mean, outOfBound);
+             predictedMs(c, budget) / 1000, renderCount, mean, outOfBound);
     out += line;
   }
   return out;

@@ -35,11 +35,24 @@ struct CandidateEstimate {
   double biasRelMse = 0;    // the relMSE the ratios explain beyond their standard errors (0 when unbiased)
 };
 
-// The error and time of a candidate run for a budget of budgetMs: as many renders as fit, averaged (at
-// least one, which may take longer than the budget; one where a render has no noise).
-uint32_t rendersInBudget(const CandidateEstimate& c, double budgetMs);
-double predictedRelMse(const CandidateEstimate& c, double budgetMs);
-double predictedMs(const CandidateEstimate& c, double budgetMs);
+// What the candidates are compared in: a time (ms: as many renders as fit), or, where targetRelMse > 0
+// (--target-error), an error to reach (as many renders as it takes).
+struct CandidateBudget {
+  double ms = 0;
+  double targetRelMse = 0;
+  CandidateBudget(double ms = 0, double targetRelMse = 0) : ms(ms), targetRelMse(targetRelMse) {}
+  bool toTarget() const { return targetRelMse > 0; }
+};
+
+// The error and time of a candidate run for a budget: as many renders as fit in its time, or as its noise
+// needs to reach the target over what its bias leaves (kMaxRenders where its bias alone is the target or
+// more), averaged; at least one, which may take longer than the time; one where a render has no noise.
+constexpr uint32_t kMaxRenders = 65536;
+uint32_t rendersInBudget(const CandidateEstimate& c, const CandidateBudget& budget);
+double predictedRelMse(const CandidateEstimate& c, const CandidateBudget& budget);
+double predictedMs(const CandidateEstimate& c, const CandidateBudget& budget);
+// Its predicted error is at most the budget's target.
+bool reachesTarget(const CandidateEstimate& c, const CandidateBudget& budget);
 
 // The noise of one render from two independent renders a and b of it, guarded against rare samples
 // (progressive.h): for renders of many samples a pixel (the path tracer's), where a firefly in one of two
@@ -80,12 +93,14 @@ constexpr double kMeanBiasBound = 0.01;
 constexpr double kMeanBiasStandardErrors = 2;
 bool meanWithinBound(const CandidateEstimate& c);
 
-// The index of the candidate of least predicted relMSE in the budget (the faster where they tie) of
-// those whose mean is within the bound (unbiased ones always are); of all where none is.
-size_t chooseCandidate(const std::vector<CandidateEstimate>& candidates, double budgetMs);
+// Of the candidates whose mean is within the bound (unbiased ones always are; of all where none is): the
+// least predicted relMSE in the budget's time (the faster where they tie), or, to a target, the fastest
+// to reach it (where none does, the least predicted relMSE).
+size_t chooseCandidate(const std::vector<CandidateEstimate>& candidates, const CandidateBudget& budget);
 
 // A table, one line a candidate: predicted relMSE, its bias share, the mean ratios, the time, and whether
 // its mean was out of the bound.
-std::string describeCandidates(const std::vector<CandidateEstimate>& candidates, double budgetMs, size_t chosen);
+std::string describeCandidates(const std::vector<CandidateEstimate>& candidates, const CandidateBudget& budget,
+                               size_t chosen);
 
 }  // namespace manylight

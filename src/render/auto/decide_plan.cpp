@@ -48,14 +48,17 @@ MeasuredCandidate manyLightCandidate(const RenderSettings& settings, bool unbias
   return m;
 }
 
-// The path tracer in the budget: as many samples a pixel as its pilot says fit.
-CandidateEstimate pathTracerCandidate(const RenderSettings& planned, const PilotFacts& pilot, double budgetMs) {
+// The path tracer in the budget: as many samples a pixel as its pilot says fit in its time, or as reach
+// its target.
+CandidateEstimate pathTracerCandidate(const RenderSettings& planned, const PilotFacts& pilot,
+                                      const CandidateBudget& budget) {
   CandidateEstimate c;
   c.settings = planned;
   c.settings.method = Method::PathTracer;
   const double pixels = double(planned.frame.width) * planned.frame.height;
   const double msPerRender = pilot.pathTracer.msPerPixelSample * pixels;
-  const double fit = std::floor(budgetMs / std::max(msPerRender, 1e-9));
+  const double fit = budget.toTarget() ? std::ceil(pilot.pathTracer.relMsePerSample / budget.targetRelMse)
+                                       : std::floor(budget.ms / std::max(msPerRender, 1e-9));
   const uint32_t spp = std::isfinite(fit) ? uint32_t(std::clamp(fit, 1.0, 65536.0)) : 1u;
   c.settings.frame.samplesPerPixel = spp;
   c.name = "--method pt --spp " + std::to_string(spp);
@@ -171,9 +174,11 @@ std::string nameOfPilot(const Image* images, const PilotFacts& pilot, const std:
 // The render's time: what is left of the user's --time after the pilot, or, where none was given, one
 // render of the analysis' settings but at least kRenderTimePerPilotTime times the pilot's, so that the
 // pilot never takes most of the plan's time (at 64x48 it is several renders' worth).
-double renderBudgetMs(const RenderSettings& user, const PilotFacts& pilot) {
+// With --target-error and no --time, the candidates are compared by the time they take to reach it.
+CandidateBudget renderBudget(const RenderSettings& user, const PilotFacts& pilot) {
   if (user.progressive.seconds) return timeLeftAfterPilotMs(*user.progressive.seconds, pilot);
-  return std::max(pilot.candidates.front().renderMs, kRenderTimePerPilotTime * pilot.wallMs);
+  const double ms = std::max(pilot.candidates.front().renderMs, kRenderTimePerPilotTime * pilot.wallMs);
+  return {ms, user.progressive.targetRelMse.value_or(0.0)};
 }
 
 void measureCandidates(const AutoPlan& planned, const RenderSettings& user, VulkanContext& ctx,
@@ -196,7 +201,7 @@ void measureCandidates(const AutoPlan& planned, const RenderSettings& user, Vulk
     }
     pilot.candidates.push_back(m.estimate);
   }
-  pilot.candidateBudgetMs = renderBudgetMs(user, pilot);
+  pilot.candidateBudget = renderBudget(user, pilot);
 
   const bool virtualLightsAsked =
       user.given.count(LightModelSettings::kModelOption) || user.given.count(LightSelectionSettings::kOption);
@@ -205,7 +210,7 @@ void measureCandidates(const AutoPlan& planned, const RenderSettings& user, Vulk
   PilotFacts scaled = pilot;  // the path tracer's noise, against the others where there are any
   if (unbiased.size() > 1)
     scaled.pathTracer.relMsePerSample = oneRenderRelMse(own[0], own[1], noiseScale(own, unbiased)) * kPathTracerPilotSpp;
-  CandidateEstimate pt = pathTracerCandidate(h, scaled, pilot.candidateBudgetMs);
+  CandidateEstimate pt = pathTracerCandidate(h, scaled, pilot.candidateBudget);
   if (own != reference) {
     estimateBias(pt, own[0], own[1], reference[0], reference[1]);
     pt.meanRatioOf = nameOfPilot(reference, pilot, measured);
@@ -222,16 +227,18 @@ nlohmann::json candidatesJson(const AutoPlan& plan) {
     rows.push_back({{"name", c.name},
                     {"chosen", i == plan.chosenCandidate},
                     {"unbiased", c.unbiased},
-                    {"predicted_rel_mse", predictedRelMse(c, plan.candidateBudgetMs)},
+                    {"predicted_rel_mse", predictedRelMse(c, plan.candidateBudget)},
                     {"bias_rel_mse", c.biasRelMse},
                     {"variance_rel_mse_one_render", c.varianceRelMse},
-                    {"renders", rendersInBudget(c, plan.candidateBudgetMs)},
+                    {"renders", rendersInBudget(c, plan.candidateBudget)},
                     {"mean_ratio", c.meanRatio},
                     {"mean_ratio_error", c.meanRatioError},
                     {"mean_ratio_of", c.meanRatioOf},
-                    {"predicted_ms", predictedMs(c, plan.candidateBudgetMs)}});
+                    {"predicted_ms", predictedMs(c, plan.candidateBudget)}});
   }
-  return {{"budget_ms", plan.candidateBudgetMs}, {"candidates", rows}};
+  return {{"budget_ms", plan.candidateBudget.ms},
+          {"target_rel_mse", plan.candidateBudget.toTarget() ? nlohmann::json(plan.candidateBudget.targetRelMse) : nlohmann::json(nullptr)},
+          {"candidates", rows}};
 }
 
 nlohmann::json pilotJson(const PilotFacts& pilot) {

@@ -67,7 +67,7 @@ struct PilotFacts {
   // The plan's check: each candidate's predicted error and time (candidates.h), and the budget they are
   // compared in; empty when the check did not run.
   std::vector<CandidateEstimate> candidates;
-  double candidateBudgetMs = 0;
+  CandidateBudget candidateBudget;
   double gpuMs = 0, wallMs = 0;
   uint32_t submissions = 0;
 };
