@@ -5,6 +5,7 @@
 #include "scene/gpu_scene.h"
 #include "render/image_compare.h"
 #include "render/pt/path_tracer.h"
+#include "scene_builder.h"
 #include "test_support.h"
 
 namespace manylight::test {
@@ -118,6 +119,83 @@ TEST_F(InstantRadiosity, NearMirrorPixelsGatherWhereTheirReflectionLands) {
   RecordProperty("energy_removed_gather", std::to_string(removed[0]));
   EXPECT_GT(removed[1], 0.0);
   EXPECT_LT(removed[1], 0.25 * removed[0]);
+}
+
+// A near-mirror strip (metal, roughness 0.02) in front of a Lambert floor and wall, seen at one primary
+// hit a pixel: its pixels follow their one sampled reflection to the wall (--near-mirrors through),
+// whose lobe is narrow enough that the point it lands on hardly moves between renders, so a mirror pixel
+// is as noisy as the wall pixels it mirrors, not salt and pepper, and as bright as the path tracer says.
+// Measured over independent renders, per pixel: the mirror's mean relative variance is at most 2x the
+// wall's (seen directly), and each region's mean within 5 % of the path tracer's, per channel. The light
+// stands where the strip reflects it away from the wall and out of view: a caustic on the wall seen in
+// the mirror is a path (camera, mirror, wall, mirror, light) that only compensation's rare hits carry
+// (docs/methods/vpl.md, near mirrors).
+TEST_F(InstantRadiosity, ANearMirrorUnderOnePrimaryHitAPixelIsAsNoisyAndBrightAsWhatItMirrors) {
+  GltfBuilder b;
+  const nlohmann::json mirror = {{"pbrMetallicRoughness", {{"baseColorFactor", {0.9, 0.9, 0.9, 1}}, {"metallicFactor", 1.0},
+                                                           {"roughnessFactor", 0.02}}}};
+  b.addMesh({{-3, 0, -2}, {-3, 0, 0.5f}, {3, 0, 0.5f}, {3, 0, -2}}, {0, 1, 2, 0, 2, 3},
+            b.addMaterial(lambertMaterial(glm::vec3(0.3f, 0.6f, 0.4f))));
+  b.addMesh({{-3, 0, 0.5f}, {-3, 0, 3}, {3, 0, 3}, {3, 0, 0.5f}}, {0, 1, 2, 0, 2, 3}, b.addMaterial(mirror));
+  b.addMesh({{-3, 0, -2}, {3, 0, -2}, {3, 3, -2}, {-3, 3, -2}}, {0, 1, 2, 0, 2, 3},
+            b.addMaterial(lambertMaterial(glm::vec3(0.7f, 0.5f, 0.3f))));
+  b.addPointLight({0, 1.5f, 0}, {1, 1, 1}, 5.0f);
+  // 0.2 rad down, 0.9 rad vertical field: rays 0.18 rad or more below the horizon reach the floor before
+  // the wall, 0.38 rad or more the strip; the upper 47 % of the image is wall, the lower 30 % mirror.
+  b.setCamera({0, 0.8f, 2.5f}, 0.9f, glm::vec4(-0.0998334f, 0, 0, 0.9950042f));
+  const std::string path = b.write(tempDir("near-mirror-floor") + "/floor.gltf");
+  constexpr uint32_t kSize = 32, kRenders = 6;
+  const uint32_t wallEnd = kSize * 35 / 100, mirrorBegin = kSize * 75 / 100;
+  GpuScene scene = upload(path);
+  RenderSettings pathTraced = presetSettings(Method::PathTracer);
+  pathTraced.frame.samplesPerPixel = 1024;
+  const Image reference = renderSettings(scene, pathTraced, kSize, kSize).image;
+  destroyGpuScene(context(), scene);
+  auto regionMean = [&](const Image& image, uint32_t rowBegin, uint32_t rowEnd, int c) {
+    double sum = 0;
+    for (uint32_t y = rowBegin; y < rowEnd; ++y)
+      for (uint32_t x = 0; x < kSize; ++x) sum += image.pixels[y * kSize + x][c];
+    return sum / ((rowEnd - rowBegin) * kSize);
+  };
+  for (bool compensate : {false, true}) {
+    SCOPED_TRACE(compensate ? "compensated" : "clamped");
+    RenderSettings s = presetSettings(Method::Vpl);
+    s.manyLight.lights.count = 256;
+    s.manyLight.compensation.enabled = compensate;
+    s.frame.samplesPerPixel = 1;
+    std::vector<Image> images;
+    Image mean = blackImage(kSize, kSize);
+    for (uint32_t seed = 1; seed <= kRenders; ++seed) {
+      s.frame.seed = seed;
+      images.push_back(render(path, s, kSize).image);
+      addScaled(mean, images.back(), 1.0 / kRenders);
+    }
+    // Per pixel and channel: the variance over the renders relative to the squared mean, averaged over rows.
+    auto relativeVariance = [&](uint32_t rowBegin, uint32_t rowEnd) {
+      double sum = 0;
+      size_t terms = 0;
+      for (uint32_t y = rowBegin; y < rowEnd; ++y)
+        for (uint32_t x = 0; x < kSize; ++x)
+          for (int c = 0; c < 3; ++c) {
+            const double m = mean.pixels[y * kSize + x][c];
+            double square = 0;
+            for (const Image& image : images) square += std::pow(image.pixels[y * kSize + x][c] - m, 2);
+            if (!(m > 0)) continue;
+            sum += square / (kRenders - 1) / (m * m);
+            terms++;
+          }
+      return terms ? sum / terms : 0.0;
+    };
+    const double wall = relativeVariance(0, wallEnd), floor = relativeVariance(mirrorBegin, kSize);
+    RecordProperty(compensate ? "compensated_wall_relative_variance" : "wall_relative_variance", std::to_string(wall));
+    RecordProperty(compensate ? "compensated_mirror_relative_variance" : "mirror_relative_variance", std::to_string(floor));
+    EXPECT_GT(wall, 0.0);
+    EXPECT_LT(floor, 2 * wall) << "wall " << wall << ", mirror " << floor;
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(regionMean(mean, 0, wallEnd, c) / regionMean(reference, 0, wallEnd, c), 1.0, 0.05) << c;
+      EXPECT_NEAR(regionMean(mean, mirrorBegin, kSize, c) / regionMean(reference, mirrorBegin, kSize, c), 1.0, 0.05) << c;
+    }
+  }
 }
 
 TEST_F(InstantRadiosity, AutomaticClampFollowsTheDocumentedFormula) {
