@@ -424,11 +424,38 @@ TEST(Candidates, ABiasedCandidateWhoseMeanIsNotShownWithinTheBoundIsLeftOut) {
   EXPECT_EQ(chooseCandidate({darker, oneChannel}, 1000), 0u);
 }
 
+// Candidates beside spherical lights of `spheres`: compensated point lights of the same settings, and
+// the path tracer at `spp`, each unbiased, with its time and one render's noise.
+CandidateEstimate compensatedPointsBeside(const RenderSettings& spheres, double renderMs, double varianceRelMse) {
+  CandidateEstimate c;
+  c.name = "--method vpl --compensate";
+  c.settings = spheres;
+  c.settings.method = Method::Vpl;
+  c.settings.manyLight.model.model = LightModel::Points;
+  c.settings.manyLight.compensation.enabled = true;
+  c.unbiased = true;
+  c.renderMs = renderMs;
+  c.varianceRelMse = varianceRelMse;
+  return c;
+}
+
+CandidateEstimate pathTracerBeside(const RenderSettings& spheres, uint32_t spp, double renderMs, double varianceRelMse) {
+  CandidateEstimate c;
+  c.name = "--method pt --spp " + std::to_string(spp);
+  c.settings = spheres;
+  c.settings.method = Method::PathTracer;
+  c.settings.frame.samplesPerPixel = spp;
+  c.unbiased = true;
+  c.renderMs = renderMs;
+  c.varianceRelMse = varianceRelMse;
+  return c;
+}
+
 TEST(AutoPlan, TheCheckedCandidatesDecideTheMethodAndTheTableIsPrinted) {
   const SceneFeatures f = glossySpotScene();
   PilotFacts pilot = measured(0.01, 0.01, 0.6, 0.2);  // glossy: spherical lights, as the analysis goes
   RenderSettings user = lights(4096);
-  CandidateEstimate vsl, compensated, pt;
+  CandidateEstimate vsl;
   vsl.name = "--method vsl";
   vsl.settings = planRender(f, pilot, user).settings;
   vsl.renderMs = 1000;
@@ -437,21 +464,8 @@ TEST(AutoPlan, TheCheckedCandidatesDecideTheMethodAndTheTableIsPrinted) {
   vsl.meanRatio = {0.9, 0.91, 0.92};
   vsl.meanRatioError = {0.001, 0.002, 0.003};
   vsl.meanRatioOf = "--method vpl --compensate's renders of the same lights";
-  compensated.name = "--method vpl --compensate";
-  compensated.settings = vsl.settings;
-  compensated.settings.method = Method::Vpl;
-  compensated.settings.manyLight.model.model = LightModel::Points;
-  compensated.settings.manyLight.compensation.enabled = true;
-  compensated.unbiased = true;
-  compensated.renderMs = 1200;
-  compensated.varianceRelMse = 0.02;
-  pt.name = "--method pt --spp 40";
-  pt.settings = vsl.settings;
-  pt.settings.method = Method::PathTracer;
-  pt.settings.frame.samplesPerPixel = 40;
-  pt.unbiased = true;
-  pt.renderMs = 1000;
-  pt.varianceRelMse = 0.1;
+  const CandidateEstimate compensated = compensatedPointsBeside(vsl.settings, 1200, 0.02);
+  const CandidateEstimate pt = pathTracerBeside(vsl.settings, 40, 1000, 0.1);
   pilot.candidates = {vsl, compensated, pt};
   pilot.candidateBudget = 1000;
   AutoPlan plan = planRender(f, pilot, user);
@@ -517,7 +531,7 @@ TEST(AutoPlan, ToATargetErrorTheFastestToReachItRuns) {
   RenderSettings user = lights(4096);
   user.progressive.targetRelMse = 0.004;
   user.given.insert("--target-error");
-  CandidateEstimate vsl, compensated, pt;
+  CandidateEstimate vsl;
   vsl.name = "--method vsl";
   vsl.settings = planRender(f, pilot, user).settings;
   vsl.renderMs = 1000;
@@ -525,22 +539,8 @@ TEST(AutoPlan, ToATargetErrorTheFastestToReachItRuns) {
   vsl.biasRelMse = 0.002;  // 5 renders to 0.004: 5 s
   vsl.meanRatio = {0.996, 0.997, 0.998};
   vsl.meanRatioError = {0.001, 0.001, 0.001};
-  compensated = vsl;
-  compensated.name = "--method vpl --compensate";
-  compensated.settings.method = Method::Vpl;
-  compensated.settings.manyLight.model.model = LightModel::Points;
-  compensated.settings.manyLight.compensation.enabled = true;
-  compensated.unbiased = true;
-  compensated.biasRelMse = 0;
-  compensated.renderMs = 1200;
-  compensated.varianceRelMse = 0.02;  // 5 renders: 6 s
-  pt = compensated;
-  pt.name = "--method pt --spp 40";
-  pt.settings = vsl.settings;
-  pt.settings.method = Method::PathTracer;
-  pt.settings.frame.samplesPerPixel = 40;
-  pt.renderMs = 4000;
-  pt.varianceRelMse = 0.004;  // one render: 4 s
+  const CandidateEstimate compensated = compensatedPointsBeside(vsl.settings, 1200, 0.02);  // 5 renders: 6 s
+  const CandidateEstimate pt = pathTracerBeside(vsl.settings, 40, 4000, 0.004);              // one render: 4 s
   pilot.candidates = {vsl, compensated, pt};
   pilot.candidateBudget = CandidateBudget(1000, 0.004);
   AutoPlan plan = planRender(f, pilot, user);

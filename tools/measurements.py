@@ -397,6 +397,11 @@ MEASUREMENTS = [
         "/usr/bin/python3 tools/auto_plan_table.py $m {d} --size 64x48 --reference-time 60 --keep-references",
     ], embedded_table, "64×48, each against a 60-s `manylight reference`; the automatic render's time includes "
        "its pilot, and is the time the equal-time renders get."),
+    Measurement("auto-long", "The automatic plan against every method where 60-s references cannot tell", [
+        "/usr/bin/python3 tools/auto_plan_table.py $m {d} --size 64x48 --reference-time 900 --keep-references "
+        "--scenes kitchen,concert-hall",
+    ], embedded_table, "64×48, the kitchen and the concert hall, each against a 900-s `manylight reference` "
+       "(the 60-s ones of the table above are as noisy as the errors they measure there)."),
     Measurement("auto-prediction", "The automatic plan's predicted error against the measured one", [
         "/usr/bin/python3 tools/auto_prediction_check.py $m {d}",
     ], embedded_table, "24×18, 256 lights, three seeds a scene, each against a reference of the unbiased estimator "
