@@ -214,7 +214,8 @@ TEST(AutoPlan, ThePathTracerWhereItsPilotPredictsASmallErrorAtTheVirtualLightsTi
 TEST(AutoPlan, VisibilityFollowsWhatTheShadowMapsGetWrong) {
   const SceneFeatures f = lambertRoom(1u << 20);
   PilotFacts pilot = measured(0.0, 0.0, 0.6, 0.0);
-  for (auto [share, args] : {std::pair{0.01, ""}, std::pair{0.1, " --visibility hybrid"}, std::pair{0.9, " --visibility ray"}}) {
+  for (auto [share, args] : {std::pair{0.005, ""}, std::pair{0.015, " --visibility hybrid"}, std::pair{0.1, " --visibility hybrid"},
+                             std::pair{0.9, " --visibility ray"}}) {
     pilot.shadowMapErrorShare = share;
     EXPECT_EQ(argsOf(planRender(f, pilot, lights(4096))), std::string("--method vpl") + args) << share;
   }

@@ -38,8 +38,12 @@ constexpr double kPathTracerEnoughRelMse = 0.01;
 constexpr double kSphericalGatherCost = 1.8;
 // Visibility: shadow maps while they move at most kShadowMapErrorShare of the pilot's energy, hybrid
 // (rays where a map's footprint disagrees) up to kHybridErrorShare, shadow rays beyond (a camera in a
-// closed room lit from outside: the maps' leak is all the light there is).
-constexpr double kShadowMapErrorShare = 0.02;
+// closed room lit from outside: the maps' leak is all the light there is). The maps' error is a bias
+// the candidates' check cannot see (every many-light candidate, the compensated ones too, sees through
+// the same maps), so the maps are held to the bound the check holds image means to (candidates.h's
+// kMeanBiasBound): on the corner light they move 1.2 % of the energy, and compensated point lights
+// through them measured 0.987 of the same light sets through rays.
+constexpr double kShadowMapErrorShare = kMeanBiasBound;
 constexpr double kHybridErrorShare = 0.2;
 
 // Running to --target-error, the path tracer's predicted samples are split into this many iterations:
