@@ -421,8 +421,9 @@ TEST(Candidates, ABiasedCandidateWhoseMeanIsNotShownWithinTheBoundIsLeftOut) {
   CandidateEstimate uncertain = close;
   uncertain.meanRatioError = {0.01, 0.01, 0.01};
   EXPECT_FALSE(meanWithinBound(uncertain));
-  // Where no candidate is within the bound, the least error of all.
+  // Where no candidate is within the bound, the least error of all, none said to be left out.
   EXPECT_EQ(chooseCandidate({darker, oneChannel}, 1000), 0u);
+  EXPECT_EQ(describeCandidates({darker, oneChannel}, 1000, 0).find("left out"), std::string::npos);
 }
 
 // Candidates beside spherical lights of `spheres`: compensated point lights of the same settings, and

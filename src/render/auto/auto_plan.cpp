@@ -295,6 +295,9 @@ struct Planner {
     if (within < pilot.candidates.size() && within > 0)
       snprintf(eligible, sizeof eligible, " whose image mean the pilot shows within %.0f %% of an unbiased one's (%zu)",
                100 * kMeanBiasBound, within);
+    else if (within == 0)
+      snprintf(eligible, sizeof eligible, " (none's image mean shown within %.0f %% of an unbiased one's)",
+               100 * kMeanBiasBound);
     char reason[400];
     if (budget.toTarget() && reachesTarget(c, budget))
       snprintf(reason, sizeof reason, "of the %zu candidates below%s it is predicted to reach relMSE %.3g soonest, in %.1f s",

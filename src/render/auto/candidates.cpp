@@ -243,6 +243,7 @@ std::string describeCandidates(const std::vector<CandidateEstimate>& candidates,
                                size_t chosen) {
   std::string out;
   char line[512];
+  const bool anyWithin = std::any_of(candidates.begin(), candidates.end(), meanWithinBound);
   int width = 0;
   for (const CandidateEstimate& c : candidates) width = std::max(width, int(c.name.size()));
   for (size_t i = 0; i < candidates.size(); ++i) {
@@ -257,7 +258,7 @@ std::string describeCandidates(const std::vector<CandidateEstimate>& candidates,
                c.meanRatio[2], std::max({c.meanRatioError[0], c.meanRatioError[1], c.meanRatioError[2]}),
                c.meanRatioOf.c_str());
     char outOfBound[96] = "";
-    if (!meanWithinBound(c))
+    if (anyWithin && !meanWithinBound(c))
       snprintf(outOfBound, sizeof outOfBound, "; left out: not within %.0f %% by %.0f standard errors",
                100 * kMeanBiasBound, kMeanBiasStandardErrors);
     else if (budget.toTarget() && !reachesTarget(c, budget))
