@@ -260,7 +260,8 @@ struct Planner {
     else chooseAmongCandidates();
   }
 
-  // The candidate of least predicted error in the budget (candidates.h), its settings in the plan's place.
+  // The candidate of least predicted error in the budget, or the fastest to its target (candidates.h), its
+  // settings in the plan's place.
   void chooseAmongCandidates() {
     const CandidateBudget& budget = pilot.candidateBudget;
     const size_t chosen = chooseCandidate(pilot.candidates, budget);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <optional>
 #include <tuple>
 #include <stdexcept>
@@ -41,19 +42,35 @@ double oneRenderRelMse(const Image& a, const Image& b) {
   return 2 * estimatedRelMse(a, 1, b, 1);  // the relMSE of the two renders' mean is half that of one
 }
 
-double oneRenderRelMse(const Image& a, const Image& b, const Image& scale) {
-  if (a.pixels.size() != b.pixels.size() || a.pixels.size() != scale.pixels.size())
-    throw std::logic_error("pilot images of different sizes");
+namespace {
+
+// The mean over every pixel channel of term(pixel, channel) / (scale^2 + epsilon), relative as compare's
+// relMSE is; a channel where the scale or any of `images` is not finite is left out.
+template <class Term>
+double meanRelativeToScale(std::initializer_list<const Image*> images, const Image& scale, Term term) {
+  for (const Image* image : images)
+    if (image->pixels.size() != scale.pixels.size()) throw std::logic_error("pilot images of different sizes");
   double sum = 0;
   size_t terms = 0;
-  for (size_t i = 0; i < a.pixels.size(); ++i)
+  for (size_t i = 0; i < scale.pixels.size(); ++i)
     for (int c = 0; c < 3; ++c) {
-      const double x = a.pixels[i][c], y = b.pixels[i][c], s = scale.pixels[i][c];
-      if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(s)) continue;
-      sum += (x - y) * (x - y) / 2 / (s * s + kRelMseEpsilon);  // E[(x - y)^2] = 2 var
+      const double s = scale.pixels[i][c];
+      bool finite = std::isfinite(s);
+      for (const Image* image : images) finite = finite && std::isfinite(image->pixels[i][c]);
+      if (!finite) continue;
+      sum += term(i, c) / (s * s + kRelMseEpsilon);
       terms++;
     }
   return terms ? sum / terms : 0.0;
+}
+
+}  // namespace
+
+double oneRenderRelMse(const Image& a, const Image& b, const Image& scale) {
+  return meanRelativeToScale({&a, &b}, scale, [&](size_t i, int c) {
+    const double d = double(a.pixels[i][c]) - b.pixels[i][c];
+    return d * d / 2;  // E[(x - y)^2] = 2 var
+  });
 }
 
 Image meanImage(const Image& a, const Image& b) {
@@ -176,21 +193,13 @@ namespace {
 // disagreement says of its noise, relative to scale: an unbiased estimate of the candidate's squared bias,
 // summed over the image (not clamped per pixel, which would count noise as bias).
 double pixelBiasRelMse(const Image& a, const Image& b, const Image& unbiasedA, const Image& unbiasedB, const Image& scale) {
-  if (a.pixels.size() != unbiasedA.pixels.size() || a.pixels.size() != scale.pixels.size())
-    throw std::logic_error("pilot images of different sizes");
-  double sum = 0;
-  size_t terms = 0;
-  for (size_t i = 0; i < a.pixels.size(); ++i)
-    for (int ch = 0; ch < 3; ++ch) {
-      const double d0 = double(a.pixels[i][ch]) - unbiasedA.pixels[i][ch];
-      const double d1 = double(b.pixels[i][ch]) - unbiasedB.pixels[i][ch];
-      const double v = scale.pixels[i][ch];
-      if (!std::isfinite(d0) || !std::isfinite(d1) || !std::isfinite(v)) continue;
-      const double mean = (d0 + d1) / 2, noise = (d0 - d1) * (d0 - d1) / 4;  // var(mean) = var(d) / 2
-      sum += (mean * mean - noise) / (v * v + kRelMseEpsilon);
-      terms++;
-    }
-  return terms ? std::max(0.0, sum / terms) : 0.0;
+  const double mean = meanRelativeToScale({&a, &b, &unbiasedA, &unbiasedB}, scale, [&](size_t i, int ch) {
+    const double d0 = double(a.pixels[i][ch]) - unbiasedA.pixels[i][ch];
+    const double d1 = double(b.pixels[i][ch]) - unbiasedB.pixels[i][ch];
+    const double difference = (d0 + d1) / 2, noise = (d0 - d1) * (d0 - d1) / 4;  // var(mean) = var(d) / 2
+    return difference * difference - noise;
+  });
+  return std::max(0.0, mean);
 }
 
 }  // namespace
@@ -221,9 +230,17 @@ bool meanWithinBound(const CandidateEstimate& c) {
   return true;
 }
 
+namespace {
+
+// Out of the bound while another candidate is within it (where none is, all compete).
+bool leftOutForItsMean(const std::vector<CandidateEstimate>& candidates, const CandidateEstimate& c) {
+  return !meanWithinBound(c) && std::any_of(candidates.begin(), candidates.end(), meanWithinBound);
+}
+
+}  // namespace
+
 size_t chooseCandidate(const std::vector<CandidateEstimate>& candidates, const CandidateBudget& budget) {
   if (candidates.empty()) throw std::logic_error("no candidate to choose from");
-  const bool anyWithin = std::any_of(candidates.begin(), candidates.end(), meanWithinBound);
   // Lexicographic: reaching the target (where there is one) first, then the least error or, among those
   // that reach it, the least time, then the least time.
   auto key = [&](const CandidateEstimate& c) {
@@ -233,7 +250,7 @@ size_t chooseCandidate(const std::vector<CandidateEstimate>& candidates, const C
   };
   std::optional<size_t> best;
   for (size_t i = 0; i < candidates.size(); ++i) {
-    if (anyWithin && !meanWithinBound(candidates[i])) continue;
+    if (leftOutForItsMean(candidates, candidates[i])) continue;
     if (!best || key(candidates[i]) < key(candidates[*best])) best = i;
   }
   return *best;
@@ -243,7 +260,6 @@ std::string describeCandidates(const std::vector<CandidateEstimate>& candidates,
                                size_t chosen) {
   std::string out;
   char line[512];
-  const bool anyWithin = std::any_of(candidates.begin(), candidates.end(), meanWithinBound);
   int width = 0;
   for (const CandidateEstimate& c : candidates) width = std::max(width, int(c.name.size()));
   for (size_t i = 0; i < candidates.size(); ++i) {
@@ -258,7 +274,7 @@ std::string describeCandidates(const std::vector<CandidateEstimate>& candidates,
                c.meanRatio[2], std::max({c.meanRatioError[0], c.meanRatioError[1], c.meanRatioError[2]}),
                c.meanRatioOf.c_str());
     char outOfBound[96] = "";
-    if (anyWithin && !meanWithinBound(c))
+    if (leftOutForItsMean(candidates, c))
       snprintf(outOfBound, sizeof outOfBound, "; left out: not within %.0f %% by %.0f standard errors",
                100 * kMeanBiasBound, kMeanBiasStandardErrors);
     else if (budget.toTarget() && !reachesTarget(c, budget))
