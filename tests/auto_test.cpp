@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "scene/gltf_loader.h"
+#include "render/auto/candidates.h"
 #include "render/image_compare.h"
 #include "scene_builder.h"
 #include "test_support.h"
@@ -163,9 +164,12 @@ TEST_F(AutoMethod, TheCheckSeesTheLightAClampLosesAndRunsTheCompensatedLights) {
   }
   EXPECT_GT(clamped["bias_rel_mse"].get<double>(), 0.5 * clamped["predicted_rel_mse"].get<double>());
   EXPECT_EQ(compensated["bias_rel_mse"].get<double>(), 0.0);
-  // An unbiased candidate's predicted error is its noise averaged over the renders that fit.
+  // An unbiased candidate's predicted error is its noise, at its allowance, averaged over the renders that fit.
+  EXPECT_EQ(compensated["noise_allowance"].get<double>(), kLightSetNoiseAllowance);
   EXPECT_NEAR(compensated["predicted_rel_mse"].get<double>(),
-              compensated["variance_rel_mse_one_render"].get<double>() / compensated["renders"].get<int>(), 1e-12);
+              kLightSetNoiseAllowance * compensated["variance_rel_mse_one_render"].get<double>() /
+                  compensated["renders"].get<int>(),
+              1e-12);
   EXPECT_TRUE(compensated["chosen"].get<bool>()) << table;
   EXPECT_FALSE(clamped["chosen"].get<bool>()) << table;
   EXPECT_EQ(r.run.settings["method"], "vpl");

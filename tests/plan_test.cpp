@@ -6,6 +6,7 @@
 
 #include "render/auto/auto_plan.h"
 #include "render/auto/candidates.h"
+#include "render/image_compare.h"
 #include "scene/gltf_loader.h"
 #include "render/methods/run_method.h"
 #include "test_support.h"
@@ -320,6 +321,30 @@ TEST(Candidates, TheBiasIsTheMeanRatioBeyondWhatTheNoiseExplains) {
   EXPECT_LT(relativeMeanError(u0, u1), 3 * 0.05);
 }
 
+// One render's noise from several renders: their sample variance per pixel, relative to the scale (the
+// uniform noise of +-n has variance n^2 / 3); a spike in one of them counts against the scale it is
+// measured against, not against the mean it lifts.
+TEST(Candidates, OneRendersNoiseIsItsRendersSampleVarianceAgainstTheScale) {
+  const glm::vec3 truth(0.5f, 0.25f, 1.0f);
+  Image scale = blackImage(64, 64);
+  for (glm::vec4& p : scale.pixels) p = glm::vec4(truth, 1);
+  std::vector<Image> renders;
+  for (uint32_t seed = 1; seed <= 4; ++seed) renders.push_back(noisyImage(64, truth, 0.3, seed));
+  const std::vector<const Image*> four = {&renders[0], &renders[1], &renders[2], &renders[3]};
+  double expected = 0;
+  for (int c = 0; c < 3; ++c) expected += 0.09 / 3 * truth[c] * truth[c] / (truth[c] * truth[c] + kRelMseEpsilon) / 3;
+  EXPECT_NEAR(oneRenderRelMse(four, scale), expected, 0.1 * expected);
+  EXPECT_NEAR(oneRenderRelMse({four[0], four[1]}, scale), expected, 0.15 * expected);
+  EXPECT_EQ(oneRenderRelMse({four[0], four[0]}, scale), 0.0);
+  EXPECT_THROW(oneRenderRelMse({four[0]}, scale), std::logic_error);
+  // One pixel 100x its value in one render of four: a sample variance of (99 v)^2 / 4 there.
+  renders[2].pixels[7] *= 100.0f;
+  double spike = 0;
+  for (int c = 0; c < 3; ++c) spike += 99.0 * 99.0 * truth[c] * truth[c] / 4 / (truth[c] * truth[c] + kRelMseEpsilon);
+  spike /= 64 * 64 * 3;
+  EXPECT_GT(oneRenderRelMse(four, scale), expected + 0.9 * spike);
+}
+
 // Renders whose light set swings each image's whole light (x0.8, x1.25: the concert hall's light sets
 // swing its mean by 20 %) hide a 5 % loss from the ratio of independent means; paired with the unbiased
 // renders of the same light sets, the loss is seen, its error the pairs' disagreement.
@@ -392,6 +417,26 @@ TEST(Candidates, TheLeastPredictedErrorInTheBudgetWins) {
   const std::string table = describeCandidates({biased, unbiased}, 1000, 1);
   EXPECT_NE(table.find("* "), std::string::npos) << table;
   EXPECT_NE(table.find("bias 67 %"), std::string::npos) << table;  // 0.02 of 0.03
+}
+
+// A many-light candidate's noise, from a few draws of its light set, is counted at its allowance: it
+// displaces a path tracer of the same time only where what its pilot shows is less than that one's over
+// the allowance, and the table says so.
+TEST(Candidates, AManyLightCandidatesNoiseIsCountedAtItsAllowance) {
+  CandidateEstimate lights, pt;
+  lights.renderMs = pt.renderMs = 1000;
+  lights.unbiased = pt.unbiased = true;
+  lights.noiseAllowance = kLightSetNoiseAllowance;
+  pt.varianceRelMse = 0.01;
+  lights.varianceRelMse = 0.8 * pt.varianceRelMse / kLightSetNoiseAllowance;  // shown less than the path tracer's
+  EXPECT_NEAR(predictedRelMse(lights, 3000), 0.8 * 0.01 / 3, 1e-12);
+  EXPECT_EQ(chooseCandidate({lights, pt}, 3000), 0u);
+  lights.varianceRelMse = 1.2 * pt.varianceRelMse / kLightSetNoiseAllowance;  // shown less, counted more
+  EXPECT_EQ(chooseCandidate({lights, pt}, 3000), 1u);
+  // To a target, the renders it needs count the allowance too.
+  EXPECT_EQ(rendersInBudget(lights, CandidateBudget(0, 0.0007)), 18u);  // 0.006 x 2 / 0.0007 = 17.1
+  const std::string table = describeCandidates({lights, pt}, 3000, 1);
+  EXPECT_NE(table.find("its pilot's noise x2"), std::string::npos) << table;
 }
 
 // A darker image of less noise would win on relMSE alone; a default loses no light, so a biased candidate

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <initializer_list>
 #include <optional>
 #include <tuple>
 #include <stdexcept>
@@ -13,12 +12,14 @@
 
 namespace manylight {
 
+double predictedVariance(const CandidateEstimate& c) { return c.varianceRelMse * c.noiseAllowance; }
+
 uint32_t rendersInBudget(const CandidateEstimate& c, const CandidateBudget& budget) {
   if (!(c.varianceRelMse > 0)) return 1;  // a render with no noise (a black image): more would add nothing
   double fit = 1;
   if (budget.toTarget()) {
     const double left = budget.targetRelMse - c.biasRelMse;
-    fit = left > 0 ? std::ceil(c.varianceRelMse / left) : kMaxRenders;
+    fit = left > 0 ? std::ceil(predictedVariance(c) / left) : kMaxRenders;
   } else if (c.renderMs > 0) {
     fit = std::floor(budget.ms / c.renderMs);
   }
@@ -27,7 +28,7 @@ uint32_t rendersInBudget(const CandidateEstimate& c, const CandidateBudget& budg
 }
 
 double predictedRelMse(const CandidateEstimate& c, const CandidateBudget& budget) {
-  return c.biasRelMse + c.varianceRelMse / rendersInBudget(c, budget);
+  return c.biasRelMse + predictedVariance(c) / rendersInBudget(c, budget);
 }
 
 double predictedMs(const CandidateEstimate& c, const CandidateBudget& budget) {
@@ -47,7 +48,7 @@ namespace {
 // The mean over every pixel channel of term(pixel, channel) / (scale^2 + epsilon), relative as compare's
 // relMSE is; a channel where the scale or any of `images` is not finite is left out.
 template <class Term>
-double meanRelativeToScale(std::initializer_list<const Image*> images, const Image& scale, Term term) {
+double meanRelativeToScale(const std::vector<const Image*>& images, const Image& scale, Term term) {
   for (const Image* image : images)
     if (image->pixels.size() != scale.pixels.size()) throw std::logic_error("pilot images of different sizes");
   double sum = 0;
@@ -66,10 +67,14 @@ double meanRelativeToScale(std::initializer_list<const Image*> images, const Ima
 
 }  // namespace
 
-double oneRenderRelMse(const Image& a, const Image& b, const Image& scale) {
-  return meanRelativeToScale({&a, &b}, scale, [&](size_t i, int c) {
-    const double d = double(a.pixels[i][c]) - b.pixels[i][c];
-    return d * d / 2;  // E[(x - y)^2] = 2 var
+double oneRenderRelMse(const std::vector<const Image*>& renders, const Image& scale) {
+  if (renders.size() < 2) throw std::logic_error("a render's noise from fewer than two renders");
+  return meanRelativeToScale(renders, scale, [&](size_t i, int c) {
+    double mean = 0, squares = 0;
+    for (const Image* r : renders) mean += r->pixels[i][c];
+    mean /= renders.size();
+    for (const Image* r : renders) squares += (r->pixels[i][c] - mean) * (r->pixels[i][c] - mean);
+    return squares / (renders.size() - 1);  // unbiased: of two, (a - b)^2 / 2
   });
 }
 
@@ -279,9 +284,11 @@ std::string describeCandidates(const std::vector<CandidateEstimate>& candidates,
                100 * kMeanBiasBound, kMeanBiasStandardErrors);
     else if (budget.toTarget() && !reachesTarget(c, budget))
       snprintf(outOfBound, sizeof outOfBound, "; does not reach relMSE %.3g", budget.targetRelMse);
-    snprintf(line, sizeof line, "  %s %-*s  predicted relMSE %.3g (bias %.0f %% of it), %.1f s%s; %s%s\n",
+    char allowance[64] = "";
+    if (c.noiseAllowance != 1) snprintf(allowance, sizeof allowance, ", its pilot's noise x%g", c.noiseAllowance);
+    snprintf(line, sizeof line, "  %s %-*s  predicted relMSE %.3g (bias %.0f %% of it%s), %.1f s%s; %s%s\n",
              i == chosen ? "*" : " ", width, c.name.c_str(), error, error > 0 ? 100 * c.biasRelMse / error : 0.0,
-             predictedMs(c, budget) / 1000, renderCount, mean, outOfBound);
+             allowance, predictedMs(c, budget) / 1000, renderCount, mean, outOfBound);
     out += line;
   }
   return out;

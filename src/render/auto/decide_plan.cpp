@@ -31,7 +31,7 @@ std::string candidateName(const RenderSettings& s) {
   return name;
 }
 
-// A many-light candidate: its two pilot renders (kept for the bias check) and its noise and time.
+// A many-light candidate: its pilot renders (kept for the bias check) and its noise and time.
 struct MeasuredCandidate {
   CandidateEstimate estimate;
   CandidatePilot pilot;
@@ -43,6 +43,7 @@ MeasuredCandidate manyLightCandidate(const RenderSettings& settings, bool unbias
   m.estimate.name = candidateName(settings);
   m.estimate.settings = settings;
   m.estimate.unbiased = unbiased;
+  m.estimate.noiseAllowance = kLightSetNoiseAllowance;
   m.pilot = measureCandidate(ctx, pipelines, scene, settings, pilot);
   m.estimate.renderMs = m.pilot.renderMs;
   return m;
@@ -120,11 +121,14 @@ std::vector<const Image*> unbiasedPairs(const PilotFacts& pilot, const std::vect
   return pairs;
 }
 
-// What a render's noise is measured against, per pixel: the median of its own two renders' mean and the
+// What a render's noise is measured against, per pixel: the median of its own two halves' mean and the
 // other unbiased pilot images (independent of its spikes: one image's spike does not move a median), or,
-// where that is less, its own mean guarded against a rare sample (the lesser render's, twice: where both
-// of its renders agree, as the path tracer's many samples do on the edge of a light that the others' one
-// sample a pixel happens to miss, a difference there is not made to look huge).
+// where that is less, the lesser of its own two halves (where both agree, as the path tracer's many
+// samples do on the edge of a light that the others' one sample a pixel happens to miss, a difference
+// there is not made to look huge; where one half holds a spike, the other is what it is measured
+// against). Not twice the lesser: against a 4096-spp path tracer's image of the concert hall as the
+// scale, four compensated renders read one render's relMSE as 0.039-0.082 (six sets); against twice
+// the lesser as 0.034-0.089, a spike in one half lifting its own scale (the lesser itself: 0.039-0.104).
 Image noiseScale(const Image* own, const std::vector<const Image*>& unbiased) {
   const Image ownMean = meanImage(own[0], own[1]);
   std::vector<const Image*> values = {&ownMean};
@@ -137,7 +141,7 @@ Image noiseScale(const Image* own, const std::vector<const Image*>& unbiased) {
   for (size_t i = 0; i < scale.pixels.size(); ++i)
     for (int c = 0; c < 3; ++c) {
       const float lesser = std::max(0.0f, std::min(own[0].pixels[i][c], own[1].pixels[i][c]));
-      scale.pixels[i][c] = std::max(scale.pixels[i][c], std::min(ownMean.pixels[i][c], 2 * lesser));
+      scale.pixels[i][c] = std::max(scale.pixels[i][c], lesser);
     }
   return scale;
 }
@@ -190,7 +194,9 @@ void measureCandidates(const AutoPlan& planned, const RenderSettings& user, Vulk
   for (MeasuredCandidate& m : measured) {
     const Image* own = m.pilot.images;
     const Image scale = noiseScale(own, unbiased);
-    m.estimate.varianceRelMse = oneRenderRelMse(own[0], own[1], scale);
+    std::vector<const Image*> renders;
+    for (const Image& r : m.pilot.renders) renders.push_back(&r);
+    m.estimate.varianceRelMse = oneRenderRelMse(renders, scale);
     const MeasuredCandidate* paired = m.estimate.unbiased ? nullptr : pairedReference(m, measured);
     if (paired) {
       estimatePairedBias(m.estimate, own[0], own[1], paired->pilot.images[0], paired->pilot.images[1], scale);
@@ -209,7 +215,7 @@ void measureCandidates(const AutoPlan& planned, const RenderSettings& user, Vulk
   const Image* own = pilot.pathTracer.images;
   PilotFacts scaled = pilot;  // the path tracer's noise, against the others where there are any
   if (unbiased.size() > 1)
-    scaled.pathTracer.relMsePerSample = oneRenderRelMse(own[0], own[1], noiseScale(own, unbiased)) * kPathTracerPilotSpp;
+    scaled.pathTracer.relMsePerSample = oneRenderRelMse({&own[0], &own[1]}, noiseScale(own, unbiased)) * kPathTracerPilotSpp;
   CandidateEstimate pt = pathTracerCandidate(h, scaled, pilot.candidateBudget);
   if (own != reference) {
     estimateBias(pt, own[0], own[1], reference[0], reference[1]);
@@ -230,6 +236,7 @@ nlohmann::json candidatesJson(const AutoPlan& plan) {
                     {"predicted_rel_mse", predictedRelMse(c, plan.candidateBudget)},
                     {"bias_rel_mse", c.biasRelMse},
                     {"variance_rel_mse_one_render", c.varianceRelMse},
+                    {"noise_allowance", c.noiseAllowance},
                     {"renders", rendersInBudget(c, plan.candidateBudget)},
                     {"mean_ratio", c.meanRatio},
                     {"mean_ratio_error", c.meanRatioError},

@@ -145,7 +145,7 @@ CandidatePilot measureCandidate(VulkanContext& ctx, PipelineLibrary& pipelines, 
   const glm::uvec2 size = pilotImageSize(settings.frame.width, settings.frame.height);
   const double pixelScale = double(settings.frame.width) * settings.frame.height / (double(size.x) * size.y);
   CandidatePilot pilot;
-  for (uint32_t i = 0; i < 2; ++i) {
+  for (uint32_t i = 0; i < kCandidatePilotRenders; ++i) {
     FrameSettings frame = settings.frame;
     frame.width = size.x;
     frame.height = size.y;
@@ -156,8 +156,14 @@ CandidatePilot measureCandidate(VulkanContext& ctx, PipelineLibrary& pipelines, 
     RenderOutput out =
         renderManyLight(ctx, pipelines, scene, planManyLight(frame, SettingsView(manyLight, read), scene.features));
     addTiming(timing, out.passes);
-    for (const PassTiming& p : out.passes) pilot.renderMs += p.gpuMs * (perPixelPass(p.name) ? pixelScale : 1.0) / 2;
-    pilot.images[i] = std::move(out.image);
+    for (const PassTiming& p : out.passes) pilot.renderMs += p.gpuMs * (perPixelPass(p.name) ? pixelScale : 1.0) / kCandidatePilotRenders;
+    pilot.renders.push_back(std::move(out.image));
+  }
+  for (uint32_t half = 0; half < 2; ++half) {
+    const Image& first = pilot.renders[half];
+    pilot.images[half] = blackImage(first.width, first.height);
+    for (size_t i = half; i < pilot.renders.size(); i += 2)
+      addScaled(pilot.images[half], pilot.renders[i], 2.0 / pilot.renders.size());
   }
   timing.wallMs += millisecondsSince(start);
   return pilot;

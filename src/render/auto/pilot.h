@@ -41,10 +41,15 @@ struct PathTracerFacts {
   Image images[2];              // the two pilot images: an unbiased estimate of the pilot's pixels
 };
 
-// A candidate's pilot: two independent renders of its settings over the pilot image, and the GPU time
-// one render of the full image would take (the passes over pixels scaled to its pixels, those over
-// lights as they are).
+// A candidate's pilot: kCandidatePilotRenders independent renders of its settings over the pilot image,
+// their two halves' means (the even renders', the odd ones': two independent images, as the path
+// tracer's pilot has), and the GPU time one render of the full image would take (the passes over pixels
+// scaled to its pixels, those over lights as they are). Four renders rather than two: a light set's noise
+// is shared by all the pixels it reaches, so each render is one draw of it, and on the concert hall two
+// renders' variance read 0.026-0.061 of one render's where 16 renders read 0.042 (four: 0.034-0.056).
+constexpr uint32_t kCandidatePilotRenders = 4;
 struct CandidatePilot {
+  std::vector<Image> renders;
   Image images[2];
   double renderMs = 0;
 };
@@ -96,7 +101,8 @@ LightPathFacts measureTransport(VulkanContext& ctx, PipelineLibrary& pipelines, 
 PathTracerFacts measurePathTracer(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, uint32_t width,
                                   uint32_t height, uint32_t seed, PilotFacts& timing);
 
-// `settings` (a many-light method's), rendered twice over the pilot image of its frame.
+// `settings` (a many-light method's), rendered kCandidatePilotRenders times over the pilot image of its
+// frame, render i with the seeds iterationSeed(seed, i).
 CandidatePilot measureCandidate(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
                                 const RenderSettings& settings, PilotFacts& timing);
 
