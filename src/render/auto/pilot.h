@@ -45,8 +45,9 @@ struct PathTracerFacts {
 // their two halves' means (the even renders', the odd ones': two independent images, as the path
 // tracer's pilot has), and the GPU time one render of the full image would take (the passes over pixels
 // scaled to its pixels, those over lights as they are). Four renders rather than two: a light set's noise
-// is shared by all the pixels it reaches, so each render is one draw of it, and on the concert hall two
-// renders' variance read 0.026-0.061 of one render's where 16 renders read 0.042 (four: 0.034-0.056).
+// is shared by all the pixels it reaches, so each render is one draw of it. On the concert hall (16
+// compensated renders at 64x48, each pixel against the 900-s reference) pairs read one render's relMSE as
+// 0.026-0.061 where all 16 read 0.042, fours as 0.034-0.056.
 constexpr uint32_t kCandidatePilotRenders = 4;
 struct CandidatePilot {
   std::vector<Image> renders;
