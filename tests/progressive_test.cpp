@@ -128,11 +128,32 @@ TEST_F(Progressive, TargetErrorStopsWhenTheEstimateCrossesItAndTheTrueErrorIsNea
   MethodRun run = render("--method pt --spp 2 --seed 11 --target-error 0.01");
   const nlohmann::json& p = run.output.methodStats["progressive"];
   EXPECT_EQ(p["stopped_by"], "target error");
-  EXPECT_LE(p["estimated_rel_mse"].get<double>(), target);
+  const double estimate = p["estimated_rel_mse"], standardError = p["estimated_rel_mse_standard_error"];
+  EXPECT_GT(standardError, 0.0);
+  EXPECT_LE(estimate + kTargetStandardErrors * standardError, target);  // below it by its own noise
   EXPECT_GE(p["iterations"].get<uint32_t>(), kMinEstimateIterations);
   const double truth = compareImages(run.output.image, reference()).relMse;
   EXPECT_LT(truth, 2.0 * target);
   EXPECT_GT(truth, 0.25 * target);  // it stopped when it got there, not long after
+}
+
+// The estimate's standard error is the spread of its pixels' terms: halves 1 +- d (one iteration each)
+// give a pixel (2d)^2 / 4 over 1 + epsilon, here d = 0.2 on every other pixel and 0 on the rest.
+TEST(ProgressiveEstimate, ItsStandardErrorIsTheSpreadOfItsPixelsTerms) {
+  const uint32_t pixels = 64;
+  Image even = blackImage(8, 8), odd = blackImage(8, 8);
+  for (uint32_t i = 0; i < pixels; ++i) {
+    const float d = i % 2 ? 0.2f : 0.0f;
+    even.pixels[i] = glm::vec4(1 + d, 1 + d, 1 + d, 1);
+    odd.pixels[i] = glm::vec4(1 - d, 1 - d, 1 - d, 1);
+  }
+  const RelMseEstimate estimate = estimateRelMseOfHalves(even, 1, odd, 1);
+  const double term = 0.2 * 0.2 / (1 + kRelMseEpsilon), mean = term / 2;
+  EXPECT_NEAR(estimate.value, mean, 1e-6);
+  // The terms are 0 and `term` in equal numbers: their spread is term / 2, with Bessel's correction.
+  const double spread = (term / 2) * std::sqrt(double(pixels) / (pixels - 1));
+  EXPECT_NEAR(estimate.standardError, spread / std::sqrt(double(pixels)), 1e-6);
+  EXPECT_EQ(estimatedRelMse(even, 1, odd, 1), estimate.value);
 }
 
 // Compensated VPLs are unbiased: with a new light set every iteration their error keeps falling (about as

@@ -31,6 +31,8 @@ void addPasses(std::vector<PassTiming>& total, const std::vector<PassTiming>& pa
   }
 }
 
+nlohmann::json finiteOrNull(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
 }  // namespace
 
 ProgressiveBudget progressiveBudget(const ProgressiveSettings& settings) {
@@ -52,12 +54,14 @@ std::optional<gpu::PixelSamples> iterationPixelSamples(const std::optional<Progr
   return gpu::PixelSamples{iteration->pixelSeed, iteration->index * samplesPerRender};
 }
 
-double estimatedRelMse(const Image& evenSum, uint32_t nEven, const Image& oddSum, uint32_t nOdd) {
-  if (nEven == 0 || nOdd == 0) return INFINITY;
+RelMseEstimate estimateRelMseOfHalves(const Image& evenSum, uint32_t nEven, const Image& oddSum, uint32_t nOdd) {
+  if (nEven == 0 || nOdd == 0) return {};
   const double n = double(nEven) + nOdd, weight = double(nEven) * nOdd / (n * n);
-  double sum = 0;
-  size_t terms = 0;
-  for (size_t i = 0; i < evenSum.pixels.size(); ++i)
+  double sum = 0, sumOfSquares = 0;
+  size_t terms = 0, pixels = 0;
+  for (size_t i = 0; i < evenSum.pixels.size(); ++i) {
+    double pixelSum = 0;
+    int pixelTerms = 0;
     for (int c = 0; c < 3; ++c) {
       const double a = evenSum.pixels[i][c] / nEven, b = oddSum.pixels[i][c] / nOdd;
       const double mean = (evenSum.pixels[i][c] + oddSum.pixels[i][c]) / n;
@@ -65,10 +69,27 @@ double estimatedRelMse(const Image& evenSum, uint32_t nEven, const Image& oddSum
       const double scale = std::min(mean, 2 * lesser);  // the header says why
       if (!std::isfinite(a) || !std::isfinite(b)) continue;
       // E[(a - b)^2] = var(one iteration) (1/nEven + 1/nOdd); the mean's variance is var / n.
-      sum += (a - b) * (a - b) * weight / (scale * scale + kRelMseEpsilon);
-      terms++;
+      pixelSum += (a - b) * (a - b) * weight / (scale * scale + kRelMseEpsilon);
+      pixelTerms++;
     }
-  return terms ? sum / terms : 0.0;
+    if (!pixelTerms) continue;
+    sum += pixelSum;
+    terms += pixelTerms;
+    const double pixelTerm = pixelSum / pixelTerms;
+    sumOfSquares += pixelTerm * pixelTerm;
+    pixels++;
+  }
+  if (!terms) return {0.0, 0.0};
+  RelMseEstimate estimate;
+  estimate.value = sum / terms;
+  // The pixels' terms spread about the estimate (a pixel with a non-finite channel weighs a little more).
+  const double spread = std::max(0.0, sumOfSquares / pixels - estimate.value * estimate.value);
+  estimate.standardError = pixels > 1 ? std::sqrt(spread / (pixels - 1)) : INFINITY;
+  return estimate;
+}
+
+double estimatedRelMse(const Image& evenSum, uint32_t nEven, const Image& oddSum, uint32_t nOdd) {
+  return estimateRelMseOfHalves(evenSum, nEven, oddSum, nOdd).value;
 }
 
 IterationsRun renderIterations(const ProgressiveBudget& budget, const IterationRender& render, const ProgressFn& progress,
@@ -79,7 +100,7 @@ IterationsRun renderIterations(const ProgressiveBudget& budget, const IterationR
   Image halves[2];
   uint32_t counts[2] = {0, 0};
   std::map<std::string, Image> layerSums;
-  double estimate = INFINITY;
+  RelMseEstimate estimate;
   std::string stopped = "iterations";
   uint32_t n = 0;
   while (n < budget.iterations) {
@@ -99,7 +120,7 @@ IterationsRun renderIterations(const ProgressiveBudget& budget, const IterationR
     total.raysTraced += run.raysTraced;
     total.methodStats = run.methodStats;  // the last iteration's
     ++n;
-    estimate = estimatedRelMse(halves[0], counts[0], halves[1], counts[1]);
+    estimate = estimateRelMseOfHalves(halves[0], counts[0], halves[1], counts[1]);
     // One reading of the clock per iteration: the time an observer is told is the time the budget is checked
     // against, so the iteration that stops the run is seen at or past the budget.
     const double seconds = elapsedSeconds();
@@ -111,7 +132,8 @@ IterationsRun renderIterations(const ProgressiveBudget& budget, const IterationR
       stopped = "time";
       break;
     }
-    if (budget.targetRelMse > 0 && n >= kMinEstimateIterations && estimate <= budget.targetRelMse) {
+    if (budget.targetRelMse > 0 && n >= kMinEstimateIterations &&
+        estimate.value + kTargetStandardErrors * estimate.standardError <= budget.targetRelMse) {
       stopped = "target error";
       break;
     }
@@ -126,7 +148,8 @@ IterationsRun renderIterations(const ProgressiveBudget& budget, const IterationR
   total.methodStats["progressive"] = {
       {"iterations", n},
       {"stopped_by", stopped},
-      {"estimated_rel_mse", std::isfinite(estimate) ? nlohmann::json(estimate) : nlohmann::json(nullptr)},
+      {"estimated_rel_mse", finiteOrNull(estimate.value)},
+      {"estimated_rel_mse_standard_error", finiteOrNull(estimate.standardError)},
       {"budget_seconds", budget.seconds},
       {"target_rel_mse", budget.targetRelMse}};
   return {std::move(total), n};

@@ -22,7 +22,7 @@ namespace manylight {
 struct ProgressiveBudget {
   uint32_t iterations = 1;      // at most (the default, 1, is a plain render)
   double seconds = 0;           // > 0: stop after the iteration that crosses this much wall time
-  double targetRelMse = 0;      // > 0: stop once the estimate falls below it (after kMinEstimateIterations)
+  double targetRelMse = 0;      // > 0: stop once the estimate is below it by kTargetStandardErrors (after kMinEstimateIterations)
   uint32_t minimumIterations = 1;  // the time budget stops no run before these
   bool progressive() const { return iterations > 1 || seconds > 0 || targetRelMse > 0; }
 };
@@ -49,6 +49,22 @@ std::optional<gpu::PixelSamples> iterationPixelSamples(const std::optional<Progr
 // inflates the mean with it, so the mean alone would hide the very error it caused (docs/methods/pt.md,
 // "references you can trust"). Halves that agree within a factor of 3 keep the mean.
 double estimatedRelMse(const Image& evenSum, uint32_t nEven, const Image& oddSum, uint32_t nOdd);
+
+// That estimate with its standard error: the spread of the pixels' terms (each pixel's three channels one
+// term) over the square root of their count, as for independent pixels. The path tracer's pixels are:
+// each samples its own paths. A light set shared by every pixel makes them correlated, and the figure
+// then says less than the estimate's true spread.
+struct RelMseEstimate {
+  double value = INFINITY;
+  double standardError = INFINITY;
+};
+RelMseEstimate estimateRelMseOfHalves(const Image& evenSum, uint32_t nEven, const Image& oddSum, uint32_t nOdd);
+
+// A target error stops the run once the estimate lies this many of its standard errors below it: the
+// run stops the first time a noisy estimate crosses the target, so stopping on the estimate alone would
+// stop where it happens to read low. Small images need it: the kitchen's path tracer at 256x192 has a
+// standard error of 0.7 % of its estimate, at 64x48 3 %.
+constexpr double kTargetStandardErrors = 2;
 
 // Called after every iteration with the mean so far, the wall seconds since the first began and the
 // iterations in it (the sweep's progressive curves).
