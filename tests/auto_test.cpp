@@ -177,6 +177,54 @@ TEST_F(AutoMethod, TheCheckSeesTheLightAClampLosesAndRunsTheCompensatedLights) {
   EXPECT_NEAR(r.run.settings["clamp"].get<double>(), 0.001, 1e-6) << r.run.settings;
 }
 
+// Each channel's image mean over `seeds` renders of their own seeds (first seed `firstSeed`), with the
+// standard error of that mean from the renders' spread.
+struct MeanOverSeeds {
+  glm::dvec3 mean{0}, standardError{0};
+};
+MeanOverSeeds channelMeansOverSeeds(const std::string& path, const std::string& args, uint32_t firstSeed,
+                                    uint32_t seeds, uint32_t width, uint32_t height) {
+  std::vector<glm::dvec3> means;
+  for (uint32_t s = firstSeed; s < firstSeed + seeds; ++s) {
+    const Image image = renderWith(path, args + " --seed " + std::to_string(s), width, height).run.output.image;
+    means.push_back({imageMean(image, 0), imageMean(image, 1), imageMean(image, 2)});
+  }
+  MeanOverSeeds m;
+  for (const glm::dvec3& x : means) m.mean += x / double(seeds);
+  glm::dvec3 spread(0);
+  for (const glm::dvec3& x : means) spread += (x - m.mean) * (x - m.mean) / double(seeds - 1);
+  m.standardError = glm::sqrt(spread / double(seeds));
+  return m;
+}
+
+// A default is a promise: whatever the plan picks at its own budget, every channel's image mean is the
+// truth's within 1 % (the scenes whose many-light images were 6-7 % dark). Four seeds of the plan against
+// four path-traced renders of other seeds (unbiased; 4096 spp at 16x12 give each channel's mean to about
+// 0.1 %): the mean ratio may differ from 1 by 1 % and three of its standard errors, and that standard
+// error must be small enough (0.5 %) for the test to see a 1 % loss. The coloured corner cannot be tested
+// so at this size: the path tracer's 4096-spp renders' means spread by 1-3 % from seed to seed, and
+// compensated VPLs (the plan's pick on some seeds) read 4-6 % above them in red and green, 0.3 % in blue;
+// which is nearer the truth takes longer renders than a test has.
+void expectThePlansChannelMeansAreTheTruths(const std::string& scene) {
+  const uint32_t width = 16, height = 12, seeds = 4;
+  const MeanOverSeeds truth = channelMeansOverSeeds(scenePath(scene), "--method pt --spp 4096", 101, seeds, width, height);
+  const MeanOverSeeds plan = channelMeansOverSeeds(scenePath(scene), "--method auto", 1, seeds, width, height);
+  for (int c = 0; c < 3; ++c) {
+    const double ratio = plan.mean[c] / truth.mean[c];
+    const double standardError = ratio * std::hypot(plan.standardError[c] / plan.mean[c],
+                                                    truth.standardError[c] / truth.mean[c]);
+    EXPECT_LT(standardError, 0.005) << "channel " << c;
+    EXPECT_LE(std::abs(ratio - 1), 0.01 + 3 * standardError) << "channel " << c << ": ratio " << ratio;
+  }
+}
+
+TEST_F(AutoMethod, ThePlansChannelMeansAreTheTruthsInTheConcertHall) {
+  expectThePlansChannelMeansAreTheTruths("concert-hall.gltf");
+}
+TEST_F(AutoMethod, ThePlansChannelMeansAreTheTruthsInTheKitchen) {
+  expectThePlansChannelMeansAreTheTruths("kitchen.gltf");
+}
+
 TEST_F(AutoMethod, EveryBundledSceneRendersUnderThePlan) {
   for (const auto& entry : std::filesystem::directory_iterator(std::string(MANYLIGHT_SOURCE_DIR) + "/scenes")) {
     if (entry.path().extension() != ".gltf") continue;
