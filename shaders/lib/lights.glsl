@@ -1,12 +1,13 @@
 // Next-event estimation: pick a light in proportion to its power, then a point on it.
 #ifndef LIGHTS_GLSL
 #define LIGHTS_GLSL
+#include "lib/environment.glsl"
 #include "lib/scene.glsl"
 
 // Light-type tests that fold to a constant when the scene has one kind of light only (SCENE_FEATURES).
 bool isTriangleLight(Light light) {
   if (!sceneHas(SCENE_FEATURE_TRIANGLE_LIGHTS)) return false;
-  if (!sceneHas(SCENE_FEATURE_PUNCTUAL_LIGHTS)) return true;
+  if (!sceneHas(SCENE_FEATURE_PUNCTUAL_LIGHTS) && !sceneHas(SCENE_FEATURE_ENVIRONMENT)) return true;
   return light.type == LIGHT_TRIANGLE;
 }
 bool isLightType(Light light, uint type, uint feature) { return sceneHas(feature) && light.type == type; }
@@ -91,9 +92,32 @@ LightSample samplePunctualLight(Light light, vec3 p) {
   return ls;
 }
 
+// A direction from the environment, by its importance; a shadow ray to infinity tests it.
+LightSample sampleEnvironmentLight(SceneData scene, Light light, vec2 u) {
+  EnvironmentSample es = sampleEnvironment(scene, u);
+  LightSample ls;
+  ls.isDelta = false;
+  ls.direction = es.direction;
+  ls.distance = INF;
+  ls.radiance = es.radiance;
+  ls.pdf = light.probability * es.density;
+  ls.position = vec3(0.0);
+  ls.normal = vec3(0.0);
+  return ls;
+}
+
+// The solid-angle pdf with which NEE draws a direction of the environment whose own density (without the
+// selection) is `density`: the MIS partner of a BRDF sample that escapes the scene.
+float environmentLightPdf(SceneData scene, float density) {
+  if (scene.environmentLight == NO_LIGHT) return 0.0;
+  return fetchLight(scene.environmentLight).probability * density;
+}
+
 LightSample sampleLight(SceneData scene, vec3 p, vec3 u) {
   Light light = fetchLight(selectLight(scene, u.x));
-  return isTriangleLight(light) ? sampleTriangleLight(scene, light, p, u.yz) : samplePunctualLight(light, p);
+  if (isTriangleLight(light)) return sampleTriangleLight(scene, light, p, u.yz);
+  if (isLightType(light, LIGHT_ENVIRONMENT, SCENE_FEATURE_ENVIRONMENT)) return sampleEnvironmentLight(scene, light, u.yz);
+  return samplePunctualLight(light, p);
 }
 
 float powerHeuristic(float a, float b) {

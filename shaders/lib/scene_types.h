@@ -113,8 +113,9 @@ GPU_CONST LIGHT_TRIANGLE = 0u;
 GPU_CONST LIGHT_POINT = 1u;
 GPU_CONST LIGHT_SPOT = 2u;
 GPU_CONST LIGHT_DIRECTIONAL = 3u;
+GPU_CONST LIGHT_ENVIRONMENT = 4u;  // SceneData.environment (one at most)
 
-// Every light of the scene: emissive triangles and KHR_lights_punctual lights, in one list that is
+// Every light of the scene: emissive triangles, KHR_lights_punctual lights and the environment, in one list that is
 // sampled in proportion to (estimated) power through the cumulative distribution `cdf`.
 struct Light {
   vec3 position;    // point/spot position
@@ -145,9 +146,24 @@ GPU_SIZE(Camera, 64)
 // The scene as the shaders see it. The BVH's nodes and triangles, the triangles' shading, the vertices,
 // materials and lights are read as texels, through GpuScene::sceneTexels (bvh.glsl, scene_texels.glsl);
 // the textures, read in textured scenes only, through these buffer references.
+// The environment light (scene/environment.h says its convention): an equirectangular map of
+// piecewise-constant texels, drawn by luminance x sin(theta) through a cdf of rows and one of columns
+// per row.
+struct EnvironmentMap {
+  DeviceAddress texels;     // vec4[width * height]: rgb radiance, a the texel's probability
+  DeviceAddress rowCdf;     // float[height], inclusive
+  DeviceAddress columnCdf;  // float[width * height], each row's inclusive
+  uint width;
+  uint height;
+  float rotationCos;        // of the angle the environment is turned by about +Y
+  float rotationSin;
+};
+GPU_SIZE(EnvironmentMap, 40)
+
 struct SceneData {
   DeviceAddress textures;    // TextureInfo[]
   DeviceAddress texels;      // uint[] (RGBA8)
+  DeviceAddress environment;  // EnvironmentMap, or 0 for none
   Camera camera;
   vec3 boundsMin;
   uint lightCount;
@@ -157,9 +173,9 @@ struct SceneData {
   // scene by a power of two scales it exactly). Every length tolerance of the shaders (ray offsets near
   // the origin, coincidence tests) is relative to it, so an image does not change with the scene's units.
   float scale;
-  uint pad0;
+  uint environmentLight;  // its index in the light list, or NO_LIGHT
 };
-GPU_SIZE(SceneData, 16 + 64 + 32 + 8)
+GPU_SIZE(SceneData, 24 + 64 + 32 + 8)
 
 // Specialization constant ids: feature variants a scene may not call for, so the pipeline is compiled
 // without them (less JIT time on lavapipe, no dead branches).
@@ -180,7 +196,8 @@ GPU_CONST SCENE_FEATURE_POINT_LIGHTS = 512u;
 GPU_CONST SCENE_FEATURE_SPOT_LIGHTS = 1024u;
 GPU_CONST SCENE_FEATURE_DIRECTIONAL_LIGHTS = 2048u;
 GPU_CONST SCENE_FEATURE_PUNCTUAL_LIGHTS = 512u | 1024u | 2048u;
-GPU_CONST SCENE_FEATURES_ALL = 4095u;
+GPU_CONST SCENE_FEATURE_ENVIRONMENT = 4096u;
+GPU_CONST SCENE_FEATURES_ALL = 8191u;
 // Ids from SPEC_METHOD_FIRST on belong to each method's passes (vpl_types.h).
 GPU_CONST SPEC_METHOD_FIRST = 1u;
 

@@ -1,7 +1,8 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // Reference path tracer: one path per pixel for one sample index. Unidirectional, next-event estimation
-// with MIS (power heuristic) against BRDF sampling for area lights, NEE alone for punctual lights,
+// with MIS (power heuristic) against BRDF sampling for area lights and the environment (which rays that
+// leave the scene see), NEE alone for punctual lights,
 // Russian roulette after `rouletteDepth` bounces and no depth cap unless `maxDepth` > 0.
 #include "lib/accumulate.glsl"
 #include "lib/integrator.glsl"
@@ -28,7 +29,15 @@ vec3 tracePath(SceneData scene, vec3 origin, vec3 dir, QmcPixel qmc, inout Rng r
   for (uint depth = 0u;; ++depth) {
     Hit hit;
     rays += 1u;
-    if (!closestHit(scene, origin, dir, INF, hit)) break;
+    if (!closestHit(scene, origin, dir, INF, hit)) {
+      if (hasEnvironment(scene)) {
+        float density;
+        vec3 Le = environmentRadiance(scene, dir, density);
+        float weight = depth > 0u ? powerHeuristic(brdfPdf, environmentLightPdf(scene, density)) : 1.0;
+        radiance += throughput * Le * weight;
+      }
+      break;
+    }
     Surface s = loadSurface(scene, hit, origin, dir);
     if (s.lightIndex != NO_LIGHT && maxComponent(s.emission) > 0.0) {
       float weight = 1.0;

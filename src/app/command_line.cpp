@@ -38,6 +38,15 @@ const OptionTable<SceneFileSettings>& SceneFileSettings::options() {
                     "index of the glTF camera to render through (default: the first in the scene)"),
       flagOption("--allow-outside-files", &SceneFileSettings::allowOutsideFiles,
                  "let buffer and image URIs name files outside the scene's folder"),
+      textOption("--environment", &SceneFileSettings::environment, "FILE.exr|FILE.hdr",
+                 "light the scene with an equirectangular environment (Mitsuba's convention: +Y up, row 0 the "
+                 "zenith, -Z the left edge's centre); the path tracer only"),
+      colorOption("--environment-color", &SceneFileSettings::environmentColor, 0, 1e30,
+                  "light the scene with a constant environment of this radiance"),
+      numberOption("--environment-strength", &SceneFileSettings::environmentStrength, 0, 1e30, "S",
+                   "scales the environment's radiance (default 1)"),
+      numberOption("--environment-rotation", &SceneFileSettings::environmentRotation, -36000, 36000, "DEGREES",
+                   "turns the environment about +Y (right-handed; default 0)"),
   };
   return table;
 }
@@ -46,6 +55,15 @@ SceneLoadOptions SceneFileSettings::load() const {
   SceneLoadOptions load;
   if (camera) load.camera = int(*camera);
   load.allowOutsideFiles = allowOutsideFiles;
+  load.environment.file = environment;
+  load.environment.color = environmentColor;
+  if (environment && environmentColor)
+    throw UsageError("--environment and --environment-color: give one of them");
+  if (!load.environment.given() && (environmentStrength || environmentRotation))
+    throw UsageError(std::string(environmentStrength ? "--environment-strength" : "--environment-rotation") +
+                     " without an environment (--environment or --environment-color)");
+  load.environment.strength = environmentStrength.value_or(1);
+  load.environment.rotationDegrees = environmentRotation.value_or(0);
   return load;
 }
 
@@ -86,7 +104,8 @@ int validationExit(const VulkanContext& ctx, int code) {
   return code;
 }
 
-void printWarnings(const Scene& scene) {
+void printSceneNotes(const Scene& scene) {
+  if (scene.environment) fprintf(stderr, "environment: %s\n", describeEnvironment(*scene.environment).c_str());
   for (const auto& w : scene.warnings) fprintf(stderr, "warning: %s: %s\n", scene.name.c_str(), w.c_str());
 }
 

@@ -35,6 +35,9 @@ struct SceneFileSettings {
   static constexpr const char* kGroup = "scene file";
   std::optional<uint32_t> camera;
   bool allowOutsideFiles = false;
+  std::optional<std::string> environment;
+  std::optional<glm::vec3> environmentColor;
+  std::optional<float> environmentStrength, environmentRotation;
   static const OptionTable<SceneFileSettings>& options();
   SceneLoadOptions load() const;
 };
@@ -71,7 +74,8 @@ void checkOutputFiles(const OutputFiles& files, const std::string& command);
 std::unique_ptr<VulkanContext> openDevice(const DeviceSettings& device);
 // 4 where the validation layer reported errors, else `code`.
 int validationExit(const VulkanContext& ctx, int code);
-void printWarnings(const Scene& scene);
+// The environment light, if any, and the loader's warnings, on stderr.
+void printSceneNotes(const Scene& scene);
 
 // A progress bar on a terminal, naming the stage, the time elapsed and an estimate of the time left;
 // nothing when stderr is a file or a pipe.

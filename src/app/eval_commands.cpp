@@ -158,7 +158,7 @@ int sweepCommand(int argc, char** argv) {
   std::filesystem::create_directories(dir);
 
   Scene scene = loadGltf(args.positional[0], c->scene.load());
-  printWarnings(scene);
+  printSceneNotes(scene);
   const std::string referencePath = c->reference.value_or(dir + "/reference.exr");
   const nlohmann::json done = c->resume ? resumedRows(dir, scene.name, sweep, referencePath) : nlohmann::json::array();
   auto ctx = openDevice(c->device);
@@ -259,7 +259,7 @@ int referenceCommand(int argc, char** argv) {
   checkOutputFiles(c->output, "reference");
   if (c->seconds && c->iterations) throw UsageError("reference: give --time or --iterations, not both");
   Scene scene = loadGltf(args.positional[0], c->scene.load());
-  printWarnings(scene);
+  printSceneNotes(scene);
   auto ctx = openDevice(c->device);
   PipelineLibrary pipelines(*ctx);
   GpuScene gpuScene = uploadScene(*ctx, scene);

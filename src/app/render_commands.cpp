@@ -113,7 +113,7 @@ int renderCommand(int argc, char** argv) {
   if (!c) return 0;
   checkOutputFiles(c->output, "render");
   Scene scene = loadGltf(c->scenePath, c->scene.load());
-  printWarnings(scene);
+  printSceneNotes(scene);
   printPlan(c->render, scene);  // before the device: a contradiction is a usage error at once
   auto ctx = openDevice(c->device);
   PipelineLibrary pipelines(*ctx, c->device.shaderDir ? folderShaderSource(*c->device.shaderDir) : embeddedShaderSource());
@@ -140,7 +140,7 @@ int watchCommand(int argc, char** argv) {
   session.scenePath = c->scenePath;
   session.load = c->scene.load();
   Scene scene = loadGltf(c->scenePath, session.load);
-  printWarnings(scene);
+  printSceneNotes(scene);
   printPlan(c->render, scene);
   auto ctx = openDevice(c->device);
   PipelineLibrary pipelines(*ctx, folderShaderSource(session.shaderFolder.string()));
@@ -194,7 +194,7 @@ int explainCommand(int argc, char** argv) {
   if (args.positional.size() != 1) throw UsageError("explain takes exactly one scene file");
   recordGivenOptions(args, c->render);
   Scene scene = loadGltf(args.positional[0], c->scene.load());
-  printWarnings(scene);
+  printSceneNotes(scene);
   SceneFeatures features = analyseScene(scene);
   printf("%s: %s\n", scene.name.c_str(), describeFeatures(features).c_str());
   if (c->render.method != Method::Auto) {

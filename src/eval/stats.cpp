@@ -58,7 +58,8 @@ nlohmann::json sceneJson(const std::string& name, const GpuScene& scene) {
           {"vertices", s.vertices},
           {"materials", s.materials},
           {"textures", s.textures},
-          {"lights", {{"emissive_triangles", s.emissiveTriangles}, {"punctual", s.punctualLights}}},
+          {"lights", {{"emissive_triangles", s.emissiveTriangles}, {"punctual", s.punctualLights},
+                      {"environment", s.environment.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.environment)}}},
           {"surface_area", s.surfaceArea},
           {"bvh", {{"nodes", s.bvhNodes}, {"depth", s.bvhDepth}, {"build_ms", s.bvhBuildMs}}}};
 }

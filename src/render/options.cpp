@@ -42,6 +42,19 @@ double parseNumber(const std::string& option, const std::string& text, double lo
   return parsed;
 }
 
+glm::vec3 parseColor(const std::string& option, const std::string& text, double lo, double hi) {
+  glm::vec3 color(0);
+  size_t start = 0;
+  for (int c = 0; c < 3; ++c) {
+    const size_t comma = text.find(',', start);
+    if ((c < 2) != (comma != std::string::npos))
+      throw UsageError(option + ": expected R,G,B (three numbers), got '" + text + "'");
+    color[c] = float(parseNumber(option, text.substr(start, c < 2 ? comma - start : std::string::npos), lo, hi));
+    start = comma + 1;
+  }
+  return color;
+}
+
 std::string choiceList(const std::vector<std::string>& names, const char* separator) {
   std::string list;
   for (const std::string& n : names) list += (list.empty() ? "" : separator) + n;

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
@@ -60,6 +61,8 @@ namespace option_detail {
 std::string integerRange(uint64_t lo, uint64_t hi);
 uint64_t parseInteger(const std::string& option, const std::string& text, uint64_t lo, uint64_t hi);
 double parseNumber(const std::string& option, const std::string& text, double lo, double hi);
+// Three numbers separated by commas, each in [lo, hi].
+glm::vec3 parseColor(const std::string& option, const std::string& text, double lo, double hi);
 // The shortest text that parses back to the same T.
 template <class T>
 std::string formatNumber(T value) {
@@ -180,6 +183,24 @@ Option<G> textOption(std::string name, F G::*field, std::string valueName, std::
   o.json = [field](const G& g) {
     auto v = option_detail::valueOf(g.*field);
     return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+  };
+  return o;
+}
+
+// An RGB colour field (std::optional<glm::vec3>), given as R,G,B, each in [lo, hi].
+template <class G>
+Option<G> colorOption(std::string name, std::optional<glm::vec3> G::*field, double lo, double hi, std::string help) {
+  Option<G> o{std::move(name), "R,G,B", std::move(help), G::kGroup};
+  o.parse = [field, lo, hi, n = o.name](G& g, const std::string& text) { g.*field = option_detail::parseColor(n, text, lo, hi); };
+  o.format = [field](const G& g) -> std::optional<std::string> {
+    if (!(g.*field)) return std::nullopt;
+    const glm::vec3 c = *(g.*field);
+    return option_detail::formatNumber(c.x) + "," + option_detail::formatNumber(c.y) + "," + option_detail::formatNumber(c.z);
+  };
+  o.json = [field](const G& g) {
+    if (!(g.*field)) return nlohmann::json(nullptr);
+    const glm::vec3 c = *(g.*field);
+    return nlohmann::json::array({c.x, c.y, c.z});
   };
   return o;
 }

@@ -927,6 +927,7 @@ class GltfLoader {
       scene_.warnings.push_back(std::to_string(degenerateTriangles_) + " zero-area triangles skipped");
     if (scene_.triangles.empty()) failNothingToRender();
     rebaseToOrigin();
+    if (options_.environment.given()) scene_.environment = loadEnvironment(options_.environment);
     if (!scene_.camera.fromFile) {  // frame the bounds from +z
       glm::vec3 center = (scene_.boundsMin + scene_.boundsMax) * 0.5f;
       float radius = glm::length(scene_.boundsMax - scene_.boundsMin) * 0.5f;

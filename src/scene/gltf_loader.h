@@ -15,6 +15,7 @@ struct SceneLoadOptions {
   // Elements one accessor may have (never more than the loader's own limit, 2^28). The fuzzer lowers it:
   // an accessor without a buffer view is that many zeros, gigabytes from a few bytes of input.
   size_t maxAccessorElements = size_t(1) << 28;
+  EnvironmentOptions environment;  // an environment light to light the scene with, if given
 };
 
 Scene loadGltf(const std::string& path, const SceneLoadOptions& options = {});

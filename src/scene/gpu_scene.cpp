@@ -71,6 +71,23 @@ void checkSceneFitsDevice(const VulkanContext& ctx, const Scene& scene) {
                               " device-local heap of " + ctx.info.name + ": the scene is too big for this device");
 }
 
+// The environment's map and its sampling tables; SceneData.environment addresses them.
+void uploadEnvironment(VulkanContext& ctx, const Environment& env, GpuScene& g) {
+  g.environmentTexels = createBufferWith<glm::vec4>(ctx, env.texels, "environment texels");
+  g.environmentRowCdf = createBufferWith<float>(ctx, env.rowCdf, "environment row cdf");
+  g.environmentColumnCdf = createBufferWith<float>(ctx, env.columnCdf, "environment column cdf");
+  gpu::EnvironmentMap map{};
+  map.texels = g.environmentTexels.address;
+  map.rowCdf = g.environmentRowCdf.address;
+  map.columnCdf = g.environmentColumnCdf.address;
+  map.width = env.width;
+  map.height = env.height;
+  map.rotationCos = std::cos(env.rotationRadians);
+  map.rotationSin = std::sin(env.rotationRadians);
+  g.environmentMap = createBufferWith<gpu::EnvironmentMap>(ctx, std::vector<gpu::EnvironmentMap>{map}, "environment map");
+  g.data.environment = g.environmentMap.address;
+}
+
 }  // namespace
 
 GpuScene uploadScene(VulkanContext& ctx, const Scene& scene) {
@@ -104,6 +121,10 @@ GpuScene uploadScene(VulkanContext& ctx, const Scene& scene) {
   g.data.boundsMin = scene.boundsMin;
   g.data.boundsMax = scene.boundsMax;
   g.data.scale = sceneLengthScale(scene.boundsMin, scene.boundsMax);
+  g.data.environmentLight = gpu::NO_LIGHT;
+  for (uint32_t i = 0; i < lights.size(); ++i)
+    if (lights[i].type == gpu::LIGHT_ENVIRONMENT) g.data.environmentLight = i;
+  if (scene.environment) uploadEnvironment(ctx, *scene.environment, g);
   g.camera = scene.camera;
   setCamera(ctx, g, makeCamera(scene.camera, 1, 1));
 
@@ -112,6 +133,7 @@ GpuScene uploadScene(VulkanContext& ctx, const Scene& scene) {
   g.summary.materials = scene.materials.size();
   g.summary.textures = scene.textures.size();
   g.summary.punctualLights = scene.punctualLights.size();
+  if (scene.environment) g.summary.environment = describeEnvironment(*scene.environment);
   for (auto& l : lights) g.summary.emissiveTriangles += l.type == gpu::LIGHT_TRIANGLE;
   for (const auto& t : g.ordered) g.summary.surfaceArea += 0.5 * glm::length(glm::cross(t.edge1, t.edge2));
   g.summary.bvhNodes = g.bvh.nodes.size();
@@ -141,7 +163,7 @@ void setImageSize(VulkanContext& ctx, GpuScene& g, uint32_t width, uint32_t heig
 void destroyGpuScene(VulkanContext&, GpuScene& g) {
   g.sceneTexels.reset();
   for (Buffer* b : {&g.nodes, &g.triangles, &g.shading, &g.vertices, &g.materials, &g.textures, &g.texels, &g.lights,
-                    &g.sceneData})
+                    &g.sceneData, &g.environmentTexels, &g.environmentRowCdf, &g.environmentColumnCdf, &g.environmentMap})
     b->reset();
 }
 

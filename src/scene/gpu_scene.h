@@ -21,10 +21,12 @@ struct SceneSummary {
   uint32_t bvhDepth = 0;
   double bvhBuildMs = 0;
   double surfaceArea = 0;  // one side of every triangle, world units^2
+  std::string environment;  // describeEnvironment, or empty for none
 };
 
 struct GpuScene {
   Buffer nodes, triangles, shading, vertices, materials, textures, texels, lights, sceneData;
+  Buffer environmentTexels, environmentRowCdf, environmentColumnCdf, environmentMap;  // empty without one
   // nodes, triangles, shading, vertices, materials and lights again as texel buffers (kSceneTexelFormats),
   // in the descriptor set every pass that traces rays or shades binds (dispatch's sets.scene).
   TexelBufferSet sceneTexels;

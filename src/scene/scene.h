@@ -7,6 +7,9 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
+#include "scene/environment.h"
 #include "shaders/lib/scene_types.h"
 
 namespace manylight {
@@ -48,6 +51,7 @@ struct Scene {
   std::vector<gpu::Material> materials;
   std::vector<SceneTexture> textures;
   std::vector<PunctualLight> punctualLights;
+  std::optional<Environment> environment;  // given on the command line, not by the file
   SceneCamera camera;
   glm::vec3 boundsMin{0};
   glm::vec3 boundsMax{0};

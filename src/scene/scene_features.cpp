@@ -28,6 +28,7 @@ constexpr ShaderFeature kShaderFeatures[] = {
     {gpu::SCENE_FEATURE_POINT_LIGHTS, "point lights"},
     {gpu::SCENE_FEATURE_SPOT_LIGHTS, "spot lights"},
     {gpu::SCENE_FEATURE_DIRECTIONAL_LIGHTS, "directional lights"},
+    {gpu::SCENE_FEATURE_ENVIRONMENT, "environment light"},
 };
 
 }  // namespace
@@ -40,6 +41,7 @@ uint32_t sceneFeatureBits(const SceneFeatures& f) {
   if (f.pointLights) bits |= gpu::SCENE_FEATURE_POINT_LIGHTS;
   if (f.spotLights) bits |= gpu::SCENE_FEATURE_SPOT_LIGHTS;
   if (f.directionalLights) bits |= gpu::SCENE_FEATURE_DIRECTIONAL_LIGHTS;
+  if (f.environment) bits |= gpu::SCENE_FEATURE_ENVIRONMENT;
   return bits;
 }
 
@@ -112,6 +114,7 @@ SceneFeatures analyseScene(const Scene& scene) {
     else if (light.type == gpu::LIGHT_DIRECTIONAL) f.directionalLights++;
     else f.pointLights++;
   }
+  f.environment = scene.environment.has_value();
   f.scale = sceneLengthScale(scene.boundsMin, scene.boundsMax);
   return f;
 }
@@ -130,7 +133,8 @@ std::string describeFeatures(const SceneFeatures& f) {
          n(f.nearMirror) + " near-mirror), " + n(f.metallic) + " metallic, " + n(f.anisotropic) + " anisotropic, " +
          n(f.textured) + " textured (" + n(f.textures) + " textures), " + n(f.emissive) + " emissive; " + n(f.emissiveTriangles) +
          " emissive triangles, " + n(f.pointLights) + " point, " + n(f.spotLights) + " spot, " +
-         n(f.directionalLights) + " directional lights; scale " + formatScale(f.scale);
+         n(f.directionalLights) + " directional lights" + (f.environment ? ", an environment light" : "") +
+         "; scale " + formatScale(f.scale);
 }
 
 }  // namespace manylight

@@ -28,6 +28,7 @@ struct SceneFeatures {
   uint32_t textures = 0;     // in the file (the shaders' texture code is specialised on this)
   uint64_t triangles = 0, emissiveTriangles = 0;
   uint32_t pointLights = 0, spotLights = 0, directionalLights = 0;
+  bool environment = false;  // an environment light (scene/environment.h)
   uint32_t specularLobe = 0;  // metallic > 0 or specularFactor > 0: materials - lambert
   uint32_t textureSlots = 0;  // gpu::SCENE_FEATURE_*_TEXTURE bits of the slots some used material fills
   float scale = 1;           // sceneLengthScale
@@ -35,7 +36,9 @@ struct SceneFeatures {
   uint64_t causticCasterTriangles = 0;
   glm::vec3 casterBoundsMin{0}, casterBoundsMax{0};
 
-  uint32_t lights() const { return uint32_t(emissiveTriangles) + pointLights + spotLights + directionalLights; }
+  uint32_t lights() const {
+    return uint32_t(emissiveTriangles) + pointLights + spotLights + directionalLights + (environment ? 1 : 0);
+  }
 };
 
 SceneFeatures analyseScene(const Scene& scene);

@@ -10,7 +10,8 @@ float luminance(glm::vec3 c) { return glm::dot(c, glm::vec3(0.2126f, 0.7152f, 0.
 // Emitted power (luminance-weighted) of each light, the basis of its selection probability.
 // Area: pi * L * A per emitting side (Lambertian emitter). Point: 4 pi I. Spot: 2 pi I (1 - cos(mid-cone)),
 // the power inside the cone halfway between inner and outer. Directional: E * pi R^2 with R the radius of
-// the scene's bounding sphere, the cross-section it lights.
+// the scene's bounding sphere, the cross-section it lights; the environment likewise, pi R^2 times its
+// radiance's integral over the sphere.
 float estimatedPower(const gpu::Light& light, glm::vec3 emission, bool doubleSided, float sceneRadius) {
   switch (light.type) {
     case gpu::LIGHT_TRIANGLE: return float(M_PI) * luminance(emission) * light.area * (doubleSided ? 2.f : 1.f);
@@ -53,6 +54,12 @@ std::vector<gpu::Light> buildLightList(const Scene& scene, std::span<const gpu::
     if (!(p > 0)) continue;
     lights.push_back(light);
     power.push_back(p);
+  }
+  if (scene.environment && scene.environment->luminanceIntegral > 0) {
+    gpu::Light light{};
+    light.type = gpu::LIGHT_ENVIRONMENT;
+    lights.push_back(light);
+    power.push_back(float(M_PI * sceneRadius * sceneRadius * scene.environment->luminanceIntegral));
   }
   double total = 0;
   for (float p : power) total += p;

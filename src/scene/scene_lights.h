@@ -1,5 +1,5 @@
-// The light list the shaders sample: emissive triangles and punctual lights, each with a selection
-// probability proportional to its estimated emitted power.
+// The light list the shaders sample: emissive triangles, punctual lights and the environment (last), each
+// with a selection probability proportional to its estimated emitted power.
 #pragma once
 #include <span>
 #include <vector>

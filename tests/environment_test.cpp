@@ -1,0 +1,235 @@
+// The environment light: its sampling tables on the host, then on the device the furnace (a convex
+// diffuse object under a constant environment is its albedo times the environment, every channel), a
+// floor's irradiance from an importance-sampled map against the map's own integral, Mitsuba's
+// equirectangular convention and the rotation, .hdr files, bad files, and the methods that take it.
+#include <gtest/gtest.h>
+#include <stb_image_write.h>
+
+#include <cmath>
+
+#include "render/image_compare.h"
+#include "scene/environment.h"
+#include "scene/gltf_loader.h"
+#include "scene_builder.h"
+#include "test_support.h"
+
+namespace manylight::test {
+namespace {
+
+double luminance(glm::vec3 c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; }
+
+TEST(EnvironmentTables, TexelsAreDrawnByLuminanceTimesSinThetaAndTheIntegralIsTheSpheres) {
+  const uint32_t width = 4, height = 8;
+  std::vector<glm::vec3> radiance;
+  for (uint32_t i = 0; i < width * height; ++i) radiance.push_back(glm::vec3(1 + i % 3, 2, 0.5f * (i % 5)));
+  const Environment env = makeEnvironment("test", width, height, radiance, 2, 0);
+  double total = 0, weightSum = 0;
+  for (uint32_t i = 0; i < width * height; ++i) {
+    total += env.texels[i].w;
+    weightSum += luminance(2.0f * radiance[i]) * std::sin(M_PI * (i / width + 0.5) / height);
+  }
+  EXPECT_NEAR(total, 1.0, 1e-6);
+  for (uint32_t i = 0; i < width * height; ++i) {
+    const double expected = luminance(2.0f * radiance[i]) * std::sin(M_PI * (i / width + 0.5) / height) / weightSum;
+    EXPECT_NEAR(env.texels[i].w, expected, 1e-6) << i;
+    EXPECT_EQ(glm::vec3(env.texels[i]), 2.0f * radiance[i]) << i;  // the strength applied
+  }
+  EXPECT_EQ(env.rowCdf.back(), 1.0f);
+  for (uint32_t y = 0; y < height; ++y) EXPECT_EQ(env.columnCdf[y * width + width - 1], 1.0f);
+  // A constant environment of luminance 1 integrates to the sphere's 4 pi (midpoint rule in theta).
+  EnvironmentOptions white;
+  white.color = glm::vec3(1);
+  EXPECT_NEAR(loadEnvironment(white).luminanceIntegral, 4 * M_PI, 4 * M_PI * 2e-3);
+}
+
+TEST(EnvironmentTables, BadFilesAndValuesAreRefusedNamingThem) {
+  const std::string dir = tempDir("environment-bad");
+  EnvironmentOptions missing;
+  missing.file = dir + "/missing.exr";
+  try {
+    loadEnvironment(missing);
+    FAIL() << "a missing file was taken";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.exr"), std::string::npos) << e.what();
+  }
+  EnvironmentOptions png;
+  png.file = dir + "/sky.png";
+  const std::vector<uint8_t> pixel = {255, 255, 255};
+  stbi_write_png(png.file->c_str(), 1, 1, 3, pixel.data(), 3);
+  EXPECT_THROW(loadEnvironment(png), SceneError);
+  EnvironmentOptions negative;
+  negative.file = dir + "/negative.exr";
+  Image image = blackImage(2, 1);
+  image.pixels[1] = glm::vec4(1, -1, 1, 1);
+  writeExr(*negative.file, image, {});
+  try {
+    loadEnvironment(negative);
+    FAIL() << "a negative texel was taken";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("texel (1, 0)"), std::string::npos) << e.what();
+  }
+}
+
+// The map direction of texel (x, y)'s centre, by Mitsuba's convention written out here on its own.
+glm::vec3 texelCentreDirection(uint32_t x, uint32_t y, uint32_t width, uint32_t height) {
+  const double phi = 2 * M_PI * (x + 0.5) / width, theta = M_PI * (y + 0.5) / height;
+  return glm::vec3(std::sin(theta) * std::sin(phi), std::cos(theta), -std::sin(theta) * std::cos(phi));
+}
+
+// A quaternion (x, y, z, w) that turns -z, where a glTF camera looks, to unit direction d.
+glm::vec4 lookAlong(glm::vec3 d) {
+  const glm::vec3 from(0, 0, -1), axis = glm::cross(from, d);
+  const float w = 1 + glm::dot(from, d);
+  const glm::vec4 q(axis, w);
+  return q / glm::length(q);
+}
+
+class EnvironmentLight : public GpuTest {
+ protected:
+  static Image render(const std::string& path, const EnvironmentOptions& environment, const std::string& args,
+                      uint32_t width, uint32_t height) {
+    SceneLoadOptions load;
+    load.environment = environment;
+    GpuScene scene = uploadScene(context(), loadGltf(path, load));
+    MethodRun run = runArgs(scene, args, width, height);
+    destroyGpuScene(context(), scene);
+    expectCleanRender(run.output);
+    return run.output.image;
+  }
+  static EnvironmentOptions constant(glm::vec3 color) {
+    EnvironmentOptions o;
+    o.color = color;
+    return o;
+  }
+};
+
+// A convex diffuse object under a constant environment L sees L over its whole hemisphere: every point
+// of it is albedo x L, in every channel; the pixels around it see L itself.
+TEST_F(EnvironmentLight, AConvexDiffuseObjectUnderAConstantEnvironmentIsItsAlbedoTimesIt) {
+  GltfBuilder b;
+  std::vector<glm::vec3> positions;
+  std::vector<uint32_t> indices;
+  icosphere(2, 1, false, positions, indices);
+  const glm::vec3 albedo(0.8f, 0.5f, 0.2f), L(1.0f, 2.0f, 0.5f);
+  b.addMesh(positions, indices, b.addMaterial(lambertMaterial(albedo)));
+  b.setCamera({0, 0, 4}, 0.6f);
+  const std::string path = b.write(tempDir("environment-furnace") + "/sphere.gltf");
+  EnvironmentOptions environment = constant(L / 2.0f);
+  environment.strength = 2;
+  const uint32_t size = 32;
+  const Image image = render(path, environment, "--method pt --spp 256", size, size);
+  // The middle 6x6 pixels lie on the sphere, the corners off it.
+  glm::dvec3 onSphere(0);
+  for (uint32_t y = 13; y < 19; ++y)
+    for (uint32_t x = 13; x < 19; ++x) onSphere += glm::dvec3(image.pixels[y * size + x]) / 36.0;
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(onSphere[c], albedo[c] * L[c], 0.01 * albedo[c] * L[c]) << "channel " << c;
+    EXPECT_NEAR(image.pixels[0][c], L[c], 1e-5) << "channel " << c;  // a camera ray that escapes
+  }
+}
+
+// A flat diffuse floor under a map with a sun far brighter than its sky: every floor point sees the
+// upper hemisphere, so it is albedo / pi x the cosine-weighted integral of the map's upper half, which
+// the test sums texel by texel (each texel's cos-weighted solid angle exactly). The path tracer draws
+// the sun by NEE and the sky mostly by BRDF samples: both halves of MIS are needed to get it right.
+TEST_F(EnvironmentLight, AFloorUnderAnImportanceSampledMapGetsTheMapsIrradiance) {
+  const uint32_t width = 32, height = 16;
+  Image map = blackImage(width, height);
+  for (uint32_t y = 0; y < height; ++y)
+    for (uint32_t x = 0; x < width; ++x) {
+      glm::vec3 c = y < height / 2 ? glm::vec3(0.3f, 0.5f, 1.0f) * (1.0f + 0.1f * x / width) : glm::vec3(0.4f, 0.3f, 0.2f);
+      if (x == 5 && y == 3) c = glm::vec3(2000, 1500, 800);  // the sun
+      map.pixels[y * width + x] = glm::vec4(c, 1);
+    }
+  const std::string dir = tempDir("environment-floor");
+  EnvironmentOptions environment;
+  environment.file = dir + "/sky.exr";
+  environment.rotationDegrees = 33;  // a floor's irradiance does not depend on it
+  writeExr(*environment.file, map, {});
+  glm::dvec3 irradiance(0);
+  for (uint32_t y = 0; y < height / 2; ++y) {
+    const double s0 = std::sin(M_PI * y / height), s1 = std::sin(M_PI * (y + 1) / height);
+    const double cosWeightedSolidAngle = 0.5 * (s1 * s1 - s0 * s0) * 2 * M_PI / width;
+    for (uint32_t x = 0; x < width; ++x) irradiance += glm::dvec3(glm::vec3(map.pixels[y * width + x])) * cosWeightedSolidAngle;
+  }
+  GltfBuilder b;
+  const glm::vec3 albedo(0.5f, 0.6f, 0.7f);
+  b.addMesh({{-20, 0, -20}, {20, 0, -20}, {20, 0, 20}, {-20, 0, 20}}, {0, 2, 1, 0, 3, 2}, b.addMaterial(lambertMaterial(albedo)));
+  b.setCamera({0, 1, 0}, 0.5f, kLookDown);
+  const Image image = render(b.write(dir + "/floor.gltf"), environment, "--method pt --spp 1024", 16, 16);
+  for (int c = 0; c < 3; ++c) {
+    const double expected = albedo[c] / M_PI * irradiance[c];
+    EXPECT_NEAR(imageMean(image, c), expected, 0.01 * expected) << "channel " << c;
+  }
+}
+
+// A camera looking along the centre of texel (x, y)'s direction sees that texel's colour; turned by
+// the rotation, it sees the texel whose map direction is R_y(-angle) times its own.
+TEST_F(EnvironmentLight, CameraRaysSeeTheTexelMitsubasConventionNamesAndTheRotationTurnsIt) {
+  const uint32_t width = 8, height = 4;
+  Image map = blackImage(width, height);
+  for (uint32_t i = 0; i < width * height; ++i) map.pixels[i] = glm::vec4(float(i % width), float(i / width), 1, 1);
+  const std::string dir = tempDir("environment-convention");
+  EnvironmentOptions environment;
+  environment.file = dir + "/map.exr";
+  writeExr(*environment.file, map, {});
+  for (const auto& [x, y] : std::vector<std::pair<uint32_t, uint32_t>>{{0, 1}, {2, 0}, {5, 2}, {7, 3}}) {
+    SCOPED_TRACE("texel " + std::to_string(x) + ", " + std::to_string(y));
+    const glm::vec3 d = texelCentreDirection(x, y, width, height);
+    GltfBuilder b;
+    b.addMesh({-d * 100.0f + glm::vec3(1, 0, 0), -d * 100.0f + glm::vec3(0, 1, 0), -d * 100.0f + glm::vec3(0, 0, 1)},
+              {0, 1, 2}, b.addMaterial(lambertMaterial(glm::vec3(0.5f))));  // behind the camera
+    b.setCamera({0, 0, 0}, 0.01f, lookAlong(d));
+    const std::string path = b.write(dir + "/view.gltf");
+    const Image seen = render(path, environment, "--method pt --spp 1", 4, 4);
+    EXPECT_EQ(glm::vec3(seen.pixels[5]), glm::vec3(map.pixels[y * width + x]));
+    // Turned by 90 degrees, d finds the texel of R_y(-90) d = (-d.z, d.y, d.x).
+    environment.rotationDegrees = 90;
+    const Image turned = render(path, environment, "--method pt --spp 1", 4, 4);
+    const glm::vec3 mapDir(-d.z, d.y, d.x);
+    double u = std::atan2(mapDir.x, -mapDir.z) / (2 * M_PI);
+    u -= std::floor(u);
+    const uint32_t tx = std::min(width - 1, uint32_t(u * width)), ty = std::min(height - 1, uint32_t(std::acos(mapDir.y) / M_PI * height));
+    EXPECT_EQ(glm::vec3(turned.pixels[5]), glm::vec3(map.pixels[ty * width + tx])) << "turned: texel " << tx << ", " << ty;
+    // A whole turn is none.
+    environment.rotationDegrees = 360;
+    EXPECT_EQ(glm::vec3(render(path, environment, "--method pt --spp 1", 4, 4).pixels[5]), glm::vec3(seen.pixels[5]));
+    environment.rotationDegrees = 0;
+  }
+}
+
+// Radiance .hdr files (stb_image) give the same light as the EXR of the same values.
+TEST_F(EnvironmentLight, AnHdrFileIsReadAsItsValues) {
+  const std::string dir = tempDir("environment-hdr");
+  const std::vector<float> rgb = {0.25f, 0.5f, 1.0f, 4.0f, 2.0f, 1.0f};  // 2 x 1
+  EnvironmentOptions hdr;
+  hdr.file = dir + "/sky.hdr";
+  ASSERT_TRUE(stbi_write_hdr(hdr.file->c_str(), 2, 1, 3, rgb.data()));
+  const Environment env = loadEnvironment(hdr);
+  ASSERT_EQ(env.width, 2u);
+  for (int i = 0; i < 2; ++i)
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(env.texels[i][c], rgb[3 * i + c], 0.01 * rgb[3 * i + c]);  // RGBE
+}
+
+// The many-light methods refuse it by name; the plan runs the path tracer and says why.
+TEST_F(EnvironmentLight, OnlyThePathTracerTakesItAndThePlanSaysSo) {
+  SceneLoadOptions load;
+  load.environment = constant(glm::vec3(1));
+  GpuScene scene = uploadScene(context(), loadGltf(kCornell, load));
+  for (const char* method : {"vpl", "vsl", "mrcs"}) {
+    try {
+      runArgs(scene, std::string("--method ") + method, 8, 8);
+      ADD_FAILURE() << method << " took an environment light";
+    } catch (const UsageError& e) {
+      EXPECT_NE(std::string(e.what()).find("environment"), std::string::npos) << e.what();
+    }
+  }
+  MethodRun run = runArgs(scene, "--method auto --spp 4", 8, 8);
+  EXPECT_EQ(run.settings["method"], "pt");
+  EXPECT_NE(run.output.methodStats["auto_plan"].dump().find("environment light"), std::string::npos)
+      << run.output.methodStats["auto_plan"];
+  destroyGpuScene(context(), scene);
+}
+
+}  // namespace
+}  // namespace manylight::test
