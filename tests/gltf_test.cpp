@@ -201,6 +201,43 @@ TEST(Gltf, PunctualLightsAndCameraSelection) {
   }
 }
 
+// --look-from / --look-at place the camera in the file's world space whatever the file's own camera (so
+// the file's camera given back is the file's camera), --fov sets its field of view, and a file without a
+// camera is framed from +Z with the field of view given.
+TEST(Gltf, TheCommandLinesCameraOverridesTheFilesInItsWorldSpace) {
+  GltfBuilder b = quadScene();  // its camera at (0.5, 0.5, 2) looking along -z
+  const std::string path = writeDoc(transformed(b.document(), {1e4f, 0, 0}, 1), "view");
+  const Scene own = loadGltf(path);
+  SceneLoadOptions given;
+  given.view.lookFrom = glm::vec3(1e4f + 0.5f, 0.5f, 2);
+  given.view.lookAt = glm::vec3(1e4f + 0.5f, 0.5f, -5);
+  given.view.fovDegrees = 30;
+  const Scene viewed = loadGltf(path, given);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(viewed.camera.position[i], own.camera.position[i], 1e-3) << i;
+    EXPECT_NEAR(viewed.camera.forward[i], own.camera.forward[i], 1e-6) << i;
+  }
+  EXPECT_NEAR(viewed.camera.yfov, 30 * M_PI / 180, 1e-6);
+  given.view.lookAt = given.view.lookFrom;
+  EXPECT_NE(loadError(path, given).find("no view direction"), std::string::npos);
+  given.view.lookAt = glm::vec3(1e4f + 0.5f, 5, 2);
+  given.view.up = glm::vec3(0, 2, 0);  // along the view
+  EXPECT_NE(loadError(path, given).find("--up"), std::string::npos);
+
+  json noCamera = b.document();
+  noCamera.erase("cameras");
+  for (auto& node : noCamera["nodes"]) node.erase("camera");
+  SceneLoadOptions fov;
+  fov.view.fovDegrees = 20;
+  const Scene framed = loadGltf(writeDoc(noCamera, "framed"), fov);
+  EXPECT_FALSE(framed.camera.fromFile);
+  EXPECT_NEAR(framed.camera.yfov, 20 * M_PI / 180, 1e-6);
+  EXPECT_EQ(framed.camera.forward, glm::vec3(0, 0, -1));
+  // The bounding sphere (radius sqrt(2) / 2 about the quad's centre) lies inside the view.
+  const float distance = glm::length(framed.camera.position);
+  EXPECT_GT(std::sin(framed.camera.yfov / 2) * distance, std::sqrt(2.0f) / 2);
+}
+
 // A file with nothing to render says which part is missing, not just "no triangles".
 TEST(Gltf, NothingToRenderSaysWhatIsMissing) {
   json doc = quadScene().document();

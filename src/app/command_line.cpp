@@ -35,14 +35,22 @@ OptionTable<DeviceSettings> DeviceSettings::options(bool choice, bool shaderDir)
 const OptionTable<SceneFileSettings>& SceneFileSettings::options() {
   static const OptionTable<SceneFileSettings> table = {
       integerOption("--camera", &SceneFileSettings::camera, 0, 1u << 20, "N",
-                    "index of the glTF camera to render through (default: the first in the scene)"),
+                    "index of the glTF camera to render through (default: the first in the scene; without "
+                    "one, the scene's bounding sphere framed from +Z)"),
+      vectorOption("--look-from", &SceneFileSettings::lookFrom, -1e30, 1e30, "X,Y,Z",
+                   "the camera's position in the file's world space (with --look-at; overrides its camera)"),
+      vectorOption("--look-at", &SceneFileSettings::lookAt, -1e30, 1e30, "X,Y,Z", "the point the camera looks at"),
+      vectorOption("--up", &SceneFileSettings::up, -1e30, 1e30, "X,Y,Z",
+                   "the camera's up direction with --look-from (default 0,1,0)"),
+      numberOption("--fov", &SceneFileSettings::fovDegrees, 0.01, 179, "DEGREES",
+                   "the camera's vertical field of view (default: the file camera's, or 45.8)"),
       flagOption("--allow-outside-files", &SceneFileSettings::allowOutsideFiles,
                  "let buffer and image URIs name files outside the scene's folder"),
       textOption("--environment", &SceneFileSettings::environment, "FILE.exr|FILE.hdr",
                  "light the scene with an equirectangular environment (Mitsuba's convention: +Y up, row 0 the "
                  "zenith, -Z the left edge's centre); the path tracer only"),
-      colorOption("--environment-color", &SceneFileSettings::environmentColor, 0, 1e30,
-                  "light the scene with a constant environment of this radiance"),
+      vectorOption("--environment-color", &SceneFileSettings::environmentColor, 0, 1e30, "R,G,B",
+                   "light the scene with a constant environment of this radiance"),
       numberOption("--environment-strength", &SceneFileSettings::environmentStrength, 0, 1e30, "S",
                    "scales the environment's radiance (default 1)"),
       numberOption("--environment-rotation", &SceneFileSettings::environmentRotation, -36000, 36000, "DEGREES",
@@ -62,6 +70,12 @@ SceneLoadOptions SceneFileSettings::load() const {
   if (!load.environment.given() && (environmentStrength || environmentRotation))
     throw UsageError(std::string(environmentStrength ? "--environment-strength" : "--environment-rotation") +
                      " without an environment (--environment or --environment-color)");
+  if (lookFrom.has_value() != lookAt.has_value()) throw UsageError("--look-from and --look-at: give both");
+  if (up && !lookFrom) throw UsageError("--up: only with --look-from and --look-at");
+  load.view.lookFrom = lookFrom;
+  load.view.lookAt = lookAt;
+  load.view.up = up;
+  load.view.fovDegrees = fovDegrees;
   load.environment.strength = environmentStrength.value_or(1);
   load.environment.rotationDegrees = environmentRotation.value_or(0);
   return load;

@@ -34,6 +34,8 @@ struct DeviceSettings {
 struct SceneFileSettings {
   static constexpr const char* kGroup = "scene file";
   std::optional<uint32_t> camera;
+  std::optional<glm::vec3> lookFrom, lookAt, up;
+  std::optional<float> fovDegrees;
   bool allowOutsideFiles = false;
   std::optional<std::string> environment;
   std::optional<glm::vec3> environmentColor;

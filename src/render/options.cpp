@@ -42,13 +42,13 @@ double parseNumber(const std::string& option, const std::string& text, double lo
   return parsed;
 }
 
-glm::vec3 parseColor(const std::string& option, const std::string& text, double lo, double hi) {
+glm::vec3 parseVector(const std::string& option, const std::string& text, double lo, double hi) {
   glm::vec3 color(0);
   size_t start = 0;
   for (int c = 0; c < 3; ++c) {
     const size_t comma = text.find(',', start);
     if ((c < 2) != (comma != std::string::npos))
-      throw UsageError(option + ": expected R,G,B (three numbers), got '" + text + "'");
+      throw UsageError(option + ": expected three numbers separated by commas, got '" + text + "'");
     color[c] = float(parseNumber(option, text.substr(start, c < 2 ? comma - start : std::string::npos), lo, hi));
     start = comma + 1;
   }

@@ -62,7 +62,7 @@ std::string integerRange(uint64_t lo, uint64_t hi);
 uint64_t parseInteger(const std::string& option, const std::string& text, uint64_t lo, uint64_t hi);
 double parseNumber(const std::string& option, const std::string& text, double lo, double hi);
 // Three numbers separated by commas, each in [lo, hi].
-glm::vec3 parseColor(const std::string& option, const std::string& text, double lo, double hi);
+glm::vec3 parseVector(const std::string& option, const std::string& text, double lo, double hi);
 // The shortest text that parses back to the same T.
 template <class T>
 std::string formatNumber(T value) {
@@ -187,11 +187,12 @@ Option<G> textOption(std::string name, F G::*field, std::string valueName, std::
   return o;
 }
 
-// An RGB colour field (std::optional<glm::vec3>), given as R,G,B, each in [lo, hi].
+// A field of three numbers (std::optional<glm::vec3>: a colour R,G,B, a point X,Y,Z), each in [lo, hi].
 template <class G>
-Option<G> colorOption(std::string name, std::optional<glm::vec3> G::*field, double lo, double hi, std::string help) {
-  Option<G> o{std::move(name), "R,G,B", std::move(help), G::kGroup};
-  o.parse = [field, lo, hi, n = o.name](G& g, const std::string& text) { g.*field = option_detail::parseColor(n, text, lo, hi); };
+Option<G> vectorOption(std::string name, std::optional<glm::vec3> G::*field, double lo, double hi, std::string valueName,
+                       std::string help) {
+  Option<G> o{std::move(name), std::move(valueName), std::move(help), G::kGroup};
+  o.parse = [field, lo, hi, n = o.name](G& g, const std::string& text) { g.*field = option_detail::parseVector(n, text, lo, hi); };
   o.format = [field](const G& g) -> std::optional<std::string> {
     if (!(g.*field)) return std::nullopt;
     const glm::vec3 c = *(g.*field);

@@ -928,6 +928,7 @@ class GltfLoader {
     if (scene_.triangles.empty()) failNothingToRender();
     rebaseToOrigin();
     if (options_.environment.given()) scene_.environment = loadEnvironment(options_.environment);
+    applyViewOptions();
     if (!scene_.camera.fromFile) {  // frame the bounds from +z
       glm::vec3 center = (scene_.boundsMin + scene_.boundsMax) * 0.5f;
       float radius = glm::length(scene_.boundsMax - scene_.boundsMin) * 0.5f;
@@ -935,6 +936,23 @@ class GltfLoader {
       scene_.camera.forward = glm::vec3(0, 0, -1);
       scene_.warnings.push_back("no camera in the scene; framing it from +z");
     }
+  }
+
+  // The command line's camera over the file's (positions in the file's world space, so after the rebase
+  // they move with the scene).
+  void applyViewOptions() {
+    const ViewOptions& v = options_.view;
+    if (v.fovDegrees) scene_.camera.yfov = float(*v.fovDegrees * M_PI / 180);
+    if (!v.lookFrom || !v.lookAt) return;
+    const glm::dvec3 from(*v.lookFrom), at(*v.lookAt), up(v.up.value_or(glm::vec3(0, 1, 0)));
+    const glm::dvec3 forward = at - from;
+    if (!(glm::length(forward) > 0)) throw SceneError("--look-from and --look-at: the same point, no view direction");
+    if (!(glm::length(glm::cross(glm::normalize(forward), up)) > 1e-6))
+      throw SceneError("--up: along the view direction (or zero), no up for the camera");
+    scene_.camera.position = glm::vec3(from - scene_.origin);
+    scene_.camera.forward = glm::vec3(glm::normalize(forward));
+    scene_.camera.up = glm::vec3(glm::normalize(up));
+    scene_.camera.fromFile = true;  // as good as the file's: nothing left to frame
   }
 
   // Single precision keeps 24 bits of a coordinate: a scene 1e5 from the origin would keep 8 mm steps,

@@ -39,7 +39,7 @@ struct SceneCamera {
   glm::vec3 forward{0, 0, -1};
   glm::vec3 up{0, 1, 0};
   float yfov = 0.8f;      // radians
-  bool fromFile = false;  // false: framed automatically from the scene bounds
+  bool fromFile = false;  // false: framed automatically from the scene bounds (true: the file's or the command line's)
 };
 
 struct Scene {
