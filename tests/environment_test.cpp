@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "eval/reference.h"
 #include "render/image_compare.h"
 #include "scene/environment.h"
 #include "scene/gltf_loader.h"
@@ -211,7 +212,8 @@ TEST_F(EnvironmentLight, AnHdrFileIsReadAsItsValues) {
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(env.texels[i][c], rgb[3 * i + c], 0.01 * rgb[3 * i + c]);  // RGBE
 }
 
-// The many-light methods refuse it by name; the plan runs the path tracer and says why.
+// The many-light methods refuse it by name; the plan runs the path tracer and says why, and a reference
+// tries the path tracer only.
 TEST_F(EnvironmentLight, OnlyThePathTracerTakesItAndThePlanSaysSo) {
   SceneLoadOptions load;
   load.environment = constant(glm::vec3(1));
@@ -228,6 +230,11 @@ TEST_F(EnvironmentLight, OnlyThePathTracerTakesItAndThePlanSaysSo) {
   EXPECT_EQ(run.settings["method"], "pt");
   EXPECT_NE(run.output.methodStats["auto_plan"].dump().find("environment light"), std::string::npos)
       << run.output.methodStats["auto_plan"];
+  ReferenceBudget budget;
+  budget.iterations = 4;
+  const ReferenceRender reference = renderReference(context(), pipelines(), scene, 8, 8, budget, 1, {});
+  EXPECT_EQ(reference.candidates.size(), 1u) << reference.candidates;  // the path tracer alone
+  EXPECT_EQ(reference.args.rfind("--method pt", 0), 0u) << reference.args;
   destroyGpuScene(context(), scene);
 }
 

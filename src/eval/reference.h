@@ -1,6 +1,6 @@
 // `manylight reference`: the best reference image the program can make in a given time, with its own
 // estimated error. Two unbiased candidates are tried for a tenth of the time each (progressive.h): the
-// path tracer, and compensated VPLs (for scenes the path tracer hardly converges on, such as a light in a
+// path tracer, and compensated VPLs (unless the scene has an environment light; for scenes the path tracer hardly converges on, such as a light in a
 // corner, the mean of independent compensated many-light renders is unbiased too). The one with the lower
 // estimated relMSE x seconds renders for the rest of the time, its trial iterations kept. The VPLs see
 // each other through shadow rays: shadow maps would bias the reference by their own visibility errors.
