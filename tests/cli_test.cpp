@@ -166,6 +166,11 @@ TEST(Cli, DefaultRenderFollowsTheAutomaticPlanAndSaysWhy) {
   ASSERT_EQ(explain.exitCode, 0) << explain.output;
   EXPECT_NE(explain.output.find("compensation: none, because clamping's loss was not measured"), std::string::npos)
       << explain.output;
+  EXPECT_NE(explain.output.find("camera: at "), std::string::npos) << explain.output;
+  CliRun placed = manylight("explain " + kCornell + " --pilot-lights 0 --look-from 0.25,1,5 --look-at 0.25,1,0 --fov 30");
+  ASSERT_EQ(placed.exitCode, 0) << placed.output;
+  EXPECT_NE(placed.output.find("camera: at 0.25,1,5 looking along 0,0,-1, up 0,1,0, vertical field of view 30 degrees"),
+            std::string::npos) << placed.output;
   CliRun piloted = manylight("explain " + scenePath("kitchen.gltf") + " --pilot-lights 256 --validate");
   ASSERT_EQ(piloted.exitCode, 0) << piloted.output;
   EXPECT_NE(piloted.output.find("pilot: "), std::string::npos) << piloted.output;

@@ -197,6 +197,7 @@ int explainCommand(int argc, char** argv) {
   printSceneNotes(scene);
   SceneFeatures features = analyseScene(scene);
   printf("%s: %s\n", scene.name.c_str(), describeFeatures(features).c_str());
+  printf("camera: %s\n", describeCamera(scene).c_str());
   if (c->render.method != Method::Auto) {
     printMethodPlan(planMethod(c->render, features));
     return 0;

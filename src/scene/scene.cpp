@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace manylight {
 
@@ -14,6 +15,16 @@ gpu::Camera makeCamera(const SceneCamera& c, uint32_t width, uint32_t height) {
   cam.tanHalfFovY = std::tan(c.yfov * 0.5f);
   cam.aspect = float(width) / float(height);
   return cam;
+}
+
+std::string describeCamera(const Scene& scene) {
+  const SceneCamera& c = scene.camera;
+  const glm::dvec3 at = glm::dvec3(c.position) + scene.origin;
+  char text[256];
+  snprintf(text, sizeof text, "at %g,%g,%g looking along %g,%g,%g, up %g,%g,%g, vertical field of view %.3g degrees%s",
+           at.x, at.y, at.z, c.forward.x, c.forward.y, c.forward.z, c.up.x, c.up.y, c.up.z, c.yfov * 180 / M_PI,
+           c.fromFile ? "" : " (framed from +Z: the file has no camera)");
+  return text;
 }
 
 float sceneLengthScale(glm::vec3 boundsMin, glm::vec3 boundsMax) {

@@ -61,6 +61,10 @@ struct Scene {
   std::vector<std::string> warnings;
 };
 
+// "at 0,1,5 looking along 0,0,-1, up 0,1,0, vertical field of view 45.8 degrees": in the file's world
+// space, and "(framed from +Z: the file has no camera)" where it was framed.
+std::string describeCamera(const Scene& scene);
+
 // The pinhole camera for an image of width x height (aspect from the output size, as glTF asks).
 gpu::Camera makeCamera(const SceneCamera& camera, uint32_t width, uint32_t height);
 
