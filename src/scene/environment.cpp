@@ -90,11 +90,11 @@ Environment makeEnvironment(std::string source, uint32_t width, uint32_t height,
       const size_t i = size_t(y) * width + x;
       const glm::vec3 L = radiance[i] * strength;
       weight[i] = luminance(L) * sinTheta;
-      env.luminanceIntegral += luminance(L) * sinTheta * texelSolidAngle;
       env.texels[i] = glm::vec4(L, 0);
       total += weight[i];
     }
   }
+  env.luminanceIntegral = total * texelSolidAngle;  // each texel's weight is its share of the integral
   for (uint32_t y = 0; y < height; ++y) {
     float* row = &env.columnCdf[size_t(y) * width];
     for (uint32_t x = 0; x < width; ++x) row[x] = float(weight[size_t(y) * width + x]);
