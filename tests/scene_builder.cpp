@@ -52,7 +52,7 @@ int GltfBuilder::addAccessor(const void* data, size_t bytes, size_t count, int c
 }
 
 void GltfBuilder::addMesh(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& indices, int material,
-                          const std::vector<glm::vec3>& normals) {
+                          const std::vector<glm::vec3>& normals, const std::vector<glm::vec2>& uvs) {
   json attributes;
   int pos = addAccessor(positions.data(), positions.size() * 12, positions.size(), 5126, "VEC3");
   glm::vec3 lo(INFINITY), hi(-INFINITY);
@@ -61,6 +61,7 @@ void GltfBuilder::addMesh(const std::vector<glm::vec3>& positions, const std::ve
   accessors_[pos]["max"] = {hi.x, hi.y, hi.z};
   attributes["POSITION"] = pos;
   if (!normals.empty()) attributes["NORMAL"] = addAccessor(normals.data(), normals.size() * 12, normals.size(), 5126, "VEC3");
+  if (!uvs.empty()) attributes["TEXCOORD_0"] = addAccessor(uvs.data(), uvs.size() * 8, uvs.size(), 5126, "VEC2");
   int idx = addAccessor(indices.data(), indices.size() * 4, indices.size(), 5125, "SCALAR");
   json primitive = {{"attributes", attributes}, {"indices", idx}};
   if (material >= 0) primitive["material"] = material;

@@ -17,9 +17,9 @@ class GltfBuilder {
   int addMaterial(const nlohmann::json& material);
   // An RGBA8 image embedded as a data-URI PNG; returns its glTF texture index.
   int addTexture(uint32_t width, uint32_t height, const std::vector<uint8_t>& rgba);
-  // Indexed triangles (uint32 indices). Empty normals: no NORMAL attribute.
+  // Indexed triangles (uint32 indices). Empty normals or uvs: no NORMAL or TEXCOORD_0 attribute.
   void addMesh(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& indices, int material,
-               const std::vector<glm::vec3>& normals = {});
+               const std::vector<glm::vec3>& normals = {}, const std::vector<glm::vec2>& uvs = {});
   void addPointLight(glm::vec3 position, glm::vec3 color, float intensity);
   // Any KHR_lights_punctual light object, at `position`, turned by the quaternion (x, y, z, w).
   void addLight(const nlohmann::json& light, glm::vec3 position, glm::vec4 rotation = {0, 0, 0, 1});

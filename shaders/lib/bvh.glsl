@@ -5,6 +5,7 @@
 #ifndef BVH_GLSL
 #define BVH_GLSL
 #include "lib/common.glsl"
+#include "lib/alpha.glsl"
 
 // Must be >= the depth the host builder allows (bvh.h: kMaxBvhDepth).
 #define BVH_STACK_SIZE 64
@@ -94,7 +95,7 @@ BvhNode fetchNode(uint index) {
 TriangleGeometry fetchTriangle(uint index) {
   int base = int(3u * index);
   uvec4 a = texelFetch(triangleTexels, base), b = texelFetch(triangleTexels, base + 1), c = texelFetch(triangleTexels, base + 2);
-  return TriangleGeometry(uintBitsToFloat(a.xyz), uintBitsToFloat(uvec3(a.w, b.xy)), uintBitsToFloat(uvec3(b.zw, c.x)), 0u, uvec2(0u));
+  return TriangleGeometry(uintBitsToFloat(a.xyz), uintBitsToFloat(uvec3(a.w, b.xy)), uintBitsToFloat(uvec3(b.zw, c.x)), c.y, uvec2(0u));
 }
 
 // The traversal's reference to child 0 or 1 of node `index` (scene_types.h: BvhNode), as the host's
@@ -137,7 +138,9 @@ bool traceRay(SceneData scene, vec3 origin, vec3 dir, float tMax, bool anyHit, o
         float t;
         vec2 uv;
         countFlops(FLOPS_BVH_TRIANGLE);
-        if (intersectTriangle(fetchTriangle(i), origin, dir, hit.t, t, uv)) {
+        TriangleGeometry tri = fetchTriangle(i);
+        if (intersectTriangle(tri, origin, dir, hit.t, t, uv)) {
+          if (sceneHas(SCENE_FEATURE_ALPHA) && (tri.flags & TRIANGLE_ALPHA_TESTED) != 0u && cutOut(scene, i, uv)) continue;
           hit.t = t;
           hit.triangle = i;
           hit.barycentric = uv;

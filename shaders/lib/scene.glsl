@@ -4,43 +4,8 @@
 #include "lib/common.glsl"
 #include "lib/bvh.glsl"
 #include "lib/scene_texels.glsl"
+#include "lib/textures.glsl"
 #include "lib/brdf.glsl"
-
-vec3 srgbToLinear(vec3 c) {
-  return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), greaterThan(c, vec3(0.04045)));
-}
-
-vec4 fetchTexel(Texels texels, TextureInfo info, ivec2 p, bool srgb) {
-  ivec2 size = ivec2(info.width, info.height);
-  ivec2 wrapped = ((p % size) + size) % size;  // glTF default sampler wrap: REPEAT
-  vec4 c = unpackUnorm4x8(texels.v[info.texelOffset + uint(wrapped.y * size.x + wrapped.x)]);
-  return srgb ? vec4(srgbToLinear(c.rgb), c.a) : c;
-}
-
-// Bilinear, decoding sRGB per texel before filtering (filtering happens in linear space).
-vec4 sampleTexture(SceneData scene, uint texture, vec2 uv, bool srgb) {
-  TextureInfo info = TextureInfos(scene.textures).v[texture];
-  Texels texels = Texels(scene.texels);
-  vec2 p = uv * vec2(info.width, info.height) - 0.5;
-  vec2 cell = floor(p);
-  vec2 f = p - cell;
-  ivec2 i = ivec2(cell);
-  vec4 c00 = fetchTexel(texels, info, i, srgb);
-  vec4 c10 = fetchTexel(texels, info, i + ivec2(1, 0), srgb);
-  vec4 c01 = fetchTexel(texels, info, i + ivec2(0, 1), srgb);
-  vec4 c11 = fetchTexel(texels, info, i + ivec2(1, 1), srgb);
-  return mix(mix(c00, c10, f.x), mix(c01, c11, f.x), f.y);
-}
-
-// `slot` is the texture's SCENE_FEATURE_*_TEXTURE bit: a slot no material of the scene fills is compiled out.
-vec4 textureOr(SceneData scene, uint slot, uint texture, vec2 uv, bool srgb, vec4 fallback) {
-  if (!sceneHas(slot) || texture == NO_TEXTURE) return fallback;
-  return sampleTexture(scene, texture, uv, srgb);
-}
-
-vec2 interpolateUv(SceneData scene, uvec3 vi, vec2 bary) {
-  return fetchVertexUv(vi.x) * (1.0 - bary.x - bary.y) + fetchVertexUv(vi.y) * bary.x + fetchVertexUv(vi.z) * bary.y;
-}
 
 // Radiance leaving a point of an emissive triangle toward its front (or either side when double-sided).
 vec3 emittedRadiance(SceneData scene, Material material, vec2 uv, bool frontFacing) {
@@ -69,12 +34,34 @@ bool isCausticCaster(BrdfParams m) {
 vec3 toLocal(Surface s, vec3 w) { return vec3(dot(w, s.tangent), dot(w, s.bitangent), dot(w, s.normal)); }
 vec3 toWorld(Surface s, vec3 w) { return w.x * s.tangent + w.y * s.bitangent + w.z * s.normal; }
 
-// Builds the shading frame. Vertex normals of length zero mean "flat" (the loader writes them when a
-// primitive has no NORMAL); zero tangents mean "any tangent".
-void buildShadingFrame(inout Surface s, vec3 interpolatedNormal, vec4 interpolatedTangent, vec2 anisotropyDirection) {
-  float len = length(interpolatedNormal);
-  s.normal = len > 1e-8 ? interpolatedNormal / len : s.geometricNormal;
-  if (dot(s.normal, s.geometricNormal) < 0.0) s.normal = -s.normal;  // shade the side that is seen
+// The vertex normal tilted by the normal map (glTF 3.9.3: the tangent-space normal, its x and y scaled
+// by normalTexture.scale, in the frame of the vertex tangent T, the bitangent cross(N, T) * tangent.w
+// and N). Both on the side the vertex normals face.
+vec3 mappedNormal(vec3 vertexNormal, vec4 interpolatedTangent, vec3 normalMap, float normalScale) {
+  vec3 n = vertexNormal;
+  vec3 t = interpolatedTangent.xyz - n * dot(interpolatedTangent.xyz, n), b;
+  if (dot(t, t) > 1e-12) {
+    t = normalize(t);
+    b = cross(n, t) * (interpolatedTangent.w < 0.0 ? -1.0 : 1.0);
+  } else {
+    basisFromNormal(n, t, b);
+  }
+  vec3 m = normalMap * 2.0 - 1.0;
+  vec3 mapped = m.x * normalScale * t + m.y * normalScale * b + m.z * n;
+  // A mapped normal at or below the vertex normal's horizon would shade the surface as if seen from
+  // behind: keep its azimuth and lift it to a few degrees above that horizon.
+  const float minCos = 0.05;
+  float mappedLength = length(mapped);
+  if (mappedLength > 0.0 && dot(mapped, n) >= minCos * mappedLength) return mapped / mappedLength;
+  vec3 along = mapped - n * dot(mapped, n);
+  float alongLength = length(along);
+  return alongLength > 0.0 ? minCos * n + sqrt(1.0 - minCos * minCos) * (along / alongLength) : n;
+}
+
+// Builds the shading frame around `normal` (the vertex normal, or the normal map's), turned to the side
+// that is seen when the vertex normal faces away from it; zero tangents mean "any tangent".
+void buildShadingFrame(inout Surface s, vec3 vertexNormal, vec3 normal, vec4 interpolatedTangent, vec2 anisotropyDirection) {
+  s.normal = dot(vertexNormal, s.geometricNormal) < 0.0 ? -normal : normal;  // shade the side that is seen
   vec3 t = interpolatedTangent.xyz - s.normal * dot(interpolatedTangent.xyz, s.normal);
   vec3 b;
   if (dot(t, t) > 1e-12) {
@@ -122,8 +109,16 @@ Surface loadSurface(SceneData scene, Hit hit, vec3 origin, vec3 rayDir) {
     anisotropy = clamp(material.anisotropyStrength * aniso.b, 0.0, 1.0);
   }
 
-  buildShadingFrame(s, a.normal * w.x + b.normal * w.y + c.normal * w.z,
-                    a.tangent * w.x + b.tangent * w.y + c.tangent * w.z, anisoDir);
+  vec4 tangent = a.tangent * w.x + b.tangent * w.y + c.tangent * w.z;
+  // Vertex normals of length zero mean "flat": the loader writes them for a primitive without NORMAL.
+  vec3 interpolatedNormal = a.normal * w.x + b.normal * w.y + c.normal * w.z;
+  float normalLength = length(interpolatedNormal);
+  vec3 vertexNormal = normalLength > 1e-8 ? interpolatedNormal / normalLength : ng;
+  vec3 normal = vertexNormal;
+  if (sceneHas(SCENE_FEATURE_NORMAL_TEXTURE) && material.normalTexture != NO_TEXTURE)
+    normal = mappedNormal(vertexNormal, tangent, sampleTexture(scene, material.normalTexture, uv, false).xyz,
+                          material.normalScale);
+  buildShadingFrame(s, vertexNormal, normal, tangent, anisoDir);
   s.brdf.baseColor = baseColor.rgb;
   s.brdf.metallic = clamp(material.metallic * mr.b, 0.0, 1.0);
   s.brdf.alpha = alphaFromRoughness(clamp(material.roughness * mr.g, 0.0, 1.0), anisotropy);

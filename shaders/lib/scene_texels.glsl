@@ -9,7 +9,7 @@
 
 layout(set = 0, binding = 2) uniform usamplerBuffer shadingWords;     // R32UI: five words a triangle
 layout(set = 0, binding = 3) uniform usamplerBuffer vertexTexels;     // RGBA32UI: three texels a vertex
-layout(set = 0, binding = 4) uniform usamplerBuffer materialTexels;   // RGBA32UI: six texels a material
+layout(set = 0, binding = 4) uniform usamplerBuffer materialTexels;   // RGBA32UI: seven texels a material
 layout(set = 0, binding = 5) uniform usamplerBuffer lightTexels;      // RGBA32UI: four texels a light
 
 TriangleShading fetchShading(uint triangle) {
@@ -30,15 +30,18 @@ Vertex fetchVertex(uint index) {
 vec2 fetchVertexUv(uint index) { return uintBitsToFloat(texelFetch(vertexTexels, int(3u * index + 2u)).zw); }
 
 Material fetchMaterial(uint index) {
-  int base = int(6u * index);
+  int base = int(7u * index);
   vec4 t0 = uintBitsToFloat(texelFetch(materialTexels, base));
   vec4 t1 = uintBitsToFloat(texelFetch(materialTexels, base + 1));
   vec4 t2 = uintBitsToFloat(texelFetch(materialTexels, base + 2));
   uvec4 t3 = texelFetch(materialTexels, base + 3);
   uvec4 t4 = texelFetch(materialTexels, base + 4);
   uvec4 t5 = texelFetch(materialTexels, base + 5);
+  // The last texel holds only the alpha cutoff, which coverage tests read (alpha.glsl).
+  uvec4 t6 = sceneHas(SCENE_FEATURE_ALPHA) ? texelFetch(materialTexels, base + 6) : uvec4(0u);
   return Material(t0, t1.xyz, t1.w, t2.xyz, t2.w, uintBitsToFloat(t3.x), uintBitsToFloat(t3.y),
-                  uintBitsToFloat(t3.z), t3.w, t4.x, t4.y, t4.z, t4.w, t5.x, t5.y, t5.z, t5.w);
+                  uintBitsToFloat(t3.z), t3.w, t4.x, t4.y, t4.z, t4.w, t5.x, t5.y, t5.z, uintBitsToFloat(t5.w),
+                  uintBitsToFloat(t6.x), t6.y, t6.z, t6.w);
 }
 
 Light fetchLight(uint index) {

@@ -43,10 +43,14 @@ struct TriangleGeometry {
   vec3 v0;
   vec3 edge1;
   vec3 edge2;
-  uint pad0;   // to 48 bytes: three RGBA32UI texels (bvh.glsl fetches a triangle as such)
-  uvec2 pad1;
+  uint flags;  // TRIANGLE_* bits; the struct is 48 bytes: three RGBA32UI texels (bvh.glsl fetches a triangle as such)
+  uvec2 pad;
 };
 GPU_SIZE(TriangleGeometry, 48)
+
+// The triangle's material may cut it out (alphaMode MASK or BLEND): traversal evaluates its coverage at
+// each hit (alpha.glsl), so that camera rays, shadow rays, light paths and shadow maps agree on it.
+GPU_CONST TRIANGLE_ALPHA_TESTED = 1u;
 
 GPU_CONST NO_LIGHT = 0xffffffffu;
 
@@ -69,6 +73,11 @@ GPU_SIZE(Vertex, 48)
 
 GPU_CONST NO_TEXTURE = 0xffffffffu;
 GPU_CONST MATERIAL_DOUBLE_SIDED = 1u;
+// glTF alphaMode (OPAQUE sets neither): MASK cuts out where alpha < alphaCutoff; BLEND covers a point
+// with probability alpha, decided by a hash of the point on its triangle (alpha.glsl), so every ray
+// makes the same decision there and a pixel's samples average the coverage.
+GPU_CONST MATERIAL_ALPHA_MASK = 2u;
+GPU_CONST MATERIAL_ALPHA_BLEND = 4u;
 
 // A caustic caster: a surface whose specular lobe is narrower than this GGX alpha along both axes
 // (roughness below 0.2; brdf.glsl's isCausticCaster). Light reflected there onto what the camera sees
@@ -95,10 +104,14 @@ struct Material {
   uint specularTexture;           // linear, A = specular
   uint specularColorTexture;      // sRGB
   uint anisotropyTexture;         // linear, RG = direction, B = strength
+  uint normalTexture;             // linear, RGB = tangent-space normal * 0.5 + 0.5
+  float normalScale;              // scales the normal's tangent-plane components (glTF normalTexture.scale)
+  float alphaCutoff;              // MATERIAL_ALPHA_MASK: opaque where alpha >= alphaCutoff
   uint pad0;
   uint pad1;
+  uint pad2;
 };
-GPU_SIZE(Material, 96)
+GPU_SIZE(Material, 112)
 
 // An RGBA8 image inside the shared texel buffer (one uint per texel), sampled bilinearly with repeat.
 struct TextureInfo {
@@ -197,7 +210,9 @@ GPU_CONST SCENE_FEATURE_SPOT_LIGHTS = 1024u;
 GPU_CONST SCENE_FEATURE_DIRECTIONAL_LIGHTS = 2048u;
 GPU_CONST SCENE_FEATURE_PUNCTUAL_LIGHTS = 512u | 1024u | 2048u;
 GPU_CONST SCENE_FEATURE_ENVIRONMENT = 4096u;
-GPU_CONST SCENE_FEATURES_ALL = 8191u;
+GPU_CONST SCENE_FEATURE_NORMAL_TEXTURE = 8192u;
+GPU_CONST SCENE_FEATURE_ALPHA = 16384u;         // some triangle is TRIANGLE_ALPHA_TESTED
+GPU_CONST SCENE_FEATURES_ALL = 32767u;
 // Ids from SPEC_METHOD_FIRST on belong to each method's passes (vpl_types.h).
 GPU_CONST SPEC_METHOD_FIRST = 1u;
 

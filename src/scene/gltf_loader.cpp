@@ -639,6 +639,20 @@ class GltfLoader {
     return imageTextures_[source] = uint32_t(scene_.textures.size() - 1);
   }
 
+  // alphaMode OPAQUE (the default) ignores alpha; MASK and BLEND cut the surface out (alpha.glsl).
+  void convertAlphaMode(const json& m, const std::string& at, gpu::Material& out) {
+    const std::string mode = m.contains("alphaMode") && m["alphaMode"].is_string() ? m["alphaMode"].get<std::string>() : "OPAQUE";
+    if (m.contains("alphaMode") && !m["alphaMode"].is_string()) fail(at + "/alphaMode", "must be a string");
+    if (mode == "MASK") {
+      out.flags |= gpu::MATERIAL_ALPHA_MASK;
+      out.alphaCutoff = factor(m, "alphaCutoff", 0.5f, 0, kMaxRadiometric, at);
+    } else if (mode == "BLEND") {
+      out.flags |= gpu::MATERIAL_ALPHA_BLEND;
+    } else if (mode != "OPAQUE") {
+      fail(at + "/alphaMode", "'" + mode + "' is not OPAQUE, MASK or BLEND");
+    }
+  }
+
   void convertMaterials() {
     const json& materials = array("materials");
     for (size_t i = 0; i < materials.size(); ++i) {
@@ -655,7 +669,10 @@ class GltfLoader {
       out.emission = factors<3>(m, "emissiveFactor", glm::vec3(0), 0, 1, at);
       out.emissiveTexture = texture(m, "emissiveTexture", at);
       if (m.value("doubleSided", false)) out.flags |= gpu::MATERIAL_DOUBLE_SIDED;
-      if (m.contains("normalTexture")) scene_.warnings.push_back(at + "/normalTexture: normal maps are not supported; ignored");
+      out.normalTexture = texture(m, "normalTexture", at);
+      if (out.normalTexture != gpu::NO_TEXTURE)
+        out.normalScale = factor(m["normalTexture"], "scale", 1, -kMaxRadiometric, kMaxRadiometric, at + "/normalTexture");
+      convertAlphaMode(m, at, out);
 
       const json& ext = m.value("extensions", json::object());
       std::string extAt = at + "/extensions/";
@@ -820,12 +837,16 @@ class GltfLoader {
       scene_.triangles.push_back(tri);
       scene_.triangleMaterials.push_back(material);
     }
-    if (tangents.empty() && !uvs.empty()) addUvTangents(firstTriangle);
+    if (tangents.empty() && !uvs.empty()) addUvTangents(firstTriangle, base, n);
   }
 
-  // Per-vertex tangents from UV derivatives for primitives without TANGENT (anisotropy needs a
-  // direction); an approximation of MikkTSpace that agrees with it for well-behaved UVs.
-  void addUvTangents(size_t firstTriangle) {
+  // Per-vertex tangents from UV derivatives for primitives without TANGENT (normal maps and anisotropy
+  // need a direction); an approximation of MikkTSpace that agrees with it for well-behaved UVs. The
+  // sign w makes the bitangent cross(N, T) * w point along -dP/dv, "up" in a glTF image (whose v runs
+  // down), also where the UVs are mirrored.
+  void addUvTangents(size_t firstTriangle, uint32_t firstVertex, size_t vertexCount) {
+    // Summed over each vertex's triangles: -dP/dv, and the face normals (for a primitive without NORMAL).
+    std::vector<glm::vec3> up(vertexCount, glm::vec3(0)), faceNormals(vertexCount, glm::vec3(0));
     for (size_t t = firstTriangle; t < scene_.triangles.size(); ++t) {
       glm::uvec3 tri = scene_.triangles[t];
       gpu::Vertex &a = scene_.vertices[tri.x], &b = scene_.vertices[tri.y], &c = scene_.vertices[tri.z];
@@ -834,13 +855,21 @@ class GltfLoader {
       float det = d1.x * d2.y - d2.x * d1.y;
       if (std::abs(det) < 1e-12f) continue;
       glm::vec3 tangent = (e1 * d2.y - e2 * d1.y) / det;
+      glm::vec3 minusDpDv = (e1 * d2.x - e2 * d1.x) / det;
       for (gpu::Vertex* v : {&a, &b, &c}) v->tangent += glm::vec4(tangent, 0);
-    }
-    for (size_t t = firstTriangle; t < scene_.triangles.size(); ++t)
-      for (uint32_t i : {scene_.triangles[t].x, scene_.triangles[t].y, scene_.triangles[t].z}) {
-        glm::vec3 tangent(scene_.vertices[i].tangent);
-        if (glm::length(tangent) > 0) scene_.vertices[i].tangent = glm::vec4(glm::normalize(tangent), 1);
+      for (uint32_t i : {tri.x, tri.y, tri.z}) {
+        up[i - firstVertex] += minusDpDv;
+        faceNormals[i - firstVertex] += glm::cross(e1, e2);
       }
+    }
+    for (size_t i = 0; i < vertexCount; ++i) {
+      gpu::Vertex& v = scene_.vertices[firstVertex + i];
+      glm::vec3 tangent(v.tangent);
+      if (glm::length(tangent) == 0) continue;
+      glm::vec3 normal = glm::length(v.normal) > 0 ? v.normal : faceNormals[i];
+      float w = glm::dot(glm::cross(normal, tangent), up[i]) < 0 ? -1.f : 1.f;
+      v.tangent = glm::vec4(glm::normalize(tangent), w);
+    }
   }
 
   void addCamera(int index, const std::string& at, const glm::dmat4& world) {

@@ -3,6 +3,7 @@
 
 #include <chrono>
 
+#include "scene/scene_features.h"
 #include "scene/scene_lights.h"
 #include "gpu/vk_check.h"
 
@@ -19,6 +20,9 @@ HostSceneData prepareSceneData(const Scene& scene) {
   h.bvh = buildBvh(geometry);
   h.bvhBuildMs = millisecondsSince(start);
   h.ordered = reorderTriangles(h.bvh, geometry);
+  for (size_t i = 0; i < h.ordered.size(); ++i)
+    if (isAlphaTested(scene.materials[scene.triangleMaterials[h.bvh.triangleOrder[i]]]))
+      h.ordered[i].flags |= gpu::TRIANGLE_ALPHA_TESTED;
 
   h.shading.reserve(scene.triangles.size());
   for (uint32_t t : h.bvh.triangleOrder) h.shading.push_back({scene.triangles[t], scene.triangleMaterials[t], gpu::NO_LIGHT});
@@ -48,7 +52,7 @@ void checkSceneFitsDevice(const VulkanContext& ctx, const Scene& scene) {
   const std::pair<const char*, uint64_t> texelViews[] = {
       {"triangle shading", 5 * uint64_t(scene.triangles.size())},
       {"vertices", 3 * uint64_t(scene.vertices.size())},
-      {"materials", 6 * uint64_t(scene.materials.size())}};
+      {"materials", 7 * uint64_t(scene.materials.size())}};
   for (auto [name, texels] : texelViews)
     if (texels > ctx.info.maxTexelBufferElements)
       throw DeviceCapacityError(scene.path + ": the " + name + " of " + std::to_string(scene.triangles.size()) +

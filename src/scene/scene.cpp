@@ -46,7 +46,9 @@ gpu::Material defaultMaterial() {
   m.anisotropyRotation = 0;
   m.flags = 0;
   m.baseColorTexture = m.metallicRoughnessTexture = m.emissiveTexture = gpu::NO_TEXTURE;
-  m.specularTexture = m.specularColorTexture = m.anisotropyTexture = gpu::NO_TEXTURE;
+  m.specularTexture = m.specularColorTexture = m.anisotropyTexture = m.normalTexture = gpu::NO_TEXTURE;
+  m.normalScale = 1;
+  m.alphaCutoff = 0.5f;
   return m;
 }
 

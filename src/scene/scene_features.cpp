@@ -29,6 +29,8 @@ constexpr ShaderFeature kShaderFeatures[] = {
     {gpu::SCENE_FEATURE_SPOT_LIGHTS, "spot lights"},
     {gpu::SCENE_FEATURE_DIRECTIONAL_LIGHTS, "directional lights"},
     {gpu::SCENE_FEATURE_ENVIRONMENT, "environment light"},
+    {gpu::SCENE_FEATURE_NORMAL_TEXTURE, "normal maps", &gpu::Material::normalTexture},
+    {gpu::SCENE_FEATURE_ALPHA, "alpha cut-outs"},
 };
 
 }  // namespace
@@ -42,6 +44,7 @@ uint32_t sceneFeatureBits(const SceneFeatures& f) {
   if (f.spotLights) bits |= gpu::SCENE_FEATURE_SPOT_LIGHTS;
   if (f.directionalLights) bits |= gpu::SCENE_FEATURE_DIRECTIONAL_LIGHTS;
   if (f.environment) bits |= gpu::SCENE_FEATURE_ENVIRONMENT;
+  if (f.alphaTested) bits |= gpu::SCENE_FEATURE_ALPHA;
   return bits;
 }
 
@@ -50,6 +53,10 @@ std::string describeFeatureBits(uint32_t bits) {
   for (const ShaderFeature& f : kShaderFeatures)
     if (bits & f.bit) out += (out.empty() ? "" : ", ") + std::string(f.name);
   return out.empty() ? "none" : out;
+}
+
+bool isAlphaTested(const gpu::Material& m) {
+  return (m.flags & (gpu::MATERIAL_ALPHA_MASK | gpu::MATERIAL_ALPHA_BLEND)) != 0;
 }
 
 bool mayCastCaustics(const gpu::Material& m) {
@@ -102,6 +109,7 @@ SceneFeatures analyseScene(const Scene& scene) {
     if (specularLobe && mat.roughness < kNearMirrorRoughness) f.nearMirror++;
     if (mat.metallic > 0.5f) f.metallic++;
     if (mat.anisotropyStrength > 0) f.anisotropic++;
+    if (isAlphaTested(mat)) f.alphaTested++;
     uint32_t slots = 0;
     for (const ShaderFeature& slot : kShaderFeatures)
       if (slot.texture && mat.*slot.texture != gpu::NO_TEXTURE) slots |= slot.bit;
@@ -131,6 +139,7 @@ std::string describeFeatures(const SceneFeatures& f) {
   auto n = [](uint64_t v) { return std::to_string(v); };
   return n(f.materials) + " materials: " + n(f.lambert) + " Lambert, " + n(f.glossy) + " glossy (" +
          n(f.nearMirror) + " near-mirror), " + n(f.metallic) + " metallic, " + n(f.anisotropic) + " anisotropic, " +
+         (f.alphaTested ? n(f.alphaTested) + " alpha-tested, " : "") +
          n(f.textured) + " textured (" + n(f.textures) + " textures), " + n(f.emissive) + " emissive; " + n(f.emissiveTriangles) +
          " emissive triangles, " + n(f.pointLights) + " point, " + n(f.spotLights) + " spot, " +
          n(f.directionalLights) + " directional lights" + (f.environment ? ", an environment light" : "") +

@@ -24,6 +24,7 @@ struct SceneFeatures {
   uint32_t metallic = 0;     // metallic > 0.5: no diffuse lobe to speak of
   uint32_t anisotropic = 0;  // KHR_materials_anisotropy strength > 0
   uint32_t textured = 0;     // any texture
+  uint32_t alphaTested = 0;  // alphaMode MASK or BLEND: rays may pass through its surfaces
   uint32_t emissive = 0;     // emission > 0
   uint32_t textures = 0;     // in the file (the shaders' texture code is specialised on this)
   uint64_t triangles = 0, emissiveTriangles = 0;
@@ -42,6 +43,9 @@ struct SceneFeatures {
 };
 
 SceneFeatures analyseScene(const Scene& scene);
+
+// alphaMode MASK or BLEND: the material's triangles are TRIANGLE_ALPHA_TESTED.
+bool isAlphaTested(const gpu::Material& material);
 
 // Whether some point of a surface of this material may be a caustic caster (scene.glsl's isCausticCaster:
 // a specular lobe narrower than CAUSTIC_MAX_ALPHA). Textures only scale the factors down, so the factors
