@@ -189,6 +189,142 @@ TEST_F(Materials, ABlendedPanelLetsThroughOneMinusItsAlpha) {
                      0.7, 0.015, method);
 }
 
+// ---- texture coordinates, samplers, vertex colours -------------------------------------------------
+
+// A floor seen from above across 4 x 4 units, its texture coordinate u running 0..2 from the left edge
+// of the image to the right (u = (x + 2) / 2), textured with a 2x1 image: black, then white. Each quarter
+// of the image spans half a texture width, so each quarter's mean says what the sampler did.
+struct TexturedFloor {
+  GltfBuilder builder;
+  int texture = -1;
+  nlohmann::json material;
+};
+
+TexturedFloor texturedFloor() {
+  TexturedFloor f;
+  f.texture = f.builder.addTexture(2, 1, {0, 0, 0, 255, 255, 255, 255, 255});
+  f.material = lambertMaterial(kAlbedo);
+  f.material["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", f.texture}};
+  return f;
+}
+
+void finishFloor(TexturedFloor& f, const std::vector<glm::vec2>& uv0) {
+  const float h = 20;
+  f.builder.addMesh({{-h, 0, -h}, {-h, 0, h}, {h, 0, h}, {h, 0, -h}}, {0, 1, 2, 0, 2, 3}, f.builder.addMaterial(f.material),
+                    {{0, 1, 0}, {0, 1, 0}, {0, 1, 0}, {0, 1, 0}}, uv0);
+  addSun(f.builder, {0, -1, 0});
+  f.builder.setCamera({0, 1, 0}, 2 * std::atan(2.0f), kLookDown);
+}
+
+// u = (x + 2) / 2 and v = (z + 2) / 2 at the floor's corners (x, z = -20 or 20).
+const std::vector<glm::vec2> kFloorUv = {{-9, -9}, {-9, 11}, {11, 11}, {11, -9}};
+
+// The share of white in each quarter of the image, left to right, per channel.
+std::vector<glm::dvec3> quarterShares(const Image& image) {
+  std::vector<glm::dvec3> shares(4, glm::dvec3(0));
+  for (uint32_t y = 0; y < image.height; ++y)
+    for (uint32_t x = 0; x < image.width; ++x)
+      shares[x * 4 / image.width] += glm::dvec3(image.pixels[y * image.width + x]);
+  const double perQuarter = image.width * image.height / 4.0;
+  for (glm::dvec3& s : shares) s /= perQuarter * glm::dvec3(kAlbedo) * double(kIrradiance / M_PI);
+  return shares;
+}
+
+void expectQuarters(const Image& image, std::vector<double> expected, double tolerance, const std::string& what) {
+  const std::vector<glm::dvec3> shares = quarterShares(image);
+  for (int q = 0; q < 4; ++q)
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(shares[q][c], expected[q], tolerance) << what << ", quarter " << q << ", channel " << c;
+}
+
+// Wrap modes and the magnification filter, as the texture's sampler asks: repeat and mirrored repeat
+// and clamp to edge differ in the right half (u 1..2), nearest and linear in every quarter (bilinear
+// between texel centres at u = 0.25 and 0.75 averages 1/4 and 3/4 over them).
+TEST_F(Materials, SamplersWrapAndFilterAsTheyAsk) {
+  struct Case {
+    int wrapS, magFilter;
+    std::vector<double> quarters;
+  };
+  const Case cases[] = {{10497, 9728, {0, 1, 0, 1}}, {33648, 9728, {0, 1, 1, 0}}, {33071, 9728, {0, 1, 1, 1}},
+                        {10497, 9729, {0.25, 0.75, 0.25, 0.75}}};
+  for (const Case& c : cases) {
+    TexturedFloor f = texturedFloor();
+    finishFloor(f, kFloorUv);
+    nlohmann::json doc = f.builder.document();
+    doc["samplers"] = {{{"wrapS", c.wrapS}, {"wrapT", 10497}, {"magFilter", c.magFilter}}};
+    doc["textures"][f.texture]["sampler"] = 0;
+    const std::string path = GltfBuilder::write(doc, tempDir("samplers") + "/scene.gltf");
+    GpuScene scene = uploadScene(context(), loadGltf(path));
+    MethodRun run = runArgs(scene, "--method pt --spp 16", 16, 16);
+    destroyGpuScene(context(), scene);
+    expectQuarters(run.output.image, c.quarters, 0.02, "wrapS " + std::to_string(c.wrapS) + ", magFilter " + std::to_string(c.magFilter));
+  }
+}
+
+// A texture reading TEXCOORD_1 through KHR_texture_transform samples what the transformed coordinates
+// give: set 1 holds (v, u / 2), which scale (1, 2) and a rotation by 90 degrees turn back into (u, -v),
+// and an offset of 0.5 in u shifts the stripes by a quarter. Set 0 is constant (black everywhere), so a
+// texture that read it, or ignored the transform, would not give the stripes.
+TEST_F(Materials, TheSecondTexCoordSetThroughATextureTransformSamplesTheTransformedCoordinates) {
+  for (const double offset : {0.0, 0.5}) {
+    TexturedFloor f = texturedFloor();
+    f.material["pbrMetallicRoughness"]["baseColorTexture"] = {
+        {"index", f.texture},
+        {"texCoord", 1},
+        {"extensions", {{"KHR_texture_transform", {{"rotation", M_PI / 2}, {"scale", {1, 2}}, {"offset", {offset, 0}}}}}}};
+    finishFloor(f, std::vector<glm::vec2>(4, glm::vec2(0.25f, 0.5f)));
+    std::vector<float> uv1;
+    for (glm::vec2 uv : kFloorUv) uv1.insert(uv1.end(), {uv.y, uv.x / 2});
+    f.builder.addAttribute("TEXCOORD_1", uv1, 2);
+    nlohmann::json doc = f.builder.document();
+    doc["samplers"] = {{{"magFilter", 9728}}};
+    doc["textures"][f.texture]["sampler"] = 0;
+    GpuScene scene = uploadScene(context(), loadGltf(GltfBuilder::write(doc, tempDir("texcoord1") + "/scene.gltf")));
+    MethodRun run = runArgs(scene, "--method pt --spp 16", 16, 16);
+    destroyGpuScene(context(), scene);
+    expectQuarters(run.output.image, offset == 0 ? std::vector<double>{0, 1, 0, 1} : std::vector<double>{1, 0, 1, 0}, 0.02,
+                   "offset " + std::to_string(offset));
+  }
+}
+
+// COLOR_0 multiplies the base colour, per channel, in every method.
+TEST_F(Materials, VertexColoursMultiplyTheBaseColour) {
+  const glm::vec3 color(0.5f, 1.0f, 0.25f);
+  GltfBuilder b;
+  addFloor(b, b.addMaterial(lambertMaterial(kAlbedo)));
+  std::vector<float> colors;
+  for (int i = 0; i < 4; ++i) colors.insert(colors.end(), {color.x, color.y, color.z});
+  b.addAttribute("COLOR_0", colors, 3);
+  addSun(b, {0, -1, 0});
+  b.setCamera({0, 1, 0}, 0.5f, kLookDown);
+  for (const char* method : kMethods) {
+    const glm::dvec3 means = channelMeans(render(b, "vertex-colours", methodArgs(method, 4), 8));
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(means[c], kAlbedo[c] * color[c] * kIrradiance / M_PI, 1e-3 * kIrradiance) << method << ", channel " << c;
+  }
+}
+
+// What the renderer ignores is named in one warning, each with the first element that uses it; what it
+// takes (KHR_texture_transform, TEXCOORD_1, COLOR_0) is not in it.
+TEST(MaterialFiles, WhatIsIgnoredIsNamedInOneWarning) {
+  GltfBuilder b;
+  addFloor(b, b.addMaterial(lambertMaterial(kAlbedo)));
+  b.addAttribute("TEXCOORD_2", std::vector<float>(8, 0.0f), 2);
+  b.addAttribute("COLOR_0", std::vector<float>(12, 1.0f), 3);
+  b.addAttribute("WEIGHTS_0", std::vector<float>(16, 0.25f), 4);
+  nlohmann::json doc = b.document();
+  doc["extensionsUsed"] = {"KHR_materials_transmission", "KHR_texture_transform"};
+  const Scene scene = loadGltf(GltfBuilder::write(doc, tempDir("ignored") + "/scene.gltf"));
+  std::vector<std::string> ignored;
+  for (const std::string& w : scene.warnings)
+    if (w.rfind("not supported, ignored:", 0) == 0) ignored.push_back(w);
+  ASSERT_EQ(ignored.size(), 1u);
+  for (const char* named : {"extension KHR_materials_transmission (/extensionsUsed/0)",
+                            "texture coordinate sets above 1 (/meshes/0/primitives/0/attributes/TEXCOORD_2)",
+                            "skinning (the rest pose is rendered) (/meshes/0/primitives/0/attributes/WEIGHTS_0)"})
+    EXPECT_NE(ignored[0].find(named), std::string::npos) << ignored[0];
+  for (const char* taken : {"KHR_texture_transform", "COLOR_0"}) EXPECT_EQ(ignored[0].find(taken), std::string::npos) << ignored[0];
+}
+
 TEST(MaterialFiles, BadAlphaModesAndCutoffsAreRefusedNamingThem) {
   auto load = [](const nlohmann::json& material) {
     GltfBuilder b;

@@ -69,6 +69,13 @@ void GltfBuilder::addMesh(const std::vector<glm::vec3>& positions, const std::ve
   nodes_.push_back({{"mesh", meshes_.size() - 1}});
 }
 
+void GltfBuilder::addAttribute(const std::string& name, const std::vector<float>& values, int components) {
+  static const char* const kTypes[] = {"SCALAR", "VEC2", "VEC3", "VEC4"};
+  const size_t count = values.size() / components;
+  meshes_.back()["primitives"][0]["attributes"][name] =
+      addAccessor(values.data(), values.size() * 4, count, 5126, kTypes[components - 1]);
+}
+
 void GltfBuilder::addPointLight(glm::vec3 position, glm::vec3 color, float intensity) {
   addLight({{"type", "point"}, {"color", {color.x, color.y, color.z}}, {"intensity", intensity}}, position);
 }

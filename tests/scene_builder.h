@@ -20,6 +20,8 @@ class GltfBuilder {
   // Indexed triangles (uint32 indices). Empty normals or uvs: no NORMAL or TEXCOORD_0 attribute.
   void addMesh(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& indices, int material,
                const std::vector<glm::vec3>& normals = {}, const std::vector<glm::vec2>& uvs = {});
+  // Another float attribute (TEXCOORD_1, COLOR_0, ...) of the last mesh added: `components` floats a vertex.
+  void addAttribute(const std::string& name, const std::vector<float>& values, int components);
   void addPointLight(glm::vec3 position, glm::vec3 color, float intensity);
   // Any KHR_lights_punctual light object, at `position`, turned by the quaternion (x, y, z, w).
   void addLight(const nlohmann::json& light, glm::vec3 position, glm::vec4 rotation = {0, 0, 0, 1});

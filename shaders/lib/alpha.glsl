@@ -16,17 +16,23 @@ float blendThreshold(uint triangle, vec2 barycentric) {
   return float(pcgHash(pcgHash(triangle) ^ (cell.x | (cell.y << 16u))) >> 8u) * (1.0 / 16777216.0);
 }
 
-// Base colour alpha: the factor's times the texture's.
-float surfaceAlpha(SceneData scene, Material material, vec2 uv) {
-  return material.baseColorFactor.a *
-         textureOr(scene, SCENE_FEATURE_BASE_COLOR_TEXTURE, material.baseColorTexture, uv, true, vec4(1.0)).a;
+// Base colour alpha: the factor's times the texture's times the vertex colour's.
+float surfaceAlpha(SceneData scene, Material material, uvec3 vertices, vec2 barycentric) {
+  float alpha = material.baseColorFactor.a * textureOr(scene, SCENE_FEATURE_BASE_COLOR_TEXTURE, material.baseColorTexture,
+                                                       interpolateTexCoords(vertices, barycentric), true, vec4(1.0)).a;
+  if (sceneHas(SCENE_FEATURE_VERTEX_EXTRAS)) {
+    vec3 w = vec3(1.0 - barycentric.x - barycentric.y, barycentric);
+    alpha *= dot(w, vec3(vertexColor(fetchVertex(vertices.x)).a, vertexColor(fetchVertex(vertices.y)).a,
+                         vertexColor(fetchVertex(vertices.z)).a));
+  }
+  return alpha;
 }
 
 // Whether a TRIANGLE_ALPHA_TESTED triangle is cut out at the hit: rays pass through it there.
 bool cutOut(SceneData scene, uint triangle, vec2 barycentric) {
   TriangleShading shading = fetchShading(triangle);
   Material material = fetchMaterial(shading.materialIndex);
-  float alpha = surfaceAlpha(scene, material, interpolateUv(scene, shading.vertexIndex, barycentric));
+  float alpha = surfaceAlpha(scene, material, shading.vertexIndex, barycentric);
   if ((material.flags & MATERIAL_ALPHA_MASK) != 0u) return alpha < material.alphaCutoff;
   return alpha <= blendThreshold(triangle, barycentric);
 }

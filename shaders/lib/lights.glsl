@@ -64,7 +64,7 @@ LightSample sampleTriangleLight(SceneData scene, Light light, vec3 p, vec2 u) {
   if (!(ls.distance > 0.0)) return ls;
   ls.direction = d / ls.distance;
   Material material = fetchMaterial(shading.materialIndex);
-  ls.radiance = emittedRadiance(scene, material, interpolateUv(scene, shading.vertexIndex, bary),
+  ls.radiance = emittedRadiance(scene, material, interpolateTexCoords(shading.vertexIndex, bary),
                                 dot(ny, ls.direction) < 0.0);
   ls.pdf = triangleLightPdf(light, p, y, ny);
   return ls;

@@ -8,7 +8,7 @@
 #include "lib/brdf.glsl"
 
 // Radiance leaving a point of an emissive triangle toward its front (or either side when double-sided).
-vec3 emittedRadiance(SceneData scene, Material material, vec2 uv, bool frontFacing) {
+vec3 emittedRadiance(SceneData scene, Material material, TexCoords uv, bool frontFacing) {
   if (!frontFacing && (material.flags & MATERIAL_DOUBLE_SIDED) == 0u) return vec3(0.0);
   return material.emission * textureOr(scene, SCENE_FEATURE_EMISSIVE_TEXTURE, material.emissiveTexture, uv, true, vec4(1.0)).rgb;
 }
@@ -82,7 +82,7 @@ Surface loadSurface(SceneData scene, Hit hit, vec3 origin, vec3 rayDir) {
   Vertex b = fetchVertex(shading.vertexIndex.y);
   Vertex c = fetchVertex(shading.vertexIndex.z);
   vec3 w = vec3(1.0 - hit.barycentric.x - hit.barycentric.y, hit.barycentric);
-  vec2 uv = a.uv * w.x + b.uv * w.y + c.uv * w.z;
+  TexCoords uv = TexCoords(a.uv * w.x + b.uv * w.y + c.uv * w.z, a.uv1 * w.x + b.uv1 * w.y + c.uv1 * w.z);
   Material material = fetchMaterial(shading.materialIndex);
 
   Surface s;
@@ -94,6 +94,8 @@ Surface loadSurface(SceneData scene, Hit hit, vec3 origin, vec3 rayDir) {
   s.emission = shading.lightIndex == NO_LIGHT ? vec3(0.0) : emittedRadiance(scene, material, uv, frontFacing);
 
   vec4 baseColor = material.baseColorFactor * textureOr(scene, SCENE_FEATURE_BASE_COLOR_TEXTURE, material.baseColorTexture, uv, true, vec4(1.0));
+  if (sceneHas(SCENE_FEATURE_VERTEX_EXTRAS))  // COLOR_0 multiplies the base colour
+    baseColor *= vertexColor(a) * w.x + vertexColor(b) * w.y + vertexColor(c) * w.z;
   vec4 mr = textureOr(scene, SCENE_FEATURE_METALLIC_ROUGHNESS_TEXTURE, material.metallicRoughnessTexture, uv, false, vec4(1.0));
   float specular = material.specularFactor * textureOr(scene, SCENE_FEATURE_SPECULAR_TEXTURE, material.specularTexture, uv, false, vec4(1.0)).a;
   vec3 specularColor = material.specularColor * textureOr(scene, SCENE_FEATURE_SPECULAR_COLOR_TEXTURE, material.specularColorTexture, uv, true, vec4(1.0)).rgb;

@@ -8,7 +8,7 @@
 #include "lib/common.glsl"
 
 layout(set = 0, binding = 2) uniform usamplerBuffer shadingWords;     // R32UI: five words a triangle
-layout(set = 0, binding = 3) uniform usamplerBuffer vertexTexels;     // RGBA32UI: three texels a vertex
+layout(set = 0, binding = 3) uniform usamplerBuffer vertexTexels;     // RGBA32UI: four texels a vertex
 layout(set = 0, binding = 4) uniform usamplerBuffer materialTexels;   // RGBA32UI: seven texels a material
 layout(set = 0, binding = 5) uniform usamplerBuffer lightTexels;      // RGBA32UI: four texels a light
 
@@ -19,15 +19,24 @@ TriangleShading fetchShading(uint triangle) {
                          texelFetch(shadingWords, base + 3).x, texelFetch(shadingWords, base + 4).x);
 }
 
+// The fourth texel (uv1, colour) only where the scene has them: else uv1 0 and colour 1.
+uvec4 fetchVertexExtras(uint index) {
+  const uint one = 0x3c003c00u;  // packHalf2x16(vec2(1.0))
+  return sceneHas(SCENE_FEATURE_VERTEX_EXTRAS) ? texelFetch(vertexTexels, int(4u * index + 3u)) : uvec4(0u, 0u, one, one);
+}
+
 Vertex fetchVertex(uint index) {
-  int base = int(3u * index);
+  int base = int(4u * index);
   vec4 a = uintBitsToFloat(texelFetch(vertexTexels, base));
   vec4 b = uintBitsToFloat(texelFetch(vertexTexels, base + 1));
   vec4 c = uintBitsToFloat(texelFetch(vertexTexels, base + 2));
-  return Vertex(a.xyz, vec3(a.w, b.xy), vec4(b.zw, c.xy), c.zw);
+  uvec4 d = fetchVertexExtras(index);
+  return Vertex(a.xyz, vec3(a.w, b.xy), vec4(b.zw, c.xy), c.zw, uintBitsToFloat(d.xy), d.zw);
 }
 
-vec2 fetchVertexUv(uint index) { return uintBitsToFloat(texelFetch(vertexTexels, int(3u * index + 2u)).zw); }
+vec2 fetchVertexUv(uint index) { return uintBitsToFloat(texelFetch(vertexTexels, int(4u * index + 2u)).zw); }
+
+vec4 vertexColor(Vertex v) { return vec4(unpackHalf2x16(v.colorHalves.x), unpackHalf2x16(v.colorHalves.y)); }
 
 Material fetchMaterial(uint index) {
   int base = int(7u * index);

@@ -62,14 +62,17 @@ struct TriangleShading {
 };
 GPU_SIZE(TriangleShading, 20)
 
-// World-space vertex (node transforms are baked in on load). tangent.w is the bitangent sign.
+// World-space vertex (node transforms are baked in on load). tangent.w is the bitangent sign. The last
+// texel (uv1, colour) is read only by scenes that have SCENE_FEATURE_VERTEX_EXTRAS.
 struct Vertex {
   vec3 position;
   vec3 normal;
   vec4 tangent;
   vec2 uv;
+  vec2 uv1;           // TEXCOORD_1 (0 where a primitive has none)
+  uvec2 colorHalves;  // COLOR_0 as packHalf2x16(r, g), packHalf2x16(b, a) (1 where a primitive has none)
 };
-GPU_SIZE(Vertex, 48)
+GPU_SIZE(Vertex, 64)
 
 GPU_CONST NO_TEXTURE = 0xffffffffu;
 GPU_CONST MATERIAL_DOUBLE_SIDED = 1u;
@@ -113,14 +116,26 @@ struct Material {
 };
 GPU_SIZE(Material, 112)
 
-// An RGBA8 image inside the shared texel buffer (one uint per texel), sampled bilinearly with repeat.
+// A texture as a material uses it: an RGBA8 image inside the shared texel buffer, its sampler, the
+// texture coordinate set it reads, and KHR_texture_transform's affine map of those coordinates
+// (uv' = (dot(transformRow0, (u, v, 1)), dot(transformRow1, (u, v, 1)))).
 struct TextureInfo {
   uint texelOffset;
   uint width;
   uint height;
-  uint pad;
+  uint sampling;  // TEXTURE_* below
+  vec3 transformRow0;
+  vec3 transformRow1;
+  uvec2 pad;
 };
-GPU_SIZE(TextureInfo, 16)
+GPU_SIZE(TextureInfo, 48)
+
+GPU_CONST TEXTURE_WRAP_REPEAT = 0u;  // a wrap mode, per axis: bits 0-1 for u, 2-3 for v
+GPU_CONST TEXTURE_WRAP_CLAMP = 1u;
+GPU_CONST TEXTURE_WRAP_MIRROR = 2u;
+GPU_CONST TEXTURE_WRAP_V_SHIFT = 2u;
+GPU_CONST TEXTURE_NEAREST = 16u;     // else bilinear
+GPU_CONST TEXTURE_TEXCOORD_1 = 32u;  // else TEXCOORD_0
 
 GPU_CONST LIGHT_TRIANGLE = 0u;
 GPU_CONST LIGHT_POINT = 1u;
@@ -212,7 +227,8 @@ GPU_CONST SCENE_FEATURE_PUNCTUAL_LIGHTS = 512u | 1024u | 2048u;
 GPU_CONST SCENE_FEATURE_ENVIRONMENT = 4096u;
 GPU_CONST SCENE_FEATURE_NORMAL_TEXTURE = 8192u;
 GPU_CONST SCENE_FEATURE_ALPHA = 16384u;         // some triangle is TRIANGLE_ALPHA_TESTED
-GPU_CONST SCENE_FEATURES_ALL = 32767u;
+GPU_CONST SCENE_FEATURE_VERTEX_EXTRAS = 32768u; // some primitive has TEXCOORD_1 or COLOR_0
+GPU_CONST SCENE_FEATURES_ALL = 65535u;
 // Ids from SPEC_METHOD_FIRST on belong to each method's passes (vpl_types.h).
 GPU_CONST SPEC_METHOD_FIRST = 1u;
 

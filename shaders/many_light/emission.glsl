@@ -43,7 +43,7 @@ EmittedRay emitFromTriangle(SceneData scene, Light light, vec4 u) {
   EmittedRay ray;
   ray.direction = frameToWorld(n, local);
   ray.origin = offsetRayOrigin(scene, tri.v0 + bary.x * tri.edge1 + bary.y * tri.edge2, n);
-  vec3 Le = emittedRadiance(scene, material, interpolateUv(scene, shading.vertexIndex, bary), true);
+  vec3 Le = emittedRadiance(scene, material, interpolateTexCoords(shading.vertexIndex, bary), true);
   // Le cos / ((1 / A) (cos / pi) sidePdf p_select)
   ray.flux = Le * (PI * light.area / (sidePdf * light.probability));
   ray.valid = local.z > 0.0;

@@ -54,7 +54,7 @@ EmittedRay emitFromTriangleTowardCasters(SceneData scene, Light light, vec4 u) {
   vec3 n = normalize(cross(tri.edge1, tri.edge2));
   float cosLight = dot(n, ray.direction);
   bool front = cosLight > 0.0;
-  vec3 Le = emittedRadiance(scene, fetchMaterial(shading.materialIndex), interpolateUv(scene, shading.vertexIndex, bary), front);
+  vec3 Le = emittedRadiance(scene, fetchMaterial(shading.materialIndex), interpolateTexCoords(shading.vertexIndex, bary), front);
   ray.origin = offsetRayOrigin(scene, p, front ? n : -n);
   ray.flux = Le * (abs(cosLight) * light.area / (pdf * light.probability));
   ray.valid = maxComponent(ray.flux) > 0.0;

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <functional>
 #include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/packing.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <map>
@@ -32,7 +33,8 @@ constexpr double kMaxCoordinate = 1e30;
 constexpr float kMaxRadiometric = 1e20f;
 
 const std::set<std::string> kSupportedExtensions = {"KHR_lights_punctual", "KHR_materials_emissive_strength",
-                                                    "KHR_materials_specular", "KHR_materials_anisotropy"};
+                                                    "KHR_materials_specular", "KHR_materials_anisotropy",
+                                                    "KHR_texture_transform"};
 
 std::string readFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -601,14 +603,14 @@ class GltfLoader {
     return out;
   }
 
-  // Our texture index for a glTF textureInfo object, converting its image to RGBA8 once.
+  // Our texture (a TextureView) for a glTF textureInfo object: its image, decoded to RGBA8 once, its
+  // sampler, its texture coordinate set and KHR_texture_transform.
   uint32_t texture(const json& owner, const char* key, const std::string& at) {
     if (!owner.is_object() || !owner.contains(key)) return gpu::NO_TEXTURE;
     const json& info = owner[key];
     std::string infoAt = at + "/" + key;
     if (!info.is_object() || !info.contains("index") || !info["index"].is_number_integer())
       fail(infoAt + "/index", "missing texture index");
-    if (info.value("texCoord", 0) != 0) scene_.warnings.push_back(infoAt + ": only TEXCOORD_0 is supported; using it");
     int64_t t = info["index"];
     if (t < 0 || size_t(t) >= model_.textures.size()) fail(infoAt + "/index", "texture " + std::to_string(t) + " out of range");
     int source = model_.textures[t].source;
@@ -619,6 +621,50 @@ class GltfLoader {
     if (size_t(source) >= model_.images.size())
       fail("/textures/" + std::to_string(t) + "/source",
            "image " + std::to_string(source) + " out of range (" + std::to_string(model_.images.size()) + " images)");
+    TextureView view;
+    view.image = imageTexture(source);
+    view.sampling = samplerBits(model_.textures[t].sampler);
+    checkInteger(info, "texCoord", infoAt, 0, INT32_MAX);
+    int64_t set = info.value("texCoord", int64_t(0));
+    const json& ext = info.value("extensions", json::object());
+    if (ext.contains("KHR_texture_transform")) set = applyTextureTransform(ext["KHR_texture_transform"], infoAt + "/extensions/KHR_texture_transform", set, view);
+    if (set > 1) noteUnsupported("texture coordinate sets above 1 (TEXCOORD_0 used instead)", infoAt + "/texCoord");
+    if (set == 1) view.sampling |= gpu::TEXTURE_TEXCOORD_1;
+    auto [it, added] = textureViewIndex_.emplace(view, uint32_t(scene_.textureViews.size()));
+    if (added) scene_.textureViews.push_back(view);
+    return it->second;
+  }
+
+  // KHR_texture_transform's offset, rotation and scale as the rows of view's affine map (uv' = T R S uv,
+  // as the extension's example reads them: rotation by r takes (u, v) to (u cos r + v sin r, -u sin r + v cos r));
+  // returns the texture coordinate set, which the extension may override.
+  int64_t applyTextureTransform(const json& transform, const std::string& at, int64_t set, TextureView& view) {
+    const glm::vec2 offset = factors<2>(transform, "offset", glm::vec2(0), -kMaxRadiometric, kMaxRadiometric, at);
+    const glm::vec2 scale = factors<2>(transform, "scale", glm::vec2(1), -kMaxRadiometric, kMaxRadiometric, at);
+    const float rotation = factor(transform, "rotation", 0, -kMaxRadiometric, kMaxRadiometric, at);
+    const float c = std::cos(rotation), s = std::sin(rotation);
+    view.transformRow0 = glm::vec3(c * scale.x, s * scale.y, offset.x);
+    view.transformRow1 = glm::vec3(-s * scale.x, c * scale.y, offset.y);
+    checkInteger(transform, "texCoord", at, 0, INT32_MAX);
+    return transform.value("texCoord", set);
+  }
+
+  // A glTF sampler's TEXTURE_* bits: wrap modes per axis, and nearest where magFilter asks for it
+  // (there are no mipmaps, so minFilter has nothing to choose: a pixel's samples average the texture).
+  uint32_t samplerBits(int sampler) const {
+    if (sampler < 0) return 0;  // the default sampler: repeat, linear
+    const tinygltf::Sampler& s = model_.samplers[sampler];
+    auto wrap = [](int mode) {
+      return mode == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE     ? gpu::TEXTURE_WRAP_CLAMP
+             : mode == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT ? gpu::TEXTURE_WRAP_MIRROR
+                                                            : gpu::TEXTURE_WRAP_REPEAT;
+    };
+    return wrap(s.wrapS) | (wrap(s.wrapT) << gpu::TEXTURE_WRAP_V_SHIFT) |
+           (s.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST ? gpu::TEXTURE_NEAREST : 0u);
+  }
+
+  // The image's index in Scene::textures, converting it to RGBA8 on first use.
+  uint32_t imageTexture(int source) {
     if (auto it = imageTextures_.find(source); it != imageTextures_.end()) return it->second;
     const tinygltf::Image& image = model_.images[source];
     if (image.width <= 0 || image.height <= 0 || image.image.empty())
@@ -638,6 +684,10 @@ class GltfLoader {
     scene_.textures.push_back(std::move(tex));
     return imageTextures_[source] = uint32_t(scene_.textures.size() - 1);
   }
+
+  // What the file uses that the renderer ignores, each named once with the first element that uses it;
+  // finish() reports them in one warning.
+  void noteUnsupported(const std::string& what, const std::string& at) { unsupported_.emplace(what, at); }
 
   // alphaMode OPAQUE (the default) ignores alpha; MASK and BLEND cut the surface out (alpha.glsl).
   void convertAlphaMode(const json& m, const std::string& at, gpu::Material& out) {
@@ -785,6 +835,19 @@ class GltfLoader {
     }
   }
 
+  // Attributes the renderer has no use for: skinning, further texture coordinate and colour sets, and
+  // morph targets (the mesh renders in its rest pose).
+  void noteUnsupportedAttributes(const tinygltf::Primitive& prim, const std::string& at) {
+    for (const auto& [name, accessor] : prim.attributes) {
+      (void)accessor;
+      const std::string where = at + "/attributes/" + name;
+      if (name.rfind("JOINTS_", 0) == 0 || name.rfind("WEIGHTS_", 0) == 0) noteUnsupported("skinning (the rest pose is rendered)", where);
+      else if (name.rfind("TEXCOORD_", 0) == 0 && name != "TEXCOORD_0" && name != "TEXCOORD_1") noteUnsupported("texture coordinate sets above 1", where);
+      else if (name.rfind("COLOR_", 0) == 0 && name != "COLOR_0") noteUnsupported("vertex colour sets above 0", where);
+    }
+    if (!prim.targets.empty()) noteUnsupported("morph targets (the base mesh is rendered)", at + "/targets");
+  }
+
   int attribute(const tinygltf::Primitive& prim, const char* name) const {
     auto it = prim.attributes.find(name);
     return it == prim.attributes.end() ? -1 : it->second;
@@ -796,10 +859,18 @@ class GltfLoader {
     if (positionAccessor < 0) fail(at + "/attributes", "no POSITION attribute");
     auto positions = readAttribute(positionAccessor, at + "/attributes/POSITION", SIZE_MAX, 3);
     size_t n = positions.size();
-    std::vector<glm::vec4> normals, uvs, tangents;
+    std::vector<glm::vec4> normals, uvs, uvs1, colors, tangents;
     if (int a = attribute(prim, "NORMAL"); a >= 0) normals = readAttribute(a, at + "/attributes/NORMAL", n, 3);
     if (int a = attribute(prim, "TEXCOORD_0"); a >= 0) uvs = readAttribute(a, at + "/attributes/TEXCOORD_0", n, 2);
+    if (int a = attribute(prim, "TEXCOORD_1"); a >= 0) uvs1 = readAttribute(a, at + "/attributes/TEXCOORD_1", n, 2);
     if (int a = attribute(prim, "TANGENT"); a >= 0) tangents = readAttribute(a, at + "/attributes/TANGENT", n, 4);
+    if (int a = attribute(prim, "COLOR_0"); a >= 0) {
+      colors = readAttribute(a, at + "/attributes/COLOR_0", n, 3);
+      if (model_.accessors[a].type == TINYGLTF_TYPE_VEC3)
+        for (glm::vec4& c : colors) c.w = 1;
+    }
+    noteUnsupportedAttributes(prim, at);
+    scene_.vertexExtras |= !uvs1.empty() || !colors.empty();
     uint32_t material = defaultMaterialIndex_;
     if (prim.material >= 0) {
       if (size_t(prim.material) >= defaultMaterialIndex_) fail(at + "/material", "material " + std::to_string(prim.material) + " out of range");
@@ -822,6 +893,9 @@ class GltfLoader {
       v.normal = normals.empty() ? glm::vec3(0) : glm::normalize(normalMatrix * glm::vec3(normals[i]));
       if (!tangents.empty()) v.tangent = glm::vec4(glm::normalize(linear * glm::vec3(tangents[i])), tangents[i].w < 0 ? -1.f : 1.f);
       v.uv = uvs.empty() ? glm::vec2(0) : glm::vec2(uvs[i]);
+      v.uv1 = uvs1.empty() ? glm::vec2(0) : glm::vec2(uvs1[i]);
+      const glm::vec4 color = colors.empty() ? glm::vec4(1) : colors[i];
+      v.colorHalves = glm::uvec2(glm::packHalf2x16(glm::vec2(color.x, color.y)), glm::packHalf2x16(glm::vec2(color.z, color.w)));
       if (!std::isfinite(v.normal.x)) v.normal = glm::vec3(0);  // a zero NORMAL: fall back to flat
       scene_.vertices.push_back(v);
     }
@@ -951,7 +1025,21 @@ class GltfLoader {
     fail("/meshes", "the scene's meshes have no triangles (only points or lines, or empty primitives)");
   }
 
+  // One warning for everything the file uses that the renderer ignores.
+  void warnUnsupported() {
+    const json& used = array("extensionsUsed");
+    for (size_t i = 0; i < used.size(); ++i)
+      if (used[i].is_string() && !kSupportedExtensions.count(used[i].get<std::string>()))
+        noteUnsupported("extension " + used[i].get<std::string>(), "/extensionsUsed/" + std::to_string(i));
+    if (!array("animations").empty()) noteUnsupported("animations (the scene renders as it stands)", "/animations");
+    if (unsupported_.empty()) return;
+    std::string message = "not supported, ignored:";
+    for (const auto& [what, at] : unsupported_) message += (message.back() == ':' ? " " : "; ") + what + " (" + at + ")";
+    scene_.warnings.push_back(message);
+  }
+
   void finish() {
+    warnUnsupported();
     if (degenerateTriangles_)
       scene_.warnings.push_back(std::to_string(degenerateTriangles_) + " zero-area triangles skipped");
     if (scene_.triangles.empty()) failNothingToRender();
@@ -1007,6 +1095,8 @@ class GltfLoader {
   tinygltf::Model model_;
   Scene scene_;
   std::map<int, uint32_t> imageTextures_;
+  std::map<TextureView, uint32_t> textureViewIndex_;
+  std::map<std::string, std::string> unsupported_;  // what -> the first element using it
   uint32_t defaultMaterialIndex_ = 0;
   size_t degenerateTriangles_ = 0;
   size_t meshNodes_ = 0;  // nodes of the scene that carry a mesh

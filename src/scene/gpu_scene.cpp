@@ -28,9 +28,14 @@ HostSceneData prepareSceneData(const Scene& scene) {
   for (uint32_t t : h.bvh.triangleOrder) h.shading.push_back({scene.triangles[t], scene.triangleMaterials[t], gpu::NO_LIGHT});
   h.lights = buildLightList(scene, h.ordered, h.shading);
 
+  std::vector<uint32_t> imageOffsets;
   for (const SceneTexture& t : scene.textures) {
-    h.textureInfos.push_back({uint32_t(h.texels.size()), t.width, t.height, 0});
+    imageOffsets.push_back(uint32_t(h.texels.size()));
     h.texels.insert(h.texels.end(), t.texels.begin(), t.texels.end());
+  }
+  for (const TextureView& v : scene.textureViews) {
+    const SceneTexture& image = scene.textures[v.image];
+    h.textureInfos.push_back({imageOffsets[v.image], image.width, image.height, v.sampling, v.transformRow0, v.transformRow1, {}});
   }
   return h;
 }
@@ -51,7 +56,7 @@ void checkSceneFitsDevice(const VulkanContext& ctx, const Scene& scene) {
   // triangle takes (three texels of geometry, at most two texels of BVH nodes).
   const std::pair<const char*, uint64_t> texelViews[] = {
       {"triangle shading", 5 * uint64_t(scene.triangles.size())},
-      {"vertices", 3 * uint64_t(scene.vertices.size())},
+      {"vertices", 4 * uint64_t(scene.vertices.size())},
       {"materials", 7 * uint64_t(scene.materials.size())}};
   for (auto [name, texels] : texelViews)
     if (texels > ctx.info.maxTexelBufferElements)

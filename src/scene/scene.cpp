@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 namespace manylight {
 
@@ -32,6 +33,14 @@ float sceneLengthScale(glm::vec3 boundsMin, glm::vec3 boundsMax) {
   float largest = std::max({extent.x, extent.y, extent.z});
   if (!(largest > 0) || !std::isfinite(largest)) return 1.0f;
   return std::exp2(std::ceil(std::log2(largest)));
+}
+
+bool TextureView::operator<(const TextureView& o) const {
+  auto key = [](const TextureView& v) {
+    return std::tuple(v.image, v.sampling, v.transformRow0.x, v.transformRow0.y, v.transformRow0.z, v.transformRow1.x,
+                      v.transformRow1.y, v.transformRow1.z);
+  };
+  return key(*this) < key(o);
 }
 
 gpu::Material defaultMaterial() {

@@ -19,10 +19,21 @@ struct SceneError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A decoded image.
 struct SceneTexture {
   uint32_t width = 0;
   uint32_t height = 0;
   std::vector<uint32_t> texels;  // RGBA8, R in the lowest byte (GLSL unpackUnorm4x8)
+};
+
+// A texture as a material slot uses it (gpu::TextureInfo without its place in the texel buffer): an
+// image, its sampler's TEXTURE_* bits, and the affine map of its texture coordinates.
+struct TextureView {
+  uint32_t image = 0;  // index into Scene::textures
+  uint32_t sampling = 0;
+  glm::vec3 transformRow0{1, 0, 0};
+  glm::vec3 transformRow1{0, 1, 0};
+  bool operator<(const TextureView& o) const;
 };
 
 struct PunctualLight {
@@ -49,7 +60,9 @@ struct Scene {
   std::vector<glm::uvec3> triangles;       // counter-clockwise = front face
   std::vector<uint32_t> triangleMaterials;
   std::vector<gpu::Material> materials;
-  std::vector<SceneTexture> textures;
+  std::vector<SceneTexture> textures;      // the images
+  std::vector<TextureView> textureViews;   // what materials' texture fields index
+  bool vertexExtras = false;               // some primitive has TEXCOORD_1 or COLOR_0 (SCENE_FEATURE_VERTEX_EXTRAS)
   std::vector<PunctualLight> punctualLights;
   std::optional<Environment> environment;  // given on the command line, not by the file
   SceneCamera camera;

@@ -31,6 +31,7 @@ constexpr ShaderFeature kShaderFeatures[] = {
     {gpu::SCENE_FEATURE_ENVIRONMENT, "environment light"},
     {gpu::SCENE_FEATURE_NORMAL_TEXTURE, "normal maps", &gpu::Material::normalTexture},
     {gpu::SCENE_FEATURE_ALPHA, "alpha cut-outs"},
+    {gpu::SCENE_FEATURE_VERTEX_EXTRAS, "second texture coordinates or vertex colours"},
 };
 
 }  // namespace
@@ -45,6 +46,7 @@ uint32_t sceneFeatureBits(const SceneFeatures& f) {
   if (f.directionalLights) bits |= gpu::SCENE_FEATURE_DIRECTIONAL_LIGHTS;
   if (f.environment) bits |= gpu::SCENE_FEATURE_ENVIRONMENT;
   if (f.alphaTested) bits |= gpu::SCENE_FEATURE_ALPHA;
+  if (f.vertexExtras) bits |= gpu::SCENE_FEATURE_VERTEX_EXTRAS;
   return bits;
 }
 
@@ -123,6 +125,7 @@ SceneFeatures analyseScene(const Scene& scene) {
     else f.pointLights++;
   }
   f.environment = scene.environment.has_value();
+  f.vertexExtras = scene.vertexExtras;
   f.scale = sceneLengthScale(scene.boundsMin, scene.boundsMax);
   return f;
 }

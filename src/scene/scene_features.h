@@ -30,6 +30,7 @@ struct SceneFeatures {
   uint64_t triangles = 0, emissiveTriangles = 0;
   uint32_t pointLights = 0, spotLights = 0, directionalLights = 0;
   bool environment = false;  // an environment light (scene/environment.h)
+  bool vertexExtras = false;  // TEXCOORD_1 or COLOR_0 somewhere
   uint32_t specularLobe = 0;  // metallic > 0 or specularFactor > 0: materials - lambert
   uint32_t textureSlots = 0;  // gpu::SCENE_FEATURE_*_TEXTURE bits of the slots some used material fills
   float scale = 1;           // sceneLengthScale
