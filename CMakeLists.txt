@@ -29,6 +29,9 @@ find_package(glm REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(OpenEXR REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# Compressed glTF meshes: KHR_draco_mesh_compression and EXT_meshopt_compression.
+find_package(draco REQUIRED)
+find_package(meshoptimizer REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
@@ -66,7 +69,7 @@ target_compile_options(manylight_core PRIVATE -Wall -Wextra -Wno-missing-field-i
 target_compile_definitions(manylight_core PUBLIC GLM_FORCE_XYZW_ONLY
   MANYLIGHT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" MANYLIGHT_GLSLANG="${GLSLANG_VALIDATOR}")
 target_link_libraries(manylight_core PUBLIC manylight_shaders Vulkan::Vulkan glm::glm
-  tinygltf nlohmann_json::nlohmann_json OpenEXR::OpenEXR PkgConfig::STB)
+  tinygltf nlohmann_json::nlohmann_json OpenEXR::OpenEXR PkgConfig::STB draco::draco meshoptimizer::meshoptimizer)
 
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
 add_executable(manylight ${APP_SOURCES})

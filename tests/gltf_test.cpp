@@ -150,9 +150,9 @@ TEST(Gltf, AccessorIndexOutOfRange) {
 
 TEST(Gltf, UnsupportedRequiredExtension) {
   json doc = quadScene().document();
-  doc["extensionsUsed"].push_back("KHR_draco_mesh_compression");
-  doc["extensionsRequired"] = {"KHR_draco_mesh_compression"};
-  expectError(doc, "required-ext", "/extensionsRequired/0", "'KHR_draco_mesh_compression' is not supported");
+  doc["extensionsUsed"].push_back("KHR_texture_basisu");
+  doc["extensionsRequired"] = {"KHR_texture_basisu"};
+  expectError(doc, "required-ext", "/extensionsRequired/0", "'KHR_texture_basisu' is not supported");
 }
 
 TEST(Gltf, NodeCycle) {

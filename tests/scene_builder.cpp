@@ -128,12 +128,14 @@ std::string GltfBuilder::write(const json& document, const std::string& path) {
   return path;
 }
 
-std::string GltfBuilder::writeGlb(const std::string& path) const {
-  json doc = document();
+std::string GltfBuilder::writeGlb(const std::string& path) const { return writeGlb(document(), path); }
+
+std::string GltfBuilder::writeGlb(json doc, const std::string& path) {
+  const std::string uri = doc["buffers"][0]["uri"];
+  std::vector<uint8_t> bin = base64Decode(uri.substr(uri.find(',') + 1));
   doc["buffers"][0].erase("uri");
   std::string text = doc.dump();
   while (text.size() % 4) text += ' ';  // chunks are 4-byte aligned; JSON pads with spaces
-  std::vector<uint8_t> bin = blob_;
   while (bin.size() % 4) bin.push_back(0);
   uint32_t header[3] = {0x46546C67u /* glTF */, 2, uint32_t(12 + 8 + text.size() + 8 + bin.size())};
   uint32_t jsonChunk[2] = {uint32_t(text.size()), 0x4E4F534Au /* JSON */};

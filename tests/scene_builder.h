@@ -34,6 +34,8 @@ class GltfBuilder {
   std::string write(const std::string& path) const { return write(document(), path); }
   // The same scene as a .glb: JSON chunk plus the buffer as the BIN chunk.
   std::string writeGlb(const std::string& path) const;
+  // Any document as a .glb: its first buffer (a data URI) becomes the BIN chunk.
+  static std::string writeGlb(nlohmann::json document, const std::string& path);
 
  private:
   int addAccessor(const void* data, size_t bytes, size_t count, int componentType, const char* type);

@@ -9,6 +9,7 @@ packages=(
   glslang-tools glslang-dev
   libglm-dev libtinygltf-dev nlohmann-json3-dev
   libopenexr-dev libstb-dev libgtest-dev
+  libdraco-dev libmeshoptimizer-dev  # compressed glTF meshes (Draco, meshoptimizer)
   python3 python3-matplotlib
   # the sanitizer and fuzzer job (tools/run-sanitizers.sh): clang, its libFuzzer/ASan/UBSan runtimes (only
   # recommended by clang-14, so --no-install-recommends would skip them) and llvm-symbolizer (llvm-14) for

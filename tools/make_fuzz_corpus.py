@@ -129,7 +129,7 @@ def mutations():
         ("view-buffer-out-of-range", setter(["bufferViews", 0, "buffer"], 7), "/bufferViews/0"),
         ("position-is-vec2", setter(["accessors", 0, "type"], "VEC2"), "/meshes/0/primitives/0"),
         ("sparse-accessor", setter(["accessors", 0, "sparse"], {"count": 1, "indices": {"bufferView": 3, "componentType": 5123},
-                                                               "values": {"bufferView": 0}}), "/accessors/0"),
+                                                               "values": {"bufferView": 0}}), None),
         # indices and references
         ("index-out-of-range", setter(["accessors", 3, "byteOffset"], 0), None),  # still inside: legal
         ("indices-float", setter(["accessors", 3, "componentType"], 5126), "/meshes/0/primitives/0/indices"),
@@ -187,7 +187,26 @@ def mutations():
         ("count-is-string", setter(["accessors", 0, "count"], "4"), "/accessors/0"),
         ("version-1", setter(["asset", "version"], "1.0"), "/asset/version"),
         ("asset-missing", deleter(["asset"]), "/asset/version"),
-        ("required-extension", setter(["extensionsRequired"], ["KHR_draco_mesh_compression"]), "/extensionsRequired/0"),
+        ("required-extension", setter(["extensionsRequired"], ["KHR_texture_basisu"]), "/extensionsRequired/0"),
+        # encodings: sparse accessors, quantized components, compressed streams that do not decode
+        ("sparse-count-above-count", setter(["accessors", 0, "sparse"], {"count": 5, "indices": {"bufferView": 3, "componentType": 5123},
+                                                                         "values": {"bufferView": 0}}), "/accessors/0/sparse/count"),
+        ("sparse-values-overrun", setter(["accessors", 0, "sparse"], {"count": 3, "indices": {"bufferView": 3, "componentType": 5123},
+                                                                      "values": {"bufferView": 3}}), "/accessors/0/sparse/values"),
+        ("quantized-short-positions", setter(["accessors", 0, "componentType"], 5122), None),
+        ("meshopt-garbage", setter(["bufferViews", 0, "extensions"], {"EXT_meshopt_compression": {
+            "buffer": 0, "byteLength": 96, "byteStride": 12, "count": 8, "mode": "ATTRIBUTES"}}),
+         "/bufferViews/0/extensions/EXT_meshopt_compression"),
+        ("meshopt-mode-bad", setter(["bufferViews", 0, "extensions"], {"EXT_meshopt_compression": {
+            "buffer": 0, "byteLength": 96, "byteStride": 12, "count": 8, "mode": "STRIPS"}}),
+         "/bufferViews/0/extensions/EXT_meshopt_compression/mode"),
+        ("meshopt-count-wraps", setter(["bufferViews", 0, "extensions"], {"EXT_meshopt_compression": {
+            "buffer": 0, "byteLength": 96, "byteStride": 12, "count": BIG, "mode": "ATTRIBUTES"}}),
+         "/bufferViews/0/extensions/EXT_meshopt_compression/count"),
+        ("draco-garbage", setter(["meshes", 0, "primitives", 0, "extensions"], {"KHR_draco_mesh_compression": {
+            "bufferView": 0, "attributes": {"POSITION": 0}}}), "/meshes/0/primitives/0/extensions/KHR_draco_mesh_compression"),
+        ("draco-no-attributes", setter(["meshes", 0, "primitives", 0, "extensions"], {"KHR_draco_mesh_compression": {
+            "bufferView": 0}}), "/meshes/0/primitives/0/extensions/KHR_draco_mesh_compression/attributes"),
         ("primitive-mode-points", setter(["meshes", 0, "primitives", 0, "mode"], 0), None),
         ("primitive-mode-bad", setter(["meshes", 0, "primitives", 0, "mode"], 9), "/meshes/0/primitives/0/mode"),
         ("no-scenes", lambda d: (d.pop("scenes"), d.pop("scene"))[0], None),

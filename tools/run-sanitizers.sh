@@ -2,7 +2,8 @@
 # The robustness job (part of README command 2, so of .ci/run): builds everything with clang,
 # AddressSanitizer and UndefinedBehaviorSanitizer (every report fatal), runs the whole test suite under
 # them, then fuzzes the glTF loader and the BVH builder for a bounded time from the seed corpus of
-# tools/make_fuzz_corpus.py and the files of every crash found so far (tests/fuzz/regressions).
+# tools/make_fuzz_corpus.py, the encoded meshes tests/encodings_test.cpp writes (quantized, sparse, meshopt
+# and Draco, copied into tests/fuzz/seeds) and the files of every crash found so far (tests/fuzz/regressions).
 #   FUZZ_SECONDS  how long the fuzzer runs (default 120)
 # A crash leaves its input in build-sanitize/fuzz-crash-*: add it to tests/fuzz/regressions.
 set -euo pipefail
@@ -34,4 +35,4 @@ echo "fuzzing the glTF loader and BVH builder for ${FUZZ_SECONDS} s"
 # -rss_limit_mb: a scene the loader accepts may be large (2^28 elements per accessor), but not from a
 # few kilobytes of input. -timeout: no input may take a second.
 "$BUILD/gltf_fuzzer" -max_total_time="$FUZZ_SECONDS" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-  -dict=tests/fuzz/gltf.dict -artifact_prefix="$BUILD/fuzz-crash-" "$CORPUS" "$SEEDS" tests/fuzz/regressions
+  -dict=tests/fuzz/gltf.dict -artifact_prefix="$BUILD/fuzz-crash-" "$CORPUS" "$SEEDS" tests/fuzz/seeds tests/fuzz/regressions

@@ -16,6 +16,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "scene/mesh_compression.h"
+
 namespace manylight {
 namespace {
 
@@ -34,7 +36,8 @@ constexpr float kMaxRadiometric = 1e20f;
 
 const std::set<std::string> kSupportedExtensions = {"KHR_lights_punctual", "KHR_materials_emissive_strength",
                                                     "KHR_materials_specular", "KHR_materials_anisotropy",
-                                                    "KHR_texture_transform"};
+                                                    "KHR_texture_transform", "KHR_mesh_quantization",
+                                                    "KHR_draco_mesh_compression", "EXT_meshopt_compression"};
 
 std::string readFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -150,6 +153,106 @@ class GltfLoader {
                                                  : "not valid JSON: ") + e.what());
     }
     if (!doc_.is_object()) fail("", "the document is not a JSON object");
+    prepareMeshopt();
+    prepareDraco();
+  }
+
+  // A Draco-compressed primitive's indices accessor usually has no bufferView (the decoded mesh holds
+  // the triangles), which tinygltf refuses: it is dropped from what tinygltf reads (addPrimitive takes
+  // the decoded triangles).
+  void prepareDraco() {
+    if (!doc_.contains("meshes") || !doc_["meshes"].is_array()) return;
+    for (json& mesh : doc_["meshes"]) {
+      if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
+      for (json& prim : mesh["primitives"])
+        if (prim.is_object() && prim.contains("indices") && prim.value("extensions", json::object()).contains("KHR_draco_mesh_compression")) {
+          prim.erase("indices");
+          documentRewritten_ = true;
+        }
+    }
+  }
+
+  // ---- EXT_meshopt_compression -------------------------------------------------------------------
+
+  struct MeshoptView {
+    size_t view = 0;
+    int buffer = 0;  // where the compressed bytes are
+    size_t byteOffset = 0, byteLength = 0;
+    MeshoptStream stream;
+  };
+
+  // Reads every compressed bufferView's extension, and gives each fallback buffer without data
+  // (gltfpack writes it with no uri) a one-byte stand-in, so that tinygltf loads the file;
+  // decodeMeshoptViews() replaces the views' data once it has.
+  void prepareMeshopt() {
+    forEachElement("bufferViews", [&](const json& v, const std::string& viewAt) {
+      if (!v.contains("extensions") || !v["extensions"].is_object() || !v["extensions"].contains("EXT_meshopt_compression")) return;
+      const std::string at = viewAt + "/extensions/EXT_meshopt_compression";
+      const json& e = v["extensions"]["EXT_meshopt_compression"];
+      if (!e.is_object()) fail(at, "must be an object");
+      checkReference(e, "buffer", at, "buffers", true);
+      checkInteger(e, "byteOffset", at, 0, INT64_MAX);
+      checkInteger(e, "byteLength", at, 1, INT64_MAX, true);
+      checkInteger(e, "byteStride", at, 1, 256, true);
+      checkInteger(e, "count", at, 1, int64_t(std::min(kMaxAccessorElements, options_.maxAccessorElements)), true);
+      MeshoptView m;
+      m.view = std::stoul(viewAt.substr(viewAt.rfind('/') + 1));
+      m.buffer = e["buffer"].get<int>();
+      m.byteOffset = e.value("byteOffset", size_t(0));
+      m.byteLength = e["byteLength"].get<size_t>();
+      m.stream.stride = e["byteStride"].get<size_t>();
+      m.stream.count = e["count"].get<size_t>();
+      if (!e.contains("mode") || !e["mode"].is_string() || !parseMeshoptMode(e["mode"].get<std::string>(), m.stream.mode))
+        fail(at + "/mode", "must be ATTRIBUTES, TRIANGLES or INDICES");
+      if (e.contains("filter") && (!e["filter"].is_string() || !parseMeshoptFilter(e["filter"].get<std::string>(), m.stream.filter)))
+        fail(at + "/filter", "must be NONE, OCTAHEDRAL, QUATERNION or EXPONENTIAL");
+      meshoptViews_.push_back(m);
+    });
+    if (meshoptViews_.empty()) return;
+    json& buffers = doc_["buffers"];
+    for (json& b : buffers)
+      if (b.is_object() && !b.contains("uri") && b.value("extensions", json::object()).value("EXT_meshopt_compression", json::object()).value("fallback", false)) {
+        b["uri"] = "data:application/octet-stream;base64,AA==";
+        b["byteLength"] = 1;
+        documentRewritten_ = true;
+      }
+  }
+
+  // Replaces each compressed view's data by its decoding, in a buffer of its own.
+  void decodeMeshoptViews() {
+    for (const MeshoptView& m : meshoptViews_) {
+      const std::string at = "/bufferViews/" + std::to_string(m.view) + "/extensions/EXT_meshopt_compression";
+      const tinygltf::Buffer& source = model_.buffers[m.buffer];
+      if (!fitsWithin(m.byteOffset, m.byteLength, source.data.size()))
+        fail(at, "byteOffset " + std::to_string(m.byteOffset) + " + byteLength " + std::to_string(m.byteLength) +
+                     " exceeds buffer " + std::to_string(m.buffer) + " of " + std::to_string(source.data.size()) + " bytes");
+      tinygltf::Buffer decoded;
+      try {
+        decoded.data = decodeMeshopt(m.stream, source.data.data() + m.byteOffset, m.byteLength);
+      } catch (const CompressionError& e) {
+        fail(at, e.what());
+      }
+      model_.buffers.push_back(std::move(decoded));
+      tinygltf::BufferView& view = model_.bufferViews[m.view];
+      view.buffer = int(model_.buffers.size() - 1);
+      view.byteOffset = 0;
+      view.byteLength = m.stream.count * m.stream.stride;
+      if (m.stream.mode == MeshoptStream::Mode::Attributes) view.byteStride = m.stream.stride;
+    }
+  }
+
+  // What tinygltf parses: the file, or (where prepareMeshopt changed the document) the changed document
+  // in the file's container, a .glb keeping its BIN chunk.
+  std::string documentForTinygltf() const {
+    if (!documentRewritten_) return bytes_;
+    std::string text = doc_.dump();
+    if (!isBinary()) return text;
+    while (text.size() % 4) text += ' ';
+    uint32_t oldJsonLength = 0;
+    memcpy(&oldJsonLength, bytes_.data() + 12, 4);
+    const std::string rest = bytes_.substr(std::min(bytes_.size(), size_t(20) + oldJsonLength));
+    const uint32_t header[5] = {0x46546C67u, 2, uint32_t(20 + text.size() + rest.size()), uint32_t(text.size()), 0x4E4F534Au};
+    return std::string(reinterpret_cast<const char*>(header), sizeof header) + text + rest;
   }
 
   const json& array(const char* name) const {
@@ -443,13 +546,15 @@ class GltfLoader {
     tinygltf::TinyGLTF reader;
     std::string err, warn;
     const std::string baseDir = path_.parent_path().string();
+    const std::string input = documentForTinygltf();
     bool ok = isBinary() ? reader.LoadBinaryFromMemory(&model_, &err, &warn,
-                                                       reinterpret_cast<const unsigned char*>(bytes_.data()),
-                                                       unsigned(bytes_.size()), baseDir)
-                         : reader.LoadASCIIFromString(&model_, &err, &warn, bytes_.data(), unsigned(bytes_.size()),
+                                                       reinterpret_cast<const unsigned char*>(input.data()),
+                                                       unsigned(input.size()), baseDir)
+                         : reader.LoadASCIIFromString(&model_, &err, &warn, input.data(), unsigned(input.size()),
                                                       baseDir);
     if (!warn.empty()) scene_.warnings.push_back(warn);
     if (!ok) fail(pointerInTinygltfError(err), "glTF parse failed: " + (err.empty() ? std::string("unknown error") : err));
+    decodeMeshoptViews();
   }
 
   // checkDocument catches what tinygltf checks of the structure; what is left is image decoding, which
@@ -467,10 +572,33 @@ class GltfLoader {
 
   struct AccessorView {
     const uint8_t* data = nullptr;  // null: no bufferView, all zeros (glTF 3.6.2.1)
-    size_t count = 0, stride = 0;
+    size_t count = 0, stride = 0, elementBytes = 0;
     int components = 0, componentType = 0;
     bool normalized = false;
+    // Sparse substitutions (glTF 3.6.2.3): sparseCount elements, their indices and tightly packed values.
+    size_t sparseCount = 0;
+    const uint8_t* sparseIndices = nullptr;
+    int sparseIndexType = 0;
+    const uint8_t* sparseValues = nullptr;
   };
+
+  // The bytes [byteOffset, byteOffset + length) of a bufferView, checked to lie within it and it within
+  // its buffer; `at` names what points there.
+  const uint8_t* bufferViewBytes(int bufferView, size_t byteOffset, size_t length, const std::string& at) {
+    if (bufferView < 0 || size_t(bufferView) >= model_.bufferViews.size())
+      fail(at + "/bufferView", "bufferView " + std::to_string(bufferView) + " out of range");
+    const tinygltf::BufferView& bv = model_.bufferViews[bufferView];
+    std::string bvAt = "/bufferViews/" + std::to_string(bufferView);
+    if (bv.buffer < 0 || size_t(bv.buffer) >= model_.buffers.size()) fail(bvAt + "/buffer", "buffer out of range");
+    const tinygltf::Buffer& buffer = model_.buffers[bv.buffer];
+    if (!fitsWithin(bv.byteOffset, bv.byteLength, buffer.data.size()))
+      fail(bvAt, "byteOffset " + std::to_string(bv.byteOffset) + " + byteLength " + std::to_string(bv.byteLength) +
+                     " exceeds buffer " + std::to_string(bv.buffer) + " of " + std::to_string(buffer.data.size()) + " bytes");
+    if (!fitsWithin(byteOffset, length, bv.byteLength))
+      fail(at, "byteOffset " + std::to_string(byteOffset) + " + " + std::to_string(length) + " bytes overruns " + bvAt +
+                   " (" + std::to_string(bv.byteLength) + " bytes)");
+    return buffer.data.data() + bv.byteOffset + byteOffset;
+  }
 
   AccessorView viewAccessor(int index, const std::string& usedAt) {
     if (index < 0 || size_t(index) >= model_.accessors.size())
@@ -478,7 +606,6 @@ class GltfLoader {
                        " accessors)");
     const tinygltf::Accessor& acc = model_.accessors[index];
     std::string at = "/accessors/" + std::to_string(index);
-    if (acc.sparse.isSparse) fail(at + "/sparse", "sparse accessors are not supported");
     // Every size below comes from the file: a count or offset near 2^64 must be refused before any
     // arithmetic with it can wrap (and then pass a bounds check it should fail).
     const size_t limit = std::min(kMaxAccessorElements, options_.maxAccessorElements);
@@ -492,28 +619,55 @@ class GltfLoader {
     view.normalized = acc.normalized;
     int componentBytes = tinygltf::GetComponentSizeInBytes(acc.componentType);
     if (view.components <= 0 || componentBytes <= 0) fail(at, "bad type or componentType");
-    size_t elementBytes = size_t(view.components) * componentBytes;
+    view.elementBytes = size_t(view.components) * componentBytes;
+    if (acc.sparse.isSparse) viewSparse(acc, at, view);
     if (acc.bufferView < 0) return view;
     if (size_t(acc.bufferView) >= model_.bufferViews.size())
       fail(at + "/bufferView", "bufferView " + std::to_string(acc.bufferView) + " out of range");
     const tinygltf::BufferView& bv = model_.bufferViews[acc.bufferView];
-    std::string bvAt = "/bufferViews/" + std::to_string(acc.bufferView);
-    if (bv.buffer < 0 || size_t(bv.buffer) >= model_.buffers.size()) fail(bvAt + "/buffer", "buffer out of range");
-    const tinygltf::Buffer& buffer = model_.buffers[bv.buffer];
-    if (!fitsWithin(bv.byteOffset, bv.byteLength, buffer.data.size()))
-      fail(bvAt, "byteOffset " + std::to_string(bv.byteOffset) + " + byteLength " + std::to_string(bv.byteLength) +
-                     " exceeds buffer " + std::to_string(bv.buffer) + " of " + std::to_string(buffer.data.size()) + " bytes");
-    view.stride = bv.byteStride ? bv.byteStride : elementBytes;
-    if (view.stride < elementBytes)
-      fail(bvAt + "/byteStride", "byteStride " + std::to_string(view.stride) + " is smaller than the element (" +
-                                     std::to_string(elementBytes) + " bytes)");
+    view.stride = bv.byteStride ? bv.byteStride : view.elementBytes;
+    if (view.stride < view.elementBytes)
+      fail("/bufferViews/" + std::to_string(acc.bufferView) + "/byteStride",
+           "byteStride " + std::to_string(view.stride) + " is smaller than the element (" + std::to_string(view.elementBytes) + " bytes)");
     // count <= kMaxAccessorElements and stride <= 252 (tinygltf checks byteStride), so this cannot wrap.
-    size_t span = acc.count > 0 ? view.stride * (acc.count - 1) + elementBytes : 0;
-    if (!fitsWithin(acc.byteOffset, span, bv.byteLength))
-      fail(at, "byteOffset " + std::to_string(acc.byteOffset) + " + count " + std::to_string(acc.count) + " with stride " +
-                   std::to_string(view.stride) + " overruns " + bvAt + " (" + std::to_string(bv.byteLength) + " bytes)");
-    view.data = buffer.data.data() + bv.byteOffset + acc.byteOffset;
+    size_t span = acc.count > 0 ? view.stride * (acc.count - 1) + view.elementBytes : 0;
+    view.data = bufferViewBytes(acc.bufferView, acc.byteOffset, span, at);
     return view;
+  }
+
+  // The sparse part of an accessor: its indices (unsigned, strictly increasing, each below count) and
+  // values, each checked against its bufferView.
+  void viewSparse(const tinygltf::Accessor& acc, const std::string& at, AccessorView& view) {
+    const std::string sparseAt = at + "/sparse";
+    if (acc.sparse.count < 1 || size_t(acc.sparse.count) > view.count)
+      fail(sparseAt + "/count", std::to_string(acc.sparse.count) + " is outside [1, the accessor's count " + std::to_string(view.count) + "]");
+    const int indexType = acc.sparse.indices.componentType;
+    if (indexType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && indexType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+        indexType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+      fail(sparseAt + "/indices/componentType", "must be an unsigned byte, short or int");
+    view.sparseCount = size_t(acc.sparse.count);
+    view.sparseIndexType = indexType;
+    const size_t indexBytes = size_t(tinygltf::GetComponentSizeInBytes(indexType));
+    view.sparseIndices = bufferViewBytes(acc.sparse.indices.bufferView, size_t(std::max(acc.sparse.indices.byteOffset, 0)),
+                                         view.sparseCount * indexBytes, sparseAt + "/indices");
+    view.sparseValues = bufferViewBytes(acc.sparse.values.bufferView, size_t(std::max(acc.sparse.values.byteOffset, 0)),
+                                        view.sparseCount * view.elementBytes, sparseAt + "/values");
+    for (size_t k = 0; k < view.sparseCount; ++k) {
+      const uint32_t i = readIndex(view.sparseIndices + k * indexBytes, indexType);
+      if (i >= view.count || (k > 0 && i <= readIndex(view.sparseIndices + (k - 1) * indexBytes, indexType)))
+        fail(sparseAt + "/indices", "index " + std::to_string(i) + " at position " + std::to_string(k) +
+                                        " is out of range or not above the one before it (count " + std::to_string(view.count) + ")");
+    }
+  }
+
+  // Calls fn(i, bytes) for each element an accessor stores: its dense elements in order (none without a
+  // bufferView: they are zeros), then its sparse substitutions, which replace theirs.
+  template <class Fn>
+  static void forEachStored(const AccessorView& v, Fn&& fn) {
+    for (size_t i = 0; v.data && i < v.count; ++i) fn(i, v.data + i * v.stride);
+    const size_t indexBytes = v.sparseCount ? size_t(tinygltf::GetComponentSizeInBytes(v.sparseIndexType)) : 0;
+    for (size_t k = 0; k < v.sparseCount; ++k)
+      fn(readIndex(v.sparseIndices + k * indexBytes, v.sparseIndexType), v.sparseValues + k * v.elementBytes);
   }
 
   // offset + length <= limit, without computing a sum that could wrap.
@@ -532,6 +686,8 @@ class GltfLoader {
   }
 
   // Reads an attribute as vec4s (missing components 0), checking the count and that values are finite.
+  // Integer components are dequantized as KHR_mesh_quantization asks: normalized ones to [0, 1] or
+  // [-1, 1], others as their values (a node's scale then maps them to positions).
   std::vector<glm::vec4> readAttribute(int index, const std::string& usedAt, size_t expectedCount, int minComponents) {
     AccessorView v = viewAccessor(index, usedAt);
     if (expectedCount != SIZE_MAX && v.count != expectedCount)
@@ -540,12 +696,13 @@ class GltfLoader {
     if (v.components < minComponents) fail(usedAt, "accessor " + std::to_string(index) + " has too few components");
     int componentBytes = tinygltf::GetComponentSizeInBytes(v.componentType);
     std::vector<glm::vec4> out(v.count, glm::vec4(0));
-    for (size_t i = 0; v.data && i < v.count; ++i)
+    forEachStored(v, [&](size_t i, const uint8_t* element) {
       for (int c = 0; c < std::min(v.components, 4); ++c) {
-        float x = readComponent(v.data + i * v.stride + c * componentBytes, v.componentType, v.normalized);
+        float x = readComponent(element + c * componentBytes, v.componentType, v.normalized);
         if (!std::isfinite(x)) fail("/accessors/" + std::to_string(index), "non-finite value at element " + std::to_string(i));
         out[i][c] = x;
       }
+    });
     return out;
   }
 
@@ -562,12 +719,11 @@ class GltfLoader {
                               v.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
       fail(usedAt, "indices must be scalar unsigned integers");
     std::vector<uint32_t> out(v.count, 0);
-    for (size_t i = 0; v.data && i < v.count; ++i) {
-      out[i] = readIndex(v.data + i * v.stride, v.componentType);
+    forEachStored(v, [&](size_t i, const uint8_t* element) { out[i] = readIndex(element, v.componentType); });
+    for (size_t i = 0; i < out.size(); ++i)
       if (out[i] >= vertexCount)
         fail(usedAt, "index " + std::to_string(out[i]) + " at position " + std::to_string(i) + " is out of range (" +
                          std::to_string(vertexCount) + " vertices)");
-    }
     return out;
   }
 
@@ -853,22 +1009,86 @@ class GltfLoader {
     return it == prim.attributes.end() ? -1 : it->second;
   }
 
-  void addPrimitive(const tinygltf::Primitive& prim, const std::string& at, const std::string& nodeAt,
-                    const glm::dmat4& world) {
+  // A primitive's vertex attributes (as vec4s, missing components 0) and its triangle list, read from
+  // accessors or decoded from Draco.
+  struct PrimitiveData {
+    std::vector<glm::vec4> positions, normals, uvs, uvs1, colors, tangents;
+    std::vector<uint32_t> corners;
+  };
+
+  PrimitiveData readPrimitive(const tinygltf::Primitive& prim, const std::string& at) {
+    PrimitiveData d;
     int positionAccessor = attribute(prim, "POSITION");
     if (positionAccessor < 0) fail(at + "/attributes", "no POSITION attribute");
-    auto positions = readAttribute(positionAccessor, at + "/attributes/POSITION", SIZE_MAX, 3);
-    size_t n = positions.size();
-    std::vector<glm::vec4> normals, uvs, uvs1, colors, tangents;
-    if (int a = attribute(prim, "NORMAL"); a >= 0) normals = readAttribute(a, at + "/attributes/NORMAL", n, 3);
-    if (int a = attribute(prim, "TEXCOORD_0"); a >= 0) uvs = readAttribute(a, at + "/attributes/TEXCOORD_0", n, 2);
-    if (int a = attribute(prim, "TEXCOORD_1"); a >= 0) uvs1 = readAttribute(a, at + "/attributes/TEXCOORD_1", n, 2);
-    if (int a = attribute(prim, "TANGENT"); a >= 0) tangents = readAttribute(a, at + "/attributes/TANGENT", n, 4);
+    d.positions = readAttribute(positionAccessor, at + "/attributes/POSITION", SIZE_MAX, 3);
+    size_t n = d.positions.size();
+    if (int a = attribute(prim, "NORMAL"); a >= 0) d.normals = readAttribute(a, at + "/attributes/NORMAL", n, 3);
+    if (int a = attribute(prim, "TEXCOORD_0"); a >= 0) d.uvs = readAttribute(a, at + "/attributes/TEXCOORD_0", n, 2);
+    if (int a = attribute(prim, "TEXCOORD_1"); a >= 0) d.uvs1 = readAttribute(a, at + "/attributes/TEXCOORD_1", n, 2);
+    if (int a = attribute(prim, "TANGENT"); a >= 0) d.tangents = readAttribute(a, at + "/attributes/TANGENT", n, 4);
     if (int a = attribute(prim, "COLOR_0"); a >= 0) {
-      colors = readAttribute(a, at + "/attributes/COLOR_0", n, 3);
+      d.colors = readAttribute(a, at + "/attributes/COLOR_0", n, 3);
       if (model_.accessors[a].type == TINYGLTF_TYPE_VEC3)
-        for (glm::vec4& c : colors) c.w = 1;
+        for (glm::vec4& c : d.colors) c.w = 1;
     }
+    d.corners = triangleList(prim, at, n);
+    return d;
+  }
+
+  // KHR_draco_mesh_compression: the attributes its `attributes` object maps, decoded from its bufferView
+  // (the primitive's accessors only give counts and types, which the decoded mesh replaces).
+  PrimitiveData decodeDracoPrimitive(const tinygltf::Primitive& prim, const tinygltf::Value& ext, const std::string& at) {
+    const std::string extAt = at + "/extensions/KHR_draco_mesh_compression";
+    const tinygltf::Value& view = ext.Get("bufferView");
+    if (!view.IsInt() || view.Get<int>() < 0 || size_t(view.Get<int>()) >= model_.bufferViews.size())
+      fail(extAt + "/bufferView", "missing or out of range (" + std::to_string(model_.bufferViews.size()) + " bufferViews)");
+    const tinygltf::Value& ids = ext.Get("attributes");
+    if (!ids.IsObject()) fail(extAt + "/attributes", "must be an object");
+    std::map<std::string, int> attributeIds;
+    for (const std::string& name : ids.Keys()) {
+      if (!ids.Get(name).IsInt()) fail(extAt + "/attributes/" + name, "must be an integer");
+      attributeIds[name] = ids.Get(name).Get<int>();
+    }
+    if (!attributeIds.count("POSITION")) fail(extAt + "/attributes", "no POSITION attribute");
+    if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != TINYGLTF_MODE_TRIANGLE_STRIP)
+      fail(at + "/mode", "a Draco-compressed primitive must be triangles");
+    const int bufferView = view.Get<int>();
+    const uint8_t* bytes = bufferViewBytes(bufferView, 0, model_.bufferViews[bufferView].byteLength, extAt);
+    DracoPrimitive decoded;
+    try {
+      decoded = decodeDraco(bytes, model_.bufferViews[bufferView].byteLength, attributeIds,
+                            std::min(kMaxAccessorElements, options_.maxAccessorElements));
+    } catch (const CompressionError& e) {
+      fail(extAt, e.what());
+    }
+    PrimitiveData d;
+    auto take = [&](const char* name, std::vector<glm::vec4>& into) {
+      if (auto it = decoded.attributes.find(name); it != decoded.attributes.end()) into = std::move(it->second);
+    };
+    take("POSITION", d.positions);
+    take("NORMAL", d.normals);
+    take("TEXCOORD_0", d.uvs);
+    take("TEXCOORD_1", d.uvs1);
+    take("TANGENT", d.tangents);
+    take("COLOR_0", d.colors);
+    if (int a = attribute(prim, "COLOR_0"); a >= 0 && !d.colors.empty() && model_.accessors[a].type == TINYGLTF_TYPE_VEC3)
+      for (glm::vec4& c : d.colors) c.w = 1;
+    for (const glm::vec4& p : d.positions)
+      if (!std::isfinite(p.x + p.y + p.z)) fail(extAt, "a decoded position is not finite");
+    d.corners = std::move(decoded.indices);
+    for (uint32_t i : d.corners)
+      if (i >= d.positions.size()) fail(extAt, "a decoded index is out of range");
+    return d;
+  }
+
+  void addPrimitive(const tinygltf::Primitive& prim, const std::string& at, const std::string& nodeAt,
+                    const glm::dmat4& world) {
+    auto draco = prim.extensions.find("KHR_draco_mesh_compression");
+    PrimitiveData data = draco != prim.extensions.end() ? decodeDracoPrimitive(prim, draco->second, at) : readPrimitive(prim, at);
+    const std::vector<glm::vec4>&positions = data.positions, &normals = data.normals, &uvs = data.uvs, &uvs1 = data.uvs1,
+                            &colors = data.colors, &tangents = data.tangents;
+    const std::vector<uint32_t>& corners = data.corners;
+    size_t n = positions.size();
     noteUnsupportedAttributes(prim, at);
     scene_.vertexExtras |= !uvs1.empty() || !colors.empty();
     uint32_t material = defaultMaterialIndex_;
@@ -876,7 +1096,6 @@ class GltfLoader {
       if (size_t(prim.material) >= defaultMaterialIndex_) fail(at + "/material", "material " + std::to_string(prim.material) + " out of range");
       material = uint32_t(prim.material);
     }
-    std::vector<uint32_t> corners = triangleList(prim, at, n);
     if (corners.empty()) return;
 
     glm::mat3 linear{glm::dmat3(world)};
@@ -1096,6 +1315,8 @@ class GltfLoader {
   Scene scene_;
   std::map<int, uint32_t> imageTextures_;
   std::map<TextureView, uint32_t> textureViewIndex_;
+  std::vector<MeshoptView> meshoptViews_;
+  bool documentRewritten_ = false;  // by prepareMeshopt
   std::map<std::string, std::string> unsupported_;  // what -> the first element using it
   uint32_t defaultMaterialIndex_ = 0;
   size_t degenerateTriangles_ = 0;
