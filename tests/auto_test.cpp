@@ -114,14 +114,24 @@ TEST_F(AutoMethod, SpecialisedPipelinesKeepTheFeaturesUsedAndRenderAsTheGeneralO
   }
 }
 
+// A candidate's name without the visibility the plan gave every many-light candidate (its pilot's
+// measure of the shadow maps decides it; the test is about the light models).
+std::string withoutVisibility(const nlohmann::json& name) {
+  std::string text = name.get<std::string>();
+  const size_t at = text.find(" --visibility ");
+  if (at == std::string::npos) return text;
+  const size_t end = text.find(' ', at + 14);
+  return text.substr(0, at) + (end == std::string::npos ? "" : text.substr(end));
+}
+
 // The analysis gives the kitchen spherical lights; the check then weighs them against the others.
 TEST_F(AutoMethod, GlossySceneGetsSphericalLights) {
   Rendered kitchen = renderWith(scenePath("kitchen.gltf"), "--method auto --lights 256 --pilot-lights 1024", 24, 16);
   const nlohmann::json& candidates = kitchen.run.output.methodStats["auto_candidates"]["candidates"];
   ASSERT_EQ(candidates.size(), 4u) << candidates;
-  EXPECT_EQ(candidates[0]["name"], "--method vsl");
-  EXPECT_EQ(candidates[1]["name"], "--method vpl --compensate");
-  EXPECT_EQ(candidates[2]["name"], "--method vsl --near-mirrors gather --caustics vpls");  // its splash panel
+  EXPECT_EQ(withoutVisibility(candidates[0]["name"]), "--method vsl");
+  EXPECT_EQ(withoutVisibility(candidates[1]["name"]), "--method vpl --compensate");
+  EXPECT_EQ(withoutVisibility(candidates[2]["name"]), "--method vsl --near-mirrors gather --caustics vpls");  // its splash panel
   EXPECT_EQ(candidates[3]["name"].get<std::string>().rfind("--method pt --spp ", 0), 0u);
   size_t chosen = 0;
   for (size_t i = 0; i < candidates.size(); ++i) chosen += candidates[i]["chosen"].get<bool>() ? 1 : 0;
@@ -156,8 +166,8 @@ TEST_F(AutoMethod, TheCheckSeesTheLightAClampLosesAndRunsTheCompensatedLights) {
   const nlohmann::json& table = r.run.output.methodStats["auto_candidates"]["candidates"];
   ASSERT_EQ(table.size(), 2u) << table;  // virtual lights asked for: no path tracer
   const nlohmann::json &clamped = table[0], &compensated = table[1];
-  EXPECT_EQ(clamped["name"], "--method vpl");
-  EXPECT_EQ(compensated["name"], "--method vpl --compensate");
+  EXPECT_EQ(withoutVisibility(clamped["name"]), "--method vpl");
+  EXPECT_EQ(withoutVisibility(compensated["name"]), "--method vpl --compensate");
   for (int c = 0; c < 3; ++c) {
     EXPECT_LT(clamped["mean_ratio"][c].get<double>(), 0.8) << c;  // measured 0.54 / 0.57 / 0.67
     EXPECT_NEAR(compensated["mean_ratio"][c].get<double>(), 1.0, 0.1) << c;

@@ -230,8 +230,8 @@ TEST(Cli, VplRenderReportsItsMethodStats) {
   EXPECT_TRUE(stats["method_stats"].contains("energy_removed_relative"));
   std::set<std::string> passNames;
   for (const auto& pass : stats["passes"]) passNames.insert(pass["name"].get<std::string>());
-  EXPECT_EQ(passNames, (std::set<std::string>{"trace_primary", "generate_vpls", "render_shadow_maps", "gather_vpls",
-                                              "resolve_image"}));
+  // Shadow rays by default: no shadow-map pass.
+  EXPECT_EQ(passNames, (std::set<std::string>{"trace_primary", "generate_vpls", "gather_vpls", "resolve_image"}));
   CliRun badClamp = manylight("render " + kCornell + " --method vpl --clamp -3 -o x.exr");
   EXPECT_EQ(badClamp.exitCode, 2);
   EXPECT_NE(badClamp.output.find("--clamp"), std::string::npos) << badClamp.output;

@@ -370,5 +370,21 @@ TEST_F(Correctness, ClosedBoxLitFromOutsideStaysDark) {
   }
 }
 
+// The many-light presets at their defaults on scenes/closed-box.gltf (a camera inside a closed box, the
+// light outside): their default visibility, shadow rays, lets nothing in; the shadow maps that were the
+// default give a mean of 0.61 / 0.48 / 0.45 there (1024 VPLs at 32 x 32).
+TEST_F(Correctness, TheManyLightDefaultsLetNoLightIntoTheClosedBox) {
+  GpuScene scene = uploadScene(context(), loadGltf(scenePath("closed-box.gltf")));
+  for (const char* args : {"--method vpl --lights 256", "--method vpl --lights 256 --compensate",
+                           "--method vsl --lights 256", "--method mrcs --lights 1024"}) {
+    MethodRun run = runArgs(scene, args, 16, 16);
+    expectCleanRender(run.output);
+    EXPECT_LT(imageMean(run.output.image), 1e-6) << args << ": light reached the inside of a closed box";
+  }
+  MethodRun maps = runArgs(scene, "--method vpl --lights 256 --visibility shadow-map", 16, 16);
+  destroyGpuScene(context(), scene);
+  EXPECT_GT(imageMean(maps.output.image), 1e-3) << "shadow maps are expected to leak here: the test would not see a leak";
+}
+
 }  // namespace
 }  // namespace manylight::test

@@ -32,8 +32,8 @@ constexpr float kCompactLightDifference = 1e-3f;
 
 const Golden kGoldens[] = {
     {"cornell-pt", "cornell-box.gltf", "--method pt --spp 8", kRerunRelMse, kRerunDifference},
-    {"cornell-vpl", "cornell-box.gltf", "--method vpl --lights 512", kCompactLightRelMse, kCompactLightDifference},
-    {"corner-vpl-compensated", "corner-light.gltf", "--method vpl --lights 256 --compensate", kCompactLightRelMse,
+    {"cornell-vpl", "cornell-box.gltf", "--method vpl --lights 512 --visibility shadow-map", kCompactLightRelMse, kCompactLightDifference},
+    {"corner-vpl-compensated", "corner-light.gltf", "--method vpl --lights 256 --compensate --visibility shadow-map", kCompactLightRelMse,
      kCompactLightDifference},
     {"cornell-vpl-hybrid", "cornell-box.gltf", "--method vpl --lights 256 --visibility hybrid", kCompactLightRelMse,
      kCompactLightDifference},

@@ -203,20 +203,24 @@ ManyLightPlan manyLight(const std::string& args) {
 // near field with row-column sampling; every stage's passes named from the one table.
 TEST(ManyLightPlan, HoldsTheStagesItsSettingsCallFor) {
   using enum Stage;
-  const ManyLightPlan plain = manyLight("--method vpl");
-  EXPECT_EQ(plain.stages, (std::vector<Stage>{PrimaryHits, LightSet, ShadowMaps, Gather, Resolve}));
-  EXPECT_EQ(describePlan(plain),
+  const ManyLightPlan plain = manyLight("--method vpl");  // shadow rays by default
+  EXPECT_EQ(plain.stages, (std::vector<Stage>{PrimaryHits, LightSet, Gather, Resolve}));
+  EXPECT_EQ(describePlan(plain), "per sample: trace_primary; generate_vpls; per 256 lights: gather_vpls; resolve_image");
+  const ManyLightPlan maps = manyLight("--method vpl --visibility shadow-map");
+  EXPECT_EQ(maps.stages, (std::vector<Stage>{PrimaryHits, LightSet, ShadowMaps, Gather, Resolve}));
+  EXPECT_EQ(describePlan(maps),
             "per sample: trace_primary; generate_vpls; per 256 lights: render_shadow_maps, gather_vpls; resolve_image");
-  EXPECT_EQ(manyLight("--method vpl --visibility ray").stages, (std::vector<Stage>{PrimaryHits, LightSet, Gather, Resolve}));
+  EXPECT_EQ(manyLight("--method vpl --visibility hybrid").stages,
+            (std::vector<Stage>{PrimaryHits, LightSet, ShadowMaps, Gather, Resolve}));
   EXPECT_EQ(manyLight("--method vpl --compensate").stages,
-            (std::vector<Stage>{PrimaryHits, CompensationPaths, LightSet, ShadowMaps, Gather, GatherCompensation, Resolve}));
-  EXPECT_EQ(manyLight("--method vsl --compensate").stages,
+            (std::vector<Stage>{PrimaryHits, CompensationPaths, LightSet, Gather, GatherCompensation, Resolve}));
+  EXPECT_EQ(manyLight("--method vsl --compensate --visibility shadow-map").stages,
             (std::vector<Stage>{PrimaryHits, LightSet, SphereRadii, ShadowMaps, Gather, Resolve}));
   EXPECT_EQ(manyLight("--method mrcs").stages,
-            (std::vector<Stage>{PrimaryHits, LightSet, NearField, Rows, Clustering, ShadowMaps, Gather, GatherNear, Resolve}));
+            (std::vector<Stage>{PrimaryHits, LightSet, NearField, Rows, Clustering, Gather, GatherNear, Resolve}));
   EXPECT_EQ(manyLight("--method mrcs --light-model vsl").stages,  // unclamped: no near field
-            (std::vector<Stage>{PrimaryHits, LightSet, SphereRadii, Rows, Clustering, ShadowMaps, Gather, Resolve}));
-  EXPECT_EQ(manyLight("--method mrcs --column-selection uniform --near-field off").stages,
+            (std::vector<Stage>{PrimaryHits, LightSet, SphereRadii, Rows, Clustering, Gather, Resolve}));
+  EXPECT_EQ(manyLight("--method mrcs --column-selection uniform --near-field off --visibility shadow-map").stages,
             (std::vector<Stage>{PrimaryHits, LightSet, Clustering, ShadowMaps, Gather, Resolve}));
   EXPECT_EQ(manyLight("--method vpl --direct-spp 4").stages.back(), Resolve);
   EXPECT_TRUE(manyLight("--method vpl --direct-spp 4").has(DirectOnlySamples));

@@ -215,8 +215,9 @@ TEST(AutoPlan, ThePathTracerWhereItsPilotPredictsASmallErrorAtTheVirtualLightsTi
 TEST(AutoPlan, VisibilityFollowsWhatTheShadowMapsGetWrong) {
   const SceneFeatures f = lambertRoom(1u << 20);
   PilotFacts pilot = measured(0.0, 0.0, 0.6, 0.0);
-  for (auto [share, args] : {std::pair{0.005, ""}, std::pair{0.015, " --visibility hybrid"}, std::pair{0.1, " --visibility hybrid"},
-                             std::pair{0.9, " --visibility ray"}}) {
+  // Shadow rays are the default: a plan that keeps them prints nothing for them.
+  for (auto [share, args] : {std::pair{0.005, " --visibility shadow-map"}, std::pair{0.015, " --visibility hybrid"},
+                             std::pair{0.1, " --visibility hybrid"}, std::pair{0.9, ""}}) {
     pilot.shadowMapErrorShare = share;
     EXPECT_EQ(argsOf(planRender(f, pilot, lights(4096))), std::string("--method vpl") + args) << share;
   }
@@ -273,7 +274,7 @@ TEST(AutoPlan, TheUsersOptionsOverrideThePlanAndThePrintedPlanIsWhatRuns) {
   EXPECT_EQ(given.settings.manyLight.lights.count, 3000u);
   EXPECT_EQ(given.settings.manyLight.clamp.clamp, (Clamp{ClampMode::Fixed, 0.5f}));
   EXPECT_EQ(given.settings.manyLight.visibility.mode, VplVisibility::Ray);
-  EXPECT_NE(printed(given).find("render options: --method vpl --spp 1 --lights 3000 --clamp 0.5 --visibility ray\n"), std::string::npos)
+  EXPECT_NE(printed(given).find("render options: --method vpl --spp 1 --lights 3000 --clamp 0.5\n"), std::string::npos)
       << printed(given);
 }
 

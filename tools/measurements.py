@@ -177,6 +177,25 @@ def closed_box_table(m):
     return rows, records
 
 
+def window_room_table(m):
+    rows = ["| visibility | mean ratio to the path tracer (r, g, b) | relMSE | render_shadow_maps | gather_vpls | wall |",
+            "|---|---|---:|---:|---:|---:|"]
+    records = []
+    reference = data(m.name, "window-room-pt.json")
+    if os.path.exists(reference):
+        records.append(load(reference))
+    for vis in ("shadow-map", "hybrid", "ray"):
+        path, error = data(m.name, f"window-room-{vis}.json"), data(m.name, f"window-room-{vis}-error.json")
+        if not os.path.exists(path) or not os.path.exists(error):
+            continue
+        s, e = load(path), load(error)
+        records.append(s)
+        p = passes_of(s)
+        rows.append(f"| `{vis}` | {ratios(e)} | {fmt(e.get('rel_mse'))} | {seconds(p.get('render_shadow_maps'))} | "
+                    f"{seconds(p.get('gather_vpls'))} | {seconds(s['wall_ms'])} |")
+    return rows, records
+
+
 def visibility_cost_table(m):
     rows = ["| visibility | render_shadow_maps | gather_vpls | wall |", "|---|---:|---:|---:|"]
     records = []
@@ -348,16 +367,16 @@ def sweep(name, scene, size, seconds_, runs, extra=""):
 CORNER = "scenes/corner-light.gltf"
 MEASUREMENTS = [
     Measurement("clamping", "What clamping removes, and compensation adds back: the corner light", [
-        f"$m render {CORNER} --method vpl --lights 4096 --clamp off --width 192 --height 144 -o {{d}}/corner-vpl-unclamped.exr --png {{d}}/corner-vpl-unclamped.png --stats {{d}}/corner-vpl-unclamped.json",
-        f"$m render {CORNER} --method vpl --lights 4096 --width 192 --height 144 -o {{d}}/corner-vpl-clamped.exr --png {{d}}/corner-vpl-clamped.png --stats {{d}}/corner-vpl-clamped.json",
-        f"$m render {CORNER} --method vpl --lights 4096 --compensate --width 192 --height 144 -o {{d}}/corner-vpl-compensated.exr --png {{d}}/corner-vpl-compensated.png --stats {{d}}/corner-vpl-compensated.json",
+        f"$m render {CORNER} --method vpl --lights 4096 --visibility shadow-map --clamp off --width 192 --height 144 -o {{d}}/corner-vpl-unclamped.exr --png {{d}}/corner-vpl-unclamped.png --stats {{d}}/corner-vpl-unclamped.json",
+        f"$m render {CORNER} --method vpl --lights 4096 --visibility shadow-map --width 192 --height 144 -o {{d}}/corner-vpl-clamped.exr --png {{d}}/corner-vpl-clamped.png --stats {{d}}/corner-vpl-clamped.json",
+        f"$m render {CORNER} --method vpl --lights 4096 --visibility shadow-map --compensate --width 192 --height 144 -o {{d}}/corner-vpl-compensated.exr --png {{d}}/corner-vpl-compensated.png --stats {{d}}/corner-vpl-compensated.json",
         f"$m render {CORNER} --method pt --spp 2048 --width 192 --height 144 -o {{d}}/corner-pt.exr --png {{d}}/corner-pt.png --stats {{d}}/corner-pt.json",
         "for v in unclamped clamped compensated; do $m compare {d}/corner-vpl-$v.exr {d}/corner-pt.exr --json > {d}/corner-vpl-$v-error.json; done",
     ], clamping_table, "192×144, 4096 VPLs, one render each, against a 2048-spp path-traced reference; on this scene both "
        "are heavy-tailed (the light 3 cm from a corner), so a single render's mean is usually below its expectation."),
     Measurement("vpl-ladder", "Instant radiosity against the path tracer: the Cornell box", [
         "$m render scenes/cornell-box.gltf --method pt --spp 1024 --width 256 --height 256 -o {d}/cornell-pt.exr --stats {d}/cornell-pt.json",
-        "for n in 1024 4096 16384; do $m render scenes/cornell-box.gltf --method vpl --lights $n --width 256 --height 256 -o {d}/cornell-vpl-$n.exr --stats {d}/cornell-vpl-$n.json; "
+        "for n in 1024 4096 16384; do $m render scenes/cornell-box.gltf --method vpl --lights $n --visibility shadow-map --width 256 --height 256 -o {d}/cornell-vpl-$n.exr --stats {d}/cornell-vpl-$n.json; "
         "$m compare {d}/cornell-vpl-$n.exr {d}/cornell-pt.exr --json > {d}/cornell-vpl-$n-error.json; done",
     ], ladder_table, "256², one primary hit a pixel, 16 direct samples, 32² shadow maps, the automatic clamp, against 1024 spp."),
     Measurement("visibility", "Shadow maps against shadow rays: the Cornell box", [
@@ -369,12 +388,22 @@ MEASUREMENTS = [
         "$m render scenes/closed-box.gltf --method vpl --lights 1024 --width 32 --height 32 --visibility $vis --shadow-map-size $size $comp -o {d}/$n.exr --stats {d}/$n.json; "
         "$m compare {d}/$n.exr {d}/closed-box-zero.exr --json > {d}/$n-error.json; done; done; done",
     ], closed_box_table, "1024 VPLs at 32²; pixels outside the box are of order 1."),
+    Measurement("window-room", "A room lit through a window: what each visibility lets through the walls", [
+        "python3 tools/make_window_room.py {d}/window-room.gltf",
+        "$m render {d}/window-room.gltf --method pt --spp 2048 --width 96 --height 72 -o {d}/window-room-pt.exr --stats {d}/window-room-pt.json",
+        "for vis in shadow-map hybrid ray; do $m render {d}/window-room.gltf --method vpl --lights 4096 --compensate --visibility $vis "
+        "--width 96 --height 72 -o {d}/window-room-$vis.exr --stats {d}/window-room-$vis.json; "
+        "$m compare {d}/window-room-$vis.exr {d}/window-room-pt.exr --json > {d}/window-room-$vis-error.json; done",
+    ], window_room_table,
+        "`tools/make_window_room.py`: a closed room of single-sided walls with a window, a sun outside; 96×72, "
+        "4096 compensated VPLs (unbiased but for visibility) against 2048-spp path tracing. Light the maps let "
+        "through the walls shows as a mean above the path tracer's."),
     Measurement("visibility-cost", "What each visibility costs: the Cornell box", [
         "for vis in shadow-map hybrid ray; do $m render scenes/cornell-box.gltf --method vpl --lights 1024 --width 128 --height 128 --visibility $vis -o {d}/visibility-cost-$vis.exr --stats {d}/visibility-cost-$vis.json; done",
     ], visibility_cost_table, "128², 1024 VPLs."),
     Measurement("vpl-memory", "Device memory does not grow with the VPL count", [
-        "$m render scenes/cornell-box.gltf --method vpl --lights 4096 --width 32 --height 32 -o {d}/vpl-4k.exr --stats {d}/vpl-4k.json",
-        "$m render scenes/cornell-box.gltf --method vpl --lights 262144 --width 32 --height 32 -o {d}/vpl-256k.exr --stats {d}/vpl-256k.json",
+        "$m render scenes/cornell-box.gltf --method vpl --lights 4096 --visibility shadow-map --width 32 --height 32 -o {d}/vpl-4k.exr --stats {d}/vpl-4k.json",
+        "$m render scenes/cornell-box.gltf --method vpl --lights 262144 --visibility shadow-map --width 32 --height 32 -o {d}/vpl-256k.exr --stats {d}/vpl-256k.json",
     ], memory_table, "32² renders of the Cornell box."),
     Measurement("sweep-cornell-box", "What accuracy costs in time: the Cornell box, camera 0",
                 sweep("sweep-cornell-box", "cornell-box.gltf", (64, 64), 300, 1), sweep_table,

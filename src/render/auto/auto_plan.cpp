@@ -189,7 +189,9 @@ struct Planner {
     const double share = pilot.shadowMapErrorShare;
     const std::string moved = "shadow maps move " + percent(share) + " of the pilot's VPL energy against shadow rays";
     if (share <= kShadowMapErrorShare) {
-      decide("visibility", "shadow maps", moved + " (<= " + percent(kShadowMapErrorShare) + ")");
+      decide("visibility", "shadow maps", moved + " (<= " + percent(kShadowMapErrorShare) + ")",
+             {{"--visibility", "shadow-map"}});
+      plan.settings.manyLight.visibility.mode = VplVisibility::ShadowMap;
       return;
     }
     const bool hybrid = share <= kHybridErrorShare;

@@ -75,7 +75,10 @@ inline bool usesShadowMaps(VplVisibility v) { return v != VplVisibility::Ray; }
 struct VisibilitySettings {
   static constexpr const char* kGroup = "visibility";
   static constexpr const char* kOption = "--visibility";  // the automatic plan follows it where given
-  VplVisibility mode = VplVisibility::ShadowMap;
+  // Shadow rays by default: shadow maps let light through closed walls (a room lit from outside, or
+  // through a window), which no setting of theirs rules out; the automatic plan chooses maps where its
+  // pilot measures that they agree with rays.
+  VplVisibility mode = VplVisibility::Ray;
   static const OptionTable<VisibilitySettings>& options();
 };
 

@@ -76,10 +76,10 @@ const std::vector<MethodBenchCase>& methodBenchCases() {
   static const std::vector<MethodBenchCase> cases = {
       {"tiny", "cornell-auto", "cornell-box.gltf", "--method auto --lights 256 --pilot-lights 256 --width 32 --height 32"},
       {"tiny", "cornell-pt", "cornell-box.gltf", "--method pt --spp 4 --width 32 --height 32"},
-      {"tiny", "cornell-vpl", "cornell-box.gltf", "--method vpl --lights 256 --shadow-map-size 16 --width 32 --height 32"},
-      {"tiny", "corner-vsl", "corner-light.gltf", "--method vsl --lights 256 --shadow-map-size 16 --width 32 --height 32"},
+      {"tiny", "cornell-vpl", "cornell-box.gltf", "--method vpl --lights 256 --visibility shadow-map --shadow-map-size 16 --width 32 --height 32"},
+      {"tiny", "corner-vsl", "corner-light.gltf", "--method vsl --lights 256 --visibility shadow-map --shadow-map-size 16 --width 32 --height 32"},
       {"tiny", "cornell-mrcs", "cornell-box.gltf",
-       "--method mrcs --lights 1024 --rows 64 --columns 128 --shadow-map-size 16 --width 32 --height 32"},
+       "--method mrcs --lights 1024 --rows 64 --columns 128 --visibility shadow-map --shadow-map-size 16 --width 32 --height 32"},
       {"standard", "kitchen-auto-4k", "kitchen.gltf", "--method auto --lights 4096 --width 256 --height 256"},
       {"standard", "cornell-pt-64spp", "cornell-box.gltf", "--method pt --spp 64 --width 256 --height 256"},
       {"standard", "corner-pt-64spp", "corner-light.gltf", "--method pt --spp 64 --width 256 --height 256"},
@@ -94,11 +94,11 @@ const std::vector<MethodBenchCase>& methodBenchCases() {
       {"standard", "cornell-mrcs-16k", "cornell-box.gltf",
        "--method mrcs --lights 16384 --rows 256 --columns 1024 --width 256 --height 256"},
       {"gpu", "cornell-pt-256spp", "cornell-box.gltf", "--method pt --spp 256 --width 1024 --height 1024"},
-      {"gpu", "cornell-vpl-64k", "cornell-box.gltf", "--method vpl --lights 65536 --shadow-map-size 64 --width 1024 --height 1024"},
+      {"gpu", "cornell-vpl-64k", "cornell-box.gltf", "--method vpl --lights 65536 --visibility shadow-map --shadow-map-size 64 --width 1024 --height 1024"},
       {"gpu", "cornell-vpl-64k-general", "cornell-box.gltf",
-       "--method vpl --lights 65536 --shadow-map-size 64 --width 1024 --height 1024 --shader-variants general"},
-      {"gpu", "corner-vpl-64k", "corner-light.gltf", "--method vpl --lights 65536 --shadow-map-size 64 --width 1024 --height 1024"},
-      {"gpu", "corner-vsl-64k", "corner-light.gltf", "--method vsl --lights 65536 --shadow-map-size 64 --width 1024 --height 1024"},
+       "--method vpl --lights 65536 --visibility shadow-map --shadow-map-size 64 --width 1024 --height 1024 --shader-variants general"},
+      {"gpu", "corner-vpl-64k", "corner-light.gltf", "--method vpl --lights 65536 --visibility shadow-map --shadow-map-size 64 --width 1024 --height 1024"},
+      {"gpu", "corner-vsl-64k", "corner-light.gltf", "--method vsl --lights 65536 --visibility shadow-map --shadow-map-size 64 --width 1024 --height 1024"},
   };
   return cases;
 }
