@@ -203,6 +203,9 @@ def mutations():
         ("meshopt-count-wraps", setter(["bufferViews", 0, "extensions"], {"EXT_meshopt_compression": {
             "buffer": 0, "byteLength": 96, "byteStride": 12, "count": BIG, "mode": "ATTRIBUTES"}}),
          "/bufferViews/0/extensions/EXT_meshopt_compression/count"),
+        ("meshopt-count-beyond-stream", setter(["bufferViews", 0, "extensions"], {"EXT_meshopt_compression": {
+            "buffer": 0, "byteLength": 96, "byteStride": 12, "count": 100000, "mode": "ATTRIBUTES"}}),
+         "/bufferViews/0/extensions/EXT_meshopt_compression"),
         ("draco-garbage", setter(["meshes", 0, "primitives", 0, "extensions"], {"KHR_draco_mesh_compression": {
             "bufferView": 0, "attributes": {"POSITION": 0}}}), "/meshes/0/primitives/0/extensions/KHR_draco_mesh_compression"),
         ("draco-no-attributes", setter(["meshes", 0, "primitives", 0, "extensions"], {"KHR_draco_mesh_compression": {

@@ -2,8 +2,10 @@
 # The robustness job (part of README command 2, so of .ci/run): builds everything with clang,
 # AddressSanitizer and UndefinedBehaviorSanitizer (every report fatal), runs the whole test suite under
 # them, then fuzzes the glTF loader and the BVH builder for a bounded time from the seed corpus of
-# tools/make_fuzz_corpus.py, the encoded meshes tests/encodings_test.cpp writes (quantized, sparse, meshopt
-# and Draco, copied into tests/fuzz/seeds) and the files of every crash found so far (tests/fuzz/regressions).
+# tools/make_fuzz_corpus.py, the encoded meshes tests/encodings_test.cpp writes (quantized, sparse and
+# meshopt, copied into tests/fuzz/seeds; not Draco, whose decoder allocates what a stream's header claims
+# inside libdraco, beyond the loader's limits) and the files of every crash found so far
+# (tests/fuzz/regressions).
 #   FUZZ_SECONDS  how long the fuzzer runs (default 120)
 # A crash leaves its input in build-sanitize/fuzz-crash-*: add it to tests/fuzz/regressions.
 set -euo pipefail

@@ -53,9 +53,18 @@ void applyMeshoptFilter(const MeshoptStream& s, std::vector<uint8_t>& data) {
 
 }  // namespace
 
+// meshoptimizer's codecs write at least 2 bits for every 16 bytes of a vertex stream (64x) and a byte
+// for every triangle or index: a stream that declares more than this many bytes per compressed byte
+// is corrupt, and is refused before its output is allocated.
+constexpr size_t kMaxMeshoptExpansion = 128;
+
 std::vector<uint8_t> decodeMeshopt(const MeshoptStream& s, const uint8_t* compressed, size_t compressedBytes) {
   checkMeshoptStride(s);
-  std::vector<uint8_t> out(s.count * s.stride);  // the caller bounds count, and stride <= 256
+  const size_t decodedBytes = s.count * s.stride;  // the caller bounds count, and stride <= 256
+  if (decodedBytes > kMaxMeshoptExpansion * compressedBytes + 4096)
+    throw CompressionError(std::to_string(s.count) + " elements of " + std::to_string(s.stride) + " bytes from " +
+                           std::to_string(compressedBytes) + " compressed bytes: more than the codecs can encode in them");
+  std::vector<uint8_t> out(decodedBytes);
   int rc = 0;
   switch (s.mode) {
     case MeshoptStream::Mode::Attributes: rc = meshopt_decodeVertexBuffer(out.data(), s.count, s.stride, compressed, compressedBytes); break;
