@@ -164,6 +164,39 @@ TEST_F(EnvironmentLight, AFloorUnderAnImportanceSampledMapGetsTheMapsIrradiance)
   }
 }
 
+// An environment is at infinity: a scene moved 1e5 m away, or scaled by 1e-3 or 1e4, renders the same
+// image under it (a sphere on a floor under a sky with a sun, every channel), as scenes with their own
+// lights do (correctness_test).
+TEST_F(EnvironmentLight, ASceneMovedAndScaledRendersTheSameUnderIt) {
+  const uint32_t width = 16, height = 8;
+  Image map = blackImage(width, height);
+  for (uint32_t y = 0; y < height; ++y)
+    for (uint32_t x = 0; x < width; ++x)
+      map.pixels[y * width + x] = glm::vec4(y < height / 2 ? glm::vec3(0.3f, 0.5f, 1.0f) : glm::vec3(0.4f, 0.3f, 0.2f), 1);
+  map.pixels[2 * width + 3] = glm::vec4(400, 300, 160, 1);  // the sun
+  const std::string dir = tempDir("environment-moved");
+  EnvironmentOptions environment;
+  environment.file = dir + "/sky.exr";
+  writeExr(*environment.file, map, {});
+  GltfBuilder b;
+  std::vector<glm::vec3> positions;
+  std::vector<uint32_t> indices;
+  icosphere(2, 1, false, positions, indices);
+  b.addMesh(positions, indices, b.addMaterial(lambertMaterial(glm::vec3(0.8f, 0.5f, 0.2f))));
+  b.addMesh({{-6, -1, -6}, {6, -1, -6}, {6, -1, 6}, {-6, -1, 6}}, {0, 2, 1, 0, 3, 2}, b.addMaterial(lambertMaterial(glm::vec3(0.5f))));
+  b.setCamera({0, 1, 5}, 0.8f);
+  const nlohmann::json doc = b.document();
+  const std::string args = "--method pt --spp 256";
+  const Image original = render(GltfBuilder::write(doc, dir + "/scene.gltf"), environment, args, 16, 16);
+  for (auto [translation, scale] : {std::pair{glm::vec3(1e5f, -3e4f, 7e4f), 1.0}, std::pair{glm::vec3(0), 1e-3},
+                                    std::pair{glm::vec3(0), 1e4}}) {
+    const Image moved = render(GltfBuilder::write(transformed(doc, translation, scale), dir + "/moved.gltf"), environment, args, 16, 16);
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(imageMean(moved, c) / imageMean(original, c), 1.0, 0.01)
+          << "translated by " << translation.x << ", scaled by " << scale << ", channel " << c;
+  }
+}
+
 // A camera looking along the centre of texel (x, y)'s direction sees that texel's colour; turned by
 // the rotation, it sees the texel whose map direction is R_y(-angle) times its own.
 TEST_F(EnvironmentLight, CameraRaysSeeTheTexelMitsubasConventionNamesAndTheRotationTurnsIt) {

@@ -9,7 +9,9 @@ namespace manylight {
 
 RayBatchResult traceRayBatch(VulkanContext& ctx, PipelineLibrary& pipelines, const GpuScene& scene,
                              const std::vector<gpu::RayQuery>& rays, uint32_t mode, uint32_t repeat) {
-  const Pipeline& pipeline = pipelines.get("trace_rays");
+  // Specialised to the scene's features, as every render pass is: a scene without cut-outs traverses
+  // without their test.
+  const Pipeline& pipeline = pipelines.get("trace_rays", sceneFeatureConstants(scene));
   Buffer rayBuffer = createBufferWith<gpu::RayQuery>(ctx, rays, "ray queries");
   Buffer resultBuffer = createBuffer(ctx, sizeof(gpu::RayResult) * std::max<size_t>(rays.size(), 1), "ray results");
   PassRunner runner(ctx);
