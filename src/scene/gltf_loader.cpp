@@ -499,7 +499,8 @@ class GltfLoader {
       if (!options_.allowOutsideFiles && !(staysInsideFolder(uri) && staysInsideFolder(percentDecoded(uri))))
         fail(at, "'" + uri + "' leaves the scene's folder (absolute, '..' or a scheme); --allow-outside-files permits it");
       fs::path file = path_.parent_path() / uri;
-      if (!fs::is_regular_file(file)) fail(at, "file not found: " + file.string());
+      std::error_code ec;  // a name the file system refuses (too long) is as missing as an absent file
+      if (!fs::is_regular_file(file, ec)) fail(at, "file not found: " + file.string());
     }
   }
 
@@ -1328,7 +1329,8 @@ class GltfLoader {
 }  // namespace
 
 Scene loadGltf(const std::string& path, const SceneLoadOptions& options) {
-  if (!fs::is_regular_file(path)) throw SceneError(path + ": file not found");
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw SceneError(path + ": file not found");
   std::string bytes = readFile(path);
   // tinygltf takes the content's size as 32 bits; a .glb cannot be larger either.
   if (bytes.size() > UINT32_MAX) throw SceneError(path + ": larger than 4 GiB, the most a glTF file can be read as");
