@@ -17,17 +17,6 @@ const glm::vec3 kAlbedo(0.8f, 0.5f, 0.2f);  // a different value per channel, so
 const float kIrradiance = 2.0f;
 const char* const kMethods[] = {"pt", "vpl", "vsl", "mrcs"};
 
-// The quaternion (x, y, z, w) that turns -z (where glTF lights point) to the unit direction d.
-glm::vec4 turnTo(glm::vec3 d) {
-  const glm::vec3 from(0, 0, -1);
-  const glm::vec3 axis = glm::cross(from, d);
-  const float c = glm::dot(from, d);
-  if (glm::length(axis) < 1e-6f) return c > 0 ? glm::vec4(0, 0, 0, 1) : glm::vec4(0, 1, 0, 0);
-  const float angle = std::acos(c);
-  const glm::vec3 a = glm::normalize(axis) * std::sin(angle / 2);
-  return {a.x, a.y, a.z, std::cos(angle / 2)};
-}
-
 // A floor in the plane y = 0 (normal +y) with texture coordinates (x, z): its tangent is +x and, since
 // a glTF image's v runs down, its bitangent cross(N, T) is -z.
 void addFloor(GltfBuilder& b, int material, float half = 20) {
@@ -36,7 +25,7 @@ void addFloor(GltfBuilder& b, int material, float half = 20) {
 }
 
 void addSun(GltfBuilder& b, glm::vec3 travelling) {
-  b.addLight({{"type", "directional"}, {"intensity", kIrradiance}}, {0, 5, 0}, turnTo(glm::normalize(travelling)));
+  b.addLight({{"type", "directional"}, {"intensity", kIrradiance}}, {0, 5, 0}, turnMinusZTo(glm::normalize(travelling)));
 }
 
 // A 2x2 texture of one RGBA value.
@@ -323,6 +312,17 @@ TEST(MaterialFiles, WhatIsIgnoredIsNamedInOneWarning) {
                             "skinning (the rest pose is rendered) (/meshes/0/primitives/0/attributes/WEIGHTS_0)"})
     EXPECT_NE(ignored[0].find(named), std::string::npos) << ignored[0];
   for (const char* taken : {"KHR_texture_transform", "COLOR_0"}) EXPECT_EQ(ignored[0].find(taken), std::string::npos) << ignored[0];
+}
+
+// The vertex colour's alpha multiplies the material's: a BLEND panel of factor alpha 1 and COLOR_0 alpha
+// 0.3 lets 70 % of the sun through, as the panel of factor alpha 0.3 does.
+TEST_F(Materials, AVertexColoursAlphaCoversABlendedPanel) {
+  GltfBuilder scene = panelScene(blackPanel("BLEND", 1.0), {});
+  std::vector<float> colors;
+  for (int i = 0; i < 4; ++i) colors.insert(colors.end(), {1, 1, 1, 0.3f});
+  scene.addAttribute("COLOR_0", colors, 4);  // the panel: the last mesh panelScene adds
+  for (const char* method : {"pt", "vpl"})
+    expectLetThrough(channelMeans(render(scene, "vertex-alpha-panel", methodArgs(method, 16), 32)), 0.7, 0.015, method);
 }
 
 TEST(MaterialFiles, BadAlphaModesAndCutoffsAreRefusedNamingThem) {

@@ -22,8 +22,7 @@ float surfaceAlpha(SceneData scene, Material material, uvec3 vertices, vec2 bary
                                                        interpolateTexCoords(vertices, barycentric), true, vec4(1.0)).a;
   if (sceneHas(SCENE_FEATURE_VERTEX_EXTRAS)) {
     vec3 w = vec3(1.0 - barycentric.x - barycentric.y, barycentric);
-    alpha *= dot(w, vec3(vertexColor(fetchVertex(vertices.x)).a, vertexColor(fetchVertex(vertices.y)).a,
-                         vertexColor(fetchVertex(vertices.z)).a));
+    alpha *= dot(w, vec3(fetchVertexColor(vertices.x).a, fetchVertexColor(vertices.y).a, fetchVertexColor(vertices.z).a));
   }
   return alpha;
 }

@@ -36,7 +36,10 @@ Vertex fetchVertex(uint index) {
 
 vec2 fetchVertexUv(uint index) { return uintBitsToFloat(texelFetch(vertexTexels, int(4u * index + 2u)).zw); }
 
-vec4 vertexColor(Vertex v) { return vec4(unpackHalf2x16(v.colorHalves.x), unpackHalf2x16(v.colorHalves.y)); }
+vec4 unpackVertexColor(uvec2 halves) { return vec4(unpackHalf2x16(halves.x), unpackHalf2x16(halves.y)); }
+vec4 vertexColor(Vertex v) { return unpackVertexColor(v.colorHalves); }
+// A vertex's colour alone: its last texel, not the whole vertex.
+vec4 fetchVertexColor(uint index) { return unpackVertexColor(fetchVertexExtras(index).zw); }
 
 Material fetchMaterial(uint index) {
   int base = int(7u * index);
