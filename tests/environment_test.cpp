@@ -77,13 +77,6 @@ glm::vec3 texelCentreDirection(uint32_t x, uint32_t y, uint32_t width, uint32_t 
   return glm::vec3(std::sin(theta) * std::sin(phi), std::cos(theta), -std::sin(theta) * std::cos(phi));
 }
 
-// A quaternion (x, y, z, w) that turns -z, where a glTF camera looks, to unit direction d.
-glm::vec4 lookAlong(glm::vec3 d) {
-  const glm::vec3 from(0, 0, -1), axis = glm::cross(from, d);
-  const float w = 1 + glm::dot(from, d);
-  const glm::vec4 q(axis, w);
-  return q / glm::length(q);
-}
 
 class EnvironmentLight : public GpuTest {
  protected:
@@ -213,7 +206,7 @@ TEST_F(EnvironmentLight, CameraRaysSeeTheTexelMitsubasConventionNamesAndTheRotat
     GltfBuilder b;
     b.addMesh({-d * 100.0f + glm::vec3(1, 0, 0), -d * 100.0f + glm::vec3(0, 1, 0), -d * 100.0f + glm::vec3(0, 0, 1)},
               {0, 1, 2}, b.addMaterial(lambertMaterial(glm::vec3(0.5f))));  // behind the camera
-    b.setCamera({0, 0, 0}, 0.01f, lookAlong(d));
+    b.setCamera({0, 0, 0}, 0.01f, turnMinusZTo(d));
     const std::string path = b.write(dir + "/view.gltf");
     const Image seen = render(path, environment, "--method pt --spp 1", 4, 4);
     EXPECT_EQ(glm::vec3(seen.pixels[5]), glm::vec3(map.pixels[y * width + x]));

@@ -149,6 +149,14 @@ std::string GltfBuilder::writeGlb(json doc, const std::string& path) {
   return path;
 }
 
+glm::vec4 turnMinusZTo(glm::vec3 d) {
+  const glm::vec3 from(0, 0, -1), axis = glm::cross(from, d);
+  const float w = 1 + glm::dot(from, d);
+  if (w < 1e-6f) return {0, 1, 0, 0};  // d = +z: half a turn about y
+  const glm::vec4 q(axis, w);
+  return q / glm::length(q);
+}
+
 std::string base64(const std::vector<uint8_t>& bytes) {
   static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;

@@ -47,6 +47,9 @@ class GltfBuilder {
   nlohmann::json images_ = nlohmann::json::array(), textures_ = nlohmann::json::array();
 };
 
+// The quaternion (x, y, z, w) that turns -z (where glTF lights and cameras point) to the unit direction d.
+glm::vec4 turnMinusZTo(glm::vec3 d);
+
 // Quaternion (x, y, z, w) that turns -z (where glTF lights and cameras point) straight down to -y.
 inline const glm::vec4 kLookDown = {-0.70710678f, 0, 0, 0.70710678f};
 
