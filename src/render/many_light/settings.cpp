@@ -63,7 +63,8 @@ const OptionTable<VisibilitySettings>& VisibilitySettings::options() {
                    {{"shadow-map", VplVisibility::ShadowMap}, {"hybrid", VplVisibility::Hybrid},
                     {"ray", VplVisibility::Ray}, {"compare", VplVisibility::Compare}},
                    "how a receiver sees a light; hybrid = shadow maps, shadow rays where a map's 2x2 footprint "
-                   "disagrees; compare = shadow maps, measured against rays"),
+                   "disagrees; compare = shadow maps, measured against rays (default: ray, the only one that lets no light "
+                   "through a closed wall)"),
   };
   return table;
 }
