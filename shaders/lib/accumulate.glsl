@@ -14,14 +14,22 @@ struct SampleCounts {
 
 SampleCounts noCounts() { return SampleCounts(0u, 0u, 0u); }
 
-// Adds L (and one to the sample count in w) to a pixel, or counts it and drops it when not finite.
-void accumulateSample(Vec4s accumulation, uint pixel, vec3 L, inout SampleCounts counts) {
+// Adds L and `samples` to the sample count in w to a pixel, or counts it and drops it when not finite.
+void accumulateWeighted(Vec4s accumulation, uint pixel, vec3 L, float samples, inout SampleCounts counts) {
   if (!isFinite(L)) {
     counts.nonFinite++;
     return;
   }
   if (any(lessThan(L, vec3(0.0)))) counts.negative++;
-  accumulation.v[pixel] += vec4(L, 1.0);
+  accumulation.v[pixel] += vec4(L, samples);
+}
+// A new sample of a pixel.
+void accumulateSample(Vec4s accumulation, uint pixel, vec3 L, inout SampleCounts counts) {
+  accumulateWeighted(accumulation, pixel, L, 1.0, counts);
+}
+// More light of a sample already counted.
+void accumulateLight(Vec4s accumulation, uint pixel, vec3 L, inout SampleCounts counts) {
+  accumulateWeighted(accumulation, pixel, L, 0.0, counts);
 }
 
 // Adds to a pixel's rgb that other invocations may add to as well (vec4[] per pixel, as floats).

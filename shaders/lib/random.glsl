@@ -27,6 +27,23 @@ float unitFloat(uint bits) { return float(bits >> 8u) * (1.0 / 16777216.0); }
 
 float rngNext(inout Rng rng) { return unitFloat(rngNextUint(rng)); }
 
+// The generator as `steps` draws would leave it, in log2(steps) steps (Brown's jump-ahead for the LCG
+// under rngNextUint: state -> a state + c, composed by squaring).
+void rngAdvance(inout Rng rng, uint steps) {
+  uint multiplier = 747796405u, increment = 2891336453u;
+  uint totalMultiplier = 1u, totalIncrement = 0u;
+  while (steps > 0u) {
+    if ((steps & 1u) != 0u) {
+      totalMultiplier *= multiplier;
+      totalIncrement = totalIncrement * multiplier + increment;
+    }
+    increment *= multiplier + 1u;
+    multiplier *= multiplier;
+    steps >>= 1u;
+  }
+  rng.state = totalMultiplier * rng.state + totalIncrement;
+}
+
 vec2 rngNext2(inout Rng rng) { return vec2(rngNext(rng), rngNext(rng)); }
 
 // Randomized quasi-Monte Carlo: 2D points of the Sobol' sequence (its first two dimensions, a (0,2)-sequence:

@@ -1,9 +1,10 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// Camera rays of one pixel sample for the many-light methods: emission seen directly plus direct light
-// by next-event estimation (as in the path tracer) go into `direct`; the hit itself is stored for the
-// gather passes, which add the indirect light. A near mirror's pixel follows its reflection
-// (PrimaryHit): the surface reached is stored, and its direct light added, times the mirror's weight.
+// Camera rays of one pixel sample for the many-light methods: emission (or the environment) seen
+// directly plus direct light by next-event estimation (as in the path tracer) go into `direct`; the hit
+// itself is stored for the gather passes, which add the indirect light. A near mirror's pixel follows
+// its reflection (PrimaryHit): the surface reached is stored, and its direct light added, times the
+// mirror's weight.
 #include "lib/accumulate.glsl"
 #include "lib/integrator.glsl"
 #include "many_light/light_record.glsl"
@@ -11,10 +12,16 @@
 layout(local_size_x = 64) in;
 layout(push_constant, scalar) uniform Push { TracePrimaryPush pc; };
 
-// Next-event estimation at s, pc.directSamples light samples averaged.
-vec3 directLight(SceneData scene, Surface s, vec3 wo, inout Rng rng, inout uint rays) {
+// Next-event estimation at s: this dispatch's light samples, over all of them (the parts add up to
+// their mean). The first part draws them from the pixel's stream `rng`, which then samples the mirrors'
+// reflections; every other part from its own stream `partRng`, and moves `rng` on as the first part's
+// samples do (3 draws each), so that every part follows the same reflections to the same surfaces.
+vec3 directLight(SceneData scene, Surface s, vec3 wo, inout Rng rng, inout Rng partRng, inout uint rays) {
+  const bool firstPart = pc.directFirst == 0u;
+  if (!firstPart && scene.lightCount > 0u) rngAdvance(rng, 3u * pc.directPart);
   vec3 direct = vec3(0.0);
-  for (uint i = 0u; i < pc.directSamples; ++i) direct += estimateDirect(scene, s, wo, false, rng, rays);
+  for (uint i = 0u; i < pc.directCount; ++i)
+    direct += firstPart ? estimateDirect(scene, s, wo, false, rng, rays) : estimateDirect(scene, s, wo, false, partRng, rays);
   return direct / float(max(pc.directSamples, 1u));
 }
 
@@ -26,6 +33,8 @@ void main() {
   if (local < pc.pixelCount) {
     uvec2 pixel = uvec2(pixelIndex % pc.imageSize.x, pixelIndex / pc.imageSize.x);
     Rng rng = rngCreate(pixelIndex, pc.sampleIndex, pc.seed);
+    Rng partRng = rngCreate(pixelIndex, pc.sampleIndex, pc.seed ^ (pc.directFirst * 0x9e3779b9u));
+    const bool firstPart = pc.directFirst == 0u;
     vec3 origin, dir;
     vec2 jitter = pixelJitter(pixelIndex, pc.pixelSamples.first + pc.sampleIndex, pc.pixelSamples.seed);
     cameraRay(scene.camera, pc.imageSize, pixel, jitter, origin, dir);
@@ -37,7 +46,7 @@ void main() {
     if (closestHit(scene, origin, dir, INF, hit)) {
       Surface s = loadSurface(scene, hit, origin, dir);
       vec3 wo = toLocal(s, -dir);
-      L = s.emission + directLight(scene, s, wo, rng, counts.rays);
+      L = (firstPart ? s.emission : vec3(0.0)) + directLight(scene, s, wo, rng, partRng, counts.rays);
       uint seenAs = HIT_SEEN_DIRECTLY;
       vec3 weight = vec3(1.0);
       // Near mirrors: the pixel sees the gather of the surface its reflection reaches (PrimaryHit). The
@@ -56,7 +65,7 @@ void main() {
         weight *= bs.weight;
         s = loadSurface(scene, hit, origin, dir);
         wo = toLocal(s, -dir);
-        L += weight * directLight(scene, s, wo, rng, counts.rays);
+        L += weight * directLight(scene, s, wo, rng, partRng, counts.rays);
         seenAs = HIT_SEEN_INDIRECTLY;
       }
       if (seenAs != HIT_NONE) {
@@ -65,9 +74,16 @@ void main() {
         record.weight = weight;
       }
       record.valid = seenAs;
+    } else if (hasEnvironment(scene) && firstPart) {  // the camera sees the environment, nothing to gather
+      float density;
+      L = environmentRadiance(scene, dir, density);
     }
-    PrimaryHits(pc.hits).v[pixelIndex] = record;
-    accumulateSample(Vec4s(pc.direct), pixelIndex, L, counts);
+    if (firstPart) {
+      PrimaryHits(pc.hits).v[pixelIndex] = record;
+      accumulateSample(Vec4s(pc.direct), pixelIndex, L, counts);
+    } else {
+      accumulateLight(Vec4s(pc.direct), pixelIndex, L, counts);
+    }
   }
   flushCounts(pc.counters, counts);
 }

@@ -141,11 +141,21 @@ struct TracePrimaryPush {
   uint pixelCount;
   uint sampleIndex;
   uint seed;
-  uint directSamples;      // light samples per hit
+  uint directSamples;      // light samples per hit, all dispatches together
   PixelSamples pixelSamples;  // sample sampleIndex is their point first + sampleIndex
   uint throughNearMirrors; // 1: a near mirror's pixel gathers where its reflection lands (PrimaryHit)
+  // This dispatch's light samples: [directFirst, directFirst + directCount) of directSamples, in parts
+  // of directPart (llvmpipe's loop budget: TRACE_PRIMARY_DIRECT_PART). The part at 0 writes the hits,
+  // the emission and the sample count; the others add their light only.
+  uint directFirst;
+  uint directCount;
+  uint directPart;
+  uint pad;
 };
-GPU_SIZE(TracePrimaryPush, 72)
+GPU_SIZE(TracePrimaryPush, 88)
+// Light samples per hit in one trace_primary dispatch: each is a shadow ray's traversal, at every
+// surface of a near-mirror chain, inside llvmpipe's 65535 loop iterations per invocation.
+GPU_CONST TRACE_PRIMARY_DIRECT_PART = 16u;
 
 // generate_vpls.comp: light paths [pathOffset, pathOffset + pathCount), a VPL at every surface hit.
 struct GenerateVplsPush {
