@@ -50,19 +50,46 @@ EmittedRay emitFromTriangle(SceneData scene, Light light, vec4 u) {
   return ray;
 }
 
-EmittedRay emitFromPunctual(SceneData scene, Light light, vec4 u) {
+// A ray from infinitely far away travelling along `direction`, through a uniform point of the disk of
+// `radius` around `center` that faces it, started `behind` before the disk (outside the scene). Its flux
+// is the incident radiance (or irradiance) that the caller gives times the disk's area over the pdfs.
+EmittedRay emitFromFarAway(vec3 direction, vec3 center, float radius, float behind, vec2 u) {
+  vec2 disk = sqrt(u.x) * vec2(cos(2.0 * PI * u.y), sin(2.0 * PI * u.y)) * radius;
   EmittedRay ray;
+  ray.direction = direction;
+  ray.origin = center - direction * behind + frameToWorld(direction, vec3(disk, 0.0));
+  ray.flux = vec3(PI * radius * radius);
   ray.valid = true;
+  return ray;
+}
+
+// The scene's bounding sphere (a little wider than its bounds' half diagonal, so it holds every surface).
+vec3 sceneCenter(SceneData scene) { return 0.5 * (scene.boundsMin + scene.boundsMax); }
+float sceneBoundingRadius(SceneData scene) { return 0.5 * length(scene.boundsMax - scene.boundsMin) * 1.001; }
+
+// The environment's light through the disk around `center`: a direction by the map's importance (u.zw),
+// travelling away from it; flux L(w) * disk area / (pdf(w) p_select), as lightcuts and Mitsuba emit an
+// environment into the scene's bounding sphere.
+EmittedRay emitFromEnvironment(SceneData scene, Light light, vec3 center, float radius, vec4 u) {
+  EnvironmentSample es = sampleEnvironment(scene, u.zw);
+  EmittedRay ray = emitFromFarAway(-es.direction, center, radius, 2.0 * sceneBoundingRadius(scene), u.xy);
+  ray.flux *= es.radiance / (es.density * light.probability);
+  ray.valid = es.density > 0.0;
+  return ray;
+}
+
+EmittedRay emitFromPunctual(SceneData scene, Light light, vec4 u) {
   if (isLightType(light, LIGHT_DIRECTIONAL, SCENE_FEATURE_DIRECTIONAL_LIGHTS)) {
-    // A disk as wide as the scene's bounding sphere, facing the light, behind the scene.
-    vec3 center = 0.5 * (scene.boundsMin + scene.boundsMax);
-    float radius = 0.5 * length(scene.boundsMax - scene.boundsMin) * 1.001;
-    vec2 disk = sqrt(u.x) * vec2(cos(2.0 * PI * u.y), sin(2.0 * PI * u.y)) * radius;
-    ray.direction = light.direction;
-    ray.origin = center - light.direction * (2.0 * radius) + frameToWorld(light.direction, vec3(disk, 0.0));
-    ray.flux = light.intensity * (PI * radius * radius / light.probability);
+    // The disk as wide as the scene's bounding sphere, facing the light, behind the scene.
+    float radius = sceneBoundingRadius(scene);
+    EmittedRay ray = emitFromFarAway(light.direction, sceneCenter(scene), radius, 2.0 * radius, u.xy);
+    ray.flux *= light.intensity / light.probability;
     return ray;
   }
+  if (isLightType(light, LIGHT_ENVIRONMENT, SCENE_FEATURE_ENVIRONMENT))
+    return emitFromEnvironment(scene, light, sceneCenter(scene), sceneBoundingRadius(scene), u);
+  EmittedRay ray;
+  ray.valid = true;
   ray.origin = light.position;
   if (isLightType(light, LIGHT_SPOT, SCENE_FEATURE_SPOT_LIGHTS)) {  // uniform inside the outer cone
     ray.direction = frameToWorld(light.direction, sampleUniformCone(light.cosOuter, u.xy));

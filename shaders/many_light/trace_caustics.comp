@@ -62,17 +62,17 @@ EmittedRay emitFromTriangleTowardCasters(SceneData scene, Light light, vec4 u) {
 }
 
 EmittedRay emitFromPunctualTowardCasters(SceneData scene, Light light, vec4 u) {
-  EmittedRay ray;
-  ray.valid = true;
+  float behind = 2.0 * sceneBoundingRadius(scene);  // from the casters' centre: outside the scene
   if (isLightType(light, LIGHT_DIRECTIONAL, SCENE_FEATURE_DIRECTIONAL_LIGHTS)) {
-    // A disk as wide as the casters' sphere, facing the light, behind the scene's bounding sphere.
-    float sceneRadius = 0.5 * length(scene.boundsMax - scene.boundsMin) * 1.001;
-    vec2 disk = sqrt(u.x) * vec2(cos(2.0 * PI * u.y), sin(2.0 * PI * u.y)) * pc.casterRadius;
-    ray.direction = light.direction;
-    ray.origin = pc.casterCenter - light.direction * (2.0 * sceneRadius) + frameToWorld(light.direction, vec3(disk, 0.0));
-    ray.flux = light.intensity * (PI * pc.casterRadius * pc.casterRadius / light.probability);
+    // The disk as wide as the casters' sphere, facing the light, behind the scene's bounding sphere.
+    EmittedRay ray = emitFromFarAway(light.direction, pc.casterCenter, pc.casterRadius, behind, u.xy);
+    ray.flux *= light.intensity / light.probability;
     return ray;
   }
+  if (isLightType(light, LIGHT_ENVIRONMENT, SCENE_FEATURE_ENVIRONMENT))
+    return emitFromEnvironment(scene, light, pc.casterCenter, pc.casterRadius, u);
+  EmittedRay ray;
+  ray.valid = true;
   float pdf;
   if (!sampleTowardCasters(light.position, u.xy, ray.direction, pdf)) return emitFromPunctual(scene, light, u);
   ray.origin = light.position;

@@ -48,7 +48,7 @@ const OptionTable<SceneFileSettings>& SceneFileSettings::options() {
                  "let buffer and image URIs name files outside the scene's folder"),
       textOption("--environment", &SceneFileSettings::environment, "FILE.exr|FILE.hdr",
                  "light the scene with an equirectangular environment (Mitsuba's convention: +Y up, row 0 the "
-                 "zenith, -Z the left edge's centre); the path tracer only"),
+                 "zenith, -Z the left edge's centre)"),
       vectorOption("--environment-color", &SceneFileSettings::environmentColor, 0, 1e30, "R,G,B",
                    "light the scene with a constant environment of this radiance"),
       numberOption("--environment-strength", &SceneFileSettings::environmentStrength, 0, 1e30, "S",

@@ -28,7 +28,7 @@ std::vector<RenderSettings> candidates(const GpuScene& scene) {
   std::vector<RenderSettings> all = {pt};
   // (16 direct-light pixel samples of one light sample each did not lower the compensated candidate's
   // error: the corner light's error is compensation's rare paths onto the hot corner, not its glints.)
-  if (scene.features.lights() > 0 && !scene.features.environment) {  // virtual lights take no environment
+  if (scene.features.lights() > 0) {
     RenderSettings vpl = presetSettings(Method::Vpl);
     vpl.manyLight.compensation.enabled = true;
     vpl.manyLight.lights.count = 256;

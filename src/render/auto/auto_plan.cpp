@@ -75,12 +75,10 @@ struct Planner {
     plan.settings.manyLight.selection = preset.manyLight.selection;
   }
 
-  // The path tracer instead of virtual lights: an environment light, no light, no light-path vertex, or a
-  // small direct-lit scene.
+  // The path tracer instead of virtual lights: no light, no light-path vertex, or a small direct-lit scene.
   bool pathTracerSuffices() {
     std::string why;
-    if (f.environment) why = "the scene has an environment light, which only the path tracer takes";
-    else if (f.lights() == 0) why = "the scene has no light: nothing to deposit virtual lights from";
+    if (f.lights() == 0) why = "the scene has no light: nothing to deposit virtual lights from";
     else if (pilot.ran && pilot.paths.vertices == 0)
       why = "the pilot's light paths hit no surface: the light leaves the scene";
     else if (pilot.ran && pilot.paths.indirectToDirect < kDirectLitShare && f.triangles <= kSmallSceneTriangles)

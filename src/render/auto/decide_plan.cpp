@@ -273,7 +273,7 @@ AutoPlan decidePlan(const RenderSettings& user, VulkanContext& ctx, PipelineLibr
                     PilotFacts& pilot) {
   const uint32_t lights = user.autoPlan.pilotLights, seed = user.frame.seed;
   const uint32_t width = user.frame.width, height = user.frame.height;
-  if (lights == 0 || scene.features.lights() == 0 || scene.features.environment)
+  if (lights == 0 || scene.features.lights() == 0)
     return planRender(scene.features, pilot, user);
   pilot.ran = true;
   pilot.paths = measureTransport(ctx, pipelines, scene, lights, width, height, seed, pilot);

@@ -6,8 +6,7 @@
 
 namespace manylight {
 
-// Runs the pilot (unless --pilot-lights 0, the scene has no light, or it has an environment light, which
-// only the path tracer takes) and plans the render from the
+// Runs the pilot (unless --pilot-lights 0 or the scene has no light) and plans the render from the
 // scene's facts, the pilot's and the user's settings; `pilot` gets what was measured.
 AutoPlan decidePlan(const RenderSettings& user, VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
                     PilotFacts& pilot);

@@ -97,10 +97,6 @@ MethodPlan planMethod(const RenderSettings& settings, const SceneFeatures& scene
     case Method::Vpl:
     case Method::Vsl:
     case Method::RowColumn: {
-      if (scene.environment)
-        throw UsageError(std::string("--method ") + methodName(settings.method) +
-                         ": the many-light methods do not take an environment light (--environment, "
-                         "--environment-color); --method pt does");
       const ManyLightPlan plan = manyLightPlan(settings, scene, p.read);
       p.settings.frame.samplesPerPixel = plan.samplesPerPixel;
       if (p.read.count(ClampSettings::kGroup)) p.settings.manyLight.clamp.clamp = plan.clamp;
