@@ -132,6 +132,126 @@ TEST_F(EnvironmentLight, AConvexDiffuseObjectUnderAConstantEnvironmentIsItsAlbed
   }
 }
 
+// A flat diffuse floor under a map with a sun far brighter than its sky: every floor point sees the
+// upper hemisphere, so it is albedo / pi x the cosine-weighted integral of the map's upper half, which
+// the test sums texel by texel (each texel's cos-weighted solid angle exactly). The path tracer draws
+// the sun by NEE and the sky mostly by BRDF samples: both halves of MIS are needed to get it right.
+TEST_F(EnvironmentLight, AFloorUnderAnImportanceSampledMapGetsTheMapsIrradiance) {
+  const uint32_t width = 32, height = 16;
+  Image map = blackImage(width, height);
+  for (uint32_t y = 0; y < height; ++y)
+    for (uint32_t x = 0; x < width; ++x) {
+      glm::vec3 c = y < height / 2 ? glm::vec3(0.3f, 0.5f, 1.0f) * (1.0f + 0.1f * x / width) : glm::vec3(0.4f, 0.3f, 0.2f);
+      if (x == 5 && y == 3) c = glm::vec3(2000, 1500, 800);  // the sun
+      map.pixels[y * width + x] = glm::vec4(c, 1);
+    }
+  const std::string dir = tempDir("environment-floor");
+  EnvironmentOptions environment;
+  environment.file = dir + "/sky.exr";
+  environment.rotationDegrees = 33;  // a floor's irradiance does not depend on it
+  writeExr(*environment.file, map, {});
+  glm::dvec3 irradiance(0);
+  for (uint32_t y = 0; y < height / 2; ++y) {
+    const double s0 = std::sin(M_PI * y / height), s1 = std::sin(M_PI * (y + 1) / height);
+    const double cosWeightedSolidAngle = 0.5 * (s1 * s1 - s0 * s0) * 2 * M_PI / width;
+    for (uint32_t x = 0; x < width; ++x) irradiance += glm::dvec3(glm::vec3(map.pixels[y * width + x])) * cosWeightedSolidAngle;
+  }
+  GltfBuilder b;
+  const glm::vec3 albedo(0.5f, 0.6f, 0.7f);
+  b.addMesh({{-20, 0, -20}, {20, 0, -20}, {20, 0, 20}, {-20, 0, 20}}, {0, 2, 1, 0, 3, 2}, b.addMaterial(lambertMaterial(albedo)));
+  b.setCamera({0, 1, 0}, 0.5f, kLookDown);
+  const Image image = render(b.write(dir + "/floor.gltf"), environment, "--method pt --spp 1024", 16, 16);
+  for (int c = 0; c < 3; ++c) {
+    const double expected = albedo[c] / M_PI * irradiance[c];
+    EXPECT_NEAR(imageMean(image, c), expected, 0.01 * expected) << "channel " << c;
+  }
+}
+
+// An environment is at infinity: a scene moved 1e5 m away, or scaled by 1e-3 or 1e4, renders the same
+// image under it (a sphere on a floor under a sky with a sun, every channel), as scenes with their own
+// lights do (correctness_test); in the path tracer and in instant radiosity, whose light paths start on
+// the disk of the scene's bounding sphere.
+TEST_F(EnvironmentLight, ASceneMovedAndScaledRendersTheSameUnderIt) {
+  const uint32_t width = 16, height = 8;
+  Image map = blackImage(width, height);
+  for (uint32_t y = 0; y < height; ++y)
+    for (uint32_t x = 0; x < width; ++x)
+      map.pixels[y * width + x] = glm::vec4(y < height / 2 ? glm::vec3(0.3f, 0.5f, 1.0f) : glm::vec3(0.4f, 0.3f, 0.2f), 1);
+  map.pixels[2 * width + 3] = glm::vec4(400, 300, 160, 1);  // the sun
+  const std::string dir = tempDir("environment-moved");
+  EnvironmentOptions environment;
+  environment.file = dir + "/sky.exr";
+  writeExr(*environment.file, map, {});
+  GltfBuilder b;
+  std::vector<glm::vec3> positions;
+  std::vector<uint32_t> indices;
+  icosphere(2, 1, false, positions, indices);
+  b.addMesh(positions, indices, b.addMaterial(lambertMaterial(glm::vec3(0.8f, 0.5f, 0.2f))));
+  b.addMesh({{-6, -1, -6}, {6, -1, -6}, {6, -1, 6}, {-6, -1, 6}}, {0, 2, 1, 0, 3, 2}, b.addMaterial(lambertMaterial(glm::vec3(0.5f))));
+  b.setCamera({0, 1, 5}, 0.8f);
+  const nlohmann::json doc = b.document();
+  for (const std::string args : {"--method pt --spp 256", "--method vpl --spp 4"}) {
+    SCOPED_TRACE(args);
+    const Image original = render(GltfBuilder::write(doc, dir + "/scene.gltf"), environment, args, 16, 16);
+    for (auto [translation, scale] : {std::pair{glm::vec3(1e5f, -3e4f, 7e4f), 1.0}, std::pair{glm::vec3(0), 1e-3},
+                                      std::pair{glm::vec3(0), 1e4}}) {
+      const Image moved =
+          render(GltfBuilder::write(transformed(doc, translation, scale), dir + "/moved.gltf"), environment, args, 16, 16);
+      for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(imageMean(moved, c) / imageMean(original, c), 1.0, 0.01)
+            << "translated by " << translation.x << ", scaled by " << scale << ", channel " << c;
+    }
+  }
+}
+
+// A camera looking along the centre of texel (x, y)'s direction sees that texel's colour; turned by
+// the rotation, it sees the texel whose map direction is R_y(-angle) times its own.
+TEST_F(EnvironmentLight, CameraRaysSeeTheTexelMitsubasConventionNamesAndTheRotationTurnsIt) {
+  const uint32_t width = 8, height = 4;
+  Image map = blackImage(width, height);
+  for (uint32_t i = 0; i < width * height; ++i) map.pixels[i] = glm::vec4(float(i % width), float(i / width), 1, 1);
+  const std::string dir = tempDir("environment-convention");
+  EnvironmentOptions environment;
+  environment.file = dir + "/map.exr";
+  writeExr(*environment.file, map, {});
+  for (const auto& [x, y] : std::vector<std::pair<uint32_t, uint32_t>>{{0, 1}, {2, 0}, {5, 2}, {7, 3}}) {
+    SCOPED_TRACE("texel " + std::to_string(x) + ", " + std::to_string(y));
+    const glm::vec3 d = texelCentreDirection(x, y, width, height);
+    GltfBuilder b;
+    b.addMesh({-d * 100.0f + glm::vec3(1, 0, 0), -d * 100.0f + glm::vec3(0, 1, 0), -d * 100.0f + glm::vec3(0, 0, 1)},
+              {0, 1, 2}, b.addMaterial(lambertMaterial(glm::vec3(0.5f))));  // behind the camera
+    b.setCamera({0, 0, 0}, 0.01f, turnMinusZTo(d));
+    const std::string path = b.write(dir + "/view.gltf");
+    const Image seen = render(path, environment, "--method pt --spp 1", 4, 4);
+    EXPECT_EQ(glm::vec3(seen.pixels[5]), glm::vec3(map.pixels[y * width + x]));
+    // Turned by 90 degrees, d finds the texel of R_y(-90) d = (-d.z, d.y, d.x).
+    environment.rotationDegrees = 90;
+    const Image turned = render(path, environment, "--method pt --spp 1", 4, 4);
+    const glm::vec3 mapDir(-d.z, d.y, d.x);
+    double u = std::atan2(mapDir.x, -mapDir.z) / (2 * M_PI);
+    u -= std::floor(u);
+    const uint32_t tx = std::min(width - 1, uint32_t(u * width)), ty = std::min(height - 1, uint32_t(std::acos(mapDir.y) / M_PI * height));
+    EXPECT_EQ(glm::vec3(turned.pixels[5]), glm::vec3(map.pixels[ty * width + tx])) << "turned: texel " << tx << ", " << ty;
+    // A whole turn is none.
+    environment.rotationDegrees = 360;
+    EXPECT_EQ(glm::vec3(render(path, environment, "--method pt --spp 1", 4, 4).pixels[5]), glm::vec3(seen.pixels[5]));
+    environment.rotationDegrees = 0;
+  }
+}
+
+// Radiance .hdr files (stb_image) give the same light as the EXR of the same values.
+TEST_F(EnvironmentLight, AnHdrFileIsReadAsItsValues) {
+  const std::string dir = tempDir("environment-hdr");
+  const std::vector<float> rgb = {0.25f, 0.5f, 1.0f, 4.0f, 2.0f, 1.0f};  // 2 x 1
+  EnvironmentOptions hdr;
+  hdr.file = dir + "/sky.hdr";
+  ASSERT_TRUE(stbi_write_hdr(hdr.file->c_str(), 2, 1, 3, rgb.data()));
+  const Environment env = loadEnvironment(hdr);
+  ASSERT_EQ(env.width, 2u);
+  for (int i = 0; i < 2; ++i)
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(env.texels[i][c], rgb[3 * i + c], 0.01 * rgb[3 * i + c]);  // RGBE
+}
+
 // The white furnace: where every surface reflects all it receives (albedo 1, Lambertian) under a
 // constant environment L, L is the solution of the rendering equation, whatever the geometry, so every
 // pixel is L. A box standing on a floor makes the light that reaches its foot and the floor beside it
