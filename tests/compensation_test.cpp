@@ -221,6 +221,44 @@ TEST_F(Compensation, LightTracedCausticsKeepItUnbiased) {
   EXPECT_GT(leftOutZ, critical) << "the test has no teeth: leaving the caustics out passes it";
 }
 
+// Samples traced and gathered a group at a time (the primary hits a big frame can hold) render the image
+// of every sample held at once: the same hits, the same lights (a streamed set generated again for each
+// group), the same compensation paths and caustic particles, summed in another order. Groups of 3 and 1
+// of 4 samples, with every per-sample stage: compensated point lights with light-traced caustics, and
+// spherical lights (a resident set, generated once).
+TEST_F(Compensation, GroupsOfSamplesRenderTheImageOfAllSamplesAtOnce) {
+  GpuScene scene = upload(causticOnTheFloor("sample-groups"));
+  for (Method method : {Method::Vpl, Method::Vsl}) {
+    RenderSettings s = manyLightSettings(600, method);
+    s.frame.samplesPerPixel = 4;
+    s.manyLight.compensation.enabled = method == Method::Vpl;
+    ManyLightPlan plan = manyLightPlan(scene, s, 24, 24);
+    ASSERT_EQ(plan.sampleGroups(), 1u);
+    if (method == Method::Vpl) {
+      ASSERT_TRUE(plan.has(Stage::CompensationPaths));
+      ASSERT_TRUE(plan.has(Stage::CausticPaths));
+    }
+    RenderOutput whole = renderManyLight(context(), pipelines(), scene, plan);
+    plan.samplesPerGroup = 3;
+    RenderOutput grouped = renderManyLight(context(), pipelines(), scene, plan);
+    expectCleanRender(grouped);
+    EXPECT_EQ(grouped.methodStats["sample_groups"], 2) << methodName(method);
+    EXPECT_EQ(grouped.methodStats["vpl_count"], whole.methodStats["vpl_count"]) << methodName(method);
+    EXPECT_EQ(grouped.methodStats["light_paths"], whole.methodStats["light_paths"]) << methodName(method);
+    const double mean = imageMean(whole.image);
+    ASSERT_GT(mean, 0.0);
+    // Float sums of a few thousand terms in another order: far below a sample's noise.
+    double worst = 0;
+    for (size_t i = 0; i < whole.image.pixels.size(); ++i)
+      for (int c = 0; c < 3; ++c) {
+        const double a = whole.image.pixels[i][c], b = grouped.image.pixels[i][c];
+        worst = std::max(worst, std::abs(a - b) / (std::abs(a) + mean));
+      }
+    EXPECT_LT(worst, 1e-4) << methodName(method);
+  }
+  destroyGpuScene(context(), scene);
+}
+
 // relMSE between two independent estimates a and b of one image, as compare measures it against their
 // mean, halved: for unbiased estimates, the relMSE of either against the truth (E|a - b|^2 = 2 var). The
 // largest `share` of the pixel channels' errors are left out: at 16² the rare spikes of a few pixels (a

@@ -98,27 +98,30 @@ TEST_F(Limits, AnImageTooBigForTheDeviceIsRefusedWithTheNumbers) {
     EXPECT_NE(what.find("'accumulation' needs 4096 MiB"), std::string::npos) << what;
     EXPECT_NE(what.find("largest buffer"), std::string::npos) << what;
   }
-  // The VPL method keeps a primary hit per pixel and sample: 4K at 16 spp needs 26 GiB of them.
+  // The VPL method holds the primary hits of as many samples as fit 1 GiB, at least one: 4096^2 holds
+  // one (1.9 GiB), at 1 spp as at 16, and the per-pixel sums after them pass a 2 GiB heap: the buffers
+  // allocated before the one refused must be given back.
   RenderSettings vpl = presetSettings(Method::Vpl);
-  vpl.frame.samplesPerPixel = 16;
   const uint64_t allocatedBefore = context().memory.current;
+  if (context().info.deviceLocalHeapBytes < (2500ull << 20)) {
+    for (uint32_t spp : {1u, 16u}) {
+      vpl.frame.samplesPerPixel = spp;
+      try {
+        renderSettings(g, vpl, 4096, 4096);
+        ADD_FAILURE() << "4096^2 of VPL buffers at " << spp << " spp was accepted on a "
+                      << (context().info.deviceLocalHeapBytes >> 20) << " MiB heap";
+      } catch (const DeviceCapacityError& e) {
+        EXPECT_NE(std::string(e.what()).find("device-local heap"), std::string::npos) << e.what();
+      }
+    }
+  }
+  // One sample of 8192^2 is 7.3 GiB of primary hits: past the largest buffer, refused by name.
+  vpl.frame.samplesPerPixel = 1;
   try {
-    renderSettings(g, vpl, 4096, 4096);
-    ADD_FAILURE() << "4K at 16 spp of primary hits was accepted";
+    renderSettings(g, vpl, 8192, 8192);
+    ADD_FAILURE() << "8192^2 of primary hits was accepted";
   } catch (const DeviceCapacityError& e) {
     EXPECT_NE(std::string(e.what()).find("'primary hits'"), std::string::npos) << e.what();
-  }
-  // At 1 spp the primary hits fit (1.6 GiB) and the per-pixel sums after them pass a 2 GiB heap: the
-  // buffers allocated before the one refused must be given back.
-  if (context().info.deviceLocalHeapBytes < (2500ull << 20)) {
-    vpl.frame.samplesPerPixel = 1;
-    try {
-      renderSettings(g, vpl, 4096, 4096);
-      ADD_FAILURE() << "4K of VPL buffers was accepted on a " << (context().info.deviceLocalHeapBytes >> 20)
-                    << " MiB heap";
-    } catch (const DeviceCapacityError& e) {
-      EXPECT_NE(std::string(e.what()).find("device-local heap"), std::string::npos) << e.what();
-    }
   }
   EXPECT_EQ(context().memory.current, allocatedBefore) << "a refused render left buffers allocated";
   destroyGpuScene(context(), g);

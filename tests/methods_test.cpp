@@ -145,7 +145,7 @@ TEST(Methods, BadValuesAreUsageErrors) {
   EXPECT_THROW(parseRenderSettings("--method pt --lights 0"), UsageError);
   EXPECT_TRUE(plan("--method pt --spp 2048").unused.empty());  // a path tracer's 2048 spp
   EXPECT_THROW(plan("--method vpl --spp 2048"), UsageError);   // 2048 primary hits a pixel: too many
-  EXPECT_THROW(plan("--method mrcs --spp 2"), UsageError);     // row-column sampling: one a pixel
+  EXPECT_TRUE(plan("--method mrcs --spp 2").unused.empty());  // row-column sampling, antialiased
   EXPECT_THROW(plan("--method vpl --spp 4 --direct-spp 2"), UsageError);
   EXPECT_THROW(parseRenderSettings("--method vpl --clamp -1"), UsageError);
   EXPECT_THROW(parseRenderSettings("--method vpl --max-depth 99999"), UsageError);
@@ -229,6 +229,21 @@ TEST(ManyLightPlan, HoldsTheStagesItsSettingsCallFor) {
   EXPECT_EQ(manyLight("--method vsl").clamp.mode, ClampMode::Off);
   EXPECT_EQ(manyLight("--method vsl --clamp auto").clamp.mode, ClampMode::Auto);
   EXPECT_EQ(manyLight("--method vpl --light-model vsl").clamp.mode, ClampMode::Off);  // the light model decides
+}
+
+// The primary hits of as many samples as 1 GiB holds (116 bytes a pixel and sample) are held at once;
+// a frame that holds fewer than its samples renders them in groups, and says so.
+TEST(ManyLightPlan, HoldsThePrimaryHitsOfTheSamplesThatFitAndGroupsTheRest) {
+  EXPECT_EQ(manyLight("--method vpl --spp 16 --width 256 --height 256").sampleGroups(), 1u);
+  const ManyLightPlan fullHd = manyLight("--method vpl --spp 16 --width 1920 --height 1080");  // 230 MiB a sample
+  EXPECT_EQ(fullHd.samplesPerGroup, 4u);
+  EXPECT_EQ(fullHd.sampleGroups(), 4u);
+  const ManyLightPlan uhd = manyLight("--method vsl --spp 16 --width 3840 --height 2160");  // 918 MiB a sample
+  EXPECT_EQ(uhd.samplesPerGroup, 1u);
+  EXPECT_EQ(uhd.sampleGroups(), 16u);
+  EXPECT_NE(describeStages(uhd).find("16 groups of 1 sample, each gathering every light"), std::string::npos) << describeStages(uhd);
+  EXPECT_EQ(manyLight("--method vpl --spp 3 --width 8192 --height 8192").samplesPerGroup, 1u);  // refused at the buffer
+  EXPECT_EQ(manyLight("--method vpl --spp 5 --width 1920 --height 1080").sampleGroups(), 2u);  // 4 + 1
 }
 
 // A cost model that reads a pass by a name no pass has is a bug, not a free pass: the pilot's lookups

@@ -247,6 +247,41 @@ TEST_F(RowColumn, EveryLightModelAndSelectionMatchesBruteForcePerChannel) {
   destroyGpuScene(context(), scene);
 }
 
+// Several samples a pixel: the rows and the clusters are chosen once (at sample 0's hits), every
+// sample gathers the representatives and its own near field. With a row for every pixel and a column for
+// every light, each sample's image is the brute-force one of the same samples: 3 samples in groups of 2
+// and 1, so the near fields of a group's second slot and of a later group are in it (leaving any out, or
+// gathering sample 0's pairs for all, fails it: their pairs are much of the light by the walls).
+TEST_F(RowColumn, SeveralSamplesAPixelRenderTheBruteForceImageOfTheSameSamples) {
+  GpuScene scene = upload();
+  RenderSettings all = manyLightSettings(512);
+  all.frame.samplesPerPixel = 3;
+  all.manyLight.shadowMaps.size = 16;
+  all.manyLight.direct.samples = 4;
+  RenderOutput brute = renderSettings(scene, all, 16, 16);
+  RenderSettings rows = all;
+  rows.manyLight.selection.selection = LightSelection::RowColumn;
+  rows.manyLight.rowColumn.rows = 256;
+  rows.manyLight.rowColumn.columns = 4096;
+  ManyLightPlan plan = manyLightPlan(scene, rows, 16, 16);
+  ASSERT_TRUE(plan.has(Stage::NearField));
+  plan.samplesPerGroup = 2;
+  RenderOutput clustered = renderManyLight(context(), pipelines(), scene, plan);
+  expectCleanRender(clustered);
+  EXPECT_EQ(clustered.samplesPerPixel, 3u);
+  EXPECT_EQ(clustered.methodStats["sample_groups"], 2);
+  RenderSettings one = rows;
+  one.frame.samplesPerPixel = 1;
+  const uint64_t oneSampleCandidates =
+      renderSettings(scene, one, 16, 16).methodStats["near_field"]["candidates"].get<uint64_t>();
+  EXPECT_GT(clustered.methodStats["near_field"]["candidates"].get<uint64_t>(), 2 * oneSampleCandidates);
+  ImageDifference d = compareImages(clustered.image, brute.image);
+  RecordProperty("relmse", std::to_string(d.relMse));
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(d.meanRatio[c], 1.0, 5e-3) << "channel " << c;
+  EXPECT_LT(d.relMse, 1e-4);
+  destroyGpuScene(context(), scene);
+}
+
 // What the clustering buys: at the same number of rendered columns, the error against the brute-force
 // image is well below that of C lights drawn uniformly (weight L / C) or in proportion to their flux
 // (the two baselines), each the mean relMSE over three choice seeds. Measured at 64^2 with 4096 lights,

@@ -151,11 +151,11 @@ void uploadBytes(VulkanContext& ctx, Buffer& dst, const void* data, VkDeviceSize
   });
 }
 
-void downloadBytes(VulkanContext& ctx, const Buffer& src, void* data, VkDeviceSize bytes) {
+void downloadBytes(VulkanContext& ctx, const Buffer& src, void* data, VkDeviceSize bytes, VkDeviceSize offset) {
   withStaging(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, [&](VkBuffer staging, void* mapped) {
     submitAndWait(ctx, [&](VkCommandBuffer cmd) {
       computeBarrier(cmd);
-      VkBufferCopy region{0, 0, bytes};
+      VkBufferCopy region{offset, 0, bytes};
       vkCmdCopyBuffer(cmd, src.buffer, staging, 1, &region);
       VkMemoryBarrier toHost{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
       toHost.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;

@@ -46,7 +46,7 @@ Buffer createBuffer(VulkanContext& ctx, VkDeviceSize bytes, const std::string& n
 Buffer createHostBuffer(VulkanContext& ctx, VkDeviceSize bytes, const std::string& name);
 
 void uploadBytes(VulkanContext& ctx, Buffer& dst, const void* data, VkDeviceSize bytes);
-void downloadBytes(VulkanContext& ctx, const Buffer& src, void* data, VkDeviceSize bytes);
+void downloadBytes(VulkanContext& ctx, const Buffer& src, void* data, VkDeviceSize bytes, VkDeviceSize offset = 0);
 void clearBuffer(VulkanContext& ctx, Buffer& buffer);
 
 template <class T>
@@ -61,6 +61,13 @@ template <class T>
 std::vector<T> downloadAll(VulkanContext& ctx, const Buffer& src, size_t count) {
   std::vector<T> items(count);
   downloadBytes(ctx, src, items.data(), count * sizeof(T));
+  return items;
+}
+// Items [first, first + count) of src.
+template <typename T>
+std::vector<T> downloadRange(VulkanContext& ctx, const Buffer& src, size_t first, size_t count) {
+  std::vector<T> items(count);
+  downloadBytes(ctx, src, items.data(), count * sizeof(T), first * sizeof(T));
   return items;
 }
 

@@ -11,7 +11,6 @@ namespace {
 struct PlanRequest {
   uint32_t width = 512, height = 512;
   uint32_t samplesPerPixel = 1;  // primary hits per pixel of a many-light render
-  bool severalSamples = false;   // more than one a pixel asked for: row-column sampling (one) is out
   uint32_t shadowMapSize = 32;
   bool visibilityGiven = false;
   bool lightModelGiven = false;  // virtual lights asked for
@@ -31,7 +30,6 @@ PlanRequest requestOf(const RenderSettings& user) {
   r.width = user.frame.width;
   r.height = user.frame.height;
   r.samplesPerPixel = user.frame.samplesPerPixel.value_or(1);
-  r.severalSamples = r.samplesPerPixel > 1;
   r.shadowMapSize = m.shadowMaps.size;
   r.visibilityGiven = given(VisibilitySettings::kOption);
   r.lightModelGiven = given(LightModelSettings::kModelOption);
@@ -217,11 +215,6 @@ struct Planner {
     }
     if (request.lights < kRowColumnLights) {
       decide("lights", "every light gathered", std::to_string(request.lights) + " lights < " + std::to_string(kRowColumnLights));
-      return false;
-    }
-    if (request.severalSamples) {
-      decide("lights", "every light gathered",
-             "--spp " + std::to_string(request.samplesPerPixel) + " given: row-column sampling renders one primary hit a pixel");
       return false;
     }
     decide("lights", "row-column sampling",

@@ -10,7 +10,7 @@ namespace {
 constexpr uint32_t kMaxReceivers = (128u << 20) / sizeof(gpu::Receiver);
 
 uint32_t receiverCapacity(const ManyLightFrame& frame, uint32_t pathsPerHit) {
-  uint64_t wanted = uint64_t(frame.pixels()) * frame.samplesPerPixel * pathsPerHit * Compensation::kReceiversPerPath;
+  uint64_t wanted = uint64_t(frame.pixels()) * frame.samplesPerGroup * pathsPerHit * Compensation::kReceiversPerPath;
   return uint32_t(std::min<uint64_t>(wanted, kMaxReceivers));
 }
 
@@ -29,7 +29,7 @@ Compensation::Compensation(ManyLightFrame& frame, uint32_t pathsPerHit, bool cau
   });
 }
 
-void Compensation::tracePaths(uint32_t sample) {
+void Compensation::tracePaths(uint32_t sample, uint32_t slot) {
   StageContext& stage = frame_.stage;
   const Pipeline& pipeline = stage.pipelines.get(passShader(Pass::TraceCompensation), sceneFeatureConstants(stage.scene));
   // Each submission allocates receiver slots from zero, after those in use: wait for the count.
@@ -39,7 +39,7 @@ void Compensation::tracePaths(uint32_t sample) {
     forEachPixelRange(frame_.pixels(), [&](uint32_t first, uint32_t count) {
       gpu::CompensationPush push{};
       push.scene = stage.scene.sceneData.address;
-      push.hits = frame_.primary.hits(sample);
+      push.hits = frame_.primary.hits(slot);
       push.receivers = receivers_.address + VkDeviceAddress(receiversUsed_) * sizeof(gpu::Receiver);
       push.direct = frame_.direct.address;
       push.compensation = direct_.address;

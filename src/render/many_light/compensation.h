@@ -22,11 +22,13 @@ class Compensation {
   Compensation(ManyLightFrame& frame, uint32_t pathsPerHit, bool causticsApart, float clampValue, uint32_t seed,
                float directWeight = 1.0f);
 
-  // trace_compensation from the primary hits of one sample: its receivers are appended. Waits twice (the
-  // receiver count sizes the gathers).
-  void tracePaths(uint32_t sample);
-  // gather_compensation: every receiver so far gathers `batch` (the frame's shadow maps are its maps).
+  // trace_compensation from pixel sample `sample`, whose primary hits are in the frame's slot `slot`: its
+  // receivers are appended. Waits twice (the receiver count sizes the gathers).
+  void tracePaths(uint32_t sample, uint32_t slot);
+  // gather_compensation: every receiver held gathers `batch` (the frame's shadow maps are its maps).
   void gatherReceivers(const gpu::LightSelection& batch);
+  // Once a group of samples has gathered every light: its receivers are done, their slots free.
+  void releaseReceivers() { receiversUsed_ = 0; }
 
   // The compensation term alone, per pixel: read before the frame resolves (which overwrites the counts).
   Image layer(float fluxScale);

@@ -89,6 +89,14 @@ void LightSet::upload(const LightChunk& chunk, const std::vector<gpu::LightRecor
   uploadBytes(stage_.ctx, storage_.at(storageIndex(chunk)), records.data(), records.size() * sizeof(gpu::LightRecord));
 }
 
+void LightSet::restart() {
+  if (settings_.residency == LightResidency::Resident) throw std::logic_error("a resident light set restarted");
+  chunks_.clear();
+  current_ = LightChunk{};
+  lightPaths_ = 0;
+  lightCount_ = 0;
+}
+
 void LightSet::generate(const std::function<void(const LightChunk&)>& onChunk, const ProgressFn& progress) {
   if (stage_.scene.data.lightCount == 0) return;
   startChunk();

@@ -56,6 +56,10 @@ class LightSet {
   // recorded work it adds runs before the chunk's storage is reused. progress gets the fraction generated.
   void generate(const std::function<void(const LightChunk&)>& onChunk, const ProgressFn& progress = {});
 
+  // Forgets the lights generated (Streamed): the next generate() traces the same light paths again, the
+  // same lights, into the same storage, once the work recorded on it has run.
+  void restart();
+
   // A contiguous range of lights, weight 1 each.
   gpu::LightSelection range(uint32_t firstLight, uint32_t count) const;
   gpu::LightSelection all(const LightChunk& chunk) const { return range(chunk.firstLight, chunk.count); }

@@ -1,15 +1,18 @@
 #include "render/many_light/many_light_frame.h"
 
+#include <algorithm>
+
 namespace manylight {
 
 ManyLightFrame::ManyLightFrame(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
                                const ManyLightFrameConfig& settings)
-    : width(settings.width), height(settings.height), samplesPerPixel(settings.samplesPerPixel), runner(ctx),
+    : width(settings.width), height(settings.height), samplesPerPixel(settings.samplesPerPixel),
+      samplesPerGroup(std::min(settings.samplesPerGroup, settings.samplesPerPixel)), runner(ctx),
       counters(ctx, runner), stage{ctx, pipelines, scene, runner, counters},
-      primary(stage, settings.width, settings.height, settings.samplesPerPixel, settings.throughNearMirrors), lights(stage, settings.lights),
+      primary(stage, settings.width, settings.height, samplesPerGroup, settings.throughNearMirrors), lights(stage, settings.lights),
       gather(stage, settings.gather), direct(createBuffer(ctx, sizeof(glm::vec4) * pixels(), "direct light")),
       indirect(createBuffer(ctx, sizeof(glm::vec4) * pixels(), "VPL light")),
-      removed(createBuffer(ctx, sizeof(glm::vec4) * pixels(), "clamped-away light")) {
+      removed(createBuffer(ctx, sizeof(glm::vec4) * pixels(), "clamped-away light")), nearRadius(samplesPerGroup, 0.0f) {
   if (usesShadowMaps(settings.gather.visibility)) maps.emplace(stage, settings.shadowMapSize);
   // Recorded into the first batch: no submission of its own.
   runner.recordSetup([&](VkCommandBuffer cmd) {
@@ -18,8 +21,8 @@ ManyLightFrame::ManyLightFrame(VulkanContext& ctx, PipelineLibrary& pipelines, G
   setImageSize(ctx, scene, width, height);
 }
 
-GatherTarget ManyLightFrame::pixelTarget(uint32_t sample) const {
-  return GatherTarget{primary.hits(sample), pixels(), false, indirect.address, removed.address, nearRadius};
+GatherTarget ManyLightFrame::pixelTarget(uint32_t slot) const {
+  return GatherTarget{primary.hits(slot), pixels(), false, indirect.address, removed.address, nearRadius.at(slot)};
 }
 
 void ManyLightFrame::resolveInto(RenderOutput& out) {

@@ -4,6 +4,7 @@
 // allocates as it is built; one that does not fit throws, and those before it are released.
 #pragma once
 #include <optional>
+#include <vector>
 
 #include "render/many_light/gather.h"
 #include "render/many_light/light_set.h"
@@ -15,6 +16,7 @@ namespace manylight {
 
 struct ManyLightFrameConfig {
   uint32_t width = 0, height = 0, samplesPerPixel = 1;
+  uint32_t samplesPerGroup = 1;  // primary hits held at once (ManyLightPlan's)
   LightSetConfig lights;
   GatherConfig gather;
   uint32_t shadowMapSize = 32;
@@ -28,13 +30,13 @@ struct ManyLightFrame {
 
   uint32_t pixels() const { return width * height; }
   const ShadowMaps* shadowMaps() const { return maps ? &*maps : nullptr; }
-  // The pixels' primary hits of one sample, gathering into the image's VPL light.
-  GatherTarget pixelTarget(uint32_t sample) const;
+  // The pixels' primary hits in slot `slot` of the group held, gathering into the image's VPL light.
+  GatherTarget pixelTarget(uint32_t slot) const;
   // Waits for the work recorded, resolves direct + fluxScale x VPL light into out.image and fills in
   // the passes, the sample counts and the counters.
   void resolveInto(RenderOutput& out);
 
-  const uint32_t width, height, samplesPerPixel;
+  const uint32_t width, height, samplesPerPixel, samplesPerGroup;
   PassRunner runner;
   CounterBuffer counters;
   StageContext stage;
@@ -43,8 +45,9 @@ struct ManyLightFrame {
   LightGather gather;
   std::optional<ShadowMaps> maps;
   Buffer direct, indirect, removed;
-  // Row-column sampling's near field (near_field.h): > 0, the pixels' gathers leave its pairs out.
-  float nearRadius = 0;
+  // Row-column sampling's near field (near_field.h), per slot of the group held: > 0, the gathers of that
+  // slot's hits leave its pairs out.
+  std::vector<float> nearRadius;
 };
 
 }  // namespace manylight

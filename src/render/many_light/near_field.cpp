@@ -2,6 +2,7 @@
 
 #include "render/passes.h"
 
+#include <algorithm>
 #include <cmath>
 #include <unordered_map>
 
@@ -96,12 +97,12 @@ float NearField::radius(float clampValue) {
 }
 
 NearField::NearField(ManyLightFrame& frame, float clampValue, const GatherConfig& gather,
-                     const std::vector<Light>& lights)
-    : frame_(frame), gather_(gather), radius_(radius(clampValue)) {
+                     const std::vector<Light>& lights, uint32_t slot)
+    : frame_(frame), gather_(gather), slot_(slot), radius_(radius(clampValue)) {
   if (radius_ == 0) return;
   frame.runner.flush();  // the primary hits
-  const std::vector<gpu::PrimaryHit> hits =
-      downloadAll<gpu::PrimaryHit>(frame.stage.ctx, frame.primary.buffer(), frame.pixels());
+  const std::vector<gpu::PrimaryHit> hits = downloadRange<gpu::PrimaryHit>(
+      frame.stage.ctx, frame.primary.buffer(), size_t(slot) * frame.pixels(), frame.pixels());
   std::vector<float> bound(hits.size());
   for (size_t i = 0; i < hits.size(); ++i) bound[i] = receiverFactorBound(hits[i]);
   // Spheres have no cosine at their centre to rule a pair out: every pair closer than r is a candidate.
@@ -136,7 +137,7 @@ void NearField::gather() {
     forEachPixelRange(uint32_t(candidates_.size()), [&](uint32_t first, uint32_t count) {
       gpu::NearPush push{};
       push.scene = stage.scene.sceneData.address;
-      push.hits = frame_.primary.hits(0);
+      push.hits = frame_.primary.hits(slot_);
       push.candidates = list.address;
       push.indirect = frame_.indirect.address;
       push.removed = frame_.removed.address;
@@ -156,9 +157,11 @@ void NearField::gather() {
 }
 
 void NearField::addTo(nlohmann::json& stats) const {
-  stats["near_field"] = {{"radius", radius_},
-                         {"radius_relative", radius_ / frame_.stage.scene.data.scale},
-                         {"candidates", candidates_.size()},
+  const nlohmann::json before = stats.value("near_field", nlohmann::json::object());
+  const float radius = std::min(before.value("radius", radius_), radius_);
+  stats["near_field"] = {{"radius", radius},
+                         {"radius_relative", radius / frame_.stage.scene.data.scale},
+                         {"candidates", before.value("candidates", uint64_t(0)) + candidates_.size()},
                          {"pairs", frame_.counters.totals().nearPairs}};
 }
 

@@ -37,19 +37,22 @@ class NearField {
     uint32_t index;              // in the light set
   };
 
-  // Lists the candidates: the frame's primary hits (sample 0) against `lights` (the whole set, resident,
-  // as row-column sampling has read it back).
-  NearField(ManyLightFrame& frame, float clampValue, const GatherConfig& gather, const std::vector<Light>& lights);
+  // Lists the candidates: the frame's primary hits in slot `slot` against `lights` (the whole set,
+  // resident, as row-column sampling has read it back). Each pixel sample has its own near field.
+  NearField(ManyLightFrame& frame, float clampValue, const GatherConfig& gather, const std::vector<Light>& lights,
+            uint32_t slot);
 
   float radiusUsed() const { return radius_; }
   // Records gather_near: the near pairs' light into the frame's VPL light.
   void gather();
-  // Its radius, candidates and near pairs, into the method's stats.
+  // Its radius, candidates and near pairs, into the method's stats: added to those of the samples'
+  // near fields before it (the radius: the least of theirs).
   void addTo(nlohmann::json& stats) const;
 
  private:
   ManyLightFrame& frame_;
   const GatherConfig gather_;
+  const uint32_t slot_;
   float radius_ = 0;
   std::vector<gpu::NearCandidate> candidates_;
 };

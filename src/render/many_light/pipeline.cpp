@@ -74,18 +74,22 @@ std::string stageLabel(Stage stage) {
   return out;
 }
 
-// The settings' spp as the many-light pipeline reads it: primary hits, each kept for every gather.
-uint32_t manyLightSamplesPerPixel(const FrameSettings& frame, LightSelection selection) {
+// The settings' spp as the many-light pipeline reads it: primary hits, each gathering every light.
+uint32_t manyLightSamplesPerPixel(const FrameSettings& frame) {
   const uint32_t spp = frame.samplesPerPixel.value_or(1);
   if (spp > kMaxManyLightSamplesPerPixel)
-    throw UsageError("--spp " + std::to_string(spp) + ": a many-light render keeps at most " +
-                     std::to_string(kMaxManyLightSamplesPerPixel) + " primary hits a pixel");
-  if (selection == LightSelection::RowColumn && spp != 1)
-    throw UsageError("--spp " + std::to_string(spp) + ": row-column sampling renders one primary hit per pixel");
+    throw UsageError("--spp " + std::to_string(spp) + ": a many-light render takes at most " +
+                     std::to_string(kMaxManyLightSamplesPerPixel) + " samples a pixel");
   return spp;
 }
 
 }  // namespace
+
+uint32_t primaryHitsGroupSamples(uint32_t width, uint32_t height, uint32_t samplesPerPixel) {
+  const uint64_t perSample = uint64_t(width) * height * sizeof(gpu::PrimaryHit);
+  const uint64_t fit = perSample ? kPrimaryHitsGroupBytes / perSample : samplesPerPixel;
+  return uint32_t(std::clamp<uint64_t>(fit, 1, std::max(samplesPerPixel, 1u)));
+}
 
 ManyLightPlan planManyLight(const FrameSettings& frame, const SettingsView<ManyLightSettings>& settings,
                             const SceneFeatures& scene, const std::optional<ProgressiveIteration>& iteration) {
@@ -98,7 +102,8 @@ ManyLightPlan planManyLight(const FrameSettings& frame, const SettingsView<ManyL
   plan.width = frame.width;
   plan.height = frame.height;
   plan.seed = frame.seed;
-  plan.samplesPerPixel = manyLightSamplesPerPixel(frame, selection.selection);
+  plan.samplesPerPixel = manyLightSamplesPerPixel(frame);
+  plan.samplesPerGroup = primaryHitsGroupSamples(plan.width, plan.height, plan.samplesPerPixel);
 
   const DirectLightSettings& direct = settings.get<DirectLightSettings>();
   plan.directSamples = direct.samples;
@@ -189,6 +194,9 @@ std::string describeStages(const ManyLightPlan& plan) {
       case Stage::PrimaryHits:
         what = std::to_string(plan.samplesPerPixel) + " a pixel, " + std::to_string(plan.directSamples) + " light samples each" +
                (plan.throughNearMirrors ? ", through near mirrors" : "");
+        if (plan.sampleGroups() > 1)
+          what += "; " + std::to_string(plan.sampleGroups()) + " groups of " + std::to_string(plan.samplesPerGroup) +
+                  (plan.samplesPerGroup == 1 ? " sample" : " samples") + ", each gathering every light";
         break;
       case Stage::CompensationPaths: what = std::to_string(plan.compensationPathsPerHit) + " paths a primary hit"; break;
       case Stage::LightSet:
@@ -229,7 +237,7 @@ nlohmann::json clampJson(float clampValue) {
 namespace {
 
 ManyLightFrameConfig frameConfig(const ManyLightPlan& plan, float clamp) {
-  return ManyLightFrameConfig{plan.width, plan.height, plan.samplesPerPixel, plan.lights,
+  return ManyLightFrameConfig{plan.width, plan.height, plan.samplesPerPixel, plan.samplesPerGroup, plan.lights,
                               GatherConfig{plan.visibility, plan.model, clamp, plan.causticsApart},
                               plan.shadowMapSize, plan.throughNearMirrors};
 }
@@ -250,14 +258,20 @@ class ManyLightRenderer {
   RenderOutput render(const ProgressFn& progress) {
     const auto start = std::chrono::steady_clock::now();
     progress_ = progress;
-    for (uint32_t sample = 0; sample < plan_.samplesPerPixel; ++sample) traceSample(sample);
+    for (group_ = 0; group_ < plan_.sampleGroups(); ++group_) renderGroup();
+    group_ = plan_.sampleGroups() - 1;  // what is left is the last group's: its progress ends at 1
+    return finish(start);
+  }
+
+ private:
+  // One group of samples: their primary hits (and paths), then every light gathered at them.
+  void renderGroup() {
+    const uint32_t first = group_ * plan_.samplesPerGroup;
+    groupSamples_ = std::min(plan_.samplesPerGroup, plan_.samplesPerPixel - first);
+    for (uint32_t slot = 0; slot < groupSamples_; ++slot) traceSample(first + slot, slot);
     if (plan_.lights.residency == LightResidency::Resident) {
       // Every light at once: the spheres' radii and the rows need the whole set.
-      frame_.lights.generate([](const LightChunk&) {}, spanOf(0.0, 0.3, Stage::LightSet));
-      if (plan_.has(Stage::SphereRadii)) {
-        report(0.3, Stage::SphereRadii);
-        radii_ = assignSphereRadii(frame_.stage, frame_.lights, plan_.sphereNeighbours);
-      }
+      if (group_ == 0) generateResidentLights();
       if (plan_.selection == LightSelection::RowColumn) {
         gatherRowColumnSelection();
       } else {
@@ -268,29 +282,35 @@ class ManyLightRenderer {
         }
       }
     } else {
-      // Each chunk is gathered as soon as it is complete: generation's progress is the render's.
+      // Each chunk is gathered as soon as it is complete: generation's progress is the group's.
+      if (group_ > 0) frame_.lights.restart();
       frame_.lights.generate([&](const LightChunk& chunk) { gatherSelection(frame_.lights.all(chunk)); },
                              spanOf(0.0, 1.0, Stage::Gather));
     }
-    if (nearField_) {
-      report(0.95, Stage::GatherNear);
-      nearField_->gather();
-    }
-    return finish(start);
+    if (compensation_) compensation_->releaseReceivers();
   }
 
- private:
-  void traceSample(uint32_t sample) {
+  void generateResidentLights() {
+    frame_.lights.generate([](const LightChunk&) {}, spanOf(0.0, 0.3, Stage::LightSet));
+    if (plan_.has(Stage::SphereRadii)) {
+      report(0.3, Stage::SphereRadii);
+      radii_ = assignSphereRadii(frame_.stage, frame_.lights, plan_.sphereNeighbours);
+    }
+  }
+
+  // Pixel sample `sample`, its hits into the group's slot `slot`.
+  void traceSample(uint32_t sample, uint32_t slot) {
     frame_.primary.trace(sample, plan_.seed, renderPixelSamples(plan_.iterationPixels, plan_.seed), plan_.directSamples,
-                         frame_.direct.address);
-    if (compensation_) compensation_->tracePaths(sample);
+                         frame_.direct.address, slot);
+    if (compensation_) compensation_->tracePaths(sample, slot);
     if (caustics_) caustics_->trace(sample);
   }
 
+  // fraction: of the current group's work.
   void report(double fraction, Stage stage) const {
-    if (progress_) progress_(fraction, stageName(stage));
+    if (progress_) progress_((group_ + fraction) / plan_.sampleGroups(), stageName(stage));
   }
-  // A progress callback that maps [0, 1] onto [from, to] of the render, in `stage`.
+  // A progress callback that maps [0, 1] onto [from, to] of the group, in `stage`.
   ProgressFn spanOf(double from, double to, Stage stage) const {
     if (!progress_) return {};
     return [this, from, to, stage](double f, const std::string&) { report(from + (to - from) * f, stage); };
@@ -300,34 +320,49 @@ class ManyLightRenderer {
   void gatherSelection(const gpu::LightSelection& selection) {
     forEachSelectionPart(selection, ShadowMaps::kBatch, [&](const gpu::LightSelection& batch) {
       if (frame_.maps) frame_.maps->render(batch);
-      for (uint32_t sample = 0; sample < plan_.samplesPerPixel; ++sample)
-        frame_.gather.gather(passName(Pass::GatherVpls), batch, frame_.shadowMaps(), frame_.pixelTarget(sample));
+      for (uint32_t slot = 0; slot < groupSamples_; ++slot)
+        frame_.gather.gather(passName(Pass::GatherVpls), batch, frame_.shadowMaps(), frame_.pixelTarget(slot));
       // The receivers gather the same (weighted) lights: compensation stays unbiased for a selection too.
       if (compensation_) compensation_->gatherReceivers(batch);
     });
   }
 
-  // Row-column sampling: the near field out of the matrix, the rows, the clustering, then the per-batch
-  // stages over the representatives.
+  // Row-column sampling: each sample's near field out of the matrix; the rows (at sample 0's hits) and
+  // the clustering, once; the per-batch stages over the representatives for every sample; each sample's
+  // near field gathered.
   void gatherRowColumnSelection() {
-    RowColumnSelection rowColumn(frame_, plan_.rowColumn, clamp_, plan_.seed);
-    if (plan_.has(Stage::NearField)) {
-      report(0.35, Stage::NearField);
-      nearField_.emplace(frame_, clamp_, frame_.gather.config(), rowColumn.lightPoints());
-      frame_.nearRadius = nearField_->radiusUsed();
+    if (group_ == 0) chooseRepresentatives();
+    for (uint32_t slot = group_ == 0 ? 1 : 0; slot < groupSamples_; ++slot) listNearField(slot);
+    report(0.75, Stage::Gather);
+    if (representativeCount_ > 0) gatherSelection(frame_.lights.list(representatives_->address, representativeCount_));
+    if (!nearFields_.empty()) report(0.95, Stage::GatherNear);
+    for (NearField& near : nearFields_) {
+      near.gather();
+      near.addTo(rowColumnStats_);
     }
+    nearFields_.clear();
+  }
+
+  void chooseRepresentatives() {
+    rowColumn_.emplace(frame_, plan_.rowColumn, clamp_, plan_.seed);
+    listNearField(0);  // the rows leave sample 0's near pairs out
     if (plan_.has(Stage::Rows)) {
       report(0.4, Stage::Rows);
-      rowColumn.measureRows();
+      rowColumn_->measureRows();
     }
     report(0.7, Stage::Clustering);
-    const std::vector<gpu::LightEntry> entries = rowColumn.chooseColumns();
-    report(0.75, Stage::Gather);
-    rowColumn.addTo(rowColumnStats_);
-    if (entries.empty()) return;
-    Buffer list = createBufferWith<gpu::LightEntry>(ctx_, entries, "representative lights");
-    gatherSelection(frame_.lights.list(list.address, uint32_t(entries.size())));
-    frame_.runner.flush();  // before `list` goes
+    const std::vector<gpu::LightEntry> entries = rowColumn_->chooseColumns();
+    rowColumn_->addTo(rowColumnStats_);
+    representativeCount_ = uint32_t(entries.size());
+    if (!entries.empty()) representatives_ = createBufferWith<gpu::LightEntry>(ctx_, entries, "representative lights");
+  }
+
+  // The near pairs of the hits in `slot`, and the radius its gathers leave out.
+  void listNearField(uint32_t slot) {
+    if (!plan_.has(Stage::NearField)) return;
+    report(0.35, Stage::NearField);
+    nearFields_.emplace_back(frame_, clamp_, frame_.gather.config(), rowColumn_->lightPoints(), slot);
+    frame_.nearRadius[slot] = nearFields_.back().radiusUsed();
   }
 
   // The pixel samples past samplesPerPixel add direct light only. Their hits are not gathered, so they
@@ -382,13 +417,13 @@ class ManyLightRenderer {
         {"pairs_clamped_fraction", c.pairsContributing ? double(c.pairsClamped) / c.pairsContributing : 0.0},
         {"energy_removed_relative", imageEnergy > 0 ? removed / imageEnergy : 0.0},
         {"direct_pixel_samples", plan_.directPixelSamples()},
+        {"sample_groups", plan_.sampleGroups()},
     };
     out.methodStats.update(rowColumnStats_);
     if (plan_.has(Stage::SphereRadii)) addSphereRadii(out.methodStats);
     if (compensation_) compensation_->addTo(out, std::move(compensation));
     if (caustics_) caustics_->addTo(out);
     else addCausticsNotTraced(out, plan_.caustics, frame_.stage.scene.features);
-    if (nearField_) nearField_->addTo(out.methodStats);
     if (plan_.visibility == VplVisibility::Compare) addVisibilityComparison(out, fluxScale);
     out.wallMs = millisecondsSince(start);
     report(1.0, Stage::Resolve);
@@ -409,10 +444,16 @@ class ManyLightRenderer {
   ManyLightFrame frame_;
   std::optional<Compensation> compensation_;
   std::optional<Caustics> caustics_;
-  std::optional<NearField> nearField_;
+  // Row-column sampling: its light points and rows, the representatives it chose, the near fields of
+  // the group's samples until they are gathered.
+  std::optional<RowColumnSelection> rowColumn_;
+  std::optional<Buffer> representatives_;
+  uint32_t representativeCount_ = 0;
+  std::vector<NearField> nearFields_;
   nlohmann::json rowColumnStats_ = nlohmann::json::object();
   SphereRadiiStats radii_;
   ProgressFn progress_;
+  uint32_t group_ = 0, groupSamples_ = 0;  // the group of samples being rendered, and its size
 };
 
 }  // namespace

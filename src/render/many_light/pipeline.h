@@ -53,6 +53,9 @@ struct ManyLightPlan {
 
   uint32_t width = 0, height = 0;
   uint32_t samplesPerPixel = 1;         // primary hits per pixel, each gathering every light
+  // Primary hits held at once: the samples are traced and gathered in groups of this many, each group
+  // gathering the whole light set (a streamed set is generated again, the same lights, for each).
+  uint32_t samplesPerGroup = 1;
   uint32_t directOnlyPixelSamples = 0;  // pixel samples of direct light alone, after those
   uint32_t directSamples = 16;          // light samples per primary hit
   uint32_t seed = 1;
@@ -74,10 +77,17 @@ struct ManyLightPlan {
 
   bool has(Stage stage) const;
   uint32_t directPixelSamples() const { return samplesPerPixel + directOnlyPixelSamples; }
+  uint32_t sampleGroups() const { return (samplesPerPixel + samplesPerGroup - 1) / samplesPerGroup; }
 };
 
-// The most primary hits a pixel: each is kept for every gather (116 bytes a pixel each).
+// The most primary hits a pixel.
 constexpr uint32_t kMaxManyLightSamplesPerPixel = 1024;
+// The device memory the primary hits of a group of samples may take (116 bytes a pixel and sample): half
+// of lavapipe's 2 GiB, the rest for the per-pixel sums and the scene. A frame whose single sample passes
+// it still renders, one sample a group, where the device has room.
+constexpr uint64_t kPrimaryHitsGroupBytes = 1ull << 30;
+// Samples a group: as many of `samplesPerPixel` as kPrimaryHitsGroupBytes holds, at least one.
+uint32_t primaryHitsGroupSamples(uint32_t width, uint32_t height, uint32_t samplesPerPixel);
 
 // The plan for these settings and this scene (host only). UsageError where the settings contradict each
 // other (--direct-spp below --spp; row-column sampling with more than one primary hit).

@@ -4,10 +4,10 @@
 
 namespace manylight {
 
-PrimaryHits::PrimaryHits(StageContext& stage, uint32_t width, uint32_t height, uint32_t samplesPerPixel,
+PrimaryHits::PrimaryHits(StageContext& stage, uint32_t width, uint32_t height, uint32_t samplesHeld,
                          bool throughNearMirrors)
     : stage_(stage), width_(width), height_(height), pixels_(width * height), throughNearMirrors_(throughNearMirrors),
-      hits_(createBuffer(stage.ctx, sizeof(gpu::PrimaryHit) * pixels_ * samplesPerPixel, "primary hits")) {}
+      hits_(createBuffer(stage.ctx, sizeof(gpu::PrimaryHit) * pixels_ * samplesHeld, "primary hits")) {}
 
 void PrimaryHits::trace(uint32_t sample, uint32_t seed, gpu::PixelSamples pixels, uint32_t directSamples,
                         VkDeviceAddress direct, std::optional<uint32_t> slot) {

@@ -2,7 +2,7 @@
 // the receiver of the gather stage (through near mirrors, where it follows them, the surface their
 // reflection reaches: vpl_types.h's PrimaryHit), its emission and direct light (next-event estimation, as
 // in the path tracer) added into the image's accumulation. Device memory: a 116-byte hit per pixel and
-// sample.
+// sample held (a group of the pixel samples at a time: ManyLightPlan::samplesPerGroup).
 #pragma once
 #include <optional>
 
@@ -13,11 +13,11 @@ namespace manylight {
 
 class PrimaryHits {
  public:
-  PrimaryHits(StageContext& stage, uint32_t width, uint32_t height, uint32_t samplesPerPixel,
+  PrimaryHits(StageContext& stage, uint32_t width, uint32_t height, uint32_t samplesHeld,
               bool throughNearMirrors = true);
 
   // Traces sample `sample` of every pixel (its jitter point pixels.first + sample): hits into
-  // hits(slot), by default hits(sample), direct light into `direct` (a vec4 per pixel, w = the pixel's
+  // hits(slot), slot < samplesHeld, by default hits(sample), direct light into `direct` (a vec4 per pixel, w = the pixel's
   // sample count).
   void trace(uint32_t sample, uint32_t seed, gpu::PixelSamples pixels, uint32_t directSamples, VkDeviceAddress direct,
              std::optional<uint32_t> slot = std::nullopt);
@@ -26,7 +26,7 @@ class PrimaryHits {
     return hits_.address + VkDeviceAddress(sample) * pixels_ * sizeof(gpu::PrimaryHit);
   }
   uint32_t pixels() const { return pixels_; }
-  const Buffer& buffer() const { return hits_; }  // every sample's hits, sample after sample
+  const Buffer& buffer() const { return hits_; }  // the held samples' hits, slot after slot
 
  private:
   StageContext& stage_;

@@ -103,7 +103,7 @@ void RowColumnSelection::measureRows() {
                              frame_.lights.all(chunk), first, count, clamp_,
                              gather.model.diffuseEmission ? 1u : 0u, rowMaps ? rowMaps->depths() : 0, batch,
                              settings_.rowMapSize, seed_, projectionSeed(settings_.choiceSeed),
-                             gather.causticsApart ? 1u : 0u, frame_.nearRadius};
+                             gather.causticsApart ? 1u : 0u, frame_.nearRadius[0]};
           dispatch(cmd, pipeline, chunk.count, push, {frame_.stage.scene.sceneTexels.set(), rowMaps ? rowMaps->set() : VK_NULL_HANDLE});
         });
     }
