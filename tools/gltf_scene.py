@@ -4,6 +4,7 @@ import base64
 import json
 import math
 import struct
+import zlib
 
 
 def quad(a, b, c, d):
@@ -135,31 +136,48 @@ def flat_normals(positions):
     return normals
 
 
-def document(objects, materials, camera, lights=(), extensions_used=()):
-    """objects: [(name, material name, triangle positions[, vertex normals])] (no normals: flat);
-    materials: {name: glTF material};
+def png_data_uri(width, height, rgba):
+    """An 8-bit RGBA PNG as a data URI; rgba: height rows (top first) of width (r, g, b, a) in [0, 255]."""
+    def chunk(kind, data):
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xffffffff)
+    raw = b"".join(b"\x00" + bytes(c for texel in row for c in texel) for row in rgba)
+    png = (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 6, 0, 0, 0)) +
+           chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b""))
+    return "data:image/png;base64," + base64.b64encode(png).decode()
+
+
+def document(objects, materials, camera, lights=(), extensions_used=(), images=(), mag_filter=9729):
+    """objects: [(name, material name, triangle positions[, vertex normals[, {attribute: values}]])]
+    (normals None or left out: flat; the dict adds vertex attributes such as TEXCOORD_0, TEXCOORD_1);
+    materials: {name: glTF material}, whose textures index `images` (data URIs, a texture each, with a
+    repeating sampler magnified by mag_filter: 9729 linear, 9728 nearest);
     camera: {"translation": [...], "rotation": [x, y, z, w] (optional), "yfov": radians}, or a list of
-    them (the first is the default view, the others are --camera 1, 2, ...);
+    them (the first is the default view, the others are --camera 1, 2, ...), or None (no camera: framed);
     lights: [(KHR_lights_punctual light, translation[, rotation])] (a spot points along the node's -Z)."""
     material_index = {name: i for i, name in enumerate(materials)}
     blob = bytearray()
     accessors, views, meshes, nodes = [], [], [], []
-    for name, material, positions, *normals in objects:
-        for data, kind in ((positions, "POSITION"), (normals[0] if normals else flat_normals(positions), "NORMAL")):
+    for name, material, positions, *more in objects:
+        normals = more[0] if more and more[0] is not None else flat_normals(positions)
+        attributes = {"POSITION": positions, "NORMAL": normals}
+        attributes.update(more[1] if len(more) > 1 else {})
+        indices = {}
+        for kind, data in attributes.items():
+            width = len(data[0])
             offset = len(blob)
             for v in data:
-                blob += struct.pack("<3f", *v)
+                blob += struct.pack("<%df" % width, *v)
             views.append({"buffer": 0, "byteOffset": offset, "byteLength": len(blob) - offset})
-            accessor = {"bufferView": len(views) - 1, "componentType": 5126, "count": len(data), "type": "VEC3"}
+            accessor = {"bufferView": len(views) - 1, "componentType": 5126, "count": len(data),
+                        "type": "VEC%d" % width}
             if kind == "POSITION":
                 accessor["min"] = [min(v[k] for v in data) for k in range(3)]
                 accessor["max"] = [max(v[k] for v in data) for k in range(3)]
             accessors.append(accessor)
-        meshes.append({"name": name, "primitives": [{
-            "attributes": {"POSITION": len(accessors) - 2, "NORMAL": len(accessors) - 1},
-            "material": material_index[material]}]})
+            indices[kind] = len(accessors) - 1
+        meshes.append({"name": name, "primitives": [{"attributes": indices, "material": material_index[material]}]})
         nodes.append({"name": name, "mesh": len(meshes) - 1})
-    cameras = camera if isinstance(camera, list) else [camera]
+    cameras = [] if camera is None else camera if isinstance(camera, list) else [camera]
     for i, cam in enumerate(cameras):
         camera_node = {"name": "camera %d" % i, "camera": i, "translation": cam["translation"]}
         if "rotation" in cam:
@@ -181,6 +199,12 @@ def document(objects, materials, camera, lights=(), extensions_used=()):
         "buffers": [{"byteLength": len(blob),
                      "uri": "data:application/octet-stream;base64," + base64.b64encode(bytes(blob)).decode()}],
     }
+    if not cameras:
+        del doc["cameras"]
+    if images:
+        doc["images"] = [{"uri": uri} for uri in images]
+        doc["samplers"] = [{"magFilter": mag_filter, "wrapS": 10497, "wrapT": 10497}]
+        doc["textures"] = [{"source": i, "sampler": 0} for i in range(len(images))]
     if lights:
         doc["extensions"] = {"KHR_lights_punctual": {"lights": [light[0] for light in lights]}}
         for i, (_, translation, *rotation) in enumerate(lights):

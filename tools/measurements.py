@@ -96,12 +96,16 @@ def passes_of(stats):
 
 # ---- the measurements -------------------------------------------------------------------------------
 
+SKY = "--environment-color 0.6,0.8,1.2"
+DIM_SKY = "--environment-color 0.15,0.2,0.3"  # under a sun: the sky fills the shadows in
+
+
 class Measurement:
     def __init__(self, name, title, commands, table, intro=""):
         self.name, self.title, self.commands, self.table, self.intro = name, title, commands, table, intro
 
     def shell(self):
-        return [c.format(m="$m", d=f"docs/data/{self.name}") for c in self.commands]
+        return [c.format(m="$m", d=f"docs/data/{self.name}", SKY=SKY, DIM_SKY=DIM_SKY) for c in self.commands]
 
 
 def clamping_table(m):
@@ -194,6 +198,63 @@ def window_room_table(m):
         rows.append(f"| `{vis}` | {ratios(e)} | {fmt(e.get('rel_mse'))} | {seconds(p.get('render_shadow_maps'))} | "
                     f"{seconds(p.get('gather_vpls'))} | {seconds(s['wall_ms'])} |")
     return rows, records
+
+
+SKY_ROOM_RENDERS = [("sky-room-auto", "automatic plan"), ("sky-room-pt-equal", "path tracer, the plan's time"),
+                    ("sky-room-vpl", "vpl"), ("sky-room-vpl-compensated", "vpl --compensate"), ("sky-room-vsl", "vsl"),
+                    ("sky-room-mrcs", "mrcs")]
+
+
+def sky_room_table(m):
+    rows = ["| render | settings it ran | mean ratio to the reference (r, g, b) | relMSE | wall |", "|---|---|---|---:|---:|"]
+    records = []
+    reference = data(m.name, "sky-room-reference.json")
+    if os.path.exists(reference):
+        records.append(load(reference))
+    for stem, label in SKY_ROOM_RENDERS:
+        path, error = data(m.name, stem + ".json"), data(m.name, stem + "-error.json")
+        if not os.path.exists(path) or not os.path.exists(error):
+            continue
+        s, e = load(path), load(error)
+        records.append(s)
+        ran = (s["settings"].get("auto") or {}).get("plan") or f"--method {s['settings']['method']} --spp {s['samples_per_pixel']}"
+        rows.append(f"| {label} | `{ran}` | {ratios(e)} | {fmt(e.get('rel_mse'))} | "
+                    f"{seconds(s['wall_ms'])} |")
+    images = [f"![{label}](data/{m.name}/{stem}.png)" for stem, label in [("sky-room-reference", "reference")] + SKY_ROOM_RENDERS
+              if os.path.exists(data(m.name, stem + ".png"))]
+    return rows + ["", "Reference, then the rows in order:", "", " ".join(images)], records
+
+
+MATERIAL_SCENES = [("alpha-panel", "an alphaMode MASK panel's checker shadow"),
+                   ("normal-wall", "a normal-mapped wall under a grazing sun"),
+                   ("texcoord1", "a texture on TEXCOORD_1 through KHR_texture_transform"),
+                   ("no-camera", "no camera, no light: framed, under a sky")]
+
+
+def material_scenes_table(m):
+    rows = ["| scene | render | settings it ran | mean ratio to the path tracer (r, g, b) | relMSE | wall |",
+            "|---|---|---|---|---:|---:|"]
+    records, images = [], []
+    for scene, what in MATERIAL_SCENES:
+        reference = data(m.name, scene + "-reference.json")
+        if not os.path.exists(reference):
+            continue
+        ref = load(reference)
+        records.append(ref)
+        rows.append(f"| {scene}: {what} | path tracer, 2048 spp (the reference) | `--method pt --spp 2048` | — | — | "
+                    f"{seconds(ref['wall_ms'])} |")
+        for render, label in (("auto", "automatic plan"), ("pt-equal", "path tracer, the plan's time")):
+            path, error = data(m.name, f"{scene}-{render}.json"), data(m.name, f"{scene}-{render}-error.json")
+            if not os.path.exists(path) or not os.path.exists(error):
+                continue
+            s, e = load(path), load(error)
+            records.append(s)
+            ran = (s["settings"].get("auto") or {}).get("plan") or f"--method {s['settings']['method']} --spp {s['samples_per_pixel']}"
+            rows.append(f"| | {label} | `{ran}` | {ratios(e)} | {fmt(e.get('rel_mse'))} | {seconds(s['wall_ms'])} |")
+        images += [f"![{scene} {r}](data/{m.name}/{scene}-{r}.png)" for r in ("reference", "auto", "pt-equal")
+                   if os.path.exists(data(m.name, f"{scene}-{r}.png"))]
+    return rows + ["", "Each scene's reference, plan and equal-time path tracer, in the table's order:", "",
+                   " ".join(images)], records
 
 
 def visibility_cost_table(m):
@@ -398,6 +459,40 @@ MEASUREMENTS = [
         "`tools/make_window_room.py`: a closed room of single-sided walls with a window, a sun outside; 96×72, "
         "4096 compensated VPLs (unbiased but for visibility) against 2048-spp path tracing. Light the maps let "
         "through the walls shows as a mean above the path tracer's."),
+    Measurement("sky-room", "A room lit by a sky and a sun through its window: every method, and the plan", [
+        "python3 tools/make_window_room.py {d}/sky-room.gltf",
+        "$m render {d}/sky-room.gltf {SKY} --method pt --spp 4096 --width 96 --height 72 -o {d}/sky-room-reference.exr "
+        "--png {d}/sky-room-reference.png --stats {d}/sky-room-reference.json",
+        "$m render {d}/sky-room.gltf {SKY} --method auto --width 96 --height 72 -o {d}/sky-room-auto.exr --png {d}/sky-room-auto.png "
+        "--stats {d}/sky-room-auto.json",
+        "t=$(python3 -c \"import json; print(json.load(open('{d}/sky-room-auto.json'))['wall_ms'] / 1000)\"); "
+        "$m render {d}/sky-room.gltf {SKY} --method pt --time $t --width 96 --height 72 -o {d}/sky-room-pt-equal.exr "
+        "--png {d}/sky-room-pt-equal.png --stats {d}/sky-room-pt-equal.json",
+        "for r in 'vpl' 'vpl-compensated --compensate' 'vsl' 'mrcs'; do set -- $r; n=sky-room-$1; method=${{1%-compensated}}; "
+        "$m render {d}/sky-room.gltf {SKY} --method $method $2 --width 96 --height 72 -o {d}/$n.exr --png {d}/$n.png --stats {d}/$n.json; done",
+        "for r in auto pt-equal vpl vpl-compensated vsl mrcs; do $m compare {d}/sky-room-$r.exr {d}/sky-room-reference.exr --json "
+        "> {d}/sky-room-$r-error.json; done",
+    ], sky_room_table,
+        "`tools/make_window_room.py` (the window room: single-sided walls, a 1.2 × 1 m window, a sun) under a blue "
+        "sky, `--environment-color 0.6,0.8,1.2`; 96×72, each method at its defaults, against a 4096-spp path-traced "
+        "reference. The sky's light paths start on the disk of the scene's bounding sphere, and about one in "
+        "thirty passes the window."),
+    Measurement("material-scenes", "Gallery: what users' files carry (alpha, normal maps, texture sets, no camera)", [
+        "python3 tools/make_material_scenes.py {d}",
+        "for s in alpha-panel normal-wall texcoord1 no-camera; do if [ $s = no-camera ]; then e='{SKY}'; else e='{DIM_SKY}'; fi; "
+        "$m render {d}/$s.gltf $e --method pt --spp 2048 --width 96 --height 72 -o {d}/$s-reference.exr "
+        "--png {d}/$s-reference.png --stats {d}/$s-reference.json; "
+        "$m render {d}/$s.gltf $e --method auto --width 96 --height 72 -o {d}/$s-auto.exr --png {d}/$s-auto.png "
+        "--stats {d}/$s-auto.json; "
+        "t=$(python3 -c \"import json; print(json.load(open('{d}/'+'$s'+'-auto.json'))['wall_ms'] / 1000)\"); "
+        "$m render {d}/$s.gltf $e --method pt --time $t --width 96 --height 72 -o {d}/$s-pt-equal.exr "
+        "--png {d}/$s-pt-equal.png --stats {d}/$s-pt-equal.json; "
+        "for r in auto pt-equal; do $m compare {d}/$s-$r.exr {d}/$s-reference.exr --json > {d}/$s-$r-error.json; done; done",
+    ], material_scenes_table,
+        "`tools/make_material_scenes.py`: the scenes of the features most published glTF files use, rendered at "
+        "96×72 by the path tracer (2048 spp, the reference), by the automatic plan at its defaults, and by the path "
+        "tracer in the plan's time. Under a sun the sky is dim (`--environment-color 0.15,0.2,0.3`); the file "
+        "without a camera or a light is framed and lit by the sky of the sky room."),
     Measurement("visibility-cost", "What each visibility costs: the Cornell box", [
         "for vis in shadow-map hybrid ray; do $m render scenes/cornell-box.gltf --method vpl --lights 1024 --width 128 --height 128 --visibility $vis -o {d}/visibility-cost-$vis.exr --stats {d}/visibility-cost-$vis.json; done",
     ], visibility_cost_table, "128², 1024 VPLs."),
