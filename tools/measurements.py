@@ -220,6 +220,14 @@ def sky_room_table(m):
         ran = (s["settings"].get("auto") or {}).get("plan") or f"--method {s['settings']['method']} --spp {s['samples_per_pixel']}"
         rows.append(f"| {label} | `{ran}` | {ratios(e)} | {fmt(e.get('rel_mse'))} | "
                     f"{seconds(s['wall_ms'])} |")
+    seeds = sorted(glob.glob(data(m.name, "sky-room-compensated-seed-*-error.json")))
+    if seeds:
+        per_seed = [load(path)["mean_ratio"] for path in seeds]
+        mean = [sum(r[c] for r in per_seed) / len(per_seed) for c in range(3)]
+        low = [min(r[c] for r in per_seed) for c in range(3)]
+        high = [max(r[c] for r in per_seed) for c in range(3)]
+        rows.append(f"| vpl --compensate, the mean of {len(seeds)} seeds' images | `--method vpl --compensate --seed 1..{len(seeds)}` | "
+                    f"{', '.join(f'{x:.3f}' for x in mean)} (each seed's: {', '.join(f'{a:.3f}–{b:.3f}' for a, b in zip(low, high))}) | — | — |")
     images = [f"![{label}](data/{m.name}/{stem}.png)" for stem, label in [("sky-room-reference", "reference")] + SKY_ROOM_RENDERS
               if os.path.exists(data(m.name, stem + ".png"))]
     return rows + ["", "Reference, then the rows in order:", "", " ".join(images)], records
@@ -241,7 +249,7 @@ def material_scenes_table(m):
             continue
         ref = load(reference)
         records.append(ref)
-        rows.append(f"| {scene}: {what} | path tracer, 2048 spp (the reference) | `--method pt --spp 2048` | — | — | "
+        rows.append(f"| {scene}: {what} | path tracer, 2048 spp (the reference) | `--method pt --spp 2048 --seed 4242` | — | — | "
                     f"{seconds(ref['wall_ms'])} |")
         for render, label in (("auto", "automatic plan"), ("pt-equal", "path tracer, the plan's time")):
             path, error = data(m.name, f"{scene}-{render}.json"), data(m.name, f"{scene}-{render}-error.json")
@@ -461,7 +469,7 @@ MEASUREMENTS = [
         "through the walls shows as a mean above the path tracer's."),
     Measurement("sky-room", "A room lit by a sky and a sun through its window: every method, and the plan", [
         "python3 tools/make_window_room.py {d}/sky-room.gltf",
-        "$m render {d}/sky-room.gltf {SKY} --method pt --spp 4096 --width 96 --height 72 -o {d}/sky-room-reference.exr "
+        "$m render {d}/sky-room.gltf {SKY} --method pt --spp 4096 --seed 4242 --width 96 --height 72 -o {d}/sky-room-reference.exr "
         "--png {d}/sky-room-reference.png --stats {d}/sky-room-reference.json",
         "$m render {d}/sky-room.gltf {SKY} --method auto --width 96 --height 72 -o {d}/sky-room-auto.exr --png {d}/sky-room-auto.png "
         "--stats {d}/sky-room-auto.json",
@@ -472,15 +480,19 @@ MEASUREMENTS = [
         "$m render {d}/sky-room.gltf {SKY} --method $method $2 --width 96 --height 72 -o {d}/$n.exr --png {d}/$n.png --stats {d}/$n.json; done",
         "for r in auto pt-equal vpl vpl-compensated vsl mrcs; do $m compare {d}/sky-room-$r.exr {d}/sky-room-reference.exr --json "
         "> {d}/sky-room-$r-error.json; done",
+        "for seed in 1 2 3 4 5 6; do n={d}/sky-room-compensated-seed-$seed; $m render {d}/sky-room.gltf {SKY} --method vpl --compensate "
+        "--seed $seed --width 96 --height 72 -o $n.exr --stats $n.json; $m compare $n.exr {d}/sky-room-reference.exr --json > $n-error.json; done",
     ], sky_room_table,
         "`tools/make_window_room.py` (the window room: single-sided walls, a 1.2 × 1 m window, a sun) under a blue "
         "sky, `--environment-color 0.6,0.8,1.2`; 96×72, each method at its defaults, against a 4096-spp path-traced "
-        "reference. The sky's light paths start on the disk of the scene's bounding sphere, and about one in "
-        "thirty passes the window."),
+        "reference of its own seed (a reference sharing the renders' seed shares their first samples, and "
+        "hides their error). The sky's light paths start on the disk of the scene's bounding sphere, and about "
+        "one in thirty passes the window: one light set's image mean is a few percent off either way (the "
+        "many-light rows are one set each), and the mean of several seeds' images shows the estimator's."),
     Measurement("material-scenes", "Gallery: what users' files carry (alpha, normal maps, texture sets, no camera)", [
         "python3 tools/make_material_scenes.py {d}",
         "for s in alpha-panel normal-wall texcoord1 no-camera; do if [ $s = no-camera ]; then e='{SKY}'; else e='{DIM_SKY}'; fi; "
-        "$m render {d}/$s.gltf $e --method pt --spp 2048 --width 96 --height 72 -o {d}/$s-reference.exr "
+        "$m render {d}/$s.gltf $e --method pt --spp 2048 --seed 4242 --width 96 --height 72 -o {d}/$s-reference.exr "
         "--png {d}/$s-reference.png --stats {d}/$s-reference.json; "
         "$m render {d}/$s.gltf $e --method auto --width 96 --height 72 -o {d}/$s-auto.exr --png {d}/$s-auto.png "
         "--stats {d}/$s-auto.json; "
@@ -490,7 +502,7 @@ MEASUREMENTS = [
         "for r in auto pt-equal; do $m compare {d}/$s-$r.exr {d}/$s-reference.exr --json > {d}/$s-$r-error.json; done; done",
     ], material_scenes_table,
         "`tools/make_material_scenes.py`: the scenes of the features most published glTF files use, rendered at "
-        "96×72 by the path tracer (2048 spp, the reference), by the automatic plan at its defaults, and by the path "
+        "96×72 by the path tracer (2048 spp, seed 4242: the reference), by the automatic plan at its defaults, and by the path "
         "tracer in the plan's time. Under a sun the sky is dim (`--environment-color 0.15,0.2,0.3`); the file "
         "without a camera or a light is framed and lit by the sky of the sky room."),
     Measurement("visibility-cost", "What each visibility costs: the Cornell box", [
