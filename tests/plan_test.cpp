@@ -178,6 +178,25 @@ TEST(AutoPlan, ThePilotDecidesTheLightModelCompensationAndThePathTracer) {
   small.triangles = 12;
   EXPECT_EQ(argsOf(planRender(small, measured(0.0, 0.0, 0.01, 0.0), lights(4096))), "--method pt");
   EXPECT_EQ(methodOf(planRender(f, measured(0.0, 0.0, 0.01, 0.0), lights(4096))), Method::Vpl);
+  // Where the pilot measured the path tracer, it renders the samples that fit the budget, not the
+  // preset's (a directly lit panel rendered 64 spp in a time that held 192); the user's --spp wins.
+  PilotFacts withCandidates = measured(0.0, 0.0, 0.01, 0.0);
+  CandidateEstimate pt;
+  pt.name = "--method pt --spp 300";
+  pt.settings.method = Method::PathTracer;
+  pt.settings.frame.samplesPerPixel = 300;
+  pt.unbiased = true;
+  pt.renderMs = 3000;
+  pt.varianceRelMse = 0.002;
+  withCandidates.candidates = {pt};
+  withCandidates.candidateBudget = 3000;
+  const AutoPlan budgeted = planRender(small, withCandidates, lights(4096));
+  EXPECT_EQ(argsOf(budgeted), "--method pt --spp 300");
+  EXPECT_TRUE(hasDecision(budgeted, "samples", "300 spp"));
+  RenderSettings fewer = lights(4096);
+  fewer.frame.samplesPerPixel = 8;
+  fewer.given.insert("--spp");
+  EXPECT_EQ(argsOf(planRender(small, withCandidates, fewer)), "--method pt --spp 8");
   // Light paths that hit nothing: the path tracer.
   PilotFacts empty = measured(0, 0, 0, -1);
   empty.paths.vertices = 0;

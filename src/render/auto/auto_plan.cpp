@@ -85,7 +85,25 @@ struct Planner {
     if (why.empty()) return false;
     decide("method", "path tracer", why, {{"--method", "pt"}});
     useMethod(Method::PathTracer);
+    pathTracerSamplesInTheBudget();
     return true;
+  }
+
+  // The samples a pixel the path tracer's candidate fits in the render's budget, where the pilot measured
+  // it (decide_plan.cpp: budgetThePathTracer): the preset's count would leave most of that time unused.
+  // To a target or a --time, the progressive render decides instead.
+  void pathTracerSamplesInTheBudget() {
+    if (pilot.candidateBudget.toTarget() || user.progressive.seconds) return;  // they run until it
+    for (const CandidateEstimate& c : pilot.candidates) {
+      if (c.settings.method != Method::PathTracer || !c.settings.frame.samplesPerPixel) continue;
+      const uint32_t spp = *c.settings.frame.samplesPerPixel;
+      char reason[160];
+      snprintf(reason, sizeof reason, "what the path tracer's pilot predicts fits the render's %.1f s (relMSE %.2g)",
+               predictedMs(c, pilot.candidateBudget) / 1000, predictedRelMse(c, pilot.candidateBudget));
+      decide("samples", std::to_string(spp) + " spp", reason, {{"--spp", std::to_string(spp)}});
+      plan.settings.frame.samplesPerPixel = spp;
+      return;
+    }
   }
 
   bool sphericalLights() {

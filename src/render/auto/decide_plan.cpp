@@ -185,6 +185,16 @@ CandidateBudget renderBudget(const RenderSettings& user, const PilotFacts& pilot
   return {ms, user.progressive.targetRelMse.value_or(0.0)};
 }
 
+// Where the analysis already settles on the path tracer (nothing to check it against), it is still the
+// candidate sized to the render's budget, so that the plan renders the samples that budget holds.
+void budgetThePathTracer(const AutoPlan& analysed, const RenderSettings& user, PilotFacts& pilot) {
+  if (analysed.settings.method != Method::PathTracer || !(pilot.pathTracer.msPerPixelSample > 0)) return;
+  pilot.candidateBudget = user.progressive.seconds
+                              ? CandidateBudget(timeLeftAfterPilotMs(*user.progressive.seconds, pilot))
+                              : CandidateBudget(kRenderTimePerPilotTime * pilot.wallMs, user.progressive.targetRelMse.value_or(0.0));
+  pilot.candidates.push_back(pathTracerCandidate(analysed.settings, pilot, pilot.candidateBudget));
+}
+
 void measureCandidates(const AutoPlan& planned, const RenderSettings& user, VulkanContext& ctx,
                        PipelineLibrary& pipelines, GpuScene& scene, PilotFacts& pilot) {
   const RenderSettings& h = planned.settings;
@@ -289,7 +299,10 @@ AutoPlan decidePlan(const RenderSettings& user, VulkanContext& ctx, PipelineLibr
   PilotFacts withoutPathTracer = pilot;
   withoutPathTracer.pathTracer.msPerPixelSample = 0;
   const AutoPlan analysed = planRender(scene.features, withoutPathTracer, user);
-  if (!checkable(analysed)) return planRender(scene.features, pilot, user);
+  if (!checkable(analysed)) {
+    budgetThePathTracer(analysed, user, pilot);
+    return planRender(scene.features, pilot, user);
+  }
   measureCandidates(analysed, user, ctx, pipelines, scene, pilot);
   return planRender(scene.features, pilot, user);
 }
