@@ -504,7 +504,9 @@ MEASUREMENTS = [
         "`tools/make_material_scenes.py`: the scenes of the features most published glTF files use, rendered at "
         "96×72 by the path tracer (2048 spp, seed 4242: the reference), by the automatic plan at its defaults, and by the path "
         "tracer in the plan's time. Under a sun the sky is dim (`--environment-color 0.15,0.2,0.3`); the file "
-        "without a camera or a light is framed and lit by the sky of the sky room."),
+        "without a camera or a light is framed and lit by the sky of the sky room. The plan rows were measured at "
+        "3e07efb, where a directly lit scene's path tracer ran the preset's 64 spp; since 6c2bf87 it runs what its "
+        "pilot fits in the budget (the alpha panel: 593 spp, relMSE 0.00084; docs/methods/auto.md)."),
     Measurement("visibility-cost", "What each visibility costs: the Cornell box", [
         "for vis in shadow-map hybrid ray; do $m render scenes/cornell-box.gltf --method vpl --lights 1024 --width 128 --height 128 --visibility $vis -o {d}/visibility-cost-$vis.exr --stats {d}/visibility-cost-$vis.json; done",
     ], visibility_cost_table, "128², 1024 VPLs."),
