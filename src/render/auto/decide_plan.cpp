@@ -176,12 +176,13 @@ std::string nameOfPilot(const Image* images, const PilotFacts& pilot, const std:
 }
 
 // The render's time: what is left of the user's --time after the pilot, or, where none was given, one
-// render of the analysis' settings but at least kRenderTimePerPilotTime times the pilot's, so that the
+// render of the analysis' settings (where it was measured: the first candidate) but at least kRenderTimePerPilotTime times the pilot's, so that the
 // pilot never takes most of the plan's time (at 64x48 it is several renders' worth).
 // With --target-error and no --time, the candidates are compared by the time they take to reach it.
 CandidateBudget renderBudget(const RenderSettings& user, const PilotFacts& pilot) {
   if (user.progressive.seconds) return timeLeftAfterPilotMs(*user.progressive.seconds, pilot);
-  const double ms = std::max(pilot.candidates.front().renderMs, kRenderTimePerPilotTime * pilot.wallMs);
+  const double analysedMs = pilot.candidates.empty() ? 0.0 : pilot.candidates.front().renderMs;
+  const double ms = std::max(analysedMs, kRenderTimePerPilotTime * pilot.wallMs);
   return {ms, user.progressive.targetRelMse.value_or(0.0)};
 }
 
@@ -189,9 +190,7 @@ CandidateBudget renderBudget(const RenderSettings& user, const PilotFacts& pilot
 // candidate sized to the render's budget, so that the plan renders the samples that budget holds.
 void budgetThePathTracer(const AutoPlan& analysed, const RenderSettings& user, PilotFacts& pilot) {
   if (analysed.settings.method != Method::PathTracer || !(pilot.pathTracer.msPerPixelSample > 0)) return;
-  pilot.candidateBudget = user.progressive.seconds
-                              ? CandidateBudget(timeLeftAfterPilotMs(*user.progressive.seconds, pilot))
-                              : CandidateBudget(kRenderTimePerPilotTime * pilot.wallMs, user.progressive.targetRelMse.value_or(0.0));
+  pilot.candidateBudget = renderBudget(user, pilot);
   pilot.candidates.push_back(pathTracerCandidate(analysed.settings, pilot, pilot.candidateBudget));
 }
 
