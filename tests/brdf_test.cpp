@@ -1,5 +1,6 @@
-// The GLSL BRDF (shaders/lib/brdf.glsl), exercised on the device through brdf_probe.comp: energy, pdf
-// normalisation, sampling weights, and a chi-square test of the sampled directions against the pdf.
+// The GLSL BRDF (shaders/lib/brdf.glsl) and glass (glass.glsl), exercised on the device through
+// brdf_probe.comp: energy, pdf normalisation, sampling weights, and a chi-square test of the BRDF's
+// sampled directions against its pdf.
 #include <cmath>
 
 #include "gpu/buffers.h"
@@ -105,6 +106,52 @@ TEST_F(Brdf, EnergyIsConservedAndSamplingWeightsMatchTheIntegral) {
     {
       EXPECT_NEAR(out.pdfIntegral, 1.0f - out.lostFraction, 0.03f) << "the pdf does not integrate to the sampled mass";
     }
+  }
+}
+
+// Glass (shaders/lib/glass.glsl) as light paths sample it (importance): entering an index of 1.5, leaving
+// it (past the critical angle at 45 and 80 degrees, where all of it is reflected) and a thin sheet. A
+// smooth interface splits every ray between reflection and transmission, F + (1 - F) = 1; a rough one
+// loses what single scattering leaves out, never gains; and where uniform sampling can integrate the lobe,
+// the sampler's weights average to the integral of f |cos| over the whole sphere, so sampler, pdf and
+// BSDF agree (what MIS with light samples relies on).
+TEST_F(Brdf, GlassConservesEnergyAndItsSamplingWeightsMatchTheIntegral) {
+  struct Kind {
+    uint32_t kind;
+    float eta;
+    const char* name;
+  };
+  const Kind kinds[] = {{gpu::BRDF_PROBE_GLASS, 1.5f, "entering glass"},
+                        {gpu::BRDF_PROBE_GLASS, 1 / 1.5f, "leaving glass"},
+                        {gpu::BRDF_PROBE_THIN_GLASS, 1.5f, "thin sheet"}};
+  std::vector<gpu::BrdfProbeInput> inputs;
+  std::vector<const char*> names;
+  for (const Kind& kind : kinds)
+    for (float roughness : {0.0f, 0.3f, 0.6f, 1.0f})
+      for (float theta : {0.0f, 45.0f, 80.0f}) {
+        gpu::BrdfProbeInput in = probe(roughness, 0, 1, 0, theta, 1u << 18);
+        in.kind = kind.kind;
+        in.eta = kind.eta;
+        inputs.push_back(in);
+        names.push_back(kind.name);
+      }
+  ProbeRun run = runProbes(inputs, false);
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    const auto& in = inputs[i];
+    const auto& out = run.outputs[i];
+    SCOPED_TRACE(std::string(names[i]) + ", " + describe(in));
+    EXPECT_EQ(out.nonFinite, 0u);
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_LE(out.albedoSampled[c], 1.01f);
+      if (in.roughness == 0) EXPECT_NEAR(out.albedoSampled[c], 1.0f, 0.01f) << "a smooth interface loses or gains light";
+    }
+    // Uniform sampling integrates only wide lobes: refraction into the denser side narrows the lobe, and
+    // at roughness 0.3 some 300 of the 2^18 uniform directions fall inside it (~6 % noise).
+    if (in.roughness < 0.6f) continue;
+    EXPECT_NEAR(out.pdfIntegral, 1.0f - out.lostFraction, 0.03f) << "the pdf does not integrate to the sampled mass";
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(out.albedoSampled[c], out.albedoUniform[c], 0.02f + 0.03f * out.albedoUniform[c])
+          << "f |cos| / pdf does not average to the integral of f |cos|: pdf and sampler disagree";
   }
 }
 

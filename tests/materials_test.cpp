@@ -301,13 +301,13 @@ TEST(MaterialFiles, WhatIsIgnoredIsNamedInOneWarning) {
   b.addAttribute("COLOR_0", std::vector<float>(12, 1.0f), 3);
   b.addAttribute("WEIGHTS_0", std::vector<float>(16, 0.25f), 4);
   nlohmann::json doc = b.document();
-  doc["extensionsUsed"] = {"KHR_materials_transmission", "KHR_texture_transform"};
+  doc["extensionsUsed"] = {"KHR_materials_clearcoat", "KHR_texture_transform"};
   const Scene scene = loadGltf(GltfBuilder::write(doc, tempDir("ignored") + "/scene.gltf"));
   std::vector<std::string> ignored;
   for (const std::string& w : scene.warnings)
     if (w.rfind("not supported, ignored:", 0) == 0) ignored.push_back(w);
   ASSERT_EQ(ignored.size(), 1u);
-  for (const char* named : {"extension KHR_materials_transmission (/extensionsUsed/0)",
+  for (const char* named : {"extension KHR_materials_clearcoat (/extensionsUsed/0)",
                             "texture coordinate sets above 1 (/meshes/0/primitives/0/attributes/TEXCOORD_2)",
                             "skinning (the rest pose is rendered) (/meshes/0/primitives/0/attributes/WEIGHTS_0)"})
     EXPECT_NE(ignored[0].find(named), std::string::npos) << ignored[0];

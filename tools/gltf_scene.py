@@ -73,6 +73,40 @@ def disk(radius, y, segments, facing_up, center=(0.0, 0.0)):
     return tris
 
 
+def sphere(center, radius, rings=24, segments=48):
+    """A UV sphere, wound counter-clockwise seen from outside, with smooth (radial) vertex normals:
+    (positions, normals) for document()."""
+    def point(ring, seg):
+        theta, phi = math.pi * ring / rings, 2 * math.pi * seg / segments
+        n = [math.sin(theta) * math.cos(phi), math.cos(theta), -math.sin(theta) * math.sin(phi)]
+        return [c + radius * k for c, k in zip(center, n)], n
+    positions, normals = [], []
+    for ring in range(rings):
+        for seg in range(segments):
+            a, b, c, d = point(ring, seg), point(ring + 1, seg), point(ring + 1, seg + 1), point(ring, seg + 1)
+            # The poles' quads are triangles: their degenerate halves are left out.
+            tris = ([[a, b, c]] if ring < rings - 1 else []) + ([[a, c, d]] if ring > 0 else [])
+            for tri in tris:
+                for position, normal in tri:
+                    positions.append(position)
+                    normals.append(normal)
+    return positions, normals
+
+
+def glass(name, roughness=0.0, ior=1.5, color=(1.0, 1.0, 1.0), thickness=None, attenuation=None):
+    """KHR_materials_transmission glass: a thin sheet without a thickness, else a closed volume of index
+    ior whose inside absorbs (attenuation: (colour, distance), KHR_materials_volume)."""
+    ext = {"KHR_materials_transmission": {"transmissionFactor": 1.0}, "KHR_materials_ior": {"ior": ior}}
+    if thickness is not None:
+        volume = {"thicknessFactor": thickness}
+        if attenuation is not None:
+            volume["attenuationColor"], volume["attenuationDistance"] = list(attenuation[0]), attenuation[1]
+        ext["KHR_materials_volume"] = volume
+    return {"name": name, "pbrMetallicRoughness": {"baseColorFactor": list(color) + [1], "metallicFactor": 0.0,
+                                                   "roughnessFactor": roughness},
+            "extensions": ext}
+
+
 def metal(name, color, roughness, anisotropy=0.0, rotation_rad=0.0):
     """Pure metal (no diffuse component), optionally brushed (KHR_materials_anisotropy)."""
     m = {"name": name, "pbrMetallicRoughness": {"baseColorFactor": list(color) + [1], "metallicFactor": 1.0,

@@ -8,6 +8,9 @@
 - texcoord1.gltf: a board whose base colour texture (a red and white checker) reads TEXCOORD_1 through
   KHR_texture_transform (scaled, rotated, offset); its TEXCOORD_0 is all zeros, so a renderer that read
   set 0 would paint it one colour. A point light in front.
+- glass.gltf: a glass sphere (a closed volume of index 1.5 whose inside absorbs a little red) and a thin
+  glass pane standing on a checkered floor, under an emissive panel: the sphere shows the floor upside
+  down and casts a bright caustic, the pane lets the floor through unbent.
 - no-camera.gltf: boxes on a disk, with no camera and no light, as most published models come: the
   renderer frames it, and it is lit by an environment (--environment-color).
 
@@ -20,7 +23,7 @@ import math
 import os
 import sys
 
-from gltf_scene import box, disk, document, lambert, look_rotation, png_data_uri, quad, write
+from gltf_scene import box, disk, document, glass, lambert, look_rotation, png_data_uri, quad, sphere, write
 
 
 NEAREST = 9728  # a checker's cells stay sharp
@@ -105,6 +108,30 @@ def texcoord1():
     return doc
 
 
+def glass_scene():
+    cells = 8
+    checker = [[(220, 220, 220, 255) if (x + y) % 2 == 0 else (40, 60, 140, 255) for x in range(cells)]
+               for y in range(cells)]
+    floor_material = {"name": "checker", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0},
+                                                                  "metallicFactor": 0.0, "roughnessFactor": 0.9}}
+    ball_positions, ball_normals = sphere([-0.45, 0.5, 0.0], 0.5)
+    pane = quad([0.25, 0.0, 0.6], [1.25, 0.0, 0.1], [1.25, 1.1, 0.1], [0.25, 1.1, 0.6])
+    lamp = quad([-0.6, 2.4, 0.6], [0.6, 2.4, 0.6], [0.6, 2.4, -0.6], [-0.6, 2.4, -0.6])[::-1]  # facing down
+    back = quad([-3, 0, -1.5], [3, 0, -1.5], [3, 3, -1.5], [-3, 3, -1.5])
+    objects = [("floor", "checker", floor(3), None, {"TEXCOORD_0": [[3 * (p[0] + 3) / 6, 3 * (p[2] + 3) / 6]
+                                                                     for p in floor(3)]}),
+               ("back wall", "wall", back), ("glass ball", "ball", ball_positions, ball_normals),
+               ("glass pane", "pane", pane), ("lamp", "lamp", lamp)]
+    materials = {"checker": floor_material, "wall": lambert("wall", [0.6, 0.6, 0.6]),
+                 "ball": glass("glass ball", ior=1.5, thickness=1.0, attenuation=([0.8, 1.0, 1.0], 1.0)),
+                 "pane": glass("window pane", roughness=0.0, color=(0.75, 0.95, 0.8)),
+                 "lamp": {"name": "lamp", "emissiveFactor": [1.0, 1.0, 1.0],
+                          "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": 6.0}},
+                          "pbrMetallicRoughness": {"baseColorFactor": [0, 0, 0, 1], "metallicFactor": 0.0}}}
+    return document(objects, materials, camera([0.3, 1.3, 3.6], [0, 0.45, 0], 0.75),
+                    images=[png_data_uri(cells, cells, checker)], mag_filter=NEAREST)
+
+
 def no_camera():
     objects = [("ground", "ground", disk(1.6, 0, 48, True)),
                ("tall box", "orange", box(-0.6, -0.3, 0.35, 0.35, 1.4, 20)),
@@ -114,7 +141,8 @@ def no_camera():
     return document(objects, materials, None)
 
 
-SCENES = {"alpha-panel": alpha_panel, "normal-wall": normal_wall, "texcoord1": texcoord1, "no-camera": no_camera}
+SCENES = {"alpha-panel": alpha_panel, "normal-wall": normal_wall, "texcoord1": texcoord1, "glass": glass_scene,
+          "no-camera": no_camera}
 
 if __name__ == "__main__":
     if len(sys.argv) != 2:

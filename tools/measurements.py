@@ -239,30 +239,37 @@ MATERIAL_SCENES = [("alpha-panel", "an alphaMode MASK panel's checker shadow"),
                    ("no-camera", "no camera, no light: framed, under a sky")]
 
 
-def material_scenes_table(m):
-    rows = ["| scene | render | settings it ran | mean ratio to the path tracer (r, g, b) | relMSE | wall |",
-            "|---|---|---|---|---:|---:|"]
-    records, images = [], []
-    for scene, what in MATERIAL_SCENES:
-        reference = data(m.name, scene + "-reference.json")
-        if not os.path.exists(reference):
-            continue
-        ref = load(reference)
-        records.append(ref)
-        rows.append(f"| {scene}: {what} | path tracer, 2048 spp (the reference) | `--method pt --spp 2048 --seed 4242` | — | — | "
-                    f"{seconds(ref['wall_ms'])} |")
-        for render, label in (("auto", "automatic plan"), ("pt-equal", "path tracer, the plan's time")):
-            path, error = data(m.name, f"{scene}-{render}.json"), data(m.name, f"{scene}-{render}-error.json")
-            if not os.path.exists(path) or not os.path.exists(error):
+GALLERY_RENDERS = (("auto", "automatic plan"), ("pt-equal", "path tracer, the plan's time"))
+
+
+def gallery_table(scenes, renders=GALLERY_RENDERS):
+    """A gallery's table: each scene's reference (pt, 2048 spp, seed 4242), then each render of `renders`
+    ((file stem, label)) with its error against it."""
+    def table(m):
+        rows = ["| scene | render | settings it ran | mean ratio to the path tracer (r, g, b) | relMSE | wall |",
+                "|---|---|---|---|---:|---:|"]
+        records, images = [], []
+        for scene, what in scenes:
+            reference = data(m.name, scene + "-reference.json")
+            if not os.path.exists(reference):
                 continue
-            s, e = load(path), load(error)
-            records.append(s)
-            ran = (s["settings"].get("auto") or {}).get("plan") or f"--method {s['settings']['method']} --spp {s['samples_per_pixel']}"
-            rows.append(f"| | {label} | `{ran}` | {ratios(e)} | {fmt(e.get('rel_mse'))} | {seconds(s['wall_ms'])} |")
-        images += [f"![{scene} {r}](data/{m.name}/{scene}-{r}.png)" for r in ("reference", "auto", "pt-equal")
-                   if os.path.exists(data(m.name, f"{scene}-{r}.png"))]
-    return rows + ["", "Each scene's reference, plan and equal-time path tracer, in the table's order:", "",
-                   " ".join(images)], records
+            ref = load(reference)
+            records.append(ref)
+            rows.append(f"| {scene}: {what} | path tracer, 2048 spp (the reference) | `--method pt --spp 2048 --seed 4242` | — | — | "
+                        f"{seconds(ref['wall_ms'])} |")
+            for render, label in renders:
+                path, error = data(m.name, f"{scene}-{render}.json"), data(m.name, f"{scene}-{render}-error.json")
+                if not os.path.exists(path) or not os.path.exists(error):
+                    continue
+                s, e = load(path), load(error)
+                records.append(s)
+                ran = (s["settings"].get("auto") or {}).get("plan") or f"--method {s['settings']['method']} --spp {s['samples_per_pixel']}"
+                rows.append(f"| | {label} | `{ran}` | {ratios(e)} | {fmt(e.get('rel_mse'))} | {seconds(s['wall_ms'])} |")
+            images += [f"![{scene} {r}](data/{m.name}/{scene}-{r}.png)" for r in ["reference"] + [r for r, _ in renders]
+                       if os.path.exists(data(m.name, f"{scene}-{r}.png"))]
+        return rows + ["", "Each scene's reference, then its renders in the table's order:", "",
+                       " ".join(images)], records
+    return table
 
 
 def visibility_cost_table(m):
@@ -500,13 +507,30 @@ MEASUREMENTS = [
         "$m render {d}/$s.gltf $e --method pt --time $t --width 96 --height 72 -o {d}/$s-pt-equal.exr "
         "--png {d}/$s-pt-equal.png --stats {d}/$s-pt-equal.json; "
         "for r in auto pt-equal; do $m compare {d}/$s-$r.exr {d}/$s-reference.exr --json > {d}/$s-$r-error.json; done; done",
-    ], material_scenes_table,
+    ], gallery_table(MATERIAL_SCENES),
         "`tools/make_material_scenes.py`: the scenes of the features most published glTF files use, rendered at "
         "96×72 by the path tracer (2048 spp, seed 4242: the reference), by the automatic plan at its defaults, and by the path "
         "tracer in the plan's time. Under a sun the sky is dim (`--environment-color 0.15,0.2,0.3`); the file "
         "without a camera or a light is framed and lit by the sky of the sky room. The plan rows were measured at "
         "3e07efb, where a directly lit scene's path tracer ran the preset's 64 spp; since 6c2bf87 it runs what its "
         "pilot fits in the budget (the alpha panel: 593 spp, relMSE 0.00084; docs/methods/auto.md)."),
+    Measurement("glass", "Gallery: glass (a ball of index 1.5 and a thin pane, under an emissive panel)", [
+        "python3 tools/make_material_scenes.py {d}",
+        "$m render {d}/glass.gltf --method pt --spp 2048 --seed 4242 --width 96 --height 72 -o {d}/glass-reference.exr "
+        "--png {d}/glass-reference.png --stats {d}/glass-reference.json",
+        "$m render {d}/glass.gltf --method auto --width 96 --height 72 -o {d}/glass-auto.exr --png {d}/glass-auto.png "
+        "--stats {d}/glass-auto.json",
+        "t=$(python3 -c \"import json; print(json.load(open('{d}/glass-auto.json'))['wall_ms'] / 1000)\"); "
+        "$m render {d}/glass.gltf --method pt --time $t --width 96 --height 72 -o {d}/glass-pt-equal.exr "
+        "--png {d}/glass-pt-equal.png --stats {d}/glass-pt-equal.json",
+        "$m render {d}/glass.gltf --method vpl --spp 16 --width 96 --height 72 -o {d}/glass-vpl.exr --png {d}/glass-vpl.png "
+        "--stats {d}/glass-vpl.json",
+        "for r in auto pt-equal vpl; do $m compare {d}/glass-$r.exr {d}/glass-reference.exr --json > {d}/glass-$r-error.json; done",
+    ], gallery_table([("glass", "a glass ball and a thin pane on a checker")],
+                     GALLERY_RENDERS + (("vpl", "VPLs at their defaults, 16 spp"),)),
+        "`tools/make_material_scenes.py`'s glass scene at 96×72: the ball (`KHR_materials_volume`, absorbing a little "
+        "red) shows the floor refracted and casts a caustic, which the VPL render light-traces (docs/gltf.md, "
+        "glass in each method)."),
     Measurement("visibility-cost", "What each visibility costs: the Cornell box", [
         "for vis in shadow-map hybrid ray; do $m render scenes/cornell-box.gltf --method vpl --lights 1024 --width 128 --height 128 --visibility $vis -o {d}/visibility-cost-$vis.exr --stats {d}/visibility-cost-$vis.json; done",
     ], visibility_cost_table, "128², 1024 VPLs."),

@@ -3,6 +3,7 @@
 // Numerical checks of brdf.glsl, run by the tests: energy (directional albedo), pdf normalisation, and a
 // histogram of sampled directions against the pdf integrated over the same bins (chi-square on the host).
 #include "lib/brdf.glsl"
+#include "lib/glass.glsl"
 #include "lib/random.glsl"
 #include "eval/eval_types.h"
 layout(local_size_x = 64) in;
@@ -18,6 +19,32 @@ BrdfParams probeMaterial(BrdfProbeInput probe) {
   m.specular = probe.specularFactor;
   m.specularColor = vec3(1.0);
   return m;
+}
+
+GlassParams probeGlass(BrdfProbeInput probe) {
+  GlassParams g;
+  g.tint = probe.baseColor;
+  g.alpha = alphaFromRoughness(probe.roughness, probe.anisotropyStrength);
+  g.thin = probe.kind == BRDF_PROBE_THIN_GLASS;
+  g.eta = g.thin ? 1.0 : probe.eta;
+  g.ior = probe.eta;
+  return g;
+}
+
+BrdfSample probeSample(BrdfProbeInput probe, vec3 u) {
+  if (probe.kind == BRDF_PROBE_BRDF) return sampleBrdf(probeMaterial(probe), probe.wo, u);
+  return sampleGlass(probeGlass(probe), probe.wo, u, false);
+}
+
+float probePdf(BrdfProbeInput probe, vec3 w) {
+  if (probe.kind == BRDF_PROBE_BRDF) return pdfBrdf(probeMaterial(probe), probe.wo, w);
+  return pdfGlass(probeGlass(probe), probe.wo, w);
+}
+
+// f |cos|: the BRDF's is zero below the surface.
+vec3 probeValue(BrdfProbeInput probe, vec3 w) {
+  if (probe.kind == BRDF_PROBE_BRDF) return evalBrdf(probeMaterial(probe), probe.wo, w) * max(w.z, 0.0);
+  return evalGlass(probeGlass(probe), probe.wo, w, false) * abs(w.z);
 }
 
 vec3 uniformSphere(vec2 u) {
@@ -41,21 +68,20 @@ uint directionBin(vec3 w) {
 // total, silently (LP_MAX_TGSI_LOOP_ITERATIONS, shared by every loop of the invocation).
 void moments(uint probeIndex, uint part) {
   BrdfProbeInput probe = ProbeInputs(pc.inputs).v[probeIndex];
-  BrdfParams m = probeMaterial(probe);
   Rng rng = rngCreate(probeIndex * pc.threadsPerProbe + part, 0u, probe.seed);
   vec3 sampled = vec3(0.0), uniform_ = vec3(0.0);
   float pdfSum = 0.0;
   uint lost = 0u, bad = 0u;
   uint count = probe.sampleCount / pc.threadsPerProbe;
   for (uint i = 0u; i < count; ++i) {
-    BrdfSample s = sampleBrdf(m, probe.wo, vec3(rngNext(rng), rngNext2(rng)));
+    BrdfSample s = probeSample(probe, vec3(rngNext(rng), rngNext2(rng)));
     if (s.pdf == 0.0) lost++;
     if (!isFinite(s.weight) || any(lessThan(s.weight, vec3(0.0)))) bad++; else sampled += s.weight;
 
     vec3 w = uniformSphere(rngNext2(rng));
-    pdfSum += pdfBrdf(m, probe.wo, w) * 4.0 * PI;
-    vec3 f = evalBrdf(m, probe.wo, w);  // zero for the lower half: 4 pi |cos| over the sphere
-    if (!isFinite(f) || any(lessThan(f, vec3(0.0)))) bad++; else uniform_ += f * max(w.z, 0.0) * 4.0 * PI;
+    pdfSum += probePdf(probe, w) * 4.0 * PI;
+    vec3 f = probeValue(probe, w);
+    if (!isFinite(f) || any(lessThan(f, vec3(0.0)))) bad++; else uniform_ += f * 4.0 * PI;
   }
   float n = float(count);
   ProbeOutputs(pc.outputs).v[probeIndex * pc.threadsPerProbe + part] =

@@ -63,13 +63,21 @@ struct BrdfProbeInput {
   float anisotropyStrength;
   uint sampleCount;
   uint seed;
+  // BRDF_PROBE_* kind: the BRDF, or glass.glsl's interface of index ratio `eta` (the far side's over wo's)
+  // or thin sheet of index `eta`, sampled as light paths do (importance: its albedo is at most 1).
+  uint kind;
+  float eta;
+  uvec2 pad;
 };
-GPU_SIZE(BrdfProbeInput, 48)
+GPU_SIZE(BrdfProbeInput, 64)
+GPU_CONST BRDF_PROBE_BRDF = 0u;
+GPU_CONST BRDF_PROBE_GLASS = 1u;
+GPU_CONST BRDF_PROBE_THIN_GLASS = 2u;
 
 struct BrdfProbeOutput {
   vec3 albedoSampled;    // E[f cos / pdf] over BRDF samples (a lost sample counts as 0)
   float pdfIntegral;     // ∫ pdf dω, by uniform sphere sampling
-  vec3 albedoUniform;    // ∫ f cos dω, by uniform hemisphere sampling (independent of the sampler)
+  vec3 albedoUniform;    // ∫ f |cos| dω, by uniform sphere sampling (independent of the sampler)
   float lostFraction;    // share of BRDF samples that left the hemisphere (pdf 0): ∫ pdf = 1 - this
   uint nonFinite;        // samples with a non-finite or negative value
   uint pad0;

@@ -10,7 +10,7 @@
 
 // The scene's features (scene_types.h): code for a feature the scene lacks is compiled out when the
 // host specialises the pipeline; unspecialised (the probes), every feature is there.
-layout(constant_id = SPEC_SCENE_FEATURES) const uint SCENE_FEATURES = 65535u;  // SCENE_FEATURES_ALL
+layout(constant_id = SPEC_SCENE_FEATURES) const uint SCENE_FEATURES = 524287u;  // SCENE_FEATURES_ALL
 bool sceneHas(uint feature) { return (SCENE_FEATURES & feature) != 0u; }
 
 // The invocation's counted floating-point operations (render_types.h: SPEC_COUNT_WORK); flushCounts

@@ -30,17 +30,38 @@ void cameraRay(Camera cam, uvec2 imageSize, uvec2 pixel, vec2 jitter, out vec3 o
 vec3 estimateDirectWith(SceneData scene, Surface s, vec3 wo, bool misWithBrdf, vec3 u, inout uint rays) {
   if (scene.lightCount == 0u) return vec3(0.0);
   LightSample ls = sampleLight(scene, s.position, u);
-  if (!(ls.pdf > 0.0) || dot(ls.direction, s.geometricNormal) <= 0.0) return vec3(0.0);
+  // Only glass lets light in from behind (its transmission).
+  if (!(ls.pdf > 0.0) || (!s.isGlass && dot(ls.direction, s.geometricNormal) <= 0.0)) return vec3(0.0);
   vec3 wi = toLocal(s, ls.direction);
-  vec3 f = evalBrdf(s.brdf, wo, wi);
+  if (s.isGlass && !sameSideAsGeometry(s, wi, ls.direction)) return vec3(0.0);
+  vec3 f = evalScattering(s, wo, wi, true);
   if (maxComponent(f * ls.radiance) <= 0.0) return vec3(0.0);
   rays += 1u;
+  vec3 n = leavingNormal(s, ls.direction);
   bool blocked = isinf(ls.distance)  // directional: a ray to infinity
-                     ? occluded(scene, offsetRayOrigin(scene, s.position, s.geometricNormal), ls.direction, INF)
-                     : segmentOccluded(scene, s.position, s.geometricNormal, ls.position, ls.normal);
+                     ? occluded(scene, offsetRayOrigin(scene, s.position, n), ls.direction, INF)
+                     : segmentOccluded(scene, s.position, n, ls.position, ls.normal);
   if (blocked) return vec3(0.0);
-  float weight = ls.isDelta || !misWithBrdf ? 1.0 : powerHeuristic(ls.pdf, pdfBrdf(s.brdf, wo, wi));
-  return f * wi.z * ls.radiance * (weight / ls.pdf);
+  float weight = ls.isDelta || !misWithBrdf ? 1.0 : powerHeuristic(ls.pdf, pdfScattering(s, wo, wi));
+  return f * abs(wi.z) * ls.radiance * (weight / ls.pdf);
+}
+
+// What a scattered ray that reaches an emitter adds, MIS-weighted against the light sample that could
+// have drawn it (the power heuristic, as estimateDirectWith weighs that sample) where the ray was drawn
+// from a BSDF of pdf scatterPdf (0: a camera ray, weight 1). `from` is where the ray left.
+vec3 emissionReached(Surface reached, vec3 from, float scatterPdf) {
+  if (reached.lightIndex == NO_LIGHT || !(maxComponent(reached.emission) > 0.0)) return vec3(0.0);
+  if (scatterPdf == 0.0) return reached.emission;
+  Light light = fetchLight(reached.lightIndex);
+  return reached.emission * powerHeuristic(scatterPdf, triangleLightPdf(light, from, reached.position, reached.geometricNormal));
+}
+
+// The same for a ray that leaves the scene: the environment it sees.
+vec3 environmentReached(SceneData scene, vec3 dir, float scatterPdf) {
+  if (!hasEnvironment(scene)) return vec3(0.0);
+  float density;
+  vec3 Le = environmentRadiance(scene, dir, density);
+  return scatterPdf == 0.0 ? Le : Le * powerHeuristic(scatterPdf, environmentLightPdf(scene, density));
 }
 
 // The same with the sample drawn from rng, none drawn when there is no light (the stream stays the same).

@@ -6,6 +6,8 @@
 #include "lib/scene_texels.glsl"
 #include "lib/textures.glsl"
 #include "lib/brdf.glsl"
+#include "lib/glass.glsl"
+#include "lib/random.glsl"
 
 // Radiance leaving a point of an emissive triangle toward its front (or either side when double-sided).
 vec3 emittedRadiance(SceneData scene, Material material, TexCoords uv, bool frontFacing) {
@@ -22,6 +24,13 @@ struct Surface {
   vec3 emission;         // radiance emitted back along the ray
   uint lightIndex;
   BrdfParams brdf;
+  // Glass (glass.glsl), in scenes with SCENE_FEATURE_TRANSMISSION: the share of the surface that is
+  // glass, until chooseGlassOrBrdf picks one part for a path; then isGlass says which.
+  float glassShare;
+  bool isGlass;
+  bool frontFacing;     // the ray met the triangle's front: it enters a closed glass volume
+  GlassParams glass;
+  vec3 attenuation;     // of the medium inside the glass (Material.attenuation)
 };
 
 // scene_types.h's CAUSTIC_MAX_ALPHA: a specular lobe (metal, or a dielectric's coat) narrower than it on
@@ -30,6 +39,10 @@ struct Surface {
 bool isCausticCaster(BrdfParams m) {
   return (m.metallic > 0.0 || m.specular > 0.0) && max(m.alpha.x, m.alpha.y) < CAUSTIC_MAX_ALPHA;
 }
+
+// The same for a surface a path has chosen its part of (chooseGlassOrBrdf): glass casts caustics at any
+// roughness, since no VPL is ever left on it (the light paths go through).
+bool castsCaustics(Surface s) { return s.isGlass || isCausticCaster(s.brdf); }
 
 vec3 toLocal(Surface s, vec3 w) { return vec3(dot(w, s.tangent), dot(w, s.bitangent), dot(w, s.normal)); }
 vec3 toWorld(Surface s, vec3 w) { return w.x * s.tangent + w.y * s.bitangent + w.z * s.normal; }
@@ -73,6 +86,27 @@ void buildShadingFrame(inout Surface s, vec3 vertexNormal, vec3 normal, vec4 int
   // KHR_materials_anisotropy: the direction is given in the (t, b) plane.
   s.tangent = normalize(anisotropyDirection.x * t + anisotropyDirection.y * b);
   s.bitangent = cross(s.normal, s.tangent);
+}
+
+// The f0 of a dielectric of index ior over the glTF default's (1.5: 0.04), as a factor on the specular
+// colour (KHR_materials_specular's f0 = min(f0(ior) specularColor, 1) specular), so the BRDF needs no
+// field of its own.
+float iorF0Scale(float ior) {
+  float r = (ior - 1.0) / (ior + 1.0);
+  return r * r / DIELECTRIC_F0;
+}
+
+void loadGlass(SceneData scene, Material material, TexCoords uv, bool frontFacing, inout Surface s) {
+  float transmission = material.transmission *
+      textureOr(scene, SCENE_FEATURE_TRANSMISSION_TEXTURE, material.transmissionTexture, uv, false, vec4(1.0)).r;
+  s.glassShare = clamp(transmission, 0.0, 1.0) * (1.0 - s.brdf.metallic);
+  s.glass.tint = s.brdf.baseColor;
+  s.glass.alpha = s.brdf.alpha;
+  s.glass.ior = material.ior;
+  // An index of 1 bends nothing: the sheet's model is exact there, and the refraction's is singular.
+  s.glass.thin = (material.flags & MATERIAL_THIN_WALLED) != 0u || abs(material.ior - 1.0) < 1e-4;
+  s.glass.eta = s.glass.thin ? 1.0 : frontFacing ? material.ior : 1.0 / material.ior;
+  s.attenuation = material.attenuation;
 }
 
 Surface loadSurface(SceneData scene, Hit hit, vec3 origin, vec3 rayDir) {
@@ -125,9 +159,65 @@ Surface loadSurface(SceneData scene, Hit hit, vec3 origin, vec3 rayDir) {
   s.brdf.metallic = clamp(material.metallic * mr.b, 0.0, 1.0);
   s.brdf.alpha = alphaFromRoughness(clamp(material.roughness * mr.g, 0.0, 1.0), anisotropy);
   s.brdf.specular = specular;
-  s.brdf.specularColor = specularColor;
+  s.brdf.specularColor = sceneHas(SCENE_FEATURE_IOR) ? specularColor * iorF0Scale(material.ior) : specularColor;
+  s.glassShare = 0.0;
+  s.isGlass = false;
+  s.frontFacing = frontFacing;
+  if (sceneHas(SCENE_FEATURE_TRANSMISSION)) loadGlass(scene, material, uv, frontFacing, s);
   return s;
 }
+
+// ---- the scattering a path sees at a surface: its glass or its BRDF ------------------------------
+
+// glTF's dielectric is mix(BRDF base, glass, transmission), and the whole mix(dielectric, metal,
+// metallic); a path takes the glass with probability glassShare = transmission (1 - metallic), else the
+// rest, whose BRDF is that of metallic' = metallic / (1 - glassShare): each part weighted by the
+// probability of choosing it, the sum stays unbiased. `u` is drawn only where both parts exist, so a
+// scene without glass keeps its random streams.
+void chooseGlassOrBrdf(inout Surface s, inout Rng rng) {
+  if (!sceneHas(SCENE_FEATURE_TRANSMISSION) || !(s.glassShare > 0.0)) return;
+  bool glass = s.glassShare >= 1.0 || rngNext(rng) < s.glassShare;
+  if (glass) s.isGlass = true;
+  else s.brdf.metallic = min(s.brdf.metallic / (1.0 - s.glassShare), 1.0);
+  s.glassShare = 0.0;
+}
+
+vec3 evalScattering(Surface s, vec3 wo, vec3 wi, bool radiance) {
+  return s.isGlass ? evalGlass(s.glass, wo, wi, radiance) : evalBrdf(s.brdf, wo, wi);
+}
+
+float pdfScattering(Surface s, vec3 wo, vec3 wi) {
+  return s.isGlass ? pdfGlass(s.glass, wo, wi) : pdfBrdf(s.brdf, wo, wi);
+}
+
+BrdfSample sampleScattering(Surface s, vec3 wo, vec3 u, bool radiance) {
+  return s.isGlass ? sampleGlass(s.glass, wo, u, radiance) : sampleBrdf(s.brdf, wo, u);
+}
+
+// A scattered direction the shading frame and the geometry agree on the side of (a shading normal may
+// send a sample through the surface it belongs to).
+bool sameSideAsGeometry(Surface s, vec3 wiLocal, vec3 wiWorld) {
+  return wiLocal.z > 0.0 ? dot(wiWorld, s.geometricNormal) > 0.0 : dot(wiWorld, s.geometricNormal) < 0.0;
+}
+
+// The normal on the side a scattered ray leaves by: where its origin is offset to.
+vec3 leavingNormal(Surface s, vec3 wiWorld) {
+  return dot(wiWorld, s.geometricNormal) >= 0.0 ? s.geometricNormal : -s.geometricNormal;
+}
+
+// The absorption coefficient of the medium a ray is in after scattering at s: the glass's inside when it
+// refracted into a closed volume, none when it refracted out, unchanged by a reflection or a thin sheet.
+vec3 mediumAfter(Surface s, vec3 wiLocal, vec3 current) {
+  if (!sceneHas(SCENE_FEATURE_TRANSMISSION) || !s.isGlass || s.glass.thin || wiLocal.z > 0.0) return current;
+  return s.frontFacing ? s.attenuation : vec3(0.0);
+}
+
+// What a segment of length t through that medium lets through.
+vec3 transmittance(vec3 attenuation, float t) {
+  if (!sceneHas(SCENE_FEATURE_TRANSMISSION)) return vec3(1.0);
+  return exp(-attenuation * t);
+}
+
 // Surfaces stored between passes (VPLs, primary hits) keep the frame and the evaluated material.
 SurfaceRecord toRecord(Surface s) {
   return SurfaceRecord(s.position, s.geometricNormal, s.normal, s.tangent, s.brdf.baseColor, s.brdf.metallic,
@@ -144,6 +234,9 @@ Surface fromRecord(SurfaceRecord r) {
   s.emission = vec3(0.0);
   s.lightIndex = NO_LIGHT;
   s.brdf = BrdfParams(r.baseColor, r.metallic, r.alpha, r.specular, r.specularColor);
+  s.glassShare = 0.0;  // records are never glass (chooseGlassOrBrdf)
+  s.isGlass = false;
+  s.frontFacing = true;
   return s;
 }
 #endif

@@ -9,7 +9,7 @@
 
 layout(set = 0, binding = 2) uniform usamplerBuffer shadingWords;     // R32UI: five words a triangle
 layout(set = 0, binding = 3) uniform usamplerBuffer vertexTexels;     // RGBA32UI: four texels a vertex
-layout(set = 0, binding = 4) uniform usamplerBuffer materialTexels;   // RGBA32UI: seven texels a material
+layout(set = 0, binding = 4) uniform usamplerBuffer materialTexels;   // RGBA32UI: eight texels a material
 layout(set = 0, binding = 5) uniform usamplerBuffer lightTexels;      // RGBA32UI: four texels a light
 
 TriangleShading fetchShading(uint triangle) {
@@ -42,18 +42,22 @@ vec4 vertexColor(Vertex v) { return unpackVertexColor(v.colorHalves); }
 vec4 fetchVertexColor(uint index) { return unpackVertexColor(fetchVertexExtras(index).zw); }
 
 Material fetchMaterial(uint index) {
-  int base = int(7u * index);
+  int base = int(8u * index);
   vec4 t0 = uintBitsToFloat(texelFetch(materialTexels, base));
   vec4 t1 = uintBitsToFloat(texelFetch(materialTexels, base + 1));
   vec4 t2 = uintBitsToFloat(texelFetch(materialTexels, base + 2));
   uvec4 t3 = texelFetch(materialTexels, base + 3);
   uvec4 t4 = texelFetch(materialTexels, base + 4);
   uvec4 t5 = texelFetch(materialTexels, base + 5);
-  // The last texel holds only the alpha cutoff, which coverage tests read (alpha.glsl).
-  uvec4 t6 = sceneHas(SCENE_FEATURE_ALPHA) ? texelFetch(materialTexels, base + 6) : uvec4(0u);
+  // The last two texels hold what only some scenes read: the alpha cutoff (alpha.glsl), the index and
+  // glass (glass.glsl); elsewhere they read as the defaults (ior 1.5, no transmission).
+  uvec4 t6 = sceneHas(SCENE_FEATURE_ALPHA | SCENE_FEATURE_IOR | SCENE_FEATURE_TRANSMISSION)
+                 ? texelFetch(materialTexels, base + 6)
+                 : uvec4(0u, 0u, floatBitsToUint(1.5), NO_TEXTURE);
+  vec4 t7 = sceneHas(SCENE_FEATURE_TRANSMISSION) ? uintBitsToFloat(texelFetch(materialTexels, base + 7)) : vec4(0.0);
   return Material(t0, t1.xyz, t1.w, t2.xyz, t2.w, uintBitsToFloat(t3.x), uintBitsToFloat(t3.y),
                   uintBitsToFloat(t3.z), t3.w, t4.x, t4.y, t4.z, t4.w, t5.x, t5.y, t5.z, uintBitsToFloat(t5.w),
-                  uintBitsToFloat(t6.x), t6.y, t6.z, t6.w);
+                  uintBitsToFloat(t6.x), uintBitsToFloat(t6.y), uintBitsToFloat(t6.z), t6.w, t7.xyz, 0u);
 }
 
 Light fetchLight(uint index) {

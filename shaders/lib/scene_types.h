@@ -81,6 +81,10 @@ GPU_CONST MATERIAL_DOUBLE_SIDED = 1u;
 // makes the same decision there and a pixel's samples average the coverage.
 GPU_CONST MATERIAL_ALPHA_MASK = 2u;
 GPU_CONST MATERIAL_ALPHA_BLEND = 4u;
+// glTF transmission without KHR_materials_volume's thicknessFactor > 0: the surface is an infinitely thin
+// sheet (a window pane drawn as one quad), light goes through it without bending. Else it bounds a
+// volume of index `ior` and refracts.
+GPU_CONST MATERIAL_THIN_WALLED = 8u;
 
 // A caustic caster: a surface whose specular lobe is narrower than this GGX alpha along both axes
 // (roughness below 0.2; brdf.glsl's isCausticCaster). Light reflected there onto what the camera sees
@@ -110,11 +114,18 @@ struct Material {
   uint normalTexture;             // linear, RGB = tangent-space normal * 0.5 + 0.5
   float normalScale;              // scales the normal's tangent-plane components (glTF normalTexture.scale)
   float alphaCutoff;              // MATERIAL_ALPHA_MASK: opaque where alpha >= alphaCutoff
-  uint pad0;
-  uint pad1;
-  uint pad2;
+  // KHR_materials_transmission: the share of the dielectric base that is glass (glass.glsl), times the
+  // R channel of transmissionTexture.
+  float transmission;
+  float ior;                      // KHR_materials_ior: the dielectric's index (1.5 by default)
+  uint transmissionTexture;       // linear, R = transmission
+  // KHR_materials_volume: the absorption coefficient -ln(attenuationColor) / attenuationDistance per
+  // channel (per unit length, 0 without absorption) of the medium a glass surface with
+  // MATERIAL_THIN_WALLED clear encloses.
+  vec3 attenuation;
+  uint pad;
 };
-GPU_SIZE(Material, 112)
+GPU_SIZE(Material, 128)
 
 // A texture as a material uses it: an RGBA8 image inside the shared texel buffer, its sampler, the
 // texture coordinate set it reads, and KHR_texture_transform's affine map of those coordinates
@@ -228,7 +239,10 @@ GPU_CONST SCENE_FEATURE_ENVIRONMENT = 4096u;
 GPU_CONST SCENE_FEATURE_NORMAL_TEXTURE = 8192u;
 GPU_CONST SCENE_FEATURE_ALPHA = 16384u;         // some triangle is TRIANGLE_ALPHA_TESTED
 GPU_CONST SCENE_FEATURE_VERTEX_EXTRAS = 32768u; // some primitive has TEXCOORD_1 or COLOR_0
-GPU_CONST SCENE_FEATURES_ALL = 65535u;
+GPU_CONST SCENE_FEATURE_TRANSMISSION_TEXTURE = 65536u;
+GPU_CONST SCENE_FEATURE_TRANSMISSION = 131072u; // some transmission > 0: glass (glass.glsl)
+GPU_CONST SCENE_FEATURE_IOR = 262144u;          // some KHR_materials_ior index other than 1.5
+GPU_CONST SCENE_FEATURES_ALL = 524287u;
 // Ids from SPEC_METHOD_FIRST on belong to each method's passes (vpl_types.h).
 GPU_CONST SPEC_METHOD_FIRST = 1u;
 

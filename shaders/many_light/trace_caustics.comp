@@ -133,11 +133,11 @@ bool splatToCamera(SceneData scene, Surface x, vec3 dir, vec3 flux, inout Sample
 bool scatterParticle(Surface s, vec3 dir, inout Rng rng, out vec3 next, out vec3 factor) {
   vec3 toLight = -dir;
   vec3 wl = toLocal(s, toLight);
-  BrdfSample bs = sampleBrdf(s.brdf, wl, vec3(rngNext(rng), rngNext2(rng)));
+  BrdfSample bs = sampleScattering(s, wl, vec3(rngNext(rng), rngNext2(rng)), false);
   if (bs.pdf == 0.0) return false;
   next = toWorld(s, bs.wi);
   float cosOutGeometric = dot(next, s.geometricNormal);
-  if (cosOutGeometric <= 0.0) return false;
+  if (!sameSideAsGeometry(s, bs.wi, next)) return false;  // (through glass, both cosines are negative)
   factor = bs.weight * (wl.z * cosOutGeometric / (dot(toLight, s.geometricNormal) * bs.wi.z));
   return true;
 }
@@ -150,14 +150,17 @@ uint traceDirectedParticle(SceneData scene, inout Rng rng, inout SampleCounts co
   counts.rays++;
   if (!closestHit(scene, ray.origin, ray.direction, INF, hit)) return 0u;
   Surface z = loadSurface(scene, hit, ray.origin, ray.direction);
-  if (!isCausticCaster(z.brdf)) return 0u;  // a path of the free particles' or of the VPLs'
+  chooseGlassOrBrdf(z, rng);
+  if (!castsCaustics(z)) return 0u;  // a path of the free particles' or of the VPLs'
   vec3 dir, factor;
   if (!scatterParticle(z, ray.direction, rng, dir, factor)) return 0u;
-  vec3 origin = offsetRayOrigin(scene, z.position, z.geometricNormal);
+  vec3 origin = offsetRayOrigin(scene, z.position, leavingNormal(z, dir));
   counts.rays++;
   if (!closestHit(scene, origin, dir, INF, hit)) return 0u;
+  factor *= transmittance(mediumAfter(z, toLocal(z, dir), vec3(0.0)), hit.t);
   Surface x = loadSurface(scene, hit, origin, dir);
-  if (isCausticCaster(x.brdf)) return 0u;
+  chooseGlassOrBrdf(x, rng);
+  if (castsCaustics(x)) return 0u;
   return splatToCamera(scene, x, dir, ray.flux * factor, counts) ? 1u : 0u;
 }
 
@@ -168,23 +171,27 @@ uint traceFreeParticle(SceneData scene, inout Rng rng, inout SampleCounts counts
   vec3 origin = ray.origin, dir = ray.direction, flux = ray.flux;
   uint splats = 0u;
   bool afterCaster = false;  // the vertex before this one is a caster (and not the first hit)
+  vec3 medium = vec3(0.0);
   for (uint bounce = 0u; ray.valid && bounce < pc.maxBounces; ++bounce) {
     Hit hit;
     counts.rays++;
     if (!closestHit(scene, origin, dir, INF, hit)) break;
+    flux *= transmittance(medium, hit.t);
     Surface s = loadSurface(scene, hit, origin, dir);
-    bool casts = isCausticCaster(s.brdf);
+    chooseGlassOrBrdf(s, rng);
+    bool casts = castsCaustics(s);
     if (afterCaster && !casts && splatToCamera(scene, s, dir, flux, counts)) splats++;
     afterCaster = casts && bounce > 0u;
     vec3 next, factor;
     if (!scatterParticle(s, dir, rng, next, factor)) break;
     flux *= factor;
+    medium = mediumAfter(s, toLocal(s, next), medium);
     if (bounce + 1u >= pc.rouletteDepth) {
       float survive = min(maxComponent(factor), 0.95);
       if (rngNext(rng) >= survive) break;
       flux /= survive;
     }
-    origin = offsetRayOrigin(scene, s.position, s.geometricNormal);
+    origin = offsetRayOrigin(scene, s.position, leavingNormal(s, next));
     dir = next;
   }
   return splats;

@@ -63,6 +63,10 @@ void main() {
         traced++;
         if (!closestHit(scene, origin, dir, INF, hit)) break;
         Surface y = loadSurface(scene, hit, origin, dir);
+        // Glass holds no VPL, so the gather clamped nothing there, and what it passes on to x is a
+        // caustic's (trace_caustics, where caustics are light-traced): nothing for this path to add.
+        chooseGlassOrBrdf(y, rng);
+        if (y.isGlass) break;
         const bool casterLeftOut = reachesLeftOutCaster(segment, xLeavesCausticsOut, y);
         if (casterLeftOut && xSeenDirectly) break;  // leftToCaustics
         float cosY = dot(y.normal, -dir);

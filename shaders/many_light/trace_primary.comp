@@ -21,8 +21,14 @@ vec3 directLight(SceneData scene, Surface s, vec3 wo, inout Rng rng, inout Rng p
   if (!firstPart && scene.lightCount > 0u) rngAdvance(rng, 3u * pc.directPart);
   vec3 direct = vec3(0.0);
   for (uint i = 0u; i < pc.directCount; ++i)
-    direct += firstPart ? estimateDirect(scene, s, wo, false, rng, rays) : estimateDirect(scene, s, wo, false, partRng, rays);
+    direct += firstPart ? estimateDirect(scene, s, wo, s.isGlass, rng, rays) : estimateDirect(scene, s, wo, s.isGlass, partRng, rays);
   return direct / float(max(pc.directSamples, 1u));
+}
+
+// Whether the pixel's path goes on through s: a near mirror where mirrors are followed, glass always.
+bool followsThrough(Surface s, uint bounce) {
+  if (s.isGlass) return bounce < MAX_GLASS_BOUNCES;
+  return pc.throughNearMirrors != 0u && bounce < MAX_MIRROR_BOUNCES && isCausticCaster(s.brdf);
 }
 
 void main() {
@@ -45,29 +51,41 @@ void main() {
     counts.rays++;
     if (closestHit(scene, origin, dir, INF, hit)) {
       Surface s = loadSurface(scene, hit, origin, dir);
+      chooseGlassOrBrdf(s, rng);  // the same draw in every part: the streams stay together
       vec3 wo = toLocal(s, -dir);
       L = (firstPart ? s.emission : vec3(0.0)) + directLight(scene, s, wo, rng, partRng, counts.rays);
       uint seenAs = HIT_SEEN_DIRECTLY;
       vec3 weight = vec3(1.0);
-      // Near mirrors: the pixel sees the gather of the surface its reflection reaches (PrimaryHit). The
-      // mirror's own direct light is next-event estimated above, so an emitter the reflection reaches
-      // adds nothing (it would count that light twice); the surface reached adds its direct light.
-      for (uint bounce = 0u; pc.throughNearMirrors != 0u && bounce < MAX_MIRROR_BOUNCES && isCausticCaster(s.brdf);
-           ++bounce) {
+      vec3 medium = vec3(0.0);
+      // Near mirrors and glass: the pixel sees the gather of the surface its reflection (or refraction)
+      // reaches (PrimaryHit). A near mirror's own direct light is next-event estimated above, so an
+      // emitter its reflection reaches adds nothing (it would count that light twice); glass weighs the
+      // two by MIS (its smooth lobe would leave the light samples' estimate all fireflies). The surface
+      // reached adds its direct light.
+      for (uint bounce = 0u; followsThrough(s, bounce); ++bounce) {
         seenAs = HIT_NONE;  // until the reflection reaches a surface
-        BrdfSample bs = sampleBrdf(s.brdf, wo, vec3(rngNext(rng), rngNext2(rng)));
-        vec3 reflected = toWorld(s, bs.wi);
-        if (bs.pdf == 0.0 || dot(reflected, s.geometricNormal) <= 0.0) break;
-        origin = offsetRayOrigin(scene, s.position, s.geometricNormal);
-        counts.rays++;
-        if (!closestHit(scene, origin, reflected, INF, hit)) break;
-        dir = reflected;
+        BrdfSample bs = sampleScattering(s, wo, vec3(rngNext(rng), rngNext2(rng)), true);
+        vec3 scattered = toWorld(s, bs.wi);
+        if (bs.pdf == 0.0 || !sameSideAsGeometry(s, bs.wi, scattered)) break;
+        float misPdf = s.isGlass ? bs.pdf : 0.0;
+        origin = offsetRayOrigin(scene, s.position, leavingNormal(s, scattered));
         weight *= bs.weight;
+        medium = mediumAfter(s, bs.wi, medium);
+        counts.rays++;
+        if (!closestHit(scene, origin, scattered, INF, hit)) {
+          if (misPdf > 0.0 && firstPart) L += weight * environmentReached(scene, scattered, misPdf);
+          break;
+        }
+        dir = scattered;
+        weight *= transmittance(medium, hit.t);
         s = loadSurface(scene, hit, origin, dir);
+        if (misPdf > 0.0 && firstPart) L += weight * emissionReached(s, origin, misPdf);
+        chooseGlassOrBrdf(s, rng);
         wo = toLocal(s, -dir);
         L += weight * directLight(scene, s, wo, rng, partRng, counts.rays);
         seenAs = HIT_SEEN_INDIRECTLY;
       }
+      if (s.isGlass) seenAs = HIT_NONE;  // glass holds no record (the gather has no BTDF)
       if (seenAs != HIT_NONE) {
         record.surface = toRecord(s);
         record.wo = -dir;

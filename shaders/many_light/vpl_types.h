@@ -68,6 +68,12 @@ GPU_CONST HIT_SEEN_DIRECTLY = 1u;    // the camera sees this surface (weight 1)
 GPU_CONST HIT_SEEN_INDIRECTLY = 2u;  // in near mirrors, or as a compensation path's vertex
 // Near mirrors followed at most this deep (two facing ones): a hit still on one after them gathers itself.
 GPU_CONST MAX_MIRROR_BOUNCES = 4u;
+// Glass surfaces followed at most this deep; a path still in glass after them gathers nothing. A smooth
+// ball takes two (light refracted into a sphere cannot be totally reflected inside), a ball behind a pane
+// four, but flat facets trap light: a clear 320-facet icosphere under a constant environment keeps 2.0 %
+// of its light in paths of more than 8 segments, 1.2 % in more than 16 (path tracer, --max-depth). The
+// bound also keeps a rough glass chain's shadow rays inside llvmpipe's loop budget.
+GPU_CONST MAX_GLASS_BOUNCES = 16u;
 struct PrimaryHit {
   SurfaceRecord surface;
   vec3 wo;      // unit, toward the camera, or the mirror (the path vertex) it is seen from

@@ -1,7 +1,7 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // Reference path tracer: one path per pixel for one sample index. Unidirectional, next-event estimation
-// with MIS (power heuristic) against BRDF sampling for area lights and the environment (which rays that
+// with MIS (power heuristic) against BSDF sampling (the BRDF's, or glass's) for area lights and the environment (which rays that
 // leave the scene see), NEE alone for punctual lights,
 // Russian roulette after `rouletteDepth` bounces and no depth cap unless `maxDepth` > 0.
 #include "lib/accumulate.glsl"
@@ -25,45 +25,37 @@ vec2 bounceSample2(QmcPixel qmc, uint depth, uint which, inout Rng rng) {
 vec3 tracePath(SceneData scene, vec3 origin, vec3 dir, QmcPixel qmc, inout Rng rng, inout uint rays) {
   vec3 radiance = vec3(0.0);
   vec3 throughput = vec3(1.0);
-  float brdfPdf = 0.0;  // solid-angle pdf of the BRDF sample that produced the current ray
+  float brdfPdf = 0.0;  // solid-angle pdf of the BSDF sample that produced the current ray (0: the camera's)
+  vec3 medium = vec3(0.0);  // absorption of the glass the path is inside (glass.glsl), none outside
   for (uint depth = 0u;; ++depth) {
     Hit hit;
     rays += 1u;
     if (!closestHit(scene, origin, dir, INF, hit)) {
-      if (hasEnvironment(scene)) {
-        float density;
-        vec3 Le = environmentRadiance(scene, dir, density);
-        float weight = depth > 0u ? powerHeuristic(brdfPdf, environmentLightPdf(scene, density)) : 1.0;
-        radiance += throughput * Le * weight;
-      }
+      radiance += throughput * environmentReached(scene, dir, brdfPdf);
       break;
     }
+    throughput *= transmittance(medium, hit.t);
     Surface s = loadSurface(scene, hit, origin, dir);
-    if (s.lightIndex != NO_LIGHT && maxComponent(s.emission) > 0.0) {
-      float weight = 1.0;
-      if (depth > 0u) {
-        Light light = fetchLight(s.lightIndex);
-        weight = powerHeuristic(brdfPdf, triangleLightPdf(light, origin, s.position, s.geometricNormal));
-      }
-      radiance += throughput * s.emission * weight;
-    }
+    radiance += throughput * emissionReached(s, origin, brdfPdf);
     if (pc.maxDepth > 0u && depth + 1u >= pc.maxDepth) break;  // maxDepth counts path segments
 
+    chooseGlassOrBrdf(s, rng);
     vec3 wo = toLocal(s, -dir);
     radiance += throughput * estimateDirectWith(scene, s, wo, true, vec3(rngNext(rng), bounceSample2(qmc, depth, 0u, rng)), rays);
 
-    BrdfSample bs = sampleBrdf(s.brdf, wo, vec3(rngNext(rng), bounceSample2(qmc, depth, 1u, rng)));
+    BrdfSample bs = sampleScattering(s, wo, vec3(rngNext(rng), bounceSample2(qmc, depth, 1u, rng)), true);
     if (bs.pdf == 0.0) break;
     vec3 wiWorld = toWorld(s, bs.wi);
-    if (dot(wiWorld, s.geometricNormal) <= 0.0) break;  // shading normal points through the surface
+    if (!sameSideAsGeometry(s, bs.wi, wiWorld)) break;  // shading normal points through the surface
     throughput *= bs.weight;
     brdfPdf = bs.pdf;
+    medium = mediumAfter(s, bs.wi, medium);
     if (depth + 1u >= pc.rouletteDepth) {
       float survive = min(maxComponent(throughput), 0.95);
       if (rngNext(rng) >= survive) break;
       throughput /= survive;
     }
-    origin = offsetRayOrigin(scene, s.position, s.geometricNormal);
+    origin = offsetRayOrigin(scene, s.position, leavingNormal(s, wiWorld));
     dir = wiWorld;
   }
   return radiance;

@@ -36,6 +36,8 @@ constexpr float kMaxRadiometric = 1e20f;
 
 const std::set<std::string> kSupportedExtensions = {"KHR_lights_punctual", "KHR_materials_emissive_strength",
                                                     "KHR_materials_specular", "KHR_materials_anisotropy",
+                                                    "KHR_materials_transmission", "KHR_materials_ior",
+                                                    "KHR_materials_volume",
                                                     "KHR_texture_transform", "KHR_mesh_quantization",
                                                     "KHR_draco_mesh_compression", "EXT_meshopt_compression"};
 
@@ -860,6 +862,33 @@ class GltfLoader {
     }
   }
 
+  // KHR_materials_transmission, _ior and _volume. The volume's thicknessTexture is for rasterizers, which
+  // have no second surface to reach: a ray tracer meets the real one, so only thicknessFactor > 0 (a
+  // closed volume, not a thin sheet) counts.
+  void convertGlass(const json& ext, const std::string& extAt, gpu::Material& out) {
+    if (ext.contains("KHR_materials_ior")) {
+      const std::string iAt = extAt + "KHR_materials_ior";
+      out.ior = factor(ext["KHR_materials_ior"], "ior", 1.5f, 1, 10, iAt);
+    }
+    if (ext.contains("KHR_materials_transmission")) {
+      const json& t = ext["KHR_materials_transmission"];
+      const std::string tAt = extAt + "KHR_materials_transmission";
+      out.transmission = factor(t, "transmissionFactor", 0, 0, 1, tAt);
+      out.transmissionTexture = texture(t, "transmissionTexture", tAt);
+    }
+    if (ext.contains("KHR_materials_volume")) {
+      const json& v = ext["KHR_materials_volume"];
+      const std::string vAt = extAt + "KHR_materials_volume";
+      if (factor(v, "thicknessFactor", 0, 0, kMaxCoordinate, vAt) > 0) out.flags &= ~gpu::MATERIAL_THIN_WALLED;
+      const glm::vec3 color = factors<3>(v, "attenuationColor", glm::vec3(1), 0, 1, vAt);
+      const float distance = factor(v, "attenuationDistance", INFINITY, 0, INFINITY, vAt);
+      if (!(distance > 0)) fail(vAt + "/attenuationDistance", "must be > 0");
+      // A channel of colour 0 absorbs everything: a coefficient far beyond any scene's 1 / size.
+      for (int c = 0; c < 3; ++c)
+        out.attenuation[c] = std::isinf(distance) ? 0 : color[c] > 0 ? -std::log(color[c]) / distance : 1e30f;
+    }
+  }
+
   void convertMaterials() {
     const json& materials = array("materials");
     for (size_t i = 0; i < materials.size(); ++i) {
@@ -901,6 +930,7 @@ class GltfLoader {
         out.anisotropyRotation = factor(a, "anisotropyRotation", 0, -INFINITY, INFINITY, aAt);
         out.anisotropyTexture = texture(a, "anisotropyTexture", aAt);
       }
+      convertGlass(ext, extAt, out);
       scene_.materials.push_back(out);
     }
     defaultMaterialIndex_ = uint32_t(scene_.materials.size());

@@ -57,7 +57,7 @@ void checkSceneFitsDevice(const VulkanContext& ctx, const Scene& scene) {
   const std::pair<const char*, uint64_t> texelViews[] = {
       {"triangle shading", 5 * uint64_t(scene.triangles.size())},
       {"vertices", 4 * uint64_t(scene.vertices.size())},
-      {"materials", 7 * uint64_t(scene.materials.size())}};
+      {"materials", 8 * uint64_t(scene.materials.size())}};
   for (auto [name, texels] : texelViews)
     if (texels > ctx.info.maxTexelBufferElements)
       throw DeviceCapacityError(scene.path + ": the " + name + " of " + std::to_string(scene.triangles.size()) +

@@ -53,11 +53,15 @@ gpu::Material defaultMaterial() {
   m.specularColor = glm::vec3(1);
   m.anisotropyStrength = 0;
   m.anisotropyRotation = 0;
-  m.flags = 0;
   m.baseColorTexture = m.metallicRoughnessTexture = m.emissiveTexture = gpu::NO_TEXTURE;
   m.specularTexture = m.specularColorTexture = m.anisotropyTexture = m.normalTexture = gpu::NO_TEXTURE;
   m.normalScale = 1;
   m.alphaCutoff = 0.5f;
+  m.transmission = 0;
+  m.ior = 1.5f;
+  m.transmissionTexture = gpu::NO_TEXTURE;
+  m.attenuation = glm::vec3(0);
+  m.flags = gpu::MATERIAL_THIN_WALLED;  // KHR_materials_volume's default thicknessFactor is 0
   return m;
 }
 

@@ -32,6 +32,9 @@ constexpr ShaderFeature kShaderFeatures[] = {
     {gpu::SCENE_FEATURE_NORMAL_TEXTURE, "normal maps", &gpu::Material::normalTexture},
     {gpu::SCENE_FEATURE_ALPHA, "alpha cut-outs"},
     {gpu::SCENE_FEATURE_VERTEX_EXTRAS, "second texture coordinates or vertex colours"},
+    {gpu::SCENE_FEATURE_TRANSMISSION_TEXTURE, "transmission textures", &gpu::Material::transmissionTexture},
+    {gpu::SCENE_FEATURE_TRANSMISSION, "glass"},
+    {gpu::SCENE_FEATURE_IOR, "indices of refraction other than 1.5"},
 };
 
 }  // namespace
@@ -47,6 +50,8 @@ uint32_t sceneFeatureBits(const SceneFeatures& f) {
   if (f.environment) bits |= gpu::SCENE_FEATURE_ENVIRONMENT;
   if (f.alphaTested) bits |= gpu::SCENE_FEATURE_ALPHA;
   if (f.vertexExtras) bits |= gpu::SCENE_FEATURE_VERTEX_EXTRAS;
+  if (f.glass) bits |= gpu::SCENE_FEATURE_TRANSMISSION;
+  if (f.otherIor) bits |= gpu::SCENE_FEATURE_IOR;
   return bits;
 }
 
@@ -61,7 +66,10 @@ bool isAlphaTested(const gpu::Material& m) {
   return (m.flags & (gpu::MATERIAL_ALPHA_MASK | gpu::MATERIAL_ALPHA_BLEND)) != 0;
 }
 
+bool isGlass(const gpu::Material& m) { return m.transmission > 0 && m.metallic < 1; }
+
 bool mayCastCaustics(const gpu::Material& m) {
+  if (isGlass(m)) return true;  // light paths and camera paths go through it (glass.glsl)
   constexpr float kAlphaMin = 1e-3f;  // brdf.glsl's ALPHA_MIN
   const bool specularLobe = m.metallic > 0 || m.specularFactor > 0;
   return specularLobe && std::max(m.roughness * m.roughness, kAlphaMin) < gpu::CAUSTIC_MAX_ALPHA;
@@ -112,6 +120,8 @@ SceneFeatures analyseScene(const Scene& scene) {
     if (mat.metallic > 0.5f) f.metallic++;
     if (mat.anisotropyStrength > 0) f.anisotropic++;
     if (isAlphaTested(mat)) f.alphaTested++;
+    if (isGlass(mat)) f.glass++;
+    if (mat.ior != 1.5f) f.otherIor = true;
     uint32_t slots = 0;
     for (const ShaderFeature& slot : kShaderFeatures)
       if (slot.texture && mat.*slot.texture != gpu::NO_TEXTURE) slots |= slot.bit;
@@ -142,7 +152,7 @@ std::string describeFeatures(const SceneFeatures& f) {
   auto n = [](uint64_t v) { return std::to_string(v); };
   return n(f.materials) + " materials: " + n(f.lambert) + " Lambert, " + n(f.glossy) + " glossy (" +
          n(f.nearMirror) + " near-mirror), " + n(f.metallic) + " metallic, " + n(f.anisotropic) + " anisotropic, " +
-         (f.alphaTested ? n(f.alphaTested) + " alpha-tested, " : "") +
+         (f.alphaTested ? n(f.alphaTested) + " alpha-tested, " : "") + (f.glass ? n(f.glass) + " glass, " : "") +
          n(f.textured) + " textured (" + n(f.textures) + " textures), " + n(f.emissive) + " emissive; " + n(f.emissiveTriangles) +
          " emissive triangles, " + n(f.pointLights) + " point, " + n(f.spotLights) + " spot, " +
          n(f.directionalLights) + " directional lights" + (f.environment ? ", an environment light" : "") +

@@ -26,11 +26,13 @@ struct SceneFeatures {
   uint32_t textured = 0;     // any texture
   uint32_t alphaTested = 0;  // alphaMode MASK or BLEND: rays may pass through its surfaces
   uint32_t emissive = 0;     // emission > 0
+  uint32_t glass = 0;        // KHR_materials_transmission > 0 on a dielectric base (isGlass)
   uint32_t textures = 0;     // in the file (the shaders' texture code is specialised on this)
   uint64_t triangles = 0, emissiveTriangles = 0;
   uint32_t pointLights = 0, spotLights = 0, directionalLights = 0;
   bool environment = false;  // an environment light (scene/environment.h)
   bool vertexExtras = false;  // TEXCOORD_1 or COLOR_0 somewhere
+  bool otherIor = false;      // a KHR_materials_ior index other than glTF's 1.5
   uint32_t specularLobe = 0;  // metallic > 0 or specularFactor > 0: materials - lambert
   uint32_t textureSlots = 0;  // gpu::SCENE_FEATURE_*_TEXTURE bits of the slots some used material fills
   float scale = 1;           // sceneLengthScale
@@ -48,8 +50,11 @@ SceneFeatures analyseScene(const Scene& scene);
 // alphaMode MASK or BLEND: the material's triangles are TRIANGLE_ALPHA_TESTED.
 bool isAlphaTested(const gpu::Material& material);
 
+// Transmission > 0 where the material is not all metal: some of its surface is glass (glass.glsl).
+bool isGlass(const gpu::Material& material);
+
 // Whether some point of a surface of this material may be a caustic caster (scene.glsl's isCausticCaster:
-// a specular lobe narrower than CAUSTIC_MAX_ALPHA). Textures only scale the factors down, so the factors
+// a specular lobe narrower than CAUSTIC_MAX_ALPHA, or glass). Textures only scale the factors down, so the factors
 // decide: a material this says no to is never a caster anywhere.
 bool mayCastCaustics(const gpu::Material& material);
 

@@ -126,8 +126,8 @@ const OptionTable<CompensationSettings>& CompensationSettings::options() {
 const OptionTable<CausticsSettings>& CausticsSettings::options() {
   static const OptionTable<CausticsSettings> table = {
       choiceOption(CausticsSettings::kOption, &CausticsSettings::mode, {{"light", CausticMode::LightTraced}, {"vpls", CausticMode::Vpls}},
-                   "caustics (light -> near-mirror -> seen surface): light-traced, or by the VPLs (and "
-                   "compensation) as the rest"),
+                   "caustics (light -> near-mirror or glass -> seen surface): light-traced, or by the VPLs (and "
+                   "compensation) as the rest, which cannot see through glass"),
   };
   return table;
 }
@@ -136,7 +136,7 @@ const OptionTable<NearMirrorSettings>& NearMirrorSettings::options() {
   static const OptionTable<NearMirrorSettings> table = {
       choiceOption(NearMirrorSettings::kOption, &NearMirrorSettings::through, {{"through", true}, {"gather", false}},
                    "a pixel on a near mirror gathers where its reflection lands, or on the mirror (its few "
-                   "lights, clamped)"),
+                   "lights, clamped); glass is always seen through"),
   };
   return table;
 }
