@@ -221,6 +221,39 @@ TEST_F(Compensation, LightTracedCausticsKeepItUnbiased) {
   EXPECT_GT(leftOutZ, critical) << "the test has no teeth: leaving the caustics out passes it";
 }
 
+// Light through glass: a 2 m square lamp facing down at 2 m, a slab of glass (index 1.5, 10 cm thick, its
+// medium letting 0.9 / 0.7 / 0.5 through over that) a little below it and wider, and the camera between
+// the slab and a white floor, looking down. Most of the floor's light crossed the slab (a caustic: its
+// shadow rays stop at the glass), the rest came past its edges; the path tracer finds the lamp through
+// the slab by BSDF samples. Written under tempDir(tag).
+std::string lampAboveGlass(const std::string& tag) {
+  GltfBuilder b;
+  b.addMesh({{-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}}, {0, 1, 2, 0, 2, 3}, b.addMaterial(lambertMaterial({0.8f, 0.8f, 0.8f})));
+  b.addMesh({{-1, 2, -1}, {1, 2, -1}, {1, 2, 1}, {-1, 2, 1}}, {0, 1, 2, 0, 2, 3},
+            b.addMaterial(lambertMaterial(glm::vec3(0), glm::vec3(1))));
+  b.addBox({-1.5f, 1.8f, -1.5f}, {1.5f, 1.9f, 1.5f}, b.addMaterial(glassMaterial(glm::vec3(1), 1.5f, true, {0.9f, 0.7f, 0.5f}, 0.1f)));
+  b.setCamera({0, 1.0f, 0}, 1.0f, kLookDown);
+  return b.write(tempDir(tag) + "/lamp-above-glass.gltf");
+}
+
+// The light paths go through glass without leaving VPLs on it, and the light-traced caustics carry what
+// reaches a seen surface through it: the compensated estimate stays unbiased (region means against the
+// path tracer's, per channel), and leaving those caustics out fails the same test.
+TEST_F(Compensation, LightTracedCausticsThroughGlassKeepItUnbiased) {
+  const std::string scene = lampAboveGlass("caustics-through-glass");
+  RegionEstimate ref = reference(scene, 12, 256);
+  RenderSettings traced = settings(0.2f, true, 16);
+  RenderSettings leftOut = traced;
+  leftOut.manyLight.caustics.mode = CausticMode::LeftOut;
+  auto [tracedZ, critical] = worstZ(estimate(vplRenders(scene, traced, 8)), ref, 1e-3);
+  auto [leftOutZ, unused] = worstZ(estimate(vplRenders(scene, leftOut, 8)), ref, 1e-3);
+  RecordProperty("critical_z", std::to_string(critical));
+  RecordProperty("worst_z_light_traced", std::to_string(tracedZ));
+  RecordProperty("worst_z_left_out", std::to_string(leftOutZ));
+  EXPECT_LT(tracedZ, critical) << "the compensated mean with light-traced caustics through glass differs from the reference";
+  EXPECT_GT(leftOutZ, critical) << "the test has no teeth: leaving the caustics out passes it";
+}
+
 // Samples traced and gathered a group at a time (the primary hits a big frame can hold) render the image
 // of every sample held at once: the same hits, the same lights (a streamed set generated again for each
 // group), the same compensation paths and caustic particles, summed in another order. Groups of 3 and 1

@@ -17,28 +17,6 @@ namespace {
 
 const glm::vec3 kEmitted(1.0f, 0.6f, 0.3f);  // a different value per channel, so each is checked
 
-nlohmann::json glassMaterial(glm::vec3 tint, float ior, bool volume, glm::vec3 attenuationColor = glm::vec3(1),
-                             float attenuationDistance = 0) {
-  nlohmann::json m = {{"pbrMetallicRoughness", {{"baseColorFactor", {tint.x, tint.y, tint.z, 1.0}},
-                                                {"metallicFactor", 0.0}, {"roughnessFactor", 0.0}}}};
-  m["extensions"]["KHR_materials_transmission"] = {{"transmissionFactor", 1.0}};
-  m["extensions"]["KHR_materials_ior"] = {{"ior", ior}};
-  if (volume) {
-    nlohmann::json v = {{"thicknessFactor", 1.0}, {"attenuationColor", {attenuationColor.x, attenuationColor.y, attenuationColor.z}}};
-    if (attenuationDistance > 0) v["attenuationDistance"] = attenuationDistance;
-    m["extensions"]["KHR_materials_volume"] = v;
-  }
-  return m;
-}
-
-// An axis-aligned box, faces wound outward.
-void addBox(GltfBuilder& b, glm::vec3 lo, glm::vec3 hi, int material) {
-  std::vector<glm::vec3> p;
-  for (int i = 0; i < 8; ++i) p.push_back({i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
-  b.addMesh(p, {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5},
-            material);
-}
-
 // An emitter facing +z at z = -2, seen by a narrow camera at z = 2 through what the test puts between.
 GltfBuilder emitterBehind() {
   GltfBuilder b;
@@ -72,7 +50,7 @@ TEST_F(Glass, ASlabTransmitsWhatFresnelAndItsMediumSay) {
   const glm::vec3 tau(0.9f, 0.6f, 0.3f);
   const float thickness = 0.2f;
   GltfBuilder b = emitterBehind();
-  addBox(b, {-1, -1, -0.5f - thickness}, {1, 1, -0.5f}, b.addMaterial(glassMaterial(glm::vec3(1), 1.5f, true, tau, thickness)));
+  b.addBox({-1, -1, -0.5f - thickness}, {1, 1, -0.5f}, b.addMaterial(glassMaterial(glm::vec3(1), 1.5f, true, tau, thickness)));
   const double R = normalReflectance(1.5);
   for (const char* method : kMethods) {
     SCOPED_TRACE(method);

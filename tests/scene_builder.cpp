@@ -184,6 +184,26 @@ std::vector<uint8_t> base64Decode(const std::string& text) {
   return out;
 }
 
+nlohmann::json glassMaterial(glm::vec3 tint, float ior, bool volume, glm::vec3 attenuationColor, float attenuationDistance) {
+  nlohmann::json m = {{"pbrMetallicRoughness", {{"baseColorFactor", {tint.x, tint.y, tint.z, 1.0}},
+                                                {"metallicFactor", 0.0}, {"roughnessFactor", 0.0}}}};
+  m["extensions"]["KHR_materials_transmission"] = {{"transmissionFactor", 1.0}};
+  m["extensions"]["KHR_materials_ior"] = {{"ior", ior}};
+  if (volume) {
+    nlohmann::json v = {{"thicknessFactor", 1.0}, {"attenuationColor", {attenuationColor.x, attenuationColor.y, attenuationColor.z}}};
+    if (attenuationDistance > 0) v["attenuationDistance"] = attenuationDistance;
+    m["extensions"]["KHR_materials_volume"] = v;
+  }
+  return m;
+}
+
+void GltfBuilder::addBox(glm::vec3 lo, glm::vec3 hi, int material) {
+  std::vector<glm::vec3> p;
+  for (int i = 0; i < 8; ++i) p.push_back({i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
+  addMesh(p, {0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5},
+          material);
+}
+
 void icosphere(int subdivisions, float radius, bool inward, std::vector<glm::vec3>& positions,
                std::vector<uint32_t>& indices) {
   const float t = (1.0f + std::sqrt(5.0f)) / 2.0f;

@@ -12,6 +12,11 @@ namespace manylight::test {
 // A pure-Lambert glTF material (metallic 0, specularFactor 0) with optional emission.
 nlohmann::json lambertMaterial(glm::vec3 albedo, glm::vec3 emission = glm::vec3(0), bool doubleSided = false);
 
+// Glass of roughness 0 (KHR_materials_transmission, _ior): a thin sheet, or with `volume` a closed volume
+// (KHR_materials_volume) whose medium lets attenuationColor through over attenuationDistance (0: none).
+nlohmann::json glassMaterial(glm::vec3 tint, float ior, bool volume, glm::vec3 attenuationColor = glm::vec3(1),
+                             float attenuationDistance = 0);
+
 class GltfBuilder {
  public:
   int addMaterial(const nlohmann::json& material);
@@ -20,6 +25,8 @@ class GltfBuilder {
   // Indexed triangles (uint32 indices). Empty normals or uvs: no NORMAL or TEXCOORD_0 attribute.
   void addMesh(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& indices, int material,
                const std::vector<glm::vec3>& normals = {}, const std::vector<glm::vec2>& uvs = {});
+  // An axis-aligned box, its faces wound outward.
+  void addBox(glm::vec3 lo, glm::vec3 hi, int material);
   // Another float attribute (TEXCOORD_1, COLOR_0, ...) of the last mesh added: `components` floats a vertex.
   void addAttribute(const std::string& name, const std::vector<float>& values, int components);
   void addPointLight(glm::vec3 position, glm::vec3 color, float intensity);

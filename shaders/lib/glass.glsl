@@ -41,12 +41,27 @@ float glassFresnel(GlassParams g, float cosIncident) { return fresnelDielectric(
 // A thin sheet's transmitted direction, mirrored back above the surface: where the reflection lobe is evaluated.
 vec3 mirrorBelow(vec3 w) { return vec3(w.x, w.y, -w.z); }
 
-// The microfacet normal of a refraction wo -> wi (wi below), on wo's side; zero where none exists.
-vec3 refractionHalfVector(GlassParams g, vec3 wo, vec3 wi) {
-  vec3 h = normalize(wo + g.eta * wi);
-  if (h.z < 0.0) h = -h;
-  if (dot(wo, h) <= 0.0 || dot(wi, h) >= 0.0) return vec3(0.0);
-  return h;
+// A refraction wo -> wi (wi below) through the microfacet normal h on wo's side, with what its BTDF and
+// pdf share: wo.h, wi.h, the transmitted share 1 - F, and (wi.h + wo.h / eta)^2 of dwi / dh.
+struct Refraction {
+  vec3 h;
+  float oh;
+  float ih;
+  float transmitted;
+  float denom2;
+};
+
+// False where no microfacet normal refracts wo into wi.
+bool refractionOf(GlassParams g, vec3 wo, vec3 wi, out Refraction r) {
+  r.h = normalize(wo + g.eta * wi);
+  if (r.h.z < 0.0) r.h = -r.h;
+  r.oh = dot(wo, r.h);
+  r.ih = dot(wi, r.h);
+  if (r.oh <= 0.0 || r.ih >= 0.0) return false;
+  r.transmitted = 1.0 - fresnelDielectric(r.oh, g.eta);
+  float denom = r.ih + r.oh / g.eta;
+  r.denom2 = denom * denom;
+  return true;
 }
 
 float smithG2(vec3 wo, vec3 wi, vec2 alpha) { return 1.0 / (1.0 + smithLambda(wo, alpha) + smithLambda(wi, alpha)); }
@@ -65,12 +80,9 @@ vec3 evalGlass(GlassParams g, vec3 wo, vec3 wi, bool radiance) {
     float T = 1.0 - glassFresnel(g, dot(wo, h));
     return g.tint * (T * ggxD(h, g.alpha) * smithG2(wo, m, g.alpha) / (4.0 * wo.z * m.z));
   }
-  vec3 h = refractionHalfVector(g, wo, wi);
-  if (h == vec3(0.0)) return vec3(0.0);
-  float oh = dot(wo, h), ih = dot(wi, h);
-  float T = 1.0 - fresnelDielectric(oh, g.eta);
-  float denom = ih + oh / g.eta;
-  float ft = T * ggxD(h, g.alpha) * smithG2(wo, wi, g.alpha) * abs(ih * oh / (wo.z * wi.z * denom * denom));
+  Refraction r;
+  if (!refractionOf(g, wo, wi, r)) return vec3(0.0);
+  float ft = r.transmitted * ggxD(r.h, g.alpha) * smithG2(wo, wi, g.alpha) * abs(r.ih * r.oh / (wo.z * wi.z * r.denom2));
   return g.tint * (radiance ? ft / (g.eta * g.eta) : ft);
 }
 
@@ -82,14 +94,11 @@ float pdfGlass(GlassParams g, vec3 wo, vec3 wi) {
     float F = glassFresnel(g, dot(wo, h));
     return pdfGgxVndf(wo, m, g.alpha) * (wi.z > 0.0 ? F : 1.0 - F);
   }
-  vec3 h = refractionHalfVector(g, wo, wi);
-  if (h == vec3(0.0)) return 0.0;
-  float oh = dot(wo, h), ih = dot(wi, h);
-  float T = 1.0 - fresnelDielectric(oh, g.eta);
-  float denom = ih + oh / g.eta;
+  Refraction r;
+  if (!refractionOf(g, wo, wi, r)) return 0.0;
   // The visible normals' density D_wo(h) = G1(wo) max(0, wo.h) D(h) / wo.z, times dh / dwi.
-  float visibleNormals = ggxD(h, g.alpha) * oh / (wo.z * (1.0 + smithLambda(wo, g.alpha)));
-  return T * visibleNormals * abs(ih) / (denom * denom);
+  float visibleNormals = ggxD(r.h, g.alpha) * r.oh / (wo.z * (1.0 + smithLambda(wo, g.alpha)));
+  return r.transmitted * visibleNormals * abs(r.ih) / r.denom2;
 }
 
 // A visible normal h, then reflection with probability F(wo.h), else transmission. The weight is
