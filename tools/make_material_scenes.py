@@ -17,7 +17,7 @@
 Textures are embedded PNGs, geometry an embedded buffer; the tangent frames are the loader's (from the
 texture coordinates).
 
-    python3 tools/make_material_scenes.py OUT_DIR
+    python3 tools/make_material_scenes.py OUT_DIR [SCENE...]   (all of them by default)
 """
 import math
 import os
@@ -145,8 +145,9 @@ SCENES = {"alpha-panel": alpha_panel, "normal-wall": normal_wall, "texcoord1": t
           "no-camera": no_camera}
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
-        sys.exit("usage: make_material_scenes.py OUT_DIR")
+    names = sys.argv[2:] or list(SCENES)
+    if len(sys.argv) < 2 or any(n not in SCENES for n in names):
+        sys.exit("usage: make_material_scenes.py OUT_DIR [SCENE...] (scenes: %s)" % ", ".join(SCENES))
     os.makedirs(sys.argv[1], exist_ok=True)
-    for name, build in SCENES.items():
-        write(build(), os.path.join(sys.argv[1], name + ".gltf"))
+    for name in names:
+        write(SCENES[name](), os.path.join(sys.argv[1], name + ".gltf"))

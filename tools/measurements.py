@@ -515,7 +515,7 @@ MEASUREMENTS = [
         "3e07efb, where a directly lit scene's path tracer ran the preset's 64 spp; since 6c2bf87 it runs what its "
         "pilot fits in the budget (the alpha panel: 593 spp, relMSE 0.00084; docs/methods/auto.md)."),
     Measurement("glass", "Gallery: glass (a ball of index 1.5 and a thin pane, under an emissive panel)", [
-        "python3 tools/make_material_scenes.py {d}",
+        "python3 tools/make_material_scenes.py {d} glass",
         "$m render {d}/glass.gltf --method pt --spp 2048 --seed 4242 --width 96 --height 72 -o {d}/glass-reference.exr "
         "--png {d}/glass-reference.png --stats {d}/glass-reference.json",
         "$m render {d}/glass.gltf --method auto --width 96 --height 72 -o {d}/glass-auto.exr --png {d}/glass-auto.png "
