@@ -1,5 +1,6 @@
 // Clamping compensation (--compensate): the compensated estimate is unbiased, the clamped one is not,
 // and most compensation paths end after one segment.
+#include <array>
 #include <cmath>
 
 #include "scene/gltf_loader.h"
@@ -64,8 +65,14 @@ std::pair<double, double> worstZ(const RegionEstimate& a, const RegionEstimate& 
 
 class Compensation : public GpuTest {
  protected:
-  GpuScene upload(const std::string& path) { return uploadScene(context(), loadGltf(path, {camera})); }
+  GpuScene upload(const std::string& path) {
+    SceneLoadOptions load;
+    load.camera = camera;
+    load.environment = environment;
+    return uploadScene(context(), loadGltf(path, load));
+  }
   int camera = -1;
+  EnvironmentOptions environment;  // none unless a test gives one
 
   std::vector<std::vector<double>> vplRenders(const std::string& path, RenderSettings s, uint32_t count) {
     GpuScene scene = upload(path);
@@ -181,6 +188,36 @@ TEST_F(Compensation, UnbiasedPerChannelInTheColoredCorner) { expectUnbiased(kCol
 TEST_F(Compensation, UnbiasedPerChannelWithALightNearTheRedWall) {
   camera = 1;
   expectUnbiased(cornellWithLightNearRedWall("compensation-red-wall"), {0.2f, 0.05f}, 12, 2);
+}
+
+// The sky room: a closed 4 x 3 x 4 m room (tools/make_window_room.py's) whose front wall has a 1.2 x 1 m
+// window, a sun shining in through it onto the floor and a red box, a blue sky outside, the camera
+// inside. All its light comes through the window: the sky's light paths start on the disk of the scene's
+// bounding sphere and few pass it, so a render's light set is heavy-tailed and the test averages 12.
+// Written under tempDir(tag).
+std::string skyRoom(const std::string& tag) {
+  GltfBuilder b;
+  const int white = b.addMaterial(lambertMaterial({0.8f, 0.8f, 0.8f}));
+  auto wall = [&](glm::vec3 a, glm::vec3 c, glm::vec3 d, glm::vec3 e) { b.addMesh({a, c, d, e}, {0, 1, 2, 0, 2, 3}, white); };
+  wall({-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}, {2, 0, -2});  // floor, facing up
+  wall({-2, 3, -2}, {2, 3, -2}, {2, 3, 2}, {-2, 3, 2});  // ceiling, facing down
+  wall({-2, 0, -2}, {-2, 3, -2}, {-2, 3, 2}, {-2, 0, 2});  // x = -2, facing +x
+  wall({2, 0, -2}, {2, 0, 2}, {2, 3, 2}, {2, 3, -2});  // x = 2, facing -x
+  wall({-2, 0, -2}, {2, 0, -2}, {2, 3, -2}, {-2, 3, -2});  // back, facing +z
+  // The front wall z = 2 (facing -z) around the window x in [-0.6, 0.6], y in [1, 2].
+  for (auto [x0, x1, y0, y1] : {std::array<float, 4>{-2, 2, 0, 1}, {-2, 2, 2, 3}, {-2, -0.6f, 1, 2}, {0.6f, 2, 1, 2}})
+    wall({x1, y0, 2}, {x0, y0, 2}, {x0, y1, 2}, {x1, y1, 2});
+  b.addBox({-0.9f, 0, -0.9f}, {-0.1f, 0.75f, -0.3f}, b.addMaterial(lambertMaterial({0.7f, 0.25f, 0.2f})));
+  b.addLight({{"type", "directional"}, {"intensity", 5.0f}, {"color", {1.0, 0.95, 0.85}}}, {0, 5, 8},
+             turnMinusZTo(glm::normalize(glm::vec3(0.25f, -0.55f, -0.8f))));
+  b.setCamera({1.6f, 1.6f, 1.6f}, 1.1f, turnMinusZTo(glm::normalize(glm::vec3(-0.7f, -0.35f, -0.62f))));
+  return b.write(tempDir(tag) + "/sky-room.gltf");
+}
+
+// Sky and sun through a window, compensated: unbiased per channel and quadrant against the path tracer.
+TEST_F(Compensation, UnbiasedInARoomLitBySkyAndSunThroughAWindow) {
+  environment.color = glm::vec3(0.6f, 0.8f, 1.2f);
+  expectUnbiased(skyRoom("sky-room"), {0.01f, 0.005f}, 12, 4);
 }
 
 // A caustic in the open: a white floor, a vertical metal mirror at roughness 0.18 (GGX alpha 0.032, still

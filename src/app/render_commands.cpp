@@ -59,6 +59,12 @@ void printRenderSummary(const RenderOutput& out, const VulkanContext& ctx) {
             (unsigned long long)out.nonFiniteSamples);
   if (out.negativeSamples)
     fprintf(stderr, "warning: %llu samples had a negative channel\n", (unsigned long long)out.negativeSamples);
+  const nlohmann::json compensation = out.methodStats.value("compensation", nlohmann::json::object());
+  if (compensation.value("receiver_overflow", uint64_t(0)) > 0)
+    fprintf(stderr,
+            "warning: %llu compensation path vertices did not fit the receiver buffer: the clamped light they "
+            "carry is missing from the image (a higher --clamp, or fewer --compensate-spp, needs fewer)\n",
+            (unsigned long long)compensation["receiver_overflow"].get<uint64_t>());
 }
 
 void printMethodStats(const nlohmann::json& stats) {
