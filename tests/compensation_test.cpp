@@ -259,25 +259,27 @@ TEST_F(Compensation, LightTracedCausticsKeepItUnbiased) {
 }
 
 // Light through glass: a 2 m square lamp facing down at 2 m, a slab of glass (index 1.5, 10 cm thick, its
-// medium letting 0.9 / 0.7 / 0.5 through over that) a little below it and wider, and the camera between
-// the slab and a white floor, looking down. Most of the floor's light crossed the slab (a caustic: its
-// shadow rays stop at the glass), the rest came past its edges; the path tracer finds the lamp through
-// the slab by BSDF samples. Written under tempDir(tag).
-std::string lampAboveGlass(const std::string& tag) {
+// medium letting 0.9 / 0.7 / 0.5 through over that) below it and wider, over a white floor, and the camera
+// looking down from `cameraHeight`. Most of the floor's light crossed the slab (a caustic: its shadow rays
+// stop at the glass), the rest came past its edges; the path tracer finds the lamp through the slab by
+// BSDF samples. Written under tempDir(tag).
+std::string lampAboveGlass(const std::string& tag, float slabTop, float cameraHeight) {
   GltfBuilder b;
   b.addMesh({{-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}}, {0, 1, 2, 0, 2, 3}, b.addMaterial(lambertMaterial({0.8f, 0.8f, 0.8f})));
   b.addMesh({{-1, 2, -1}, {1, 2, -1}, {1, 2, 1}, {-1, 2, 1}}, {0, 1, 2, 0, 2, 3},
             b.addMaterial(lambertMaterial(glm::vec3(0), glm::vec3(1))));
-  b.addBox({-1.5f, 1.8f, -1.5f}, {1.5f, 1.9f, 1.5f}, b.addMaterial(glassMaterial(glm::vec3(1), 1.5f, true, {0.9f, 0.7f, 0.5f}, 0.1f)));
-  b.setCamera({0, 1.0f, 0}, 1.0f, kLookDown);
+  b.addBox({-1.5f, slabTop - 0.1f, -1.5f}, {1.5f, slabTop, 1.5f},
+           b.addMaterial(glassMaterial(glm::vec3(1), 1.5f, true, {0.9f, 0.7f, 0.5f}, 0.1f)));
+  b.setCamera({0, cameraHeight, 0}, 1.0f, kLookDown);
   return b.write(tempDir(tag) + "/lamp-above-glass.gltf");
 }
 
-// The light paths go through glass without leaving VPLs on it, and the light-traced caustics carry what
-// reaches a seen surface through it: the compensated estimate stays unbiased (region means against the
-// path tracer's, per channel), and leaving those caustics out fails the same test.
+// The camera between the slab and the floor: the light paths go through glass without leaving VPLs on
+// it, and the light-traced caustics carry what reaches the floor through it. The compensated estimate
+// stays unbiased (region means against the path tracer's, per channel), and leaving those caustics out
+// fails the same test.
 TEST_F(Compensation, LightTracedCausticsThroughGlassKeepItUnbiased) {
-  const std::string scene = lampAboveGlass("caustics-through-glass");
+  const std::string scene = lampAboveGlass("caustics-through-glass", 1.9f, 1.0f);
   RegionEstimate ref = reference(scene, 12, 256);
   RenderSettings traced = settings(0.2f, true, 16);
   RenderSettings leftOut = traced;
@@ -289,6 +291,21 @@ TEST_F(Compensation, LightTracedCausticsThroughGlassKeepItUnbiased) {
   RecordProperty("worst_z_left_out", std::to_string(leftOutZ));
   EXPECT_LT(tracedZ, critical) << "the compensated mean with light-traced caustics through glass differs from the reference";
   EXPECT_GT(leftOutZ, critical) << "the test has no teeth: leaving the caustics out passes it";
+}
+
+// The camera above the slab, looking at the floor through it: no particle reaches the camera through
+// glass, so the caustic on the floor it sees is the compensation paths' (the gather took none of the
+// light of a segment to glass). Compensated, the image is unbiased; clamped alone it lacks the caustic.
+TEST_F(Compensation, ASurfaceSeenThroughGlassGetsItsCausticsFromTheCompensationPaths) {
+  const std::string scene = lampAboveGlass("caustics-seen-through-glass", 1.0f, 1.5f);
+  RegionEstimate ref = reference(scene, 12, 256);
+  auto [compensatedZ, critical] = worstZ(estimate(vplRenders(scene, settings(0.2f, true, 16), 8)), ref, 1e-3);
+  auto [clampedZ, unused] = worstZ(estimate(vplRenders(scene, settings(0.2f, false, 16), 8)), ref, 1e-3);
+  RecordProperty("critical_z", std::to_string(critical));
+  RecordProperty("worst_z_compensated", std::to_string(compensatedZ));
+  RecordProperty("worst_z_clamped", std::to_string(clampedZ));
+  EXPECT_LT(compensatedZ, critical) << "the compensated mean seen through glass differs from the reference";
+  EXPECT_GT(clampedZ, critical) << "the test has no teeth: the clamped render passes it";
 }
 
 // Samples traced and gathered a group at a time (the primary hits a big frame can hold) render the image

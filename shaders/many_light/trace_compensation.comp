@@ -31,7 +31,7 @@ struct PathCounts {
 // adding nothing (leftToCaustics). Seen in mirrors, x's path carries all of that light (w1 = 0: its
 // gather took none of it; carriesCasterLight).
 bool reachesLeftOutCaster(uint segment, bool xLeavesCausticsOut, Surface y) {
-  return segment == 0u && xLeavesCausticsOut && isCausticCaster(y.brdf);
+  return segment == 0u && xLeavesCausticsOut && castsCaustics(y);
 }
 
 void main() {
@@ -52,32 +52,40 @@ void main() {
       vec3 throughput = x.weight / float(pc.pathsPerHit);
       paths.paths++;
       uint traced = 0u;
+      vec3 medium = vec3(0.0);  // the glass the path is inside (glass.glsl), none outside
       for (uint segment = 0u; segment < MAX_SEGMENTS; ++segment) {
-        BrdfSample bs = sampleBrdf(s.brdf, wo, vec3(rngNext(rng), rngNext2(rng)));
+        BrdfSample bs = sampleScattering(s, wo, vec3(rngNext(rng), rngNext2(rng)), true);
         if (bs.pdf == 0.0) break;
         vec3 dir = toWorld(s, bs.wi);
-        if (dot(dir, s.geometricNormal) <= 0.0) break;
-        vec3 origin = offsetRayOrigin(scene, s.position, s.geometricNormal);
+        if (!sameSideAsGeometry(s, bs.wi, dir)) break;
+        vec3 origin = offsetRayOrigin(scene, s.position, leavingNormal(s, dir));
+        medium = mediumAfter(s, bs.wi, medium);
         Hit hit;
         counts.rays++;
         traced++;
-        if (!closestHit(scene, origin, dir, INF, hit)) break;
+        if (!closestHit(scene, origin, dir, INF, hit)) {
+          if (s.isGlass) added += throughput * bs.weight * environmentReached(scene, dir, bs.pdf);
+          break;
+        }
         Surface y = loadSurface(scene, hit, origin, dir);
-        // Glass holds no VPL, so the gather clamped nothing there, and what it passes on to x is a
-        // caustic's (trace_caustics, where caustics are light-traced): nothing for this path to add.
         chooseGlassOrBrdf(y, rng);
-        if (y.isGlass) break;
         const bool casterLeftOut = reachesLeftOutCaster(segment, xLeavesCausticsOut, y);
         if (casterLeftOut && xSeenDirectly) break;  // leftToCaustics
         float cosY = dot(y.normal, -dir);
         if (cosY <= 0.0) break;
-        // The same w1 the gather applied to a VPL at y: G f_r(x) with G = cos_x cos_y / d^2.
-        vec3 fG = evalBrdf(s.brdf, wo, bs.wi) * (bs.wi.z * cosY / (hit.t * hit.t));
-        // Seen in mirrors: carriesCasterLight (w1 = 0).
-        float w1 = casterLeftOut ? 0.0 : min(1.0, pc.clampValue / maxComponent(fG));
+        // The same w1 the gather applied to a VPL at y: G f_r(x) with G = cos_x cos_y / d^2. Seen in
+        // mirrors: carriesCasterLight (w1 = 0). Glass holds no VPL and gathers none, and the gather's
+        // shadow rays stop at it: a segment from or to glass carries light the gather never took (w1 = 0).
+        float w1 = 0.0;
+        if (!casterLeftOut && !s.isGlass && !y.isGlass) {
+          vec3 fG = evalBrdf(s.brdf, wo, bs.wi) * (bs.wi.z * cosY / (hit.t * hit.t));
+          w1 = min(1.0, pc.clampValue / maxComponent(fG));
+        }
         if (!(w1 < 1.0)) break;  // nothing was clamped here: no residual to add
-        vec3 step = (1.0 - w1) * bs.weight;
+        vec3 step = (1.0 - w1) * bs.weight * transmittance(medium, hit.t);
         throughput *= step;
+        // Glass's smooth lobe leaves light samples all fireflies: what its sample reaches counts too (MIS).
+        if (s.isGlass) added += throughput * emissionReached(y, origin, bs.pdf);
         // Russian roulette on the step's weight keeps long chains (corners) unbiased and short.
         float survive = min(maxComponent(step), 1.0);
         if (survive < 1.0) {
@@ -85,10 +93,12 @@ void main() {
           throughput /= survive;
         }
         vec3 woY = toLocal(y, -dir);
-        added += throughput * estimateDirect(scene, y, woY, false, rng, counts.rays);
-        uint slot = atomicAdd(Counters(pc.counters).c.receiverCount, 1u);
-        if (slot < pc.capacity) {
-          Receivers(pc.receivers).v[slot] = Receiver(PrimaryHit(toRecord(y), -dir, HIT_SEEN_INDIRECTLY, throughput), pixel);
+        added += throughput * estimateDirect(scene, y, woY, y.isGlass, rng, counts.rays);
+        if (!y.isGlass) {  // glass gathers no VPL light: the path goes on through it
+          uint slot = atomicAdd(Counters(pc.counters).c.receiverCount, 1u);
+          if (slot < pc.capacity) {
+            Receivers(pc.receivers).v[slot] = Receiver(PrimaryHit(toRecord(y), -dir, HIT_SEEN_INDIRECTLY, throughput), pixel);
+          }
         }
         s = y;
         wo = woY;
