@@ -525,12 +525,16 @@ MEASUREMENTS = [
         "--png {d}/glass-pt-equal.png --stats {d}/glass-pt-equal.json",
         "$m render {d}/glass.gltf --method vpl --spp 16 --width 96 --height 72 -o {d}/glass-vpl.exr --png {d}/glass-vpl.png "
         "--stats {d}/glass-vpl.json",
-        "for r in auto pt-equal vpl; do $m compare {d}/glass-$r.exr {d}/glass-reference.exr --json > {d}/glass-$r-error.json; done",
+        "$m render {d}/glass.gltf --method vpl --compensate --spp 16 --width 96 --height 72 -o {d}/glass-vpl-compensated.exr "
+        "--png {d}/glass-vpl-compensated.png --stats {d}/glass-vpl-compensated.json",
+        "for r in auto pt-equal vpl vpl-compensated; do $m compare {d}/glass-$r.exr {d}/glass-reference.exr --json > {d}/glass-$r-error.json; done",
     ], gallery_table([("glass", "a glass ball and a thin pane on a checker")],
-                     GALLERY_RENDERS + (("vpl", "VPLs at their defaults, 16 spp"),)),
+                     GALLERY_RENDERS + (("vpl", "VPLs at their defaults, 16 spp"),
+                                        ("vpl-compensated", "VPLs compensated, 16 spp"))),
         "`tools/make_material_scenes.py`'s glass scene at 96×72: the ball (`KHR_materials_volume`, absorbing a little "
-        "red) shows the floor refracted and casts a caustic, which the VPL render light-traces (docs/gltf.md, "
-        "glass in each method)."),
+        "red) shows the floor refracted and casts a caustic, which the VPL renders light-trace (docs/gltf.md, "
+        "glass in each method). The floor seen through the ball and the pane gets the caustics that fall on it "
+        "only from compensation paths: the VPL row without them is darker."),
     Measurement("visibility-cost", "What each visibility costs: the Cornell box", [
         "for vis in shadow-map hybrid ray; do $m render scenes/cornell-box.gltf --method vpl --lights 1024 --width 128 --height 128 --visibility $vis -o {d}/visibility-cost-$vis.exr --stats {d}/visibility-cost-$vis.json; done",
     ], visibility_cost_table, "128², 1024 VPLs."),
