@@ -263,7 +263,9 @@ def gallery_table(scenes, renders=GALLERY_RENDERS):
                     continue
                 s, e = load(path), load(error)
                 records.append(s)
-                ran = (s["settings"].get("auto") or {}).get("plan") or f"--method {s['settings']['method']} --spp {s['samples_per_pixel']}"
+                ran = (s["settings"].get("auto") or {}).get("plan") or (
+                    f"--method {s['settings']['method']}" + (" --compensate" if s["settings"].get("compensate") else "") +
+                    f" --spp {s['samples_per_pixel']}")
                 rows.append(f"| | {label} | `{ran}` | {ratios(e)} | {fmt(e.get('rel_mse'))} | {seconds(s['wall_ms'])} |")
             images += [f"![{scene} {r}](data/{m.name}/{scene}-{r}.png)" for r in ["reference"] + [r for r, _ in renders]
                        if os.path.exists(data(m.name, f"{scene}-{r}.png"))]
@@ -534,7 +536,8 @@ MEASUREMENTS = [
         "`tools/make_material_scenes.py`'s glass scene at 96×72: the ball (`KHR_materials_volume`, absorbing a little "
         "red) shows the floor refracted and casts a caustic, which the VPL renders light-trace (docs/gltf.md, "
         "glass in each method). The floor seen through the ball and the pane gets the caustics that fall on it "
-        "only from compensation paths: the VPL row without them is darker."),
+        "only from compensation paths, which also return what clamping removed: without them the VPL image is "
+        "0.6–1.0 % dark, with them within 0.1 % of the reference, at more noise."),
     Measurement("visibility-cost", "What each visibility costs: the Cornell box", [
         "for vis in shadow-map hybrid ray; do $m render scenes/cornell-box.gltf --method vpl --lights 1024 --width 128 --height 128 --visibility $vis -o {d}/visibility-cost-$vis.exr --stats {d}/visibility-cost-$vis.json; done",
     ], visibility_cost_table, "128², 1024 VPLs."),
