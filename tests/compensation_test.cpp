@@ -97,6 +97,11 @@ class Compensation : public GpuTest {
 
   void expectUnbiased(const std::string& scene, std::initializer_list<float> clampValues, uint32_t renders,
                       uint32_t primarySamples);
+  // 8 renders of `unbiased` agree with 12 path-traced ones region by region (worstZ), and 8 of `control`,
+  // which leaves out the light under test, do not: the test can fail. Names the worst z's `unbiasedName`
+  // and `controlName` in the test's properties.
+  void expectUnbiasedAndControlNot(const std::string& scene, const RenderSettings& unbiased, const char* unbiasedName,
+                                   const RenderSettings& control, const char* controlName);
   void expectProgressiveUnbiasedAndConverging(const std::string& scene, const std::string& args,
                                               std::pair<double, double> slopeBand);
 
@@ -150,6 +155,19 @@ RenderSettings settings(float c, bool compensate, uint32_t primarySamples) {
   s.manyLight.direct.samples = 1;
   s.frame.samplesPerPixel = primarySamples;
   return s;
+}
+
+void Compensation::expectUnbiasedAndControlNot(const std::string& scene, const RenderSettings& unbiased,
+                                               const char* unbiasedName, const RenderSettings& control,
+                                               const char* controlName) {
+  RegionEstimate ref = reference(scene, 12, 256);
+  auto [unbiasedZ, critical] = worstZ(estimate(vplRenders(scene, unbiased, 8)), ref, 1e-3);
+  auto [controlZ, unused] = worstZ(estimate(vplRenders(scene, control, 8)), ref, 1e-3);
+  RecordProperty("critical_z", std::to_string(critical));
+  RecordProperty(std::string("worst_z_") + unbiasedName, std::to_string(unbiasedZ));
+  RecordProperty(std::string("worst_z_") + controlName, std::to_string(controlZ));
+  EXPECT_LT(unbiasedZ, critical) << unbiasedName << ": the mean differs from the path tracer's";
+  EXPECT_GT(controlZ, critical) << "the test has no teeth: " << controlName << " passes it";
 }
 
 // Per-region means of `renders` independent compensated renders against 12 path-traced ones (z-test on
@@ -244,18 +262,10 @@ std::string causticOnTheFloor(const std::string& tag) {
 // caustics left out by both must fail that test: the split carries light the test can see, so a wrong
 // splat (the camera's importance, a lost factor, a colour) would fail it too.
 TEST_F(Compensation, LightTracedCausticsKeepItUnbiased) {
-  const std::string scene = causticOnTheFloor("caustics-unbiased");
-  RegionEstimate ref = reference(scene, 12, 256);
-  RenderSettings traced = settings(0.2f, true, 16);
-  RenderSettings leftOut = traced;
+  RenderSettings leftOut = settings(0.2f, true, 16);
   leftOut.manyLight.caustics.mode = CausticMode::LeftOut;  // no option sets it
-  auto [tracedZ, critical] = worstZ(estimate(vplRenders(scene, traced, 8)), ref, 1e-3);
-  auto [leftOutZ, unused] = worstZ(estimate(vplRenders(scene, leftOut, 8)), ref, 1e-3);
-  RecordProperty("critical_z", std::to_string(critical));
-  RecordProperty("worst_z_light_traced", std::to_string(tracedZ));
-  RecordProperty("worst_z_left_out", std::to_string(leftOutZ));
-  EXPECT_LT(tracedZ, critical) << "the compensated mean with light-traced caustics differs from the reference";
-  EXPECT_GT(leftOutZ, critical) << "the test has no teeth: leaving the caustics out passes it";
+  expectUnbiasedAndControlNot(causticOnTheFloor("caustics-unbiased"), settings(0.2f, true, 16), "light_traced", leftOut,
+                              "left_out");
 }
 
 // Light through glass: a 2 m square lamp facing down at 2 m, a slab of glass (index 1.5, 10 cm thick, its
@@ -279,33 +289,18 @@ std::string lampAboveGlass(const std::string& tag, float slabTop, float cameraHe
 // stays unbiased (region means against the path tracer's, per channel), and leaving those caustics out
 // fails the same test.
 TEST_F(Compensation, LightTracedCausticsThroughGlassKeepItUnbiased) {
-  const std::string scene = lampAboveGlass("caustics-through-glass", 1.9f, 1.0f);
-  RegionEstimate ref = reference(scene, 12, 256);
-  RenderSettings traced = settings(0.2f, true, 16);
-  RenderSettings leftOut = traced;
+  RenderSettings leftOut = settings(0.2f, true, 16);
   leftOut.manyLight.caustics.mode = CausticMode::LeftOut;
-  auto [tracedZ, critical] = worstZ(estimate(vplRenders(scene, traced, 8)), ref, 1e-3);
-  auto [leftOutZ, unused] = worstZ(estimate(vplRenders(scene, leftOut, 8)), ref, 1e-3);
-  RecordProperty("critical_z", std::to_string(critical));
-  RecordProperty("worst_z_light_traced", std::to_string(tracedZ));
-  RecordProperty("worst_z_left_out", std::to_string(leftOutZ));
-  EXPECT_LT(tracedZ, critical) << "the compensated mean with light-traced caustics through glass differs from the reference";
-  EXPECT_GT(leftOutZ, critical) << "the test has no teeth: leaving the caustics out passes it";
+  expectUnbiasedAndControlNot(lampAboveGlass("caustics-through-glass", 1.9f, 1.0f), settings(0.2f, true, 16),
+                              "light_traced", leftOut, "left_out");
 }
 
 // The camera above the slab, looking at the floor through it: no particle reaches the camera through
 // glass, so the caustic on the floor it sees is the compensation paths' (the gather took none of the
 // light of a segment to glass). Compensated, the image is unbiased; clamped alone it lacks the caustic.
 TEST_F(Compensation, ASurfaceSeenThroughGlassGetsItsCausticsFromTheCompensationPaths) {
-  const std::string scene = lampAboveGlass("caustics-seen-through-glass", 1.0f, 1.5f);
-  RegionEstimate ref = reference(scene, 12, 256);
-  auto [compensatedZ, critical] = worstZ(estimate(vplRenders(scene, settings(0.2f, true, 16), 8)), ref, 1e-3);
-  auto [clampedZ, unused] = worstZ(estimate(vplRenders(scene, settings(0.2f, false, 16), 8)), ref, 1e-3);
-  RecordProperty("critical_z", std::to_string(critical));
-  RecordProperty("worst_z_compensated", std::to_string(compensatedZ));
-  RecordProperty("worst_z_clamped", std::to_string(clampedZ));
-  EXPECT_LT(compensatedZ, critical) << "the compensated mean seen through glass differs from the reference";
-  EXPECT_GT(clampedZ, critical) << "the test has no teeth: the clamped render passes it";
+  expectUnbiasedAndControlNot(lampAboveGlass("caustics-seen-through-glass", 1.0f, 1.5f), settings(0.2f, true, 16),
+                              "compensated", settings(0.2f, false, 16), "clamped");
 }
 
 // Samples traced and gathered a group at a time (the primary hits a big frame can hold) render the image
