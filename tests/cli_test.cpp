@@ -272,13 +272,86 @@ TEST(Cli, MergeCombinesIndependentRendersAndRefusesOthers) {
   const std::string small = dir + "/small.exr";
   ASSERT_EQ(manylight("render " + kCornell + " --method pt --spp 8 --seed 5 --width 16 --height 24 -o " + small).exitCode, 0);
   const std::string otherDepth = render("depth", "--spp 8 --seed 6 --max-depth 2");
-  expectExit("merge " + a + " " + small + " -o " + dir + "/x.exr", 2, "is 16x24, not the size of");
+  expectExit("merge " + a + " " + small + " -o " + dir + "/x.exr", 2, "is of a 16x24 frame, not the size of");
   expectExit("merge " + a + " " + otherDepth + " -o " + dir + "/x.exr", 2, "has max_depth 2, not the 0 of");
-  expectExit("merge " + a + " " + a + " -o " + dir + "/x.exr", 2, "has seed 1, as an earlier input: not independent");
+  expectExit("merge " + a + " " + a + " -o " + dir + "/x.exr", 2, "has seed 1 at pixel 0,0, as an earlier input");
   expectExit("merge " + a + " -o " + dir + "/x.exr", 2, "at least two renders");
   CliRun otherScene = manylight("render " + kColoredCorner + " --method pt --spp 8 --width 24 --height 24 -o " + dir + "/corner.exr");
   ASSERT_EQ(otherScene.exitCode, 0) << otherScene.output;
   expectExit("merge " + a + " " + dir + "/corner.exr -o " + dir + "/x.exr", 2, "has manylight.scene 'colored-corner.gltf'");
+}
+
+// Windows of the frame (--crop) of two seeds merge into exactly the image the merge of the two seeds'
+// whole-frame renders gives (the path tracer's windows are its pixels, bit for bit). A seed whose windows
+// leave a gap, windows that overlap, a window of another frame and a damaged file are refused, naming
+// the pixels or the file.
+TEST(Cli, MergeAssemblesWindowsOfSeedsAndRefusesGapsOverlapsAndDamagedParts) {
+  const std::string dir = tempDir("cli-merge-windows");
+  auto render = [&](const std::string& name, const std::string& args) {
+    CliRun r = manylight("render " + kCornell + " --method pt --spp 4 --height 16 -o " + dir + "/" + name + ".exr " + args);
+    EXPECT_EQ(r.exitCode, 0) << r.output;
+    return dir + "/" + name + ".exr";
+  };
+  const std::string whole1 = render("whole1", "--width 24 --seed 1"), whole2 = render("whole2", "--width 24 --seed 2");
+  const std::string left1 = render("left1", "--width 24 --seed 1 --crop 0,0,10,16");
+  const std::string right1 = render("right1", "--width 24 --seed 1 --crop 10,0,24,16");
+  const std::string top2 = render("top2", "--width 24 --seed 2 --crop 0,0,24,3");
+  const std::string bottom2 = render("bottom2", "--width 24 --seed 2 --crop 0,3,24,16");
+  ASSERT_EQ(manylight("merge " + whole1 + " " + whole2 + " -o " + dir + "/wholes.exr").exitCode, 0);
+  CliRun windows = manylight("merge " + left1 + " " + top2 + " " + right1 + " " + bottom2 + " -o " + dir + "/windows.exr");
+  ASSERT_EQ(windows.exitCode, 0) << windows.output;
+  std::map<std::string, std::string> header;
+  const Image merged = readExr(dir + "/windows.exr", &header), wholes = readExr(dir + "/wholes.exr");
+  ASSERT_EQ(merged.width, 24u);
+  ASSERT_EQ(merged.height, 16u);
+  EXPECT_EQ(rmse(merged, wholes), 0.0);
+  EXPECT_GT(imageMean(merged), 0.0);
+  EXPECT_EQ(header["manylight.spp"], "8");
+  EXPECT_EQ(header["manylight.merged"], "4");
+  const nlohmann::json settings = nlohmann::json::parse(header["manylight.settings"]);
+  EXPECT_EQ(settings["seed"], nlohmann::json::parse("[1, 2]"));
+  EXPECT_TRUE(settings["crop"].is_null());
+
+  const std::string x = " -o " + dir + "/x.exr";
+  expectExit("merge " + left1 + " " + right1 + " " + top2 + x, 2,
+             "the renders of seed 2 leave 312 of the frame's pixels uncovered, within --crop 0,3,24,16 (the first: pixel 0,3)");
+  const std::string middle1 = render("middle1", "--width 24 --seed 1 --crop 8,0,12,16");
+  expectExit("merge " + left1 + " " + right1 + " " + middle1 + x, 2, "middle1.exr has seed 1 at pixel 8,0, as an earlier input");
+  const std::string narrow = render("narrow", "--width 20 --seed 3 --crop 0,0,10,16");
+  expectExit("merge " + left1 + " " + narrow + x, 2, "is of a 20x16 frame, not the size of");
+  const std::string truncated = dir + "/truncated.exr";
+  std::filesystem::copy_file(right1, truncated);
+  std::filesystem::resize_file(truncated, std::filesystem::file_size(right1) / 2);
+  CliRun damaged = manylight("merge " + left1 + " " + truncated + x);
+  EXPECT_NE(damaged.exitCode, 0);
+  EXPECT_NE(damaged.output.find(truncated + ": cannot read EXR"), std::string::npos) << damaged.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/x.exr"));
+}
+
+// Files are written under a temporary name and renamed once whole: a render killed before it finishes
+// leaves nothing at its output path, and a write that fails part-way leaves neither a part-written file
+// nor its temporary.
+TEST(Cli, AKilledRenderOrAFailedWriteLeavesNoFileAtTheOutputPath) {
+  const std::string dir = tempDir("cli-killed");
+  const std::string out = dir + "/out.exr";
+  // A render of hours, killed after two seconds.
+  const int status = std::system(("timeout -s KILL 2 " + std::string(MANYLIGHT_BINARY) + " render " + kCornell +
+                                  " --method pt --spp 1000000 --width 64 --height 64 -o " + out + " --png " + dir +
+                                  "/out.png > " + dir + "/log.txt 2>&1").c_str());
+  EXPECT_NE(status, 0);
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out.png"));
+
+  const std::string file = dir + "/failed.exr";
+  EXPECT_THROW(writeThroughTemporary(file,
+                                     [](const std::string& partial) {
+                                       std::ofstream(partial) << "half of a file";
+                                       throw std::runtime_error("disk full");
+                                     }),
+               std::runtime_error);
+  size_t left = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) left += entry.path().filename() != "log.txt";
+  EXPECT_EQ(left, 0u);
 }
 
 // Progressive renders of other lengths (as a time budget gives on machines of other speeds) merge, weighted

@@ -298,7 +298,7 @@ TEST_F(Correctness, TwoAlbedoFurnaceSphereIsRightInEveryChannel) {
     expectCleanRender(out);
     // Which half each pixel sees follows from its camera ray; compare each half's mean with L_i.
     SceneCamera cam = loadGltf(path).camera;
-    gpu::Camera c = makeCamera(cam, 16, 16);
+    gpu::Camera c = makeCamera(cam, Film::whole(16, 16));
     glm::dvec3 sum[2] = {glm::dvec3(0), glm::dvec3(0)};
     int count[2] = {0, 0};
     for (uint32_t y = 0; y < 16; ++y)

@@ -1,6 +1,7 @@
 // Pieces every camera-side estimator shares: camera rays and next-event estimation.
 #ifndef INTEGRATOR_GLSL
 #define INTEGRATOR_GLSL
+#include "lib/film.glsl"
 #include "lib/lights.glsl"
 #include "lib/random.glsl"
 
@@ -15,9 +16,9 @@ vec2 pixelJitter(uint pixelIndex, uint index, uint seed) {
   return vec2(unitFloat(point.x), unitFloat(point.y));
 }
 
-// Camera ray through a jittered point of the pixel (box filter).
-void cameraRay(Camera cam, uvec2 imageSize, uvec2 pixel, vec2 jitter, out vec3 origin, out vec3 dir) {
-  vec2 ndc = (vec2(pixel) + jitter) / vec2(imageSize) * 2.0 - 1.0;
+// Camera ray through a jittered point of a pixel of the whole frame (box filter).
+void cameraRay(Camera cam, uvec2 pixel, vec2 jitter, out vec3 origin, out vec3 dir) {
+  vec2 ndc = (vec2(pixel) + jitter) / vec2(cam.frameSize) * 2.0 - 1.0;
   vec2 screen = vec2(ndc.x * cam.tanHalfFovY * cam.aspect, -ndc.y * cam.tanHalfFovY);
   origin = cam.position;
   dir = normalize(cam.forward + screen.x * cam.right + screen.y * cam.up);

@@ -170,17 +170,25 @@ struct Light {
 };
 GPU_SIZE(Light, 64)
 
+// A pinhole camera and its film: the whole frame's pixels, and the window of them a render's image holds
+// (--crop; the whole frame otherwise). Image pixel i is frame pixel windowOrigin + (i % windowSize.x,
+// i / windowSize.x), and its rays and random streams are that frame pixel's (film.glsl), so windows of
+// one frame tile its image exactly.
 struct Camera {
   vec3 position;
   float tanHalfFovY;
   vec3 forward;
-  float aspect;
+  float aspect;       // of the whole frame
   vec3 right;
   float pad0;
   vec3 up;
   float pad1;
+  uvec2 frameSize;
+  uvec2 windowOrigin;
+  uvec2 windowSize;
+  uvec2 pad2;
 };
-GPU_SIZE(Camera, 64)
+GPU_SIZE(Camera, 96)
 
 // The scene as the shaders see it. The BVH's nodes and triangles, the triangles' shading, the vertices,
 // materials and lights are read as texels, through GpuScene::sceneTexels (bvh.glsl, scene_texels.glsl);
@@ -214,7 +222,7 @@ struct SceneData {
   float scale;
   uint environmentLight;  // its index in the light list, or NO_LIGHT
 };
-GPU_SIZE(SceneData, 24 + 64 + 32 + 8)
+GPU_SIZE(SceneData, 24 + 96 + 32 + 8)
 
 // Specialization constant ids: feature variants a scene may not call for, so the pipeline is compiled
 // without them (less JIT time on lavapipe, no dead branches).

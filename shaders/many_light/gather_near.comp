@@ -28,7 +28,7 @@ void main() {
     if (!left) {
       VplReceiver receiver = vplReceiver(scene, x);
       LightModel model = LightModel(pc.diffuseEmission != 0u, SPHERICAL_LIGHTS, VSL_SAMPLES);
-      LightPair pair = lightPair(scene, vpl, x, receiver, model, vslPairSeed(candidate.pixel, vpl, pc.seed));
+      LightPair pair = lightPair(scene, vpl, x, receiver, model, vslPairSeed(pixelStreamKey(scene.camera, candidate.pixel), vpl, pc.seed));
       counts.nonFinite += pair.nonFinite;
       if (pair.valid && isNearPair(vpl, x, pair, pc.nearRadius)) {
         counts.rays++;

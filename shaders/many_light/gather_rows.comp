@@ -57,7 +57,7 @@ void main() {
       continue;  // the caustic's light is trace_caustics' (caustics.h), in the rows as in the columns
     VplReceiver receiver = vplReceiver(scene, x);
     LightModel model = LightModel(pc.diffuseEmission != 0u, SPHERICAL_LIGHTS, VSL_SAMPLES);
-    LightPair pair = lightPair(scene, vpl, x, receiver, model, vslPairSeed(pixel, vpl, pc.seed));
+    LightPair pair = lightPair(scene, vpl, x, receiver, model, vslPairSeed(pixelStreamKey(scene.camera, pixel), vpl, pc.seed));
     counts.nonFinite += pair.nonFinite;
     if (!pair.valid || isNearPair(vpl, x, pair, pc.nearRadius)) continue;  // gather_near's, as in the columns
     float w1 = min(1.0, pc.clampValue / pair.receiverPeak);

@@ -66,6 +66,9 @@ void main() {
     }
   }
   const vec3 weight = x.valid != HIT_NONE ? x.weight : vec3(0.0);
+  // Spheres' samples per (receiver, light): a pixel's keyed by its frame pixel; a compensation vertex's
+  // by its slot in the receiver list (filled in the order paths reach it).
+  const uint pairKey = WEIGHTED_RECEIVERS ? pixel : pixelStreamKey(scene.camera, pixel);
   vec3 sum = vec3(0.0), removed = vec3(0.0);
   VplReceiver receiver;
   if (x.valid != HIT_NONE) receiver = vplReceiver(scene, x);
@@ -75,7 +78,7 @@ void main() {
     Vpl vpl = loadEntryLightForSubgroup(lights, i);
     if (x.valid == HIT_NONE || (skipCausticLights && (vpl.key & LIGHT_KEY_CAUSTIC) != 0u)) continue;
     LightModel model = LightModel(VPL_EMISSION_DIFFUSE, SPHERICAL_LIGHTS, VSL_SAMPLES);
-    LightPair pair = lightPair(scene, vpl, x, receiver, model, vslPairSeed(pixel, vpl, pc.seed));
+    LightPair pair = lightPair(scene, vpl, x, receiver, model, vslPairSeed(pairKey, vpl, pc.seed));
     counts.nonFinite += pair.nonFinite;
     if (!pair.valid || isNearPair(vpl, x, pair, pc.nearRadius)) continue;  // near pairs: gather_near's
     vec3 vplOrigin = pair.vplOrigin;

@@ -2,6 +2,7 @@
 // the receiver factor clamping bounds, and whether row-column sampling's near field takes the pair.
 #ifndef LIGHT_PAIR_GLSL
 #define LIGHT_PAIR_GLSL
+#include "lib/film.glsl"
 #include "many_light/light_record.glsl"
 #include "many_light/vsl.glsl"
 

@@ -107,20 +107,18 @@ bool splatToCamera(SceneData scene, Surface x, vec3 dir, vec3 flux, inout Sample
   if (maxComponent(f) <= 0.0) return false;
   vec2 screen = vec2(dot(fromCamera, cam.right), dot(fromCamera, cam.up)) / depth;
   vec2 ndc = vec2(screen.x / (cam.tanHalfFovY * cam.aspect), -screen.y / cam.tanHalfFovY);
-  vec2 raster = (ndc + 1.0) * 0.5 * vec2(pc.imageSize);
-  if (any(lessThan(raster, vec2(0.0))) || any(greaterThanEqual(raster, vec2(pc.imageSize)))) return false;
-  uvec2 pixel = min(uvec2(raster), pc.imageSize - 1u);
+  uint index;
+  if (!imagePixelAt(cam, (ndc + 1.0) * 0.5 * vec2(cam.frameSize), index)) return false;
   counts.rays++;
   if (occluded(scene, offsetRayOrigin(scene, x.position, x.geometricNormal), toCamera, dist)) return false;
   float cosCamera = depth / dist;
-  float pixelArea = 4.0 * cam.tanHalfFovY * cam.tanHalfFovY * cam.aspect / float(pc.imageSize.x * pc.imageSize.y);
+  float pixelArea = 4.0 * cam.tanHalfFovY * cam.tanHalfFovY * cam.aspect / float(cam.frameSize.x * cam.frameSize.y);
   float cosIn = dot(-dir, x.geometricNormal);
   vec3 value = flux * f * ((wi.z / cosIn) * cosOut / (dist * dist * cosCamera * cosCamera * cosCamera * pixelArea));
   if (!isFinite(value)) {
     counts.nonFinite++;
     return false;
   }
-  uint index = pixel.y * pc.imageSize.x + pixel.x;
   atomicAddRgb(pc.direct, index, value * pc.directScale);
   atomicAddRgb(pc.layer, index, value * pc.layerScale);
   return true;

@@ -44,7 +44,7 @@ void main() {
   if (local < pc.pixelCount && x.valid != HIT_NONE) {
     vec3 added = vec3(0.0);
     for (uint j = 0u; j < pc.pathsPerHit; ++j) {
-      Rng rng = rngCreate(pixel, pc.sampleIndex * pc.pathsPerHit + j, pc.seed ^ 0xc0ffee11u);
+      Rng rng = rngCreate(pixelStreamKey(scene.camera, pixel), pc.sampleIndex * pc.pathsPerHit + j, pc.seed ^ 0xc0ffee11u);
       Surface s = fromRecord(x.surface);
       const bool xLeavesCausticsOut = pc.causticsApart != 0u && leavesCausticsOut(x);
       const bool xSeenDirectly = x.valid == HIT_SEEN_DIRECTLY;

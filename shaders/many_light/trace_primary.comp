@@ -37,13 +37,13 @@ void main() {
   SceneData scene = SceneRef(pc.scene).data;
   SampleCounts counts = noCounts();
   if (local < pc.pixelCount) {
-    uvec2 pixel = uvec2(pixelIndex % pc.imageSize.x, pixelIndex / pc.imageSize.x);
-    Rng rng = rngCreate(pixelIndex, pc.sampleIndex, pc.seed);
-    Rng partRng = rngCreate(pixelIndex, pc.sampleIndex, pc.seed ^ (pc.directFirst * 0x9e3779b9u));
+    const uint key = pixelStreamKey(scene.camera, pixelIndex);
+    Rng rng = rngCreate(key, pc.sampleIndex, pc.seed);
+    Rng partRng = rngCreate(key, pc.sampleIndex, pc.seed ^ (pc.directFirst * 0x9e3779b9u));
     const bool firstPart = pc.directFirst == 0u;
     vec3 origin, dir;
-    vec2 jitter = pixelJitter(pixelIndex, pc.pixelSamples.first + pc.sampleIndex, pc.pixelSamples.seed);
-    cameraRay(scene.camera, pc.imageSize, pixel, jitter, origin, dir);
+    vec2 jitter = pixelJitter(key, pc.pixelSamples.first + pc.sampleIndex, pc.pixelSamples.seed);
+    cameraRay(scene.camera, framePixel(scene.camera, pixelIndex), jitter, origin, dir);
     PrimaryHit record;
     record.valid = HIT_NONE;
     vec3 L = vec3(0.0);

@@ -124,7 +124,6 @@ struct CausticPush {
   DeviceAddress counters;
   vec3 casterCenter;           // a sphere around every caustic caster of the scene
   float casterRadius;
-  uvec2 imageSize;
   uint particleOffset;
   uint particleCount;          // of this dispatch
   uint sampleIndex;
@@ -134,7 +133,7 @@ struct CausticPush {
   uint maxBounces;             // free particles' vertices at most (generate_vpls' bound)
   uint rouletteDepth;          // ... and Russian roulette from this bounce on (generate_vpls')
 };
-GPU_SIZE(CausticPush, 88)
+GPU_SIZE(CausticPush, 80)
 
 // trace_primary.comp: camera rays for one pixel sample; direct light by next-event estimation.
 struct TracePrimaryPush {
@@ -142,8 +141,7 @@ struct TracePrimaryPush {
   DeviceAddress hits;      // PrimaryHit[pixelCount] for this sample
   DeviceAddress direct;    // vec4[] per pixel: emission + direct light, w = sample count
   DeviceAddress counters;
-  uvec2 imageSize;
-  uint pixelOffset;
+    uint pixelOffset;
   uint pixelCount;
   uint sampleIndex;
   uint seed;
@@ -158,7 +156,7 @@ struct TracePrimaryPush {
   uint directPart;
   uint pad;
 };
-GPU_SIZE(TracePrimaryPush, 88)
+GPU_SIZE(TracePrimaryPush, 80)
 // Light samples per hit in one trace_primary dispatch: each is a shadow ray's traversal, at every
 // surface of a near-mirror chain, inside llvmpipe's 65535 loop iterations per invocation.
 GPU_CONST TRACE_PRIMARY_DIRECT_PART = 16u;

@@ -6,12 +6,12 @@
 
 GPU_NAMESPACE_BEGIN
 
-// trace_paths.comp: one path per pixel of [pixelOffset, pixelOffset + pixelCount) for sample `sampleIndex`.
+// trace_paths.comp: one path per image pixel of [pixelOffset, pixelOffset + pixelCount) for sample
+// `sampleIndex` (the camera's film maps image pixels to the frame's: film.glsl).
 struct PathTracePush {
   DeviceAddress scene;         // SceneData
   DeviceAddress accumulation;  // vec4[] per pixel: rgb sum of finite samples, w = their count
   DeviceAddress counters;      // RenderCounters
-  uvec2 imageSize;
   uint pixelOffset;
   uint pixelCount;
   uint sampleIndex;
@@ -22,7 +22,7 @@ struct PathTracePush {
   uint sobolBounces;  // bounces whose light point and BRDF direction are scrambled Sobol' points; 0 = none
   uint pad;           // to the 8-byte alignment of the addresses
 };
-GPU_SIZE(PathTracePush, 72)
+GPU_SIZE(PathTracePush, 64)
 
 GPU_NAMESPACE_END
 #endif

@@ -67,12 +67,12 @@ void main() {
   SceneData scene = SceneRef(pc.scene).data;
   SampleCounts counts = noCounts();
   if (local < pc.pixelCount) {
-    uvec2 pixel = uvec2(pixelIndex % pc.imageSize.x, pixelIndex / pc.imageSize.x);
-    Rng rng = rngCreate(pixelIndex, pc.sampleIndex, pc.seed);
+    const uint key = pixelStreamKey(scene.camera, pixelIndex);
+    Rng rng = rngCreate(key, pc.sampleIndex, pc.seed);
     vec3 origin, dir;
-    vec2 jitter = pixelJitter(pixelIndex, pc.pixelSamples.first + pc.sampleIndex, pc.pixelSamples.seed);
-    cameraRay(scene.camera, pc.imageSize, pixel, jitter, origin, dir);
-    QmcPixel qmc = QmcPixel(pc.sampleIndex, pcgHash(pixelIndex ^ pcgHash(pc.seed ^ 0x3c6ef372u)));
+    vec2 jitter = pixelJitter(key, pc.pixelSamples.first + pc.sampleIndex, pc.pixelSamples.seed);
+    cameraRay(scene.camera, framePixel(scene.camera, pixelIndex), jitter, origin, dir);
+    QmcPixel qmc = QmcPixel(pc.sampleIndex, pcgHash(key ^ pcgHash(pc.seed ^ 0x3c6ef372u)));
     vec3 L = tracePath(scene, origin, dir, qmc, rng, counts.rays);
     accumulateSample(Vec4s(pc.accumulation), pixelIndex, L, counts);
   }

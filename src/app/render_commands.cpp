@@ -208,6 +208,7 @@ int explainCommand(int argc, char** argv) {
     printMethodPlan(planMethod(c->render, features));
     return 0;
   }
+  refuseAWindowToThePlan(c->render);
   AutoPlan plan;
   std::unique_ptr<VulkanContext> ctx;
   if (c->render.autoPlan.pilotLights == 0) {

@@ -99,9 +99,12 @@ nlohmann::json renderStatsJson(const VulkanContext& ctx, const nlohmann::json& s
 }
 
 void writeJsonFile(const std::string& path, const nlohmann::json& value) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot write");
-  out << value.dump(2) << "\n";
+  writeThroughTemporary(path, [&](const std::string& partial) {
+    std::ofstream out(partial);
+    out << value.dump(2) << "\n";
+    out.close();
+    if (!out) throw std::runtime_error(path + ": cannot write");
+  });
 }
 
 }  // namespace manylight

@@ -128,19 +128,22 @@ void writeSweepCsv(const std::string& path, const nlohmann::json& results) {
   std::set<std::string> passNames;
   for (const auto& row : results)
     for (auto it = row["passes"].begin(); it != row["passes"].end(); ++it) passNames.insert(it.key());
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot write");
-  out << "curve,label,args,wall_ms,gpu_ms,rmse,rel_mse,mean_ratio_r,mean_ratio_g,mean_ratio_b";
-  for (const auto& p : passNames) out << ",gpu_ms_" << p;
-  out << "\n";
-  for (const auto& row : results) {
-    out << row["curve"].get<std::string>() << "," << row["label"].get<std::string>() << ","
-        << row["args"].get<std::string>() << "," << row["wall_ms"].get<double>() << "," << row["gpu_ms"].get<double>()
-        << "," << row["rmse"].get<double>() << "," << row["rel_mse"].get<double>();
-    for (int c = 0; c < 3; ++c) out << "," << row["mean_ratio"][c].get<double>();
-    for (const auto& p : passNames) out << "," << (row["passes"].contains(p) ? row["passes"][p].get<double>() : 0.0);
+  writeThroughTemporary(path, [&](const std::string& partial) {
+    std::ofstream out(partial);
+    out << "curve,label,args,wall_ms,gpu_ms,rmse,rel_mse,mean_ratio_r,mean_ratio_g,mean_ratio_b";
+    for (const auto& p : passNames) out << ",gpu_ms_" << p;
     out << "\n";
-  }
+    for (const auto& row : results) {
+      out << row["curve"].get<std::string>() << "," << row["label"].get<std::string>() << ","
+          << row["args"].get<std::string>() << "," << row["wall_ms"].get<double>() << "," << row["gpu_ms"].get<double>()
+          << "," << row["rmse"].get<double>() << "," << row["rel_mse"].get<double>();
+      for (int c = 0; c < 3; ++c) out << "," << row["mean_ratio"][c].get<double>();
+      for (const auto& p : passNames) out << "," << (row["passes"].contains(p) ? row["passes"][p].get<double>() : 0.0);
+      out << "\n";
+    }
+    out.close();
+    if (!out) throw std::runtime_error(path + ": cannot write");
+  });
 }
 
 }  // namespace manylight

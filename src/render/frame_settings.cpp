@@ -17,6 +17,53 @@ const OptionTable<FrameSettings>& FrameSettings::seedOptions() {
   return table;
 }
 
+namespace {
+
+// --crop X0,Y0,X1,Y1: four integers; that the window lies in the frame is film()'s check (the frame's
+// size may be given after it).
+Option<FrameSettings> cropOption() {
+  Option<FrameSettings> o{"--crop", "X0,Y0,X1,Y1",
+                          "render only the frame's pixels [X0,X1) x [Y0,Y1) (from the top-left), as the whole frame's "
+                          "render renders them: windows that tile the frame merge into its image (manylight merge)",
+                          FrameSettings::kGroup};
+  o.parse = [n = o.name](FrameSettings& f, const std::string& text) {
+    uint32_t v[4];
+    size_t start = 0;
+    for (int i = 0; i < 4; ++i) {
+      const size_t comma = text.find(',', start);
+      if ((i < 3) != (comma != std::string::npos))
+        throw UsageError(n + ": expected four integers X0,Y0,X1,Y1, got '" + text + "'");
+      v[i] = uint32_t(option_detail::parseInteger(n, text.substr(start, i < 3 ? comma - start : std::string::npos), 0, 16384));
+      start = comma + 1;
+    }
+    if (v[2] <= v[0] || v[3] <= v[1])
+      throw UsageError(n + " " + text + ": the window is empty (X1 must exceed X0 and Y1 exceed Y0)");
+    f.crop = PixelWindow{v[0], v[1], v[2], v[3]};
+  };
+  o.format = [](const FrameSettings& f) -> std::optional<std::string> {
+    if (!f.crop) return std::nullopt;
+    const PixelWindow& w = *f.crop;
+    return std::to_string(w.x0) + "," + std::to_string(w.y0) + "," + std::to_string(w.x1) + "," + std::to_string(w.y1);
+  };
+  o.json = [](const FrameSettings& f) {
+    if (!f.crop) return nlohmann::json(nullptr);
+    return nlohmann::json::array({f.crop->x0, f.crop->y0, f.crop->x1, f.crop->y1});
+  };
+  return o;
+}
+
+}  // namespace
+
+Film FrameSettings::film() const {
+  if (!crop) return Film::whole(width, height);
+  const PixelWindow& w = *crop;
+  if (w.x1 > width || w.y1 > height)
+    throw UsageError("--crop " + std::to_string(w.x0) + "," + std::to_string(w.y0) + "," + std::to_string(w.x1) + "," +
+                     std::to_string(w.y1) + " reaches outside the " + std::to_string(width) + "x" + std::to_string(height) +
+                     " frame");
+  return Film{width, height, w.x0, w.y0, w.x1 - w.x0, w.y1 - w.y0};
+}
+
 const OptionTable<FrameSettings>& FrameSettings::options() {
   static const OptionTable<FrameSettings> table = [] {
     OptionTable<FrameSettings> all = sizeOptions();
@@ -24,6 +71,7 @@ const OptionTable<FrameSettings>& FrameSettings::options() {
                                 "samples per pixel (default: 64 for pt; for the many-light methods primary hits per "
                                 "pixel, each gathering every light: 1, at most 1024)"));
     append(all, seedOptions());
+    all.push_back(cropOption());
     return all;
   }();
   return table;

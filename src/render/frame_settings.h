@@ -5,8 +5,15 @@
 #include <optional>
 
 #include "render/options.h"
+#include "scene/scene.h"
 
 namespace manylight {
+
+// A window of the frame, in its pixels from the top-left: columns [x0, x1), rows [y0, y1).
+struct PixelWindow {
+  uint32_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool operator==(const PixelWindow&) const = default;
+};
 
 struct FrameSettings {
   static constexpr const char* kGroup = "image";
@@ -15,6 +22,11 @@ struct FrameSettings {
   // Samples per pixel: the path tracer's (64 where unset), or a many-light render's primary hits, each
   // gathering every light (1 where unset).
   std::optional<uint32_t> samplesPerPixel;
+  // The window of the frame the image holds (--crop); unset: the whole frame. Its pixels are the whole
+  // frame's render's, so renders of windows that tile the frame merge into that render's image.
+  std::optional<PixelWindow> crop;
+  // What the image holds of the width x height frame: UsageError where the crop leaves it.
+  Film film() const;
   static const OptionTable<FrameSettings>& options();      // all of them
   static const OptionTable<FrameSettings>& sizeOptions();  // --width, --height: commands that size an image
   static const OptionTable<FrameSettings>& seedOptions();  // --seed

@@ -8,12 +8,27 @@
 #include <ImfStringAttribute.h>
 #include <stb_image_write.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <set>
 #include <stdexcept>
 
 namespace manylight {
+void writeThroughTemporary(const std::string& path, const std::function<void(const std::string&)>& write) {
+  const std::string partial = path + ".partial-" + std::to_string(getpid());
+  try {
+    write(partial);
+    std::filesystem::rename(partial, path);  // within one folder: the name is replaced at once
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(partial, ignored);
+    throw;
+  }
+}
 
 void writeExr(const std::string& path, const Image& image, const std::map<std::string, std::string>& attributes,
               const std::map<std::string, Image>& layers) {
@@ -35,9 +50,11 @@ void writeExr(const std::string& path, const Image& image, const std::map<std::s
     addChannels("", image);
     for (const auto& [name, layer] : layers) addChannels(name + ".", layer);
     for (const auto& [key, value] : attributes) header.insert(key, Imf::StringAttribute(value));
-    Imf::OutputFile file(path.c_str(), header);
-    file.setFrameBuffer(fb);
-    file.writePixels(int(image.height));
+    writeThroughTemporary(path, [&](const std::string& partial) {
+      Imf::OutputFile file(partial.c_str(), header);
+      file.setFrameBuffer(fb);
+      file.writePixels(int(image.height));
+    });
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": cannot write EXR: " + e.what());
   }
@@ -97,8 +114,10 @@ void writePng(const std::string& path, const Image& image, bool applyToneMap) {
       v = applyToneMap ? srgbEncode(toneMap(v)) : std::clamp(v, 0.0f, 1.0f);
       rgb[i * 3 + c] = uint8_t(std::lround(255 * v));
     }
-  if (!stbi_write_png(path.c_str(), int(image.width), int(image.height), 3, rgb.data(), int(image.width * 3)))
-    throw std::runtime_error(path + ": cannot write PNG");
+  writeThroughTemporary(path, [&](const std::string& partial) {
+    if (!stbi_write_png(partial.c_str(), int(image.width), int(image.height), 3, rgb.data(), int(image.width * 3)))
+      throw std::runtime_error(path + ": cannot write PNG");
+  });
 }
 
 double sumRgb(const std::vector<glm::vec4>& pixels) {

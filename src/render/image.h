@@ -2,6 +2,7 @@
 #pragma once
 #include <glm/glm.hpp>
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -13,6 +14,11 @@ struct Image {
   uint32_t height = 0;
   std::vector<glm::vec4> pixels;  // row-major, top row first, linear radiometric RGB
 };
+
+// Writes a file as write(a temporary name beside `path`), renamed to `path` once whole: a process
+// killed while writing (a farm's cancelled task) leaves no part-written file at its output path. Every
+// file the program writes goes through it.
+void writeThroughTemporary(const std::string& path, const std::function<void(const std::string&)>& write);
 
 // Header attributes are written as EXR string attributes (e.g. "manylight.method"). Each layer of the
 // same size is written as the channels NAME.R, NAME.G, NAME.B beside R, G, B.

@@ -135,7 +135,7 @@ GpuScene uploadScene(VulkanContext& ctx, const Scene& scene) {
     if (lights[i].type == gpu::LIGHT_ENVIRONMENT) g.data.environmentLight = i;
   if (scene.environment) uploadEnvironment(ctx, *scene.environment, g);
   g.camera = scene.camera;
-  setCamera(ctx, g, makeCamera(scene.camera, 1, 1));
+  setCamera(ctx, g, makeCamera(scene.camera, Film::whole(1, 1)));
 
   g.summary.triangles = scene.triangles.size();
   g.summary.vertices = scene.vertices.size();
@@ -165,8 +165,12 @@ void setCamera(VulkanContext& ctx, GpuScene& g, const gpu::Camera& camera) {
   uploadBytes(ctx, g.sceneData, &g.data, sizeof(g.data));
 }
 
+void setFilm(VulkanContext& ctx, GpuScene& g, const Film& film) {
+  setCamera(ctx, g, makeCamera(g.camera, film));
+}
+
 void setImageSize(VulkanContext& ctx, GpuScene& g, uint32_t width, uint32_t height) {
-  setCamera(ctx, g, makeCamera(g.camera, width, height));
+  setFilm(ctx, g, Film::whole(width, height));
 }
 
 void destroyGpuScene(VulkanContext&, GpuScene& g) {

@@ -61,7 +61,9 @@ void specialiseShaders(GpuScene& gpuScene, bool specialise);
 
 GpuScene uploadScene(VulkanContext& ctx, const Scene& scene);
 void setCamera(VulkanContext& ctx, GpuScene& gpuScene, const gpu::Camera& camera);
-// The scene's own camera with the aspect of a width x height image.
+// The scene's own camera on a film (a window of its frame, or the whole of it).
+void setFilm(VulkanContext& ctx, GpuScene& gpuScene, const Film& film);
+// ... on the whole frame of a width x height image.
 void setImageSize(VulkanContext& ctx, GpuScene& gpuScene, uint32_t width, uint32_t height);
 // Releases its buffers now (they are also released with it): tests that measure device memory need it.
 void destroyGpuScene(VulkanContext& ctx, GpuScene& gpuScene);

@@ -7,14 +7,17 @@
 
 namespace manylight {
 
-gpu::Camera makeCamera(const SceneCamera& c, uint32_t width, uint32_t height) {
+gpu::Camera makeCamera(const SceneCamera& c, const Film& film) {
   gpu::Camera cam{};
   cam.position = c.position;
   cam.forward = glm::normalize(c.forward);
   cam.right = glm::normalize(glm::cross(cam.forward, c.up));
   cam.up = glm::cross(cam.right, cam.forward);
   cam.tanHalfFovY = std::tan(c.yfov * 0.5f);
-  cam.aspect = float(width) / float(height);
+  cam.aspect = float(film.frameWidth) / float(film.frameHeight);
+  cam.frameSize = {film.frameWidth, film.frameHeight};
+  cam.windowOrigin = {film.x0, film.y0};
+  cam.windowSize = {film.width, film.height};
   return cam;
 }
 

@@ -78,8 +78,18 @@ struct Scene {
 // space, and "(framed from +Z: the file has no camera)" where it was framed.
 std::string describeCamera(const Scene& scene);
 
-// The pinhole camera for an image of width x height (aspect from the output size, as glTF asks).
-gpu::Camera makeCamera(const SceneCamera& camera, uint32_t width, uint32_t height);
+// The pixels a render's image holds of the camera's whole frame: all of it, or a window (--crop) whose
+// pixels are traced as the whole frame's render traces them (film.glsl), so windows tile its image.
+struct Film {
+  uint32_t frameWidth = 1, frameHeight = 1;
+  uint32_t x0 = 0, y0 = 0, width = 1, height = 1;  // the window: frame pixels [x0, x0 + width) x [y0, y0 + height)
+  static Film whole(uint32_t width, uint32_t height) { return Film{width, height, 0, 0, width, height}; }
+  bool isWhole() const { return width == frameWidth && height == frameHeight; }
+  uint64_t framePixels() const { return uint64_t(frameWidth) * frameHeight; }
+};
+
+// The pinhole camera for a film (the aspect of its whole frame, as glTF asks of the output size).
+gpu::Camera makeCamera(const SceneCamera& camera, const Film& film);
 
 // SceneData.scale: the largest extent of the bounds rounded up to a power of two (1 for empty or
 // degenerate bounds). Length tolerances in the shaders are relative to it.

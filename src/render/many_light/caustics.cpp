@@ -36,7 +36,6 @@ void Caustics::trace(uint32_t sample) {
       push.counters = frame_.counters.address();
       push.casterCenter = casterCenter_;
       push.casterRadius = casterRadius_;
-      push.imageSize = {frame_.width, frame_.height};
       push.particleOffset = first;
       push.particleCount = count;
       push.sampleIndex = sample;

@@ -39,7 +39,8 @@ class Caustics {
   void addTo(RenderOutput& out) const;
 
  private:
-  uint32_t particlesPerSample() const { return frame_.pixels() * kParticlesPerPixel; }
+  // Sized by the whole frame: a window's render traces the frame's particles, its own splats kept.
+  uint32_t particlesPerSample() const { return uint32_t(frame_.film.framePixels()) * kParticlesPerPixel; }
 
   ManyLightFrame& frame_;
   const uint32_t seed_;

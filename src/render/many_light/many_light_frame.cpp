@@ -6,10 +6,10 @@ namespace manylight {
 
 ManyLightFrame::ManyLightFrame(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
                                const ManyLightFrameConfig& settings)
-    : width(settings.width), height(settings.height), samplesPerPixel(settings.samplesPerPixel),
+    : film(settings.film), width(settings.film.width), height(settings.film.height), samplesPerPixel(settings.samplesPerPixel),
       samplesPerGroup(std::min(settings.samplesPerGroup, settings.samplesPerPixel)), runner(ctx),
       counters(ctx, runner), stage{ctx, pipelines, scene, runner, counters},
-      primary(stage, settings.width, settings.height, samplesPerGroup, settings.throughNearMirrors), lights(stage, settings.lights),
+      primary(stage, width, height, samplesPerGroup, settings.throughNearMirrors), lights(stage, settings.lights),
       gather(stage, settings.gather), direct(createBuffer(ctx, sizeof(glm::vec4) * pixels(), "direct light")),
       indirect(createBuffer(ctx, sizeof(glm::vec4) * pixels(), "VPL light")),
       removed(createBuffer(ctx, sizeof(glm::vec4) * pixels(), "clamped-away light")), nearRadius(samplesPerGroup, 0.0f) {
@@ -18,7 +18,7 @@ ManyLightFrame::ManyLightFrame(VulkanContext& ctx, PipelineLibrary& pipelines, G
   runner.recordSetup([&](VkCommandBuffer cmd) {
     for (Buffer* b : {&direct, &indirect, &removed}) vkCmdFillBuffer(cmd, b->buffer, 0, VK_WHOLE_SIZE, 0);
   });
-  setImageSize(ctx, scene, width, height);
+  setFilm(ctx, scene, film);
 }
 
 GatherTarget ManyLightFrame::pixelTarget(uint32_t slot) const {

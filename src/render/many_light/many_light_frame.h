@@ -15,7 +15,8 @@
 namespace manylight {
 
 struct ManyLightFrameConfig {
-  uint32_t width = 0, height = 0, samplesPerPixel = 1;
+  Film film;  // the image: the frame, or a window of it
+  uint32_t samplesPerPixel = 1;
   uint32_t samplesPerGroup = 1;  // primary hits held at once (ManyLightPlan's)
   LightSetConfig lights;
   GatherConfig gather;
@@ -36,7 +37,8 @@ struct ManyLightFrame {
   // the passes, the sample counts and the counters.
   void resolveInto(RenderOutput& out);
 
-  const uint32_t width, height, samplesPerPixel, samplesPerGroup;
+  const Film film;
+  const uint32_t width, height, samplesPerPixel, samplesPerGroup;  // width x height: the image's (the film's window)
   PassRunner runner;
   CounterBuffer counters;
   StageContext stage;

@@ -99,8 +99,14 @@ ManyLightPlan planManyLight(const FrameSettings& frame, const SettingsView<ManyL
   const bool spheres = model.model == LightModel::Spheres;
   const bool rowColumn = selection.selection == LightSelection::RowColumn;
   plan.selection = selection.selection;
-  plan.width = frame.width;
-  plan.height = frame.height;
+  const Film film = frame.film();
+  if (rowColumn && !film.isWhole())
+    throw UsageError("--crop with row-column sampling (--method mrcs): its rows are pixels drawn from the whole image, "
+                     "which a window does not hold, so windows would not tile the frame's image; render the whole frame, "
+                     "or windows of another method");
+  plan.width = film.width;
+  plan.height = film.height;
+  if (!film.isWhole()) plan.crop = film;
   plan.seed = frame.seed;
   plan.samplesPerPixel = manyLightSamplesPerPixel(frame);
   plan.samplesPerGroup = primaryHitsGroupSamples(plan.width, plan.height, plan.samplesPerPixel);
@@ -237,7 +243,7 @@ nlohmann::json clampJson(float clampValue) {
 namespace {
 
 ManyLightFrameConfig frameConfig(const ManyLightPlan& plan, float clamp) {
-  return ManyLightFrameConfig{plan.width, plan.height, plan.samplesPerPixel, plan.samplesPerGroup, plan.lights,
+  return ManyLightFrameConfig{plan.film(), plan.samplesPerPixel, plan.samplesPerGroup, plan.lights,
                               GatherConfig{plan.visibility, plan.model, clamp, plan.causticsApart},
                               plan.shadowMapSize, plan.throughNearMirrors};
 }

@@ -17,7 +17,6 @@ void PrimaryHits::trace(uint32_t sample, uint32_t seed, gpu::PixelSamples pixels
   push.hits = hits(slot.value_or(sample));
   push.direct = direct;
   push.counters = stage_.counters.address();
-  push.imageSize = {width_, height_};
   push.sampleIndex = sample;
   push.seed = seed;
   push.directSamples = directSamples;

@@ -54,6 +54,7 @@ MethodRun runPlanned(const MethodPlan& plan, VulkanContext& ctx, PipelineLibrary
 
 MethodRun runAutomatic(const RenderSettings& user, VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
                        const MethodCallbacks& callbacks) {
+  refuseAWindowToThePlan(user);
   if (callbacks.progress) callbacks.progress(0, passName(Pass::AutoPilot));
   PilotFacts pilot;
   AutoPlan plan = decidePlan(user, ctx, pipelines, scene, pilot);
@@ -81,6 +82,13 @@ MethodRun runAutomatic(const RenderSettings& user, VulkanContext& ctx, PipelineL
 
 }  // namespace
 
+void refuseAWindowToThePlan(const RenderSettings& settings) {
+  if (settings.frame.crop)
+    throw UsageError("--crop with --method auto: the plan's choices follow its pilot's timings, so windows of one "
+                     "frame could be rendered with different settings; plan the whole frame once (manylight explain) "
+                     "and give every window the settings it prints");
+}
+
 MethodPlan planMethod(const RenderSettings& settings, const SceneFeatures& scene) {
   MethodPlan p;
   p.settings = settings;
@@ -105,6 +113,7 @@ MethodPlan planMethod(const RenderSettings& settings, const SceneFeatures& scene
       break;
     }
     case Method::Auto:
+      refuseAWindowToThePlan(settings);
       // The plan reads the user's settings, and what of them the planned method does not read is only
       // known once it is planned (runMethod, explain): nothing is unused yet.
       p.stages = "the pilot, then the planned method's";

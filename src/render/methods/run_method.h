@@ -27,6 +27,8 @@ struct MethodPlan {
 // Host only. Not for --method auto, whose plan needs its pilot on the device (runMethod, `explain`).
 // UsageError where the settings contradict each other.
 MethodPlan planMethod(const RenderSettings& settings, const SceneFeatures& scene);
+// UsageError for --crop under the automatic plan: windows of one frame must share one plan.
+void refuseAWindowToThePlan(const RenderSettings& settings);
 
 struct MethodRun {
   RenderOutput output;

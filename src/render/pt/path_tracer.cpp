@@ -36,8 +36,10 @@ const OptionTable<PathTracerSettings>& PathTracerSettings::options() {
 PathTracerPlan planPathTracer(const FrameSettings& frame, const PathTracerSettings& settings,
                               const std::optional<ProgressiveIteration>& iteration) {
   PathTracerPlan plan;
-  plan.width = frame.width;
-  plan.height = frame.height;
+  const Film film = frame.film();
+  plan.width = film.width;
+  plan.height = film.height;
+  if (!film.isWhole()) plan.crop = film;
   plan.samplesPerPixel = frame.samplesPerPixel.value_or(kDefaultPathTracerSpp);
   plan.seed = frame.seed;
   plan.maxDepth = settings.maxDepth;
@@ -56,7 +58,7 @@ RenderOutput renderPathTraced(VulkanContext& ctx, PipelineLibrary& pipelines, Gp
   auto start = std::chrono::steady_clock::now();
   const uint32_t width = settings.width, height = settings.height;
   const uint32_t pixelCount = width * height;
-  setImageSize(ctx, scene, width, height);
+  setFilm(ctx, scene, settings.film());
   const Pipeline& trace = pipelines.get(passShader(Pass::TracePaths), sceneFeatureConstants(scene));
 
   Buffer accumulation = createBuffer(ctx, sizeof(glm::vec4) * pixelCount, "accumulation");
@@ -73,7 +75,6 @@ RenderOutput renderPathTraced(VulkanContext& ctx, PipelineLibrary& pipelines, Gp
           push.scene = scene.sceneData.address;
           push.accumulation = accumulation.address;
           push.counters = counters.address();
-          push.imageSize = {width, height};
           push.pixelOffset = first;
           push.pixelCount = count;
           push.sampleIndex = s;

@@ -1,0 +1,89 @@
+// --crop: a window of the frame renders the pixels the whole frame's render gives there (the same camera
+// rays and the same random streams, keyed by the frame pixel), so windows that tile the frame make its
+// image. The path tracer's windows are bit-identical; the many-light methods add some terms with float
+// atomics (the gathers' VPL light, caustic splats, compensation receivers), whose order of summation
+// varies from one run to the next, so they agree to float rounding.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "scene/gltf_loader.h"
+#include "test_support.h"
+
+namespace manylight::test {
+namespace {
+
+constexpr uint32_t kWidth = 24, kHeight = 16;
+
+struct Window {
+  uint32_t x0, y0, x1, y1;
+  std::string option() const {
+    return " --crop " + std::to_string(x0) + "," + std::to_string(y0) + "," + std::to_string(x1) + "," + std::to_string(y1);
+  }
+};
+
+// Windows that tile the 24x16 frame unevenly: a column, two rows of different heights, a single pixel.
+const std::vector<Window> kTiles = {{0, 0, 7, 16}, {7, 0, 24, 5}, {7, 5, 23, 16}, {23, 5, 24, 16}};
+
+class Crop : public GpuTest {
+ protected:
+  // The largest difference between a window's pixels and the whole frame's there, relative to the
+  // frame's brightest channel (every channel of every pixel, the error estimate layers not included).
+  double largestDifference(GpuScene& scene, const std::string& args) {
+    const Image whole = runArgs(scene, args, kWidth, kHeight).output.image;
+    double brightest = 0;
+    for (const glm::vec4& p : whole.pixels) brightest = std::max({brightest, double(p.x), double(p.y), double(p.z)});
+    EXPECT_GT(brightest, 0.0) << args;
+    double largest = 0;
+    uint32_t covered = 0;
+    for (const Window& w : kTiles) {
+      const RenderOutput out = runArgs(scene, args + w.option(), kWidth, kHeight).output;
+      expectCleanRender(out);
+      EXPECT_EQ(out.image.width, w.x1 - w.x0) << args << w.option();
+      EXPECT_EQ(out.image.height, w.y1 - w.y0) << args << w.option();
+      for (uint32_t y = 0; y < out.image.height; ++y)
+        for (uint32_t x = 0; x < out.image.width; ++x, ++covered) {
+          const glm::vec4 a = out.image.pixels[y * out.image.width + x];
+          const glm::vec4 b = whole.pixels[(w.y0 + y) * kWidth + w.x0 + x];
+          for (int c = 0; c < 3; ++c) largest = std::max(largest, std::abs(double(a[c]) - double(b[c])) / brightest);
+        }
+    }
+    EXPECT_EQ(covered, kWidth * kHeight);
+    return largest;
+  }
+};
+
+TEST_F(Crop, ThePathTracersWindowsAreTheWholeFramesPixels) {
+  GpuScene scene = uploadScene(context(), loadGltf(kCornell));
+  EXPECT_EQ(largestDifference(scene, "--method pt --spp 4"), 0.0);
+  EXPECT_EQ(largestDifference(scene, "--method pt --spp 2 --iterations 2"), 0.0);
+}
+
+// The corner light has near mirrors and caustic casters: windows of the light-traced caustics, of pixels
+// that gather through a mirror, of compensation paths and of spherical lights.
+TEST_F(Crop, TheManyLightMethodsWindowsAreTheWholeFramesPixels) {
+  GpuScene scene = uploadScene(context(), loadGltf(kCornerLight));
+  for (const char* args : {"--method vpl --lights 256", "--method vpl --lights 256 --compensate --spp 2",
+                           "--method vsl --lights 256", "--method vpl --lights 256 --visibility shadow-map"})
+    EXPECT_LT(largestDifference(scene, args), 1e-5) << args;
+}
+
+TEST_F(Crop, AWindowOutsideTheFrameAndTheMethodsThatLookAtTheWholeFrameAreRefused) {
+  GpuScene scene = uploadScene(context(), loadGltf(kCornell));
+  auto refusal = [&](const std::string& args) -> std::string {
+    try {
+      runArgs(scene, args, kWidth, kHeight);
+    } catch (const UsageError& e) {
+      return e.what();
+    }
+    return "(accepted)";
+  };
+  EXPECT_NE(refusal("--method pt --crop 0,0,25,16").find("reaches outside the 24x16 frame"), std::string::npos);
+  EXPECT_NE(refusal("--method pt --crop 4,0,4,16").find("the window is empty"), std::string::npos);
+  EXPECT_NE(refusal("--method pt --crop 0,0,4").find("expected four integers"), std::string::npos);
+  EXPECT_NE(refusal("--method mrcs --crop 0,0,8,8").find("row-column sampling"), std::string::npos);
+  EXPECT_NE(refusal("--method auto --crop 0,0,8,8").find("--method auto"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace manylight::test
