@@ -22,3 +22,10 @@ foreach(name bvh gltf brdf path_tracer vpl compensation compare cli correctness 
 endforeach()
 add_dependencies(cli_test manylight)
 add_dependencies(watch_test manylight)
+
+# The farm scripts (tools/slurm) on a one-node Slurm cluster the test starts and stops itself; needs
+# root (slurmd) and Debian's slurm-wlm and munge (tools/install-deps.sh).
+add_test(NAME Slurm.OneNodeClusterRendersTilesAndSeedsAndSurvivesFaults
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tests/slurm_cluster_test.sh $<TARGET_FILE:manylight>)
+set_tests_properties(Slurm.OneNodeClusterRendersTilesAndSeedsAndSurvivesFaults PROPERTIES
+                     ENVIRONMENT "${TEST_ENVIRONMENT}" TIMEOUT 300 SKIP_RETURN_CODE 77)

@@ -11,6 +11,7 @@ packages=(
   libopenexr-dev libstb-dev libgtest-dev
   libdraco-dev libmeshoptimizer-dev  # compressed glTF meshes (Draco, meshoptimizer)
   python3 python3-matplotlib
+  slurm-wlm munge  # the farm scripts' cluster test (tests/slurm_cluster_test.sh: a one-node cluster)
   # the sanitizer and fuzzer job (tools/run-sanitizers.sh): clang, its libFuzzer/ASan/UBSan runtimes (only
   # recommended by clang-14, so --no-install-recommends would skip them) and llvm-symbolizer (llvm-14) for
   # reports with file and line

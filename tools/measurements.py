@@ -575,6 +575,10 @@ MEASUREMENTS = [
         "/usr/bin/python3 tools/auto_prediction_check.py $m {d}",
     ], embedded_table, "24×18, 256 lights, three seeds a scene, each against a reference of the unbiased estimator "
        "that converges there."),
+    Measurement("farm", "A frame on a Slurm cluster: the scheduler's overhead, and what merged seeds are worth", [
+        "/usr/bin/python3 tools/slurm/farm_measurement.py $m {d}",
+    ], embedded_table, "A one-node cluster on this machine (tools/slurm/local-cluster.sh; root, slurm-wlm and munge), "
+       "docs/farm.md's scripts."),
     Measurement("bench", "The benchmark's standard suite", [
         "$m bench --suite standard --repeat 3 --json {d}/standard-lavapipe.json",
     ], lambda m: bench_table(m, "standard-lavapipe"), "Each pass's rate, and its counted floating-point work's share of the FMA peak."),
