@@ -122,6 +122,9 @@ def main():
                "cluster_frame_equals_direct": identical,
                "rel_mse": {k: v["rel_mse"] for k, v in errors.items()},
                "mean_ratio": {k: v["mean_ratio"] for k, v in errors.items()}}
+    with open(os.path.join(out, "reference.json")) as f:
+        stats = json.load(f)  # the build and device every render of this run shares
+    results.update(build=stats["build"], device=stats["device"])
     with open(os.path.join(out, "results.json"), "w") as f:
         json.dump(results, f, indent=2)
     e = results["rel_mse"]
