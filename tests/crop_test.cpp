@@ -2,7 +2,8 @@
 // rays and the same random streams, keyed by the frame pixel), so windows that tile the frame make its
 // image. The path tracer's windows are bit-identical; the many-light methods add some terms with float
 // atomics (the gathers' VPL light, caustic splats, compensation receivers), whose order of summation
-// varies from one run to the next, so they agree to float rounding.
+// varies from one run to the next, so they agree to float rounding. Row-column sampling draws its rows
+// among a window's own pixels: another unbiased estimate of the same brute-force pixels.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -25,6 +26,13 @@ struct Window {
 // Windows that tile the 24x16 frame unevenly: a column, two rows of different heights, a single pixel.
 const std::vector<Window> kTiles = {{0, 0, 7, 16}, {7, 0, 24, 5}, {7, 5, 23, 16}, {23, 5, 24, 16}};
 
+Image windowOf(const Image& frame, const Window& w) {
+  Image out{w.x1 - w.x0, w.y1 - w.y0, {}};
+  for (uint32_t y = w.y0; y < w.y1; ++y)
+    for (uint32_t x = w.x0; x < w.x1; ++x) out.pixels.push_back(frame.pixels[y * frame.width + x]);
+  return out;
+}
+
 class Crop : public GpuTest {
  protected:
   // The largest difference between a window's pixels and the whole frame's there, relative to the
@@ -41,12 +49,10 @@ class Crop : public GpuTest {
       expectCleanRender(out);
       EXPECT_EQ(out.image.width, w.x1 - w.x0) << args << w.option();
       EXPECT_EQ(out.image.height, w.y1 - w.y0) << args << w.option();
-      for (uint32_t y = 0; y < out.image.height; ++y)
-        for (uint32_t x = 0; x < out.image.width; ++x, ++covered) {
-          const glm::vec4 a = out.image.pixels[y * out.image.width + x];
-          const glm::vec4 b = whole.pixels[(w.y0 + y) * kWidth + w.x0 + x];
-          for (int c = 0; c < 3; ++c) largest = std::max(largest, std::abs(double(a[c]) - double(b[c])) / brightest);
-        }
+      const Image expected = windowOf(whole, w);
+      for (size_t i = 0; i < expected.pixels.size() && i < out.image.pixels.size(); ++i, ++covered)
+        for (int c = 0; c < 3; ++c)
+          largest = std::max(largest, std::abs(double(out.image.pixels[i][c]) - double(expected.pixels[i][c])) / brightest);
     }
     EXPECT_EQ(covered, kWidth * kHeight);
     return largest;
@@ -68,6 +74,42 @@ TEST_F(Crop, TheManyLightMethodsWindowsAreTheWholeFramesPixels) {
     EXPECT_LT(largestDifference(scene, args), 1e-5) << args;
 }
 
+// Row-column sampling in a window draws its rows among the window's pixels, so its image there is not
+// the whole frame's draw; over independent choices (projection, clusters, representatives) its mean is
+// still the brute-force image of the same light set in every channel of every 4x4 tile of both halves
+// of the frame (t-tests, family-wise significance 1 %: 2 windows x 18 tiles x 3 channels).
+TEST_F(Crop, RowColumnWindowsDrawTheirOwnRowsAndAverageToTheBruteForcePixels) {
+  SceneLoadOptions options;
+  options.camera = 1;  // the boxes, the light out of view
+  GpuScene scene = uploadScene(context(), loadGltf(kCornell, options));
+  const uint32_t size = 24, trials = 24;
+  RenderSettings s = presetSettings(Method::RowColumn);
+  s.manyLight.lights.count = 1024;
+  s.manyLight.visibility.mode = VplVisibility::Ray;
+  s.manyLight.direct.samples = 4;
+  s.manyLight.rowColumn.rows = 64;
+  s.manyLight.rowColumn.columns = 64;
+  RenderSettings brute = s;
+  brute.method = Method::Vpl;
+  brute.manyLight.selection.selection = LightSelection::All;
+  const Image frame = renderSettings(scene, brute, size, size).image;
+  const double tCritical = 4.9;  // two-sided 0.01 / 108 with 23 degrees of freedom
+  for (const Window& w : {Window{0, 0, 12, 24}, Window{12, 0, 24, 24}}) {
+    s.frame.crop = PixelWindow{w.x0, w.y0, w.x1, w.y1};
+    std::vector<Image> means;
+    for (uint32_t t = 0; t < trials; ++t) {
+      s.manyLight.rowColumn.choiceSeed = 1000 + t;
+      const RenderOutput out = renderSettings(scene, s, size, size);
+      expectCleanRender(out);
+      ASSERT_EQ(out.image.width, 12u);
+      means.push_back(tileMeans(out.image, 4));
+    }
+    const WorstT worst = worstTileT(means, tileMeans(windowOf(frame, w), 4));
+    EXPECT_LT(worst.t, tCritical) << w.option() << ": " << worst;
+    RecordProperty("worst_t" + std::to_string(w.x0), std::to_string(worst.t));
+  }
+}
+
 TEST_F(Crop, AWindowOutsideTheFrameAndTheMethodsThatLookAtTheWholeFrameAreRefused) {
   GpuScene scene = uploadScene(context(), loadGltf(kCornell));
   auto refusal = [&](const std::string& args) -> std::string {
@@ -81,7 +123,6 @@ TEST_F(Crop, AWindowOutsideTheFrameAndTheMethodsThatLookAtTheWholeFrameAreRefuse
   EXPECT_NE(refusal("--method pt --crop 0,0,25,16").find("reaches outside the 24x16 frame"), std::string::npos);
   EXPECT_NE(refusal("--method pt --crop 4,0,4,16").find("the window is empty"), std::string::npos);
   EXPECT_NE(refusal("--method pt --crop 0,0,4").find("expected four integers"), std::string::npos);
-  EXPECT_NE(refusal("--method mrcs --crop 0,0,8,8").find("row-column sampling"), std::string::npos);
   EXPECT_NE(refusal("--method auto --crop 0,0,8,8").find("--method auto"), std::string::npos);
 }
 

@@ -59,6 +59,7 @@ TEST(Settings, ArgumentsRoundTrip) {
                                                ? o.valueName.substr(0, o.valueName.find('|'))
                                                : std::to_string(2 + rng() % 7);
       if (o.name == "--clamp" || o.name == "--compensation-share") value = "0.5";
+      if (o.name == "--crop") value = "1,2," + std::to_string(3 + rng() % 7) + ",9";
       o.parse(s, value);
     }
     cases.push_back(s);

@@ -179,23 +179,12 @@ TEST_F(RowColumn, MeanOverChoicesIsTheBruteForceImage) {
       ASSERT_GT(out.methodStats["near_field"]["pairs"].get<uint64_t>(), 0u);  // the near field is in the test
       means.push_back(tileMeans(out.image, size / tiles));
     }
-    Image bruteTiles = tileMeans(brute.image, size / tiles);
     const double tCritical = 4.9;  // two-sided 0.01 / 108 with 23 degrees of freedom
-    double worst = 0;
-    for (uint32_t i = 0; i < tiles * tiles; ++i)
-      for (int c = 0; c < 3; ++c) {
-        double sum = 0, sum2 = 0;
-        for (const Image& m : means) sum += m.pixels[i][c], sum2 += double(m.pixels[i][c]) * m.pixels[i][c];
-        const double mean = sum / trials, variance = std::max(0.0, (sum2 - trials * mean * mean) / (trials - 1));
-        const double standardError = std::sqrt(variance / trials) + 1e-6 * std::abs(mean);
-        const double t = std::abs(mean - bruteTiles.pixels[i][c]) / standardError;
-        worst = std::max(worst, t);
-        EXPECT_LT(t, tCritical) << "tile " << i << " channel " << c << ": " << mean << " against "
-                                << bruteTiles.pixels[i][c];
-      }
+    const WorstT worst = worstTileT(means, tileMeans(brute.image, size / tiles));
+    EXPECT_LT(worst.t, tCritical) << worst;
     RecordProperty(std::string(compensate ? "worst_t_compensated" : "worst_t") +
                        (visibility == VplVisibility::Ray ? "_rays" : "_maps"),
-                   std::to_string(worst));
+                   std::to_string(worst.t));
   }
   destroyGpuScene(context(), scene);
 }

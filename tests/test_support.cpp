@@ -112,6 +112,25 @@ Image tileMeans(const Image& image, uint32_t block) {
   return out;
 }
 
+WorstT worstTileT(const std::vector<Image>& trials, const Image& expected) {
+  WorstT worst;
+  const double n = double(trials.size());
+  for (uint32_t i = 0; i < expected.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      double sum = 0, sum2 = 0;
+      for (const Image& m : trials) sum += m.pixels[i][c], sum2 += double(m.pixels[i][c]) * m.pixels[i][c];
+      const double mean = sum / n, variance = std::max(0.0, (sum2 - n * mean * mean) / (n - 1));
+      const double standardError = std::sqrt(variance / n) + 1e-6 * std::abs(mean);
+      const double t = std::abs(mean - expected.pixels[i][c]) / standardError;
+      if (t > worst.t || (i == 0 && c == 0)) worst = {t, i, c, mean, expected.pixels[i][c]};
+    }
+  return worst;
+}
+
+std::ostream& operator<<(std::ostream& out, const WorstT& w) {
+  return out << "t " << w.t << " at tile " << w.tile << " channel " << w.channel << ": " << w.mean << " against " << w.expected;
+}
+
 double imageMean(const Image& image, int channel) {
   double sum = 0;
   for (const auto& p : image.pixels) sum += channel < 0 ? (p.x + p.y + p.z) / 3.0 : p[channel];

@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <ostream>
 #include <string>
+#include <vector>
 
 #include "gpu/programs.h"
 #include "gpu/vulkan_context.h"
@@ -62,6 +64,18 @@ MethodRun runArgs(GpuScene& scene, const std::string& args, uint32_t width, uint
 
 // Means of block x block tiles (the image's size divided by block, rounded down).
 Image tileMeans(const Image& image, uint32_t block);
+
+// The one-sample t statistic of independent estimates of an image (`trials`, e.g. tile means of renders
+// of other choice seeds) against `expected`, at its worst tile and channel: |mean - expected| over the
+// standard error of the mean (plus 1e-6 of the mean, so a noiseless tile that matches gives 0).
+struct WorstT {
+  double t = 0;
+  uint32_t tile = 0;
+  int channel = 0;
+  double mean = 0, expected = 0;
+};
+WorstT worstTileT(const std::vector<Image>& trials, const Image& expected);
+std::ostream& operator<<(std::ostream& out, const WorstT& w);
 
 double imageMean(const Image& image, int channel = -1);  // -1: mean of r, g, b
 double rmse(const Image& a, const Image& b);

@@ -23,8 +23,9 @@ namespace {
 // size may be given after it).
 Option<FrameSettings> cropOption() {
   Option<FrameSettings> o{"--crop", "X0,Y0,X1,Y1",
-                          "render only the frame's pixels [X0,X1) x [Y0,Y1) (from the top-left), as the whole frame's "
-                          "render renders them: windows that tile the frame merge into its image (manylight merge)",
+                          "render only the frame's pixels [X0,X1) x [Y0,Y1) (from the top-left), each traced as the whole "
+                          "frame's render traces it (mrcs draws its rows among the window's pixels), so windows that "
+                          "tile the frame merge into its image (manylight merge; not with --method auto)",
                           FrameSettings::kGroup};
   o.parse = [n = o.name](FrameSettings& f, const std::string& text) {
     uint32_t v[4];

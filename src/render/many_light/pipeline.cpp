@@ -99,11 +99,9 @@ ManyLightPlan planManyLight(const FrameSettings& frame, const SettingsView<ManyL
   const bool spheres = model.model == LightModel::Spheres;
   const bool rowColumn = selection.selection == LightSelection::RowColumn;
   plan.selection = selection.selection;
+  // Row-column sampling draws its rows among the image's pixels: a window draws its own, so its image is
+  // not the whole frame's draw there but another unbiased estimate of the same brute-force pixels.
   const Film film = frame.film();
-  if (rowColumn && !film.isWhole())
-    throw UsageError("--crop with row-column sampling (--method mrcs): its rows are pixels drawn from the whole image, "
-                     "which a window does not hold, so windows would not tile the frame's image; render the whole frame, "
-                     "or windows of another method");
   plan.width = film.width;
   plan.height = film.height;
   if (!film.isWhole()) plan.crop = film;
