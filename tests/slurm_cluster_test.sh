@@ -3,7 +3,8 @@
 # them: a 4-task array (2 seeds x 2 tiles of the Cornell box) and its merge give the image that merging
 # two whole-frame renders of those seeds gives (the path tracer's windows are bit-identical, so exactly);
 # a corrupt part is refused naming it; a task cancelled mid-render leaves no part, the merge refuses to
-# run naming the missing part, and --resume renders only it and completes the image. Every daemon the
+# run naming the missing part, and --resume renders only it and completes the image; without --method,
+# the plan is made once and every task renders what it chose. Every daemon the
 # test started is stopped when it ends, failed or not. Prints the scheduler's overhead against running
 # the same renders directly.
 #   tests/slurm_cluster_test.sh MANYLIGHT_BINARY
@@ -118,4 +119,14 @@ wait_job "$(field render_job "$ids")" 60
 wait_job "$(field merge_job "$ids")" 30
 [ -f "$work/faults/frame.exr" ] || fail "--resume left no frame"
 "$manylight" compare "$work/faults/frame.exr" "$work/whole-1.exr" --json > /dev/null || fail "the resumed frame is unreadable"
+
+# 4. Without --method the automatic plan is made once for the whole frame, and every task gets the
+#    method it chose (render refuses --method auto with --crop) beside the user's own options.
+ids=$("$repo/tools/slurm/submit.sh" --job-dir "$work/planned" --scene "$scene" --output "$work/planned/frame.exr" \
+  "${frame[@]}" --tiles 2x1 --manylight "$manylight" -- --validate --seed 7 2> "$work/planned.txt")
+scancel "$(field render_job "$ids")" "$(field merge_job "$ids")"
+planned=$(grep '^render_options=' "$work/planned/job.env")
+grep -qE -- '--method (pt|vpl|vsl|mrcs) ' <<< "$planned" || fail "the tasks got no planned method: $planned"
+grep -q -- '--validate --seed 7 ' <<< "$planned" || fail "the user's options were not kept: $planned"
+grep -q "every task renders" "$work/planned.txt" || fail "submit did not say what the tasks render: $(cat "$work/planned.txt")"
 echo "the cluster test passed"

@@ -8,8 +8,9 @@
 #                         [--manylight BINARY] [--sbatch "OPTIONS"] [-- RENDER OPTIONS...]
 #   tools/slurm/submit.sh --job-dir DIR --resume [--sbatch "OPTIONS"]
 #
-# --task-time is each task's render budget (render --time: the iterations that fit); the task's Slurm
-# limit is twice it and a minute more. Without it the render options decide the samples (--spp,
+# Without --method (or with --method auto), the automatic plan is made once for the whole frame here
+# (manylight explain) and every task renders the options it prints. --task-time is each task's render
+# budget (render --time: the iterations that fit); the task's Slurm limit is twice it and a minute more. Without it the render options decide the samples (--spp,
 # --iterations), and every tile of a seed carries the same number. --resume submits again only the
 # tasks whose part is missing (cancelled, failed, lost), then the merge. Prints the job ids:
 #   render_job=ID tasks=LIST
@@ -53,6 +54,35 @@ if [ $resume -eq 0 ]; then
     { echo "submit: --tiles $tiles does not fit a ${width}x$height frame" >&2; exit 2; }
   [ -e "$job_dir/manifest.tsv" ] && { echo "submit: $job_dir already holds a job (--resume completes it)" >&2; exit 2; }
   mkdir -p "$job_dir/parts" "$job_dir/logs"
+  # The automatic plan (no --method, or --method auto) would decide each window from its own pilot's
+  # timings, and render refuses it with --crop: plan the whole frame once here, and every task runs the
+  # user's options (less --method auto) and those of the plan's the user did not give. The plan prints
+  # only render settings; the user's scene and device options (--camera, --environment, --validate)
+  # stay as given.
+  method=auto given=" "
+  for ((i = 0; i < ${#render_options[@]}; ++i)); do
+    [ "${render_options[i]}" = --method ] && method=${render_options[i + 1]:-}
+    [[ ${render_options[i]} == --* ]] && given+="${render_options[i]} "
+  done
+  if [ "$method" = auto ]; then
+    echo "submit: planning the frame once (manylight explain)" >&2
+    plan=$("$manylight_bin" explain "$scene" --width "$width" --height "$height" "${render_options[@]}" | sed -n 's/^render options: //p')
+    [ -n "$plan" ] || { echo "submit: manylight explain printed no render options" >&2; exit 1; }
+    read -ra planned <<< "$plan"
+    options=()
+    for ((i = 0; i < ${#render_options[@]}; ++i)); do
+      if [ "${render_options[i]}" = --method ]; then i=$((i + 1)); else options+=("${render_options[i]}"); fi
+    done
+    given+="--width --height "  # every task's own
+    [ "$method" = auto ] && given=${given/ --method / }
+    keep=0
+    for word in "${planned[@]}"; do  # an option and the values after it, kept where the user gave no such option
+      if [[ $word == --* ]]; then [[ $given == *" $word "* ]] && keep=0 || keep=1; fi
+      [ $keep -eq 1 ] && options+=("$word")
+    done
+    render_options=("${options[@]}")
+    echo "submit: every task renders ${render_options[*]}" >&2
+  fi
   # What every task runs, written once: the tasks read it, so a resumed task renders what the others did.
   {
     printf 'manylight_bin=%q\nscene=%q\noutput=%q\nwidth=%q\nheight=%q\ntask_time=%q\n' \

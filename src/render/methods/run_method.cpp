@@ -85,8 +85,8 @@ MethodRun runAutomatic(const RenderSettings& user, VulkanContext& ctx, PipelineL
 void refuseAWindowToThePlan(const RenderSettings& settings) {
   if (settings.frame.crop)
     throw UsageError("--crop with --method auto: the plan's choices follow its pilot's timings, so windows of one "
-                     "frame could be rendered with different settings; plan the whole frame once (manylight explain) "
-                     "and give every window the settings it prints");
+                     "frame could be rendered with different settings; plan the whole frame once (manylight explain "
+                     "prints the render options the plan runs) and give every window those options");
 }
 
 MethodPlan planMethod(const RenderSettings& settings, const SceneFeatures& scene) {
