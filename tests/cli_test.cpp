@@ -328,6 +328,28 @@ TEST(Cli, MergeAssemblesWindowsOfSeedsAndRefusesGapsOverlapsAndDamagedParts) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/x.exr"));
 }
 
+// compare --bias-variance on three path-traced seeds against a 64x richer reference: an unbiased
+// estimator, so its squared bias is a small share of one render's expected relMSE, which is close to
+// the renders' own; fewer than two renders are refused.
+TEST(Cli, CompareBiasAndVarianceOfRendersOfOtherSeeds) {
+  const std::string dir = tempDir("cli-bias-variance");
+  std::string files;
+  for (const char* seed : {"1", "2", "3", "9"}) {
+    const std::string spp = std::string(seed) == "9" ? "256" : "4";
+    ASSERT_EQ(manylight("render " + kCornell + " --method pt --width 16 --height 16 --spp " + spp + " --seed " + seed + " -o " +
+                        dir + "/" + seed + ".exr").exitCode, 0);
+    files += " " + dir + "/" + seed + ".exr";
+  }
+  CliRun r = manylight("compare --bias-variance --json" + files);
+  ASSERT_EQ(r.exitCode, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["renders"], 3);
+  const double one = compareImages(readExr(dir + "/1.exr"), readExr(dir + "/9.exr")).relMse;
+  EXPECT_GT(j["variance"].get<double>(), 0.5 * one);
+  EXPECT_LT(std::abs(j["squared_bias"].get<double>()), 0.15 * j["expected_rel_mse"].get<double>()) << r.output;
+  expectExit("compare --bias-variance " + dir + "/1.exr " + dir + "/9.exr", 2, "two or more renders and the reference last");
+}
+
 // Files are written under a temporary name and renamed once whole: a render killed before it finishes
 // leaves nothing at its output path, and a write that fails part-way leaves neither a part-written file
 // nor its temporary.

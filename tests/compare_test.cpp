@@ -1,5 +1,6 @@
 // Image metrics (image_compare.h) on synthetic images whose answers are known.
 #include <cmath>
+#include <random>
 
 #include "render/image_compare.h"
 #include "test_support.h"
@@ -78,6 +79,51 @@ TEST(Compare, LargestTermsAreTheErrorsPixelsInOrder) {
 
 TEST(Compare, SizesMustMatch) {
   EXPECT_THROW(compareImages(constant(2, 2, glm::vec3(1)), constant(2, 3, glm::vec3(1))), std::runtime_error);
+}
+
+// Four renders 1.1 +- 0.05 of a reference of 1 (a bias of 0.1, deviations +0.05, -0.05, +0.05, -0.05): by
+// hand, their mean 1.1, sample variance 4 x 0.0025 / 3, and the squared bias (0.1^2 less the mean's own
+// noise, variance / 4), each over 1 + epsilon.
+TEST(Compare, BiasAndVarianceOfRendersAgainstAReferenceByHand) {
+  const Image ref = constant(3, 2, glm::vec3(1));
+  std::vector<Image> renders;
+  for (float d : {0.05f, -0.05f, 0.05f, -0.05f}) renders.push_back(constant(3, 2, glm::vec3(1.1f + d)));
+  const BiasVariance bv = biasAndVariance(renders, ref);
+  const double variance = 4 * 0.0025 / 3;
+  EXPECT_EQ(bv.renders, 4u);
+  EXPECT_NEAR(bv.variance, variance / (1 + kRelMseEpsilon), 1e-6);
+  EXPECT_NEAR(bv.squaredBias, (0.01 - variance / 4) / (1 + kRelMseEpsilon), 1e-6);
+  EXPECT_NEAR(bv.meanRatio[1], 1.1, 1e-6);
+  EXPECT_THROW(biasAndVariance({renders[0]}, ref), std::runtime_error);
+  EXPECT_THROW(biasAndVariance(renders, constant(2, 2, glm::vec3(1))), std::runtime_error);
+}
+
+// Many pixels of renders with a known bias b and noise sigma: the estimates recover b^2 and sigma^2 (in
+// relMSE's units), and the bias of an unbiased estimator reads near 0 (its own noise taken out, not left
+// in as (N - 1)/N of a render's variance would be). Their sum equals the renders' mean relMSE: the mean
+// of (x - r)^2 is (m - r)^2 + (N - 1)/N s^2.
+TEST(Compare, BiasAndVarianceRecoverAKnownBiasAndNoise) {
+  const uint32_t w = 64, h = 64, n = 8;
+  const double sigma = 0.2;
+  std::mt19937 rng(3);
+  std::normal_distribution<float> noise(0.0f, float(sigma));
+  const Image ref = constant(w, h, glm::vec3(2));
+  const double weight = 1 / (4 + kRelMseEpsilon);
+  for (double bias : {0.0, 0.1}) {
+    std::vector<Image> renders;
+    double meanRelMse = 0;
+    for (uint32_t i = 0; i < n; ++i) {
+      Image r = ref;
+      for (glm::vec4& p : r.pixels)
+        for (int c = 0; c < 3; ++c) p[c] += float(bias) + noise(rng);
+      meanRelMse += compareImages(r, ref).relMse / n;
+      renders.push_back(r);
+    }
+    const BiasVariance bv = biasAndVariance(renders, ref);
+    EXPECT_NEAR(bv.variance, sigma * sigma * weight, 0.03 * sigma * sigma * weight) << bias;
+    EXPECT_NEAR(bv.squaredBias, bias * bias * weight, 0.02 * sigma * sigma * weight) << bias;
+    EXPECT_NEAR(bv.expectedRelMse(), meanRelMse, 1e-5 * meanRelMse) << bias;
+  }
 }
 
 }  // namespace

@@ -386,6 +386,7 @@ namespace {
 struct CompareCommand {
   static constexpr const char* kGroup = "compare";
   bool json = false;
+  bool biasVariance = false;
   std::optional<std::string> heatmap;
   std::optional<double> heatmapScale;
   std::optional<uint32_t> top;
@@ -395,6 +396,9 @@ struct CompareCommand {
     static const OptionTable<CompareCommand> table = [] {
       OptionTable<CompareCommand> t = {
           flagOption("--json", &CompareCommand::json, "print the metrics as JSON"),
+          flagOption("--bias-variance", &CompareCommand::biasVariance,
+                     "A1.exr A2.exr ... REF.exr: independent renders (other seeds) of one estimator against the "
+                     "reference: the squared bias of their mean and one render's variance, in relMSE's units"),
           textOption("--heatmap", &CompareCommand::heatmap, "OUT.png", "write a false-colour image of |A - B| (max over channels)"),
           numberOption("--heatmap-scale", &CompareCommand::heatmapScale, 1e-30, 1e30, "X",
                        "difference that maps to white (default: the largest)"),
@@ -408,13 +412,51 @@ struct CompareCommand {
   }
 };
 
+// compare --bias-variance A1 ... AN REF.
+int compareBiasAndVariance(const CompareCommand& c, const std::vector<std::string>& files) {
+  if (files.size() < 3) throw UsageError("compare --bias-variance takes two or more renders and the reference last");
+  std::vector<Image> renders;
+  for (size_t i = 0; i + 1 < files.size(); ++i) renders.push_back(readExr(files[i]));
+  for (size_t i = 0; i + 1 < files.size(); ++i)
+    if (renders[i].width != renders[0].width || renders[i].height != renders[0].height)
+      throw UsageError("compare: " + files[i] + " differs in size from " + files[0]);
+  const Image reference = readExr(files.back());
+  if (reference.width != renders[0].width || reference.height != renders[0].height)
+    throw UsageError("compare: the reference " + files.back() + " differs in size from " + files[0]);
+  const BiasVariance bv = biasAndVariance(renders, reference);
+  const double share = bv.expectedRelMse() > 0 ? bv.squaredBias / bv.expectedRelMse() : 0;
+  if (c.json) {
+    auto ratio = [](double r) { return std::isfinite(r) ? nlohmann::json(r) : nlohmann::json(nullptr); };
+    nlohmann::json j = {{"renders", bv.renders},
+                        {"squared_bias", bv.squaredBias},
+                        {"variance", bv.variance},
+                        {"expected_rel_mse", bv.expectedRelMse()},
+                        {"bias_share", share},
+                        {"rel_mse_epsilon", kRelMseEpsilon},
+                        {"mean_ratio", {ratio(bv.meanRatio[0]), ratio(bv.meanRatio[1]), ratio(bv.meanRatio[2])}},
+                        {"non_finite_pixels", bv.nonFinitePixels}};
+    printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
+  printf("%zu renders: squared bias %.4g (their mean's, its own noise taken out), variance %.4g a render: one render's "
+         "expected relMSE %.4g, %.1f %% of it bias (epsilon %g); mean ratio r %.4f g %.4f b %.4f\n",
+         bv.renders, bv.squaredBias, bv.variance, bv.expectedRelMse(), 100 * share, kRelMseEpsilon, bv.meanRatio[0],
+         bv.meanRatio[1], bv.meanRatio[2]);
+  if (bv.nonFinitePixels) printf("warning: %zu non-finite pixels left out\n", bv.nonFinitePixels);
+  return 0;
+}
+
 }  // namespace
 
 int compareCommand(int argc, char** argv) {
   ArgumentList args;
-  std::optional<CompareCommand> c = parseCommand(CompareCommand::options(), CompareCommand{},
-                                                 "manylight compare A.exr B.exr [options]   (B is the reference)", argc, argv, &args);
+  std::optional<CompareCommand> c = parseCommand(
+      CompareCommand::options(), CompareCommand{},
+      "manylight compare A.exr B.exr [options]   (B is the reference)\n"
+      "       manylight compare --bias-variance A1.exr A2.exr ... REF.exr [--json]",
+      argc, argv, &args);
   if (!c) return 0;
+  if (c->biasVariance) return compareBiasAndVariance(*c, args.positional);
   if (args.positional.size() != 2) throw UsageError("compare takes two EXR files: A and the reference B");
   std::map<std::string, std::string> referenceHeader;
   Image a = readExr(args.positional[0]), b = readExr(args.positional[1], &referenceHeader);

@@ -57,6 +57,41 @@ ImageDifference compareImages(const Image& a, const Image& b) {
   return d;
 }
 
+BiasVariance biasAndVariance(const std::vector<Image>& renders, const Image& reference) {
+  if (renders.size() < 2) throw std::runtime_error("bias and variance need at least two renders");
+  for (const Image& r : renders) requireSameSize(r, reference);
+  BiasVariance out;
+  out.renders = renders.size();
+  const double n = double(renders.size());
+  double bias = 0, variance = 0;
+  std::array<double, 3> sumMean{}, sumReference{};
+  size_t used = 0;
+  for (size_t i = 0; i < reference.pixels.size(); ++i) {
+    const glm::vec4& pb = reference.pixels[i];
+    if (std::any_of(renders.begin(), renders.end(), [&](const Image& r) { return leftOut(r.pixels[i], pb); })) {
+      out.nonFinitePixels++;
+      continue;
+    }
+    used++;
+    for (int c = 0; c < 3; ++c) {
+      double sum = 0, sum2 = 0;
+      for (const Image& r : renders) sum += r.pixels[i][c], sum2 += double(r.pixels[i][c]) * r.pixels[i][c];
+      const double mean = sum / n, s2 = std::max(0.0, (sum2 - n * mean * mean) / (n - 1));
+      const double weight = 1.0 / (double(pb[c]) * pb[c] + kRelMseEpsilon);
+      bias += ((mean - pb[c]) * (mean - pb[c]) - s2 / n) * weight;
+      variance += s2 * weight;
+      sumMean[c] += mean;
+      sumReference[c] += pb[c];
+    }
+  }
+  if (used) {
+    out.squaredBias = bias / (3.0 * used);
+    out.variance = variance / (3.0 * used);
+  }
+  for (int c = 0; c < 3; ++c) out.meanRatio[c] = sumReference[c] != 0 ? sumMean[c] / sumReference[c] : NAN;
+  return out;
+}
+
 std::vector<RelMseTerm> largestRelMseTerms(const Image& a, const Image& b, size_t n) {
   requireSameSize(a, b);
   std::vector<RelMseTerm> terms;

@@ -23,6 +23,24 @@ struct ImageDifference {
 // Throws std::runtime_error when the sizes differ.
 ImageDifference compareImages(const Image& a, const Image& b);
 
+// What independent renders of one estimator (other seeds) say of it against a reference, in relMSE's
+// units (per pixel channel, relative to b^2 + epsilon): its squared bias (of their mean, less the
+// mean's own noise, variance / N: an unbiased estimate, so it can come out slightly below 0 for an
+// unbiased estimator) and one render's variance (the sample variance over the renders). Their sum is
+// the relMSE one render is expected to have; bias / (bias + variance) is how much of it more samples
+// would not remove.
+struct BiasVariance {
+  size_t renders = 0;
+  double squaredBias = 0;
+  double variance = 0;
+  double expectedRelMse() const { return squaredBias + variance; }
+  std::array<double, 3> meanRatio{};  // of the renders' mean image to the reference, per channel
+  size_t nonFinitePixels = 0;         // pixels not finite in some image, left out
+};
+
+// Throws std::runtime_error when the sizes differ or fewer than two renders are given.
+BiasVariance biasAndVariance(const std::vector<Image>& renders, const Image& reference);
+
 // One pixel channel's term of the relative MSE: where an image's error sits. A heavy-tailed estimate
 // (a reference ruled by rare samples) shows as a few terms carrying much of the whole.
 struct RelMseTerm {
