@@ -1,8 +1,9 @@
 // --crop: a window of the frame renders the pixels the whole frame's render gives there (the same camera
 // rays and the same random streams, keyed by the frame pixel), so windows that tile the frame make its
 // image. The path tracer's windows are bit-identical; the many-light methods add some terms with float
-// atomics (the gathers' VPL light, caustic splats, compensation receivers), whose order of summation
-// varies from one run to the next, so they agree to float rounding. Row-column sampling draws its rows
+// atomics (caustic splats, compensation paths' receivers, the near field), whose order of summation
+// varies from one run to the next, so they agree to float rounding (measured: 6e-8 to 2.2e-7 of the
+// brightest channel, recorded as properties). Row-column sampling draws its rows
 // among a window's own pixels: another unbiased estimate of the same brute-force pixels.
 #include <gtest/gtest.h>
 
@@ -70,8 +71,13 @@ TEST_F(Crop, ThePathTracersWindowsAreTheWholeFramesPixels) {
 TEST_F(Crop, TheManyLightMethodsWindowsAreTheWholeFramesPixels) {
   GpuScene scene = uploadScene(context(), loadGltf(kCornerLight));
   for (const char* args : {"--method vpl --lights 256", "--method vpl --lights 256 --compensate --spp 2",
-                           "--method vsl --lights 256", "--method vpl --lights 256 --visibility shadow-map"})
-    EXPECT_LT(largestDifference(scene, args), 1e-5) << args;
+                           "--method vsl --lights 256", "--method vpl --lights 256 --visibility shadow-map"}) {
+    const double largest = largestDifference(scene, args);
+    EXPECT_LT(largest, 1e-5) << args;
+    char text[32];
+    snprintf(text, sizeof text, "%.3g", largest);
+    RecordProperty(args, text);
+  }
 }
 
 // Row-column sampling in a window draws its rows among the window's pixels, so its image there is not
