@@ -465,6 +465,17 @@ TEST(Cli, CompareReportsKnownDifferences) {
   EXPECT_EQ(j["max_abs_difference_pixel"][0], 1);
   EXPECT_NEAR(j["mean_ratio"][0].get<double>(), 0.5, 1e-6);
   EXPECT_GT(std::filesystem::file_size(dir + "/heat.png"), 50u);
+  EXPECT_FALSE(j.contains("flip"));  // only asked for
+
+  // FLIP of uniform images (compare_test has it by hand): black against white 0.9674, an image against itself 0.
+  writeExr(dir + "/black.exr", Image{4, 4, std::vector<glm::vec4>(16, glm::vec4(0, 0, 0, 1))}, {});
+  writeExr(dir + "/white.exr", Image{4, 4, std::vector<glm::vec4>(16, glm::vec4(4, 4, 4, 1))}, {});
+  CliRun flip = manylight("compare " + dir + "/black.exr " + dir + "/white.exr --metric flip --json");
+  ASSERT_EQ(flip.exitCode, 0) << flip.output;
+  EXPECT_NEAR(nlohmann::json::parse(flip.output)["flip"].get<double>(), 0.9674, 2e-4);
+  CliRun same = manylight("compare " + dir + "/white.exr " + dir + "/white.exr --metric flip");
+  EXPECT_NE(same.output.find("FLIP 0.0000"), std::string::npos) << same.output;
+  expectExit("compare " + dir + "/a.exr " + dir + "/b.exr --metric ssim", 2, "--metric");
 }
 
 // The sweep on a tiny image: a budget of 0 stops every curve after its first setting, so there is one

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <random>
 
+#include "render/flip.h"
 #include "render/image_compare.h"
 #include "test_support.h"
 
@@ -124,6 +125,64 @@ TEST(Compare, BiasAndVarianceRecoverAKnownBiasAndNoise) {
     EXPECT_NEAR(bv.squaredBias, bias * bias * weight, 0.02 * sigma * sigma * weight) << bias;
     EXPECT_NEAR(bv.expectedRelMse(), meanRelMse, 1e-5 * meanRelMse) << bias;
   }
+}
+
+// FLIP of uniform images, by hand: a uniform image has no edges or points (feature term 0) and the
+// normalised contrast filters leave it as it is, so FLIP is the compressed HyAB distance of the two
+// colours in Hunt-adjusted L*a*b*. With L* of a grey of linear display value Y = 116 Y^(1/3) - 16 and
+// green and blue 203.3 apart (cmax = 203.3^0.7 = 41.277):
+//   black against white: 100^0.7 = 25.12 > 0.4 cmax, so 0.95 + (25.12 - 16.51) / (41.28 - 16.51) x 0.05 = 0.9674;
+//   display 0.5 against 0.4: L* 76.069 and 69.470, 6.600^0.7 = 3.747 < 0.4 cmax, so 3.747 x 0.95 / 16.51 = 0.2156.
+// Image values are tone-mapped first (previewToneMap): 4 is display 1; 0.898979 is 0.5, 0.625864 is 0.4.
+TEST(Flip, UniformImagesByHand) {
+  auto flipOf = [](float a, float b) {
+    const FlipMaps m = flipMaps(constant(12, 10, glm::vec3(a)), constant(12, 10, glm::vec3(b)));
+    for (float f : m.feature) EXPECT_NEAR(f, 0.0f, 1e-6f);
+    for (float f : m.flip) EXPECT_NEAR(f, m.flip.front(), 1e-6f);
+    return m.mean();
+  };
+  EXPECT_NEAR(flipOf(0.0f, 4.0f), 0.9674, 2e-4);
+  EXPECT_NEAR(flipOf(4.0f, 0.0f), 0.9674, 2e-4);
+  EXPECT_NEAR(flipOf(0.898979f, 0.625864f), 0.2156, 2e-4);
+  EXPECT_EQ(flipOf(0.7f, 0.7f), 0.0);
+  EXPECT_THROW(flipMaps(constant(2, 2, glm::vec3(1)), constant(2, 3, glm::vec3(1))), std::runtime_error);
+}
+
+// The contrast filters: black and white checks of one pixel, against the grey of their mean display
+// value, are seen as grey (the eye cannot resolve them at 67 pixels per degree), while checks of 16
+// pixels differ from it as black and white do (by hand, away from edges: 0.958 for black, 0.531 for
+// white against that grey). The feature term is largest at the coarse checks' edges, and raises FLIP
+// above its colour term; every pixel's FLIP is colour^(1 - feature).
+TEST(Flip, FineChecksAreSeenAsTheirMeanAndEdgesCountMore) {
+  const uint32_t size = 64;
+  auto checks = [&](uint32_t side) {
+    Image image = constant(size, size, glm::vec3(0));
+    for (uint32_t y = 0; y < size; ++y)
+      for (uint32_t x = 0; x < size; ++x)
+        if (((x / side) + (y / side)) % 2) image.pixels[y * size + x] = glm::vec4(4, 4, 4, 1);
+    return image;
+  };
+  const Image grey = constant(size, size, glm::vec3(0.898979f));  // display 0.5
+  const FlipMaps fine = flipMaps(checks(1), grey), coarse = flipMaps(checks(16), grey);
+  auto meanOf = [](const std::vector<float>& v) {
+    double sum = 0;
+    for (float x : v) sum += x;
+    return sum / v.size();
+  };
+  RecordProperty("fine_color", std::to_string(meanOf(fine.color)));
+  RecordProperty("coarse_color", std::to_string(meanOf(coarse.color)));
+  EXPECT_LT(meanOf(fine.color), 0.5 * meanOf(coarse.color));
+  EXPECT_NEAR(coarse.color[size * 8 + 8], 0.958, 0.005);   // inside a black check
+  EXPECT_NEAR(coarse.color[size * 8 + 24], 0.531, 0.005);  // inside a white one
+  double edgeFeature = 0;
+  for (size_t i = 0; i < coarse.flip.size(); ++i) {
+    EXPECT_NEAR(coarse.flip[i], std::pow(coarse.color[i], 1 - coarse.feature[i]), 1e-5);
+    EXPECT_GE(coarse.flip[i], coarse.color[i] - 1e-6f);
+    const uint32_t x = i % size;
+    if (x == 15 || x == 16) edgeFeature = std::max(edgeFeature, double(coarse.feature[i]));
+  }
+  RecordProperty("edge_feature", std::to_string(edgeFeature));
+  EXPECT_GT(edgeFeature, 2 * coarse.feature[size * 8 + 8]);  // the middle of a check
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include "eval/sweep.h"
 #include "gpu/subprocess.h"
 #include "render/image.h"
+#include "render/flip.h"
 #include "render/image_compare.h"
 #include "render/progressive.h"
 #include "render/pt/path_tracer.h"
@@ -387,6 +388,8 @@ struct CompareCommand {
   static constexpr const char* kGroup = "compare";
   bool json = false;
   bool biasVariance = false;
+  bool flip = false;  // --metric flip: FLIP's mean beside relMSE
+  double pixelsPerDegree = kFlipPixelsPerDegree;
   std::optional<std::string> heatmap;
   std::optional<double> heatmapScale;
   std::optional<uint32_t> top;
@@ -396,6 +399,11 @@ struct CompareCommand {
     static const OptionTable<CompareCommand> table = [] {
       OptionTable<CompareCommand> t = {
           flagOption("--json", &CompareCommand::json, "print the metrics as JSON"),
+          choiceOption("--metric", &CompareCommand::flip, {{"relmse", false}, {"flip", true}},
+                       "relmse: RMSE, relMSE, mean ratios; flip: FLIP's mean too (Andersson et al. 2020, of the "
+                       "tone-mapped previews)"),
+          numberOption("--pixels-per-degree", &CompareCommand::pixelsPerDegree, 1, 1000, "PPD",
+                       "FLIP's viewing: pixels per degree of visual angle (default: a 3840-pixel, 0.7-m monitor at 0.7 m)"),
           flagOption("--bias-variance", &CompareCommand::biasVariance,
                      "A1.exr A2.exr ... REF.exr: independent renders (other seeds) of one estimator against the "
                      "reference: the squared bias of their mean and one render's variance, in relMSE's units"),
@@ -472,6 +480,12 @@ int compareCommand(int argc, char** argv) {
                       {"max_abs_difference", d.maxAbsDifference},
                       {"max_abs_difference_pixel", {d.maxAbsDifferencePixel % a.width, d.maxAbsDifferencePixel / a.width}},
                       {"non_finite_pixels", d.nonFinitePixels}};
+  std::optional<double> flip;
+  if (c->flip) {
+    flip = flipMaps(a, b, c->pixelsPerDegree).mean();
+    j["flip"] = *flip;
+    j["flip_pixels_per_degree"] = c->pixelsPerDegree;
+  }
   std::vector<RelMseTerm> top;
   if (c->top) top = largestRelMseTerms(a, b, *c->top);
   static const char* kChannels[] = {"r", "g", "b"};
@@ -485,6 +499,7 @@ int compareCommand(int argc, char** argv) {
   printf("rmse %.6g  relMSE %.6g (epsilon %g)  mean ratio r %.4f g %.4f b %.4f  max |A-B| %.6g at (%zu, %zu)\n", d.rmse,
          d.relMse, kRelMseEpsilon, d.meanRatio[0], d.meanRatio[1], d.meanRatio[2], d.maxAbsDifference,
          d.maxAbsDifferencePixel % a.width, d.maxAbsDifferencePixel / a.width);
+  if (flip) printf("FLIP %.4f (the mean of the tone-mapped previews' per-pixel FLIP, %.1f pixels per degree)\n", *flip, c->pixelsPerDegree);
   if (d.nonFinitePixels) printf("warning: %zu non-finite pixels left out\n", d.nonFinitePixels);
   for (const RelMseTerm& t : top)
     printf("  (%zu, %zu) %s: A %.6g B %.6g, %.1f%% of the relMSE\n", t.pixel % a.width, t.pixel / a.width,

@@ -96,12 +96,13 @@ Image readExr(const std::string& path, std::map<std::string, std::string>* attri
   }
 }
 
-namespace {
-float toneMap(float x) {
+float previewToneMap(float x) {
   constexpr float white = 4.0f;
   x = std::max(x, 0.0f);
   return std::min(1.0f, x * (1 + x / (white * white)) / (1 + x));
 }
+
+namespace {
 float srgbEncode(float x) { return x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1 / 2.4f) - 0.055f; }
 }  // namespace
 
@@ -111,7 +112,7 @@ void writePng(const std::string& path, const Image& image, bool applyToneMap) {
     for (int c = 0; c < 3; ++c) {
       float v = image.pixels[i][c];
       v = std::isfinite(v) ? v : 0;
-      v = applyToneMap ? srgbEncode(toneMap(v)) : std::clamp(v, 0.0f, 1.0f);
+      v = applyToneMap ? srgbEncode(previewToneMap(v)) : std::clamp(v, 0.0f, 1.0f);
       rgb[i * 3 + c] = uint8_t(std::lround(255 * v));
     }
   writeThroughTemporary(path, [&](const std::string& partial) {

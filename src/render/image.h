@@ -28,8 +28,11 @@ void writeExr(const std::string& path, const Image& image, const std::map<std::s
 Image readExr(const std::string& path, std::map<std::string, std::string>* attributes = nullptr,
               std::map<std::string, Image>* layers = nullptr);
 
-// Tone map for the preview: extended Reinhard per channel with white point 4 (values >= 4 map to 1),
-// then the sRGB transfer function. The EXR holds the real values. toneMap = false writes [0, 1] values
+// The preview's tone map: a linear value to a linear display value in [0, 1], extended Reinhard per
+// channel with white point 4 (values >= 4 map to 1).
+float previewToneMap(float x);
+
+// Tone map for the preview: previewToneMap, then the sRGB transfer function. The EXR holds the real values. toneMap = false writes [0, 1] values
 // as they are (false-colour images).
 void writePng(const std::string& path, const Image& image, bool toneMap = true);
 
