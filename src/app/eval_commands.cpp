@@ -420,6 +420,9 @@ struct CompareCommand {
   }
 };
 
+// A mean ratio in JSON: null where it is not finite (a black reference).
+nlohmann::json ratio(double r) { return std::isfinite(r) ? nlohmann::json(r) : nlohmann::json(nullptr); }
+
 // compare --bias-variance A1 ... AN REF.
 int compareBiasAndVariance(const CompareCommand& c, const std::vector<std::string>& files) {
   if (files.size() < 3) throw UsageError("compare --bias-variance takes two or more renders and the reference last");
@@ -434,7 +437,6 @@ int compareBiasAndVariance(const CompareCommand& c, const std::vector<std::strin
   const BiasVariance bv = biasAndVariance(renders, reference);
   const double share = bv.expectedRelMse() > 0 ? bv.squaredBias / bv.expectedRelMse() : 0;
   if (c.json) {
-    auto ratio = [](double r) { return std::isfinite(r) ? nlohmann::json(r) : nlohmann::json(nullptr); };
     nlohmann::json j = {{"renders", bv.renders},
                         {"squared_bias", bv.squaredBias},
                         {"variance", bv.variance},
@@ -472,7 +474,6 @@ int compareCommand(int argc, char** argv) {
   const std::string weakReference = referenceWarning(referenceHeader, d.relMse);
   if (!weakReference.empty()) fprintf(stderr, "warning: %s\n", weakReference.c_str());
   if (c->heatmap) writeDifferenceHeatmap(*c->heatmap, a, b, c->heatmapScale.value_or(0.0));
-  auto ratio = [](double r) { return std::isfinite(r) ? nlohmann::json(r) : nlohmann::json(nullptr); };
   nlohmann::json j = {{"rmse", d.rmse},
                       {"rel_mse", d.relMse},
                       {"rel_mse_epsilon", kRelMseEpsilon},

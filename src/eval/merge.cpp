@@ -87,11 +87,10 @@ void forEachWindowPixel(const RenderFile& input, const Placement& p, uint32_t fr
 
 std::string pixelName(uint32_t x, uint32_t y) { return "pixel " + std::to_string(x) + "," + std::to_string(y); }
 
-void checkAgrees(const RenderFile& first, const RenderFile& other) {
+void checkAgrees(const RenderFile& first, const Placement& a, const RenderFile& other, const Placement& b) {
   auto refuse = [&](const std::string& what) {
     throw UsageError("merge: " + other.path + " " + what + " " + first.path + ": not estimates of the same image");
   };
-  const Placement a = placementOf(first), b = placementOf(other);
   if (a.frameWidth != b.frameWidth || a.frameHeight != b.frameHeight)
     refuse("is of a " + std::to_string(b.frameWidth) + "x" + std::to_string(b.frameHeight) + " frame, not the size of");
   for (const char* name : {"manylight.scene", "manylight.method"})
@@ -117,8 +116,8 @@ class Coverage {
  public:
   Coverage(uint32_t width, uint32_t height) : width_(width), height_(height) {}
 
-  void add(const RenderFile& input, size_t index, const std::string& seed, const std::vector<RenderFile>& inputs) {
-    const Placement p = placementOf(input);
+  void add(const RenderFile& input, const Placement& p, size_t index, const std::string& seed,
+           const std::vector<RenderFile>& inputs) {
     std::vector<int64_t>& owner = owners_.try_emplace(seed, std::vector<int64_t>(size_t(width_) * height_, -1)).first->second;
     if (std::find(seedOrder_.begin(), seedOrder_.end(), seed) == seedOrder_.end()) seedOrder_.push_back(seed);
     for (uint32_t y = p.y0; y < p.y0 + input.image.height; ++y)
@@ -180,10 +179,10 @@ RenderFile mergeRenders(const std::vector<RenderFile>& inputs) {
   double renderMs = 0;
   for (size_t i = 0; i < inputs.size(); ++i) {
     const RenderFile& input = inputs[i];
-    checkAgrees(first, input);
-    coverage.add(input, i, seedOf(input), inputs);
+    placements.push_back(i == 0 ? frame : placementOf(input));
+    checkAgrees(first, frame, input, placements.back());
+    coverage.add(input, placements.back(), i, seedOf(input), inputs);
     inputSamples.push_back(samplesOf(input));
-    placements.push_back(placementOf(input));
     renderMs += std::atof(attribute(input, "manylight.renderTimeMs").c_str());
     forEachWindowPixel(input, placements.back(), width, [&](size_t, size_t framePixel) { pixelSamples[framePixel] += inputSamples.back(); });
   }

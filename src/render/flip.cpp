@@ -132,11 +132,14 @@ std::vector<Vec> perceivedColors(const std::vector<Vec>& opponent, uint32_t widt
   return filtered;
 }
 
+// The largest colour error, the exponentiated distance between green and blue, that the error's
+// compression is relative to.
+const double kGreenToBlue =
+    std::pow(hyab(huntAdjusted(labOf(xyzOf(Vec(0, 1, 0)))), huntAdjusted(labOf(xyzOf(Vec(0, 0, 1))))), kColorExponent);
+
 double compressedColorError(double distance) {
-  const double greenToBlue = std::pow(hyab(huntAdjusted(labOf(xyzOf(Vec(0, 1, 0)))), huntAdjusted(labOf(xyzOf(Vec(0, 0, 1))))),
-                                      kColorExponent);
-  const double e = std::pow(distance, kColorExponent), knee = kCompressFrom * greenToBlue;
-  return e < knee ? e * kCompressTo / knee : kCompressTo + (e - knee) / (greenToBlue - knee) * (1 - kCompressTo);
+  const double e = std::pow(distance, kColorExponent), knee = kCompressFrom * kGreenToBlue;
+  return e < knee ? e * kCompressTo / knee : kCompressTo + (e - knee) / (kGreenToBlue - knee) * (1 - kCompressTo);
 }
 
 // The lightness in [0, 1] the feature detectors look at (YCxCz's Y, unfiltered).

@@ -28,15 +28,9 @@ Option<FrameSettings> cropOption() {
                           "tile the frame merge into its image (manylight merge; not with --method auto)",
                           FrameSettings::kGroup};
   o.parse = [n = o.name](FrameSettings& f, const std::string& text) {
+    const std::vector<std::string> fields = option_detail::splitFields(n, text, 4, "four integers X0,Y0,X1,Y1");
     uint32_t v[4];
-    size_t start = 0;
-    for (int i = 0; i < 4; ++i) {
-      const size_t comma = text.find(',', start);
-      if ((i < 3) != (comma != std::string::npos))
-        throw UsageError(n + ": expected four integers X0,Y0,X1,Y1, got '" + text + "'");
-      v[i] = uint32_t(option_detail::parseInteger(n, text.substr(start, i < 3 ? comma - start : std::string::npos), 0, 16384));
-      start = comma + 1;
-    }
+    for (int i = 0; i < 4; ++i) v[i] = uint32_t(option_detail::parseInteger(n, fields[i], 0, 16384));
     if (v[2] <= v[0] || v[3] <= v[1])
       throw UsageError(n + " " + text + ": the window is empty (X1 must exceed X0 and Y1 exceed Y0)");
     f.crop = PixelWindow{v[0], v[1], v[2], v[3]};

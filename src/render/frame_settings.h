@@ -32,6 +32,19 @@ struct FrameSettings {
   static const OptionTable<FrameSettings>& seedOptions();  // --seed
 };
 
+// What a method's plan renders of the frame: its image's size, and the frame that image is a window of
+// where it is not all of it (--crop).
+struct PlannedImage {
+  uint32_t width = 0, height = 0;  // the image's
+  std::optional<Film> crop;        // unset: the image is the frame
+  Film film() const { return crop.value_or(Film::whole(width, height)); }
+  void place(const Film& film) {
+    width = film.width;
+    height = film.height;
+    crop = film.isWhole() ? std::nullopt : std::optional<Film>(film);
+  }
+};
+
 // Progressive rendering (progressive.h): a method's render repeated with new seeds, averaged.
 struct ProgressiveSettings {
   static constexpr const char* kGroup = "progressive";

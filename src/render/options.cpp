@@ -42,16 +42,24 @@ double parseNumber(const std::string& option, const std::string& text, double lo
   return parsed;
 }
 
-glm::vec3 parseVector(const std::string& option, const std::string& text, double lo, double hi) {
-  glm::vec3 color(0);
+std::vector<std::string> splitFields(const std::string& option, const std::string& text, size_t count,
+                                     const std::string& expected) {
+  std::vector<std::string> fields;
   size_t start = 0;
-  for (int c = 0; c < 3; ++c) {
+  for (size_t i = 0; i < count; ++i) {
     const size_t comma = text.find(',', start);
-    if ((c < 2) != (comma != std::string::npos))
-      throw UsageError(option + ": expected three numbers separated by commas, got '" + text + "'");
-    color[c] = float(parseNumber(option, text.substr(start, c < 2 ? comma - start : std::string::npos), lo, hi));
+    if ((i + 1 < count) != (comma != std::string::npos))
+      throw UsageError(option + ": expected " + expected + ", got '" + text + "'");
+    fields.push_back(text.substr(start, i + 1 < count ? comma - start : std::string::npos));
     start = comma + 1;
   }
+  return fields;
+}
+
+glm::vec3 parseVector(const std::string& option, const std::string& text, double lo, double hi) {
+  const std::vector<std::string> fields = splitFields(option, text, 3, "three numbers separated by commas");
+  glm::vec3 color(0);
+  for (int c = 0; c < 3; ++c) color[c] = float(parseNumber(option, fields[c], lo, hi));
   return color;
 }
 

@@ -61,6 +61,10 @@ namespace option_detail {
 std::string integerRange(uint64_t lo, uint64_t hi);
 uint64_t parseInteger(const std::string& option, const std::string& text, uint64_t lo, uint64_t hi);
 double parseNumber(const std::string& option, const std::string& text, double lo, double hi);
+// The `count` fields of a comma-separated value; UsageError "OPTION: expected EXPECTED, got ..." for
+// another number of them.
+std::vector<std::string> splitFields(const std::string& option, const std::string& text, size_t count,
+                                     const std::string& expected);
 // Three numbers separated by commas, each in [lo, hi].
 glm::vec3 parseVector(const std::string& option, const std::string& text, double lo, double hi);
 // The shortest text that parses back to the same T.

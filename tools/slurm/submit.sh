@@ -74,7 +74,7 @@ if [ $resume -eq 0 ]; then
       if [ "${render_options[i]}" = --method ]; then i=$((i + 1)); else options+=("${render_options[i]}"); fi
     done
     given+="--width --height "  # every task's own
-    [ "$method" = auto ] && given=${given/ --method / }
+    given=${given/ --method / }  # the plan's --method replaces auto
     keep=0
     for word in "${planned[@]}"; do  # an option and the values after it, kept where the user gave no such option
       if [[ $word == --* ]]; then [[ $given == *" $word "* ]] && keep=0 || keep=1; fi

@@ -101,10 +101,7 @@ ManyLightPlan planManyLight(const FrameSettings& frame, const SettingsView<ManyL
   plan.selection = selection.selection;
   // Row-column sampling draws its rows among the image's pixels: a window draws its own, so its image is
   // not the whole frame's draw there but another unbiased estimate of the same brute-force pixels.
-  const Film film = frame.film();
-  plan.width = film.width;
-  plan.height = film.height;
-  if (!film.isWhole()) plan.crop = film;
+  plan.place(frame.film());
   plan.seed = frame.seed;
   plan.samplesPerPixel = manyLightSamplesPerPixel(frame);
   plan.samplesPerGroup = primaryHitsGroupSamples(plan.width, plan.height, plan.samplesPerPixel);

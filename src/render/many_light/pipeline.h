@@ -48,12 +48,9 @@ const char* stageName(Stage stage);  // "primary hits"
 std::vector<Pass> stagePasses(Stage stage);
 
 // What a many-light render runs: its stages and each stage's settings, resolved.
-struct ManyLightPlan {
+struct ManyLightPlan : PlannedImage {
   std::vector<Stage> stages;
 
-  uint32_t width = 0, height = 0;  // the image's
-  std::optional<Film> crop;        // the frame the image is a window of (--crop); unset: the image is the frame
-  Film film() const { return crop.value_or(Film::whole(width, height)); }
   uint32_t samplesPerPixel = 1;         // primary hits per pixel, each gathering every light
   // Primary hits held at once: the samples are traced and gathered in groups of this many, each group
   // gathering the whole light set (a streamed set is generated again, the same lights, for each).

@@ -36,10 +36,7 @@ const OptionTable<PathTracerSettings>& PathTracerSettings::options() {
 PathTracerPlan planPathTracer(const FrameSettings& frame, const PathTracerSettings& settings,
                               const std::optional<ProgressiveIteration>& iteration) {
   PathTracerPlan plan;
-  const Film film = frame.film();
-  plan.width = film.width;
-  plan.height = film.height;
-  if (!film.isWhole()) plan.crop = film;
+  plan.place(frame.film());
   plan.samplesPerPixel = frame.samplesPerPixel.value_or(kDefaultPathTracerSpp);
   plan.seed = frame.seed;
   plan.maxDepth = settings.maxDepth;

@@ -25,11 +25,8 @@ struct PathTracerSettings {
 constexpr uint32_t kDefaultPathTracerSpp = 64;
 
 // What a path-traced render runs.
-struct PathTracerPlan {
+struct PathTracerPlan : PlannedImage {
   static constexpr Pass kPasses[] = {Pass::TracePaths, Pass::ResolveImage};
-  uint32_t width = 0, height = 0;  // the image's
-  std::optional<Film> crop;        // the frame the image is a window of (--crop); unset: the image is the frame
-  Film film() const { return crop.value_or(Film::whole(width, height)); }
   uint32_t samplesPerPixel = kDefaultPathTracerSpp;
   uint32_t seed = 1;
   uint32_t maxDepth = 0;
