@@ -35,7 +35,7 @@ TEST(Methods, NamesAndOptionsAreUnique) {
     EXPECT_TRUE(options.insert(o.name).second) << o.name;
     EXPECT_FALSE(o.group.empty()) << o.name;
   }
-  EXPECT_EQ(names, (std::set<std::string>{"auto", "pt", "vpl", "vsl", "mrcs"}));
+  EXPECT_EQ(names, (std::set<std::string>{"auto", "pt", "vpl", "vsl", "mrcs", "lightcuts"}));
   EXPECT_THROW(parseRenderSettings("--method bogus"), UsageError);
   EXPECT_EQ(parseRenderSettings("").method, Method::Auto);  // the default: the automatic plan
 }
@@ -58,7 +58,7 @@ TEST(Settings, ArgumentsRoundTrip) {
       std::string value = o.isFlag() ? "" : o.valueName.find('|') != std::string::npos
                                                ? o.valueName.substr(0, o.valueName.find('|'))
                                                : std::to_string(2 + rng() % 7);
-      if (o.name == "--clamp" || o.name == "--compensation-share") value = "0.5";
+      if (o.name == "--clamp" || o.name == "--compensation-share" || o.name == "--cut-error") value = "0.5";
       if (o.name == "--crop") value = "1,2," + std::to_string(3 + rng() % 7) + ",9";
       o.parse(s, value);
     }

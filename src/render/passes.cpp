@@ -16,6 +16,7 @@ const char* passName(Pass pass) {
     case Pass::GatherVpls: return "gather_vpls";
     case Pass::GatherCompensation: return "gather_compensation";
     case Pass::GatherNear: return "gather_near";
+    case Pass::GatherCuts: return "gather_cuts";
     case Pass::ResolveImage: return "resolve_image";
     case Pass::AutoPilot: return "auto_pilot";
   }

@@ -21,6 +21,7 @@ enum class Pass {
   GatherVpls,          // the pixels gather a batch of lights
   GatherCompensation,  // the compensation paths' receivers gather the same lights
   GatherNear,          // row-column sampling's near pairs, gathered exactly
+  GatherCuts,          // lightcuts: each pixel's cut of the light tree, refined and gathered
   ResolveImage,        // sums into the image
   AutoPilot,           // the automatic plan's pilot, all of it
 };

@@ -243,6 +243,8 @@ struct Planner {
   }
 
   AutoPlan run() {
+    if (request.selectionGiven && request.selection == LightSelection::Lightcuts)
+      throw UsageError("--light-selection lightcuts: the automatic plan does not weigh lightcuts yet; run --method lightcuts");
     shaders();
     if (!pathTracerSuffices()) planVirtualLights();
     overrideWithTheUsersOptions();

@@ -8,6 +8,7 @@
 #include "gpu/stopwatch.h"
 #include "render/many_light/caustics.h"
 #include "render/many_light/compensation.h"
+#include "render/many_light/light_cuts.h"
 #include "render/many_light/many_light_frame.h"
 #include "render/many_light/near_field.h"
 #include "render/many_light/row_column.h"
@@ -27,10 +28,12 @@ const char* stageName(Stage stage) {
     case Stage::NearField: return "near field";
     case Stage::Rows: return "rows";
     case Stage::Clustering: return "clustering";
+    case Stage::LightTree: return "light tree";
     case Stage::ShadowMaps: return "shadow maps";
     case Stage::Gather: return "gather";
     case Stage::GatherCompensation: return "compensation gather";
     case Stage::GatherNear: return "near-field gather";
+    case Stage::Cuts: return "cuts";
     case Stage::DirectOnlySamples: return "direct-light samples";
     case Stage::Resolve: return "resolve";
   }
@@ -48,11 +51,13 @@ std::vector<Pass> stagePasses(Stage stage) {
     case Stage::Gather: return {Pass::GatherVpls};
     case Stage::GatherCompensation: return {Pass::GatherCompensation};
     case Stage::GatherNear: return {Pass::GatherNear};
+    case Stage::Cuts: return {Pass::GatherCuts};
     case Stage::DirectOnlySamples: return {Pass::TracePrimary};
     case Stage::Resolve: return {Pass::ResolveImage};
     case Stage::SphereRadii:
     case Stage::NearField:
-    case Stage::Clustering: return {};
+    case Stage::Clustering:
+    case Stage::LightTree: return {};
   }
   return {};
 }
@@ -72,6 +77,18 @@ std::string stageLabel(Stage stage) {
   for (Pass p : passes) out += (out.empty() ? "" : ", ") + std::string(passName(p));
   if (stage == Stage::DirectOnlySamples) out += " (direct light only)";
   return out;
+}
+
+// Lightcuts' error bound (light_cuts.glsl) is a point light's, and its representatives see by shadow rays.
+void refuseWhatLightcutsCannotBound(bool spheres, bool compensate, VplVisibility visibility) {
+  if (spheres)
+    throw UsageError("--light-selection lightcuts bounds point lights only: --light-model vsl has no cluster bound here");
+  if (compensate)
+    throw UsageError("--light-selection lightcuts with --compensate: the compensation paths' receivers would need "
+                     "cuts of their own; compensate with --light-selection all or row-column");
+  if (visibility != VplVisibility::Ray)
+    throw UsageError("--light-selection lightcuts sees each representative by a shadow ray: --visibility ray "
+                     "(a shadow map for every light of the set would cost more than the cuts)");
 }
 
 // The settings' spp as the many-light pipeline reads it: primary hits, each gathering every light.
@@ -98,6 +115,7 @@ ManyLightPlan planManyLight(const FrameSettings& frame, const SettingsView<ManyL
   const LightModelSettings& model = settings.get<LightModelSettings>();
   const bool spheres = model.model == LightModel::Spheres;
   const bool rowColumn = selection.selection == LightSelection::RowColumn;
+  const bool lightcuts = selection.selection == LightSelection::Lightcuts;
   plan.selection = selection.selection;
   // Row-column sampling draws its rows among the image's pixels: a window draws its own, so its image is
   // not the whole frame's draw there but another unbiased estimate of the same brute-force pixels.
@@ -119,7 +137,7 @@ ManyLightPlan planManyLight(const FrameSettings& frame, const SettingsView<ManyL
   plan.throughNearMirrors = settings.get<NearMirrorSettings>().through;
 
   plan.lights = LightSetConfig{settings.get<LightSetSettings>().count, frame.seed, kDefaultLightChunkCapacity,
-                               spheres || rowColumn ? LightResidency::Resident : LightResidency::Streamed};
+                               spheres || rowColumn || lightcuts ? LightResidency::Resident : LightResidency::Streamed};
   plan.model = LightModelConfig{model.diffuseEmission, spheres, 1, frame.seed};
   if (spheres) {
     const SphericalLightSettings& s = settings.get<SphericalLightSettings>();
@@ -141,6 +159,10 @@ ManyLightPlan planManyLight(const FrameSettings& frame, const SettingsView<ManyL
     compensate = c.enabled;
     plan.compensationPathsPerHit = c.pathsPerHit;
   }
+  if (lightcuts) {
+    refuseWhatLightcutsCannotBound(spheres, compensate, plan.visibility);
+    plan.lightcuts = settings.get<LightcutSettings>();
+  }
   bool nearField = false;
   if (rowColumn) {
     plan.rowColumn = settings.get<RowColumnSettings>();
@@ -155,8 +177,9 @@ ManyLightPlan planManyLight(const FrameSettings& frame, const SettingsView<ManyL
   if (nearField) plan.stages.push_back(Stage::NearField);
   if (rowColumn && plan.rowColumn.columnSelection == ColumnSelection::Clusters) plan.stages.push_back(Stage::Rows);
   if (rowColumn) plan.stages.push_back(Stage::Clustering);
+  if (lightcuts) plan.stages.push_back(Stage::LightTree);
   if (usesShadowMaps(plan.visibility)) plan.stages.push_back(Stage::ShadowMaps);
-  plan.stages.push_back(Stage::Gather);
+  plan.stages.push_back(lightcuts ? Stage::Cuts : Stage::Gather);
   if (compensate) plan.stages.push_back(Stage::GatherCompensation);
   if (nearField) plan.stages.push_back(Stage::GatherNear);
   if (plan.directOnlyPixelSamples > 0) plan.stages.push_back(Stage::DirectOnlySamples);
@@ -207,6 +230,8 @@ std::string describeStages(const ManyLightPlan& plan) {
       case Stage::SphereRadii: what = "each reaching its " + std::to_string(plan.sphereNeighbours) + "th nearest light"; break;
       case Stage::Rows: what = std::to_string(plan.rowColumn.rows) + " rows"; break;
       case Stage::Clustering: what = std::to_string(plan.rowColumn.columns) + " columns"; break;
+      case Stage::Cuts: what = "error bound " + option_detail::formatNumber(plan.lightcuts.cutError) + " of the estimate, at most " +
+                               std::to_string(plan.lightcuts.maxCut) + " clusters"; break;
       case Stage::ShadowMaps: what = std::to_string(plan.shadowMapSize) + "^2 texels a light"; break;
       case Stage::DirectOnlySamples: what = std::to_string(plan.directOnlyPixelSamples) + " a pixel"; break;
       default: break;
@@ -275,6 +300,8 @@ class ManyLightRenderer {
       if (group_ == 0) generateResidentLights();
       if (plan_.selection == LightSelection::RowColumn) {
         gatherRowColumnSelection();
+      } else if (plan_.selection == LightSelection::Lightcuts) {
+        gatherCuts();
       } else {
         const size_t chunks = frame_.lights.chunks().size();
         for (size_t c = 0; c < chunks; ++c) {
@@ -342,6 +369,16 @@ class ManyLightRenderer {
       near.addTo(rowColumnStats_);
     }
     nearFields_.clear();
+  }
+
+  // Lightcuts: the tree, once; each sample's cuts.
+  void gatherCuts() {
+    if (group_ == 0) {
+      report(0.3, Stage::LightTree);
+      cuts_.emplace(frame_, plan_.lightcuts, clamp_, plan_.causticsApart);
+    }
+    report(0.4, Stage::Cuts);
+    for (uint32_t slot = 0; slot < groupSamples_; ++slot) cuts_->gather(slot);
   }
 
   void chooseRepresentatives() {
@@ -412,7 +449,7 @@ class ManyLightRenderer {
         {"bytes_per_light", LightSet::kBytesPerLight},
         {"stages", describePlan(plan_)},
         {"light_model", plan_.model.spherical ? "vsl" : "vpl"},
-        {"light_selection", plan_.selection == LightSelection::RowColumn ? "row-column" : "all"},
+        {"light_selection", lightSelectionName(plan_.selection)},
         {"clamp", clampJson(clamp_)},
         {"pairs_contributing", c.pairsContributing},
         {"pairs_clamped_fraction", c.pairsContributing ? double(c.pairsClamped) / c.pairsContributing : 0.0},
@@ -421,6 +458,12 @@ class ManyLightRenderer {
         {"sample_groups", plan_.sampleGroups()},
     };
     out.methodStats.update(rowColumnStats_);
+    if (cuts_) {
+      // The cuts count no pairs and no clamped-away light: what gather_vpls measures is not measured.
+      for (const char* key : {"pairs_contributing", "pairs_clamped_fraction", "energy_removed_relative"})
+        out.methodStats.erase(key);
+      cuts_->addTo(out, fluxScale, plan_.samplesPerPixel);
+    }
     if (plan_.has(Stage::SphereRadii)) addSphereRadii(out.methodStats);
     if (compensation_) compensation_->addTo(out, std::move(compensation));
     if (caustics_) caustics_->addTo(out);
@@ -451,6 +494,7 @@ class ManyLightRenderer {
   std::optional<Buffer> representatives_;
   uint32_t representativeCount_ = 0;
   std::vector<NearField> nearFields_;
+  std::optional<LightCuts> cuts_;
   nlohmann::json rowColumnStats_ = nlohmann::json::object();
   SphereRadiiStats radii_;
   ProgressFn progress_;

@@ -35,10 +35,12 @@ enum class Stage {
   NearField,          // host: the near pairs of row-column sampling, listed
   Rows,               // [render_shadow_maps at the row points,] gather_rows
   Clustering,         // host: the columns' clusters and representatives
+  LightTree,          // host: lightcuts' light tree over the set
   ShadowMaps,         // per batch: render_shadow_maps
   Gather,             // per batch: gather_vpls
   GatherCompensation, // per batch: gather_compensation
   GatherNear,         // gather_near
+  Cuts,               // gather_cuts: each pixel's cut of the light tree
   DirectOnlySamples,  // trace_primary: the pixel samples of direct light alone
   Resolve,            // resolve_image
 };
@@ -72,6 +74,7 @@ struct ManyLightPlan : PlannedImage {
   bool causticsApart = false;      // the caustics' light is the CausticPaths stage's (or left out)
   uint32_t compensationPathsPerHit = 4;
   RowColumnSettings rowColumn;     // LightSelection::RowColumn
+  LightcutSettings lightcuts;      // LightSelection::Lightcuts
   LightSelection selection = LightSelection::All;
 
   bool has(Stage stage) const;
@@ -89,7 +92,7 @@ constexpr uint64_t kPrimaryHitsGroupBytes = 1ull << 30;
 uint32_t primaryHitsGroupSamples(uint32_t width, uint32_t height, uint32_t samplesPerPixel);
 
 // The plan for these settings and this scene (host only). UsageError where the settings contradict each
-// other (--direct-spp below --spp; row-column sampling with more than one primary hit).
+// other (--direct-spp below --spp; lightcuts with spherical lights, compensation or shadow maps).
 ManyLightPlan planManyLight(const FrameSettings& frame, const SettingsView<ManyLightSettings>& settings,
                             const SceneFeatures& scene, const std::optional<ProgressiveIteration>& iteration = {});
 

@@ -7,6 +7,7 @@ void applyPreset(ManyLightPreset preset, ManyLightSettings& settings) {
     case ManyLightPreset::Vpl: break;  // the settings' own defaults
     case ManyLightPreset::Vsl: settings.model.model = LightModel::Spheres; break;
     case ManyLightPreset::RowColumn: settings.selection.selection = LightSelection::RowColumn; break;
+    case ManyLightPreset::Lightcuts: settings.selection.selection = LightSelection::Lightcuts; break;
   }
 }
 

@@ -28,11 +28,22 @@ const OptionTable<SphericalLightSettings>& SphericalLightSettings::options() {
   return table;
 }
 
+const char* lightSelectionName(LightSelection selection) {
+  switch (selection) {
+    case LightSelection::All: return "all";
+    case LightSelection::RowColumn: return "row-column";
+    case LightSelection::Lightcuts: return "lightcuts";
+  }
+  return "?";
+}
+
 const OptionTable<LightSelectionSettings>& LightSelectionSettings::options() {
   static const OptionTable<LightSelectionSettings> table = {
       choiceOption(kOption, &LightSelectionSettings::selection,
-                   {{"all", LightSelection::All}, {"row-column", LightSelection::RowColumn}},
-                   "every pixel gathers every light, or clustered representatives (matrix row-column sampling)"),
+                   {{lightSelectionName(LightSelection::All), LightSelection::All},
+                    {lightSelectionName(LightSelection::RowColumn), LightSelection::RowColumn},
+                    {lightSelectionName(LightSelection::Lightcuts), LightSelection::Lightcuts}},
+                   "every pixel gathers every light, clustered representatives (matrix row-column sampling), or each pixel's cut of a light tree (lightcuts)"),
   };
   return table;
 }
@@ -53,6 +64,16 @@ const OptionTable<RowColumnSettings>& RowColumnSettings::options() {
                     "seed of the projection, the clustering and the representatives"),
       choiceOption("--near-field", &RowColumnSettings::nearField, {{"on", true}, {"off", false}},
                    "the pairs of a light and a receiver close enough to be clamped or nearly: gathered exactly, out of the matrix"),
+  };
+  return table;
+}
+
+const OptionTable<LightcutSettings>& LightcutSettings::options() {
+  static const OptionTable<LightcutSettings> table = {
+      numberOption("--cut-error", &LightcutSettings::cutError, 0, 1, "E",
+                   "a pixel's clusters are refined until each one's error bound is at most E times the pixel's estimate"),
+      integerOption("--max-cut", &LightcutSettings::maxCut, 1, 4096, "N", "clusters of a pixel's cut at most"),
+      integerOption("--cut-seed", &LightcutSettings::choiceSeed, 0, UINT32_MAX, "S", "seed of the clusters' representatives"),
   };
   return table;
 }
@@ -166,6 +187,7 @@ const OptionTable<ManyLightSettings>& ManyLightSettings::options() {
     append(all, lift(&ManyLightSettings::nearMirrors, NearMirrorSettings::options()));
     append(all, lift(&ManyLightSettings::selection, LightSelectionSettings::options()));
     append(all, lift(&ManyLightSettings::rowColumn, RowColumnSettings::options()));
+    append(all, lift(&ManyLightSettings::lightcuts, LightcutSettings::options()));
     return all;
   }();
   return table;

@@ -37,7 +37,9 @@ struct SphericalLightSettings {
   static const OptionTable<SphericalLightSettings>& options();
 };
 
-enum class LightSelection { All, RowColumn };
+enum class LightSelection { All, RowColumn, Lightcuts };
+
+const char* lightSelectionName(LightSelection selection);  // "all", "row-column", "lightcuts"
 
 struct LightSelectionSettings {
   static constexpr const char* kGroup = "light selection";
@@ -64,6 +66,17 @@ struct RowColumnSettings {
   uint32_t choiceSeed = 1;  // the projection's, the clustering's and the representatives' random choices
   bool nearField = true;    // the near pairs gathered exactly, out of the matrix (near_field.h)
   static const OptionTable<RowColumnSettings>& options();
+};
+
+// Lightcuts (Walter et al. 2005): light_cuts.h.
+struct LightcutSettings {
+  static constexpr const char* kGroup = "lightcuts";
+  // The paper's: a cluster whose error bound is within 2 % of the pixel's estimate is not refined
+  // (Weber's law: below what the eye tells apart).
+  float cutError = 0.02f;
+  uint32_t maxCut = 1000;  // the paper's largest cut
+  uint32_t choiceSeed = 1; // the representatives' draws
+  static const OptionTable<LightcutSettings>& options();
 };
 
 // ShadowMap: depth maps only; Hybrid: depth maps, with an exact shadow ray for each pair whose 2x2 map
@@ -155,6 +168,7 @@ struct ManyLightSettings {
   SphericalLightSettings spheres;
   LightSelectionSettings selection;
   RowColumnSettings rowColumn;
+  LightcutSettings lightcuts;
   VisibilitySettings visibility;
   ShadowMapSettings shadowMaps;
   ClampSettings clamp;
@@ -165,7 +179,8 @@ struct ManyLightSettings {
 
   static constexpr auto groups() {
     return std::tuple{&ManyLightSettings::lights,       &ManyLightSettings::model,      &ManyLightSettings::spheres,
-                      &ManyLightSettings::selection,    &ManyLightSettings::rowColumn,  &ManyLightSettings::visibility,
+                      &ManyLightSettings::selection,    &ManyLightSettings::rowColumn,  &ManyLightSettings::lightcuts,
+                      &ManyLightSettings::visibility,
                       &ManyLightSettings::shadowMaps,   &ManyLightSettings::clamp,      &ManyLightSettings::compensation,
                       &ManyLightSettings::caustics,     &ManyLightSettings::nearMirrors, &ManyLightSettings::direct};
   }

@@ -15,6 +15,8 @@ const std::vector<MethodName>& methodNames() {
       {Method::Vsl, "vsl", "virtual spherical lights, Hasan et al. 2009 (many-light preset: --light-model vsl)"},
       {Method::RowColumn, "mrcs",
        "matrix row-column sampling, Hasan et al. 2007 (many-light preset: --light-selection row-column)"},
+      {Method::Lightcuts, "lightcuts",
+       "lightcuts, Walter et al. 2005: each pixel's cut of a light tree (many-light preset: --light-selection lightcuts)"},
   };
   return names;
 }
@@ -25,7 +27,9 @@ const char* methodName(Method method) {
   throw std::logic_error("a method without a name");
 }
 
-bool isManyLight(Method method) { return method == Method::Vpl || method == Method::Vsl || method == Method::RowColumn; }
+bool isManyLight(Method method) {
+  return method == Method::Vpl || method == Method::Vsl || method == Method::RowColumn || method == Method::Lightcuts;
+}
 
 const OptionTable<AutoPlanSettings>& AutoPlanSettings::options() {
   static const OptionTable<AutoPlanSettings> table = {
@@ -45,6 +49,7 @@ void applyPreset(Method method, RenderSettings& s) {
     case Method::Vpl: applyPreset(ManyLightPreset::Vpl, s.manyLight); break;
     case Method::Vsl: applyPreset(ManyLightPreset::Vsl, s.manyLight); break;
     case Method::RowColumn: applyPreset(ManyLightPreset::RowColumn, s.manyLight); break;
+    case Method::Lightcuts: applyPreset(ManyLightPreset::Lightcuts, s.manyLight); break;
     case Method::Auto:
     case Method::PathTracer: break;
   }
