@@ -95,7 +95,7 @@ void startCut(SceneData scene, uint local, PrimaryHit x, VplReceiver receiver, i
   uint root = x.valid == HIT_NONE ? LIGHT_TREE_LEAF : rootFor(x);
   if (root != LIGHT_TREE_LEAF) {
     uint light = LightTreeNodes(pc.nodes).v[root].representative;
-    CutEntry e = clusterEntry(scene, root, representativeUnit(scene, light, x, receiver, counts), x, receiverBound(receiver));
+    CutEntry e = clusterEntry(scene, root, representativeUnit(scene, light, x, receiver, counts), x, receiverBound(receiver, x));
     entriesOf(local).v[0] = e;
     state = CutState(nodeWeight(root) * e.unit, 1u, 0u, 0u, 0u, 0u);
     appendActive(0u, 0u, local);
@@ -106,7 +106,7 @@ void startCut(SceneData scene, uint local, PrimaryHit x, VplReceiver receiver, i
 // Up to CUT_REFINE_STEPS refinements of the cluster whose bound is the largest.
 void refineCut(SceneData scene, uint local, CutState state, PrimaryHit x, VplReceiver receiver, inout SampleCounts counts) {
   CutEntries heap = entriesOf(local);
-  ReceiverBound rb = receiverBound(receiver);
+  ReceiverBound rb = receiverBound(receiver, x);
   for (uint step = 0u; step < CUT_REFINE_STEPS; ++step) {
     CutEntry top = heap.v[0];
     if (key(top) <= pc.cutError * luminance(state.estimate)) {

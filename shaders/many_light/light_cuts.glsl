@@ -11,18 +11,40 @@ layout(buffer_reference, scalar) readonly buffer LightTreeNodes { LightTreeNode 
 
 // What bounds f_x(wo, wi) cos_x over every wi, for the receiver's fixed wo (in its shading frame): the
 // diffuse lobe by (1 - metallic) baseColor / pi times cos_x (its Fresnel weights are at most 1), the
-// specular lobe by D_max / (4 cos_o) with D_max = 1 / (pi alpha_x alpha_y), F <= 1 and the Smith term's
-// 1 / (4 cos_o cos_x (1 + ...)) <= 1 / (4 cos_o cos_x).
+// specular lobe by D / (4 cos_o), with F <= 1 and the Smith term's 1 / (4 cos_o cos_x (1 + ...)) <=
+// 1 / (4 cos_o cos_x), and D by ggxBound at the half vector's least angle from the normal.
 struct ReceiverBound {
   vec3 diffuse;    // times cos_x's bound
-  float specular;  // alone
+  float specular;  // D_max / (4 cos_o), D_max = 1 / (pi alpha_x alpha_y)
+  float tail;      // specular alpha_max^4
+  vec3 mirror;     // wo reflected about the shading normal
 };
 
-ReceiverBound receiverBound(VplReceiver r) {
+ReceiverBound receiverBound(VplReceiver r, PrimaryHit x) {
   BrdfParams m = r.surface.brdf;
-  if (r.woLocal.z <= 0.0) return ReceiverBound(vec3(0.0), 0.0);
-  if (!sceneHas(SCENE_FEATURE_SPECULAR_LOBE)) return ReceiverBound(m.baseColor * INV_PI, 0.0);
-  return ReceiverBound((1.0 - m.metallic) * m.baseColor * INV_PI, 1.0 / (4.0 * PI * m.alpha.x * m.alpha.y * r.woLocal.z));
+  ReceiverBound b = ReceiverBound(vec3(0.0), 0.0, 0.0, vec3(0.0, 0.0, 1.0));
+  if (r.woLocal.z <= 0.0) return b;
+  if (!sceneHas(SCENE_FEATURE_SPECULAR_LOBE)) {
+    b.diffuse = m.baseColor * INV_PI;
+    return b;
+  }
+  b.diffuse = (1.0 - m.metallic) * m.baseColor * INV_PI;
+  b.specular = 1.0 / (4.0 * PI * m.alpha.x * m.alpha.y * r.woLocal.z);
+  float alphaMax = max(m.alpha.x, m.alpha.y);
+  b.tail = b.specular * (alphaMax * alphaMax) * (alphaMax * alphaMax);
+  b.mirror = reflect(-x.wo, x.surface.normal);
+  return b;
+}
+
+// GGX's D at a half vector h at angle theta from the normal is 1 / (pi a_x a_y (h_x^2 / a_x^2 + h_y^2 /
+// a_y^2 + cos^2)^2) <= D_max min{1, alpha_max^4 / sin^4 theta}. The directions wi of a cone that lie
+// at least `phi` from the mirror direction r of wo have half vectors at least phi / 2 from the normal
+// (wi is r turned by twice the angle between h and the normal), so peak and tail (D_max's factor and
+// its alpha_max^4 multiple, any positive scale) bound the lobe toward that cone.
+vec3 ggxBound(vec3 peak, vec3 tail, float phi) {
+  float s = sin(0.5 * clamp(phi, 0.0, PI));
+  float s2 = s * s;
+  return min(peak, tail / max(s2 * s2, 1e-30));  // phi = 0: the peak
 }
 
 // a * b, 0 where a is 0 (b may be +inf: a bound at a box that holds the receiver).
@@ -55,10 +77,17 @@ vec3 clusterBound(LightTreeNode node, PrimaryHit x, ReceiverBound receiver, floa
   if (cosLight <= 0.0 || cosReceiver <= 0.0) return vec3(0.0);
   vec3 nearest = clamp(p, node.boundsMin, node.boundsMax);
   float dist2 = dot(p - nearest, p - nearest);
-  vec3 numerator = receiver.diffuse * cosReceiver + vec3(receiver.specular);
+  // The least angles between the directions of the box and the mirror directions: at x, toward the box;
+  // at the lights, toward x, from their cone of mirror directions.
+  float receiverPhi = spread >= PI ? 0.0 : acos(clamp(dot(-direction, receiver.mirror), -1.0, 1.0)) - spread;
+  float mirrorSpread = acos(clamp(node.mirrorCos, -1.0, 1.0));
+  float lightPhi = spread >= PI ? 0.0 : acos(clamp(dot(direction, node.mirrorAxis), -1.0, 1.0)) - spread - mirrorSpread;
+  vec3 receiverSpecular = ggxBound(vec3(receiver.specular), vec3(receiver.tail), receiverPhi);
+  vec3 lightSpecular = ggxBound(node.specularBound, node.specularTail, lightPhi);
+  vec3 numerator = receiver.diffuse * cosReceiver + receiverSpecular;
   vec3 a = boundProduct(numerator, vec3(1.0 / dist2));  // +inf inside the box
   vec3 diffuse = boundProduct(node.diffuseBound, min(boundProduct(a, vec3(cosLight)), vec3(clampValue)));
-  return diffuse + boundProduct(node.specularBound, a);
+  return diffuse + boundProduct(lightSpecular, a);
 }
 
 #endif

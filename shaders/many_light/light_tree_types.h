@@ -17,7 +17,10 @@ GPU_CONST LIGHT_TREE_LEAF = 0xffffffffu;
 //     Phi_i f_i cos_i <= diffuse_i cos_i + specular_i,
 //     diffuse_i = Phi_i (1 - metallic) baseColor / pi,  specular_i = Phi_i / (4 pi alpha_x alpha_y cos_in),
 // (cos_in: of the light's incident direction; 0 for a light that emits through its diffuse lobe only),
-// so the node keeps the sums of both over its lights.
+// so the node keeps the sums of both over its lights. The specular lobe falls off away from the light's
+// mirror direction r_i (its incident direction reflected about its normal): toward a direction at angle
+// phi from r_i, GGX's D is at most D_max min{1, alpha_max^4 / sin^4(phi / 2)} (light_cuts.glsl), so the
+// node also keeps the sum of specular_i alpha_max,i^4 and a cone around its lights' r_i.
 struct LightTreeNode {
   vec3 boundsMin;
   uint left;            // child node, or LIGHT_TREE_LEAF
@@ -29,8 +32,12 @@ struct LightTreeNode {
   float weight;         // sum of the lights' flux (r + g + b): the representative stands for weight / its own
   vec3 specularBound;   // sum of specular_i
   uint representative;  // a light of the cluster, in the light set, drawn in proportion to its weight
+  vec3 specularTail;    // sum of specular_i alpha_max,i^4
+  float mirrorCos;      // the r_i of every light with a specular lobe lie within acos(mirrorCos) of mirrorAxis
+  vec3 mirrorAxis;
+  float pad;
 };
-GPU_SIZE(LightTreeNode, 80)
+GPU_SIZE(LightTreeNode, 112)
 
 // One cluster of a pixel's cut: its node, what its representative contributes per unit of weight
 // (times the node's weight: the cluster's estimate), and the bound on the cluster's contribution.

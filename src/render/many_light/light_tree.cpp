@@ -122,6 +122,9 @@ class Builder {
     n.coneCos = 1.0f;
     n.diffuseBound = l.diffuseBound;
     n.specularBound = l.specularBound;
+    n.specularTail = l.specularTail;
+    n.mirrorAxis = l.mirror;
+    n.mirrorCos = 1.0f;
     n.weight = l.weight;
     n.representative = l.index;
   }
@@ -138,11 +141,21 @@ class Builder {
     n.coneCos = cone.angle >= kPi ? -1.0f : std::cos(cone.angle);
     n.diffuseBound = a.diffuseBound + b.diffuseBound;
     n.specularBound = a.specularBound + b.specularBound;
+    n.specularTail = a.specularTail + b.specularTail;
+    const Cone mirrors = unite(mirrorCone(a), mirrorCone(b));
+    n.mirrorAxis = mirrors.empty ? glm::vec3(0.0f, 0.0f, 1.0f) : mirrors.axis;
+    n.mirrorCos = mirrors.empty ? 1.0f : std::cos(mirrors.angle);
     n.weight = a.weight + b.weight;
     // The representative of a cluster is one of its lights with probability weight_i / weight: the
     // children's, drawn by their weights.
     const double pLeft = double(a.weight) / std::max(double(a.weight) + double(b.weight), 1e-300);
     n.representative = std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < pLeft ? a.representative : b.representative;
+  }
+
+  // Of the lights with a specular lobe: none, an empty cone.
+  static Cone mirrorCone(const gpu::LightTreeNode& n) {
+    if (!(glm::max(n.specularBound.x, glm::max(n.specularBound.y, n.specularBound.z)) > 0.0f)) return Cone{};
+    return Cone{n.mirrorAxis, std::acos(std::clamp(n.mirrorCos, -1.0f, 1.0f)), false};
   }
 
   static Cone nodeCone(const gpu::LightTreeNode& n) {
@@ -219,6 +232,10 @@ TreeLight treeLight(const gpu::LightRecord& r, uint32_t index, bool specularLobe
   if (specularLobe && !diffuseEmission) {
     const glm::vec2 alpha = glm::unpackHalf2x16(r.alpha);
     l.specularBound = flux / (4.0f * kPi * alpha.x * alpha.y * cosIncident);
+    const float alphaMax = std::max(alpha.x, alpha.y);
+    l.specularTail = l.specularBound * (alphaMax * alphaMax) * (alphaMax * alphaMax);
+    const glm::vec3 incident = unpackDirection(r.incident);
+    l.mirror = glm::normalize(2.0f * glm::dot(r.normal, incident) * r.normal - incident);
   }
   return l;
 }

@@ -18,6 +18,8 @@ struct TreeLight {
   glm::vec3 normal{0.0f, 0.0f, 1.0f};  // shading normal: the emission lobe's
   glm::vec3 diffuseBound{0.0f};        // light_tree_types.h: diffuse_i, specular_i
   glm::vec3 specularBound{0.0f};
+  glm::vec3 specularTail{0.0f};        // specular_i alpha_max^4
+  glm::vec3 mirror{0.0f, 0.0f, 1.0f};  // the incident direction reflected about the normal
   float weight = 0;                    // flux r + g + b
   uint32_t index = 0;                  // in the light set
   bool caustic = false;                // on a caustic caster (LIGHT_KEY_CAUSTIC)
