@@ -1,6 +1,7 @@
-// Lightcuts (--method lightcuts): the light tree against its lights (no device), and the cuts against
-// instant radiosity's image of the same light set: exact where every cluster is refined, within the
-// per-pixel bound the render writes (the layer "cut_bound") at the default error.
+// Lightcuts and stochastic lightcuts (--method lightcuts, stochastic-lightcuts): the light tree against
+// its lights (no device), and the cuts against instant radiosity's image of the same light set: exact
+// where every cluster is refined; lightcuts within the per-pixel bound the render writes (the layer
+// "cut_bound") at the default error; stochastic lightcuts unbiased, over the draws' seeds.
 #include <cmath>
 #include <random>
 #include <set>
@@ -152,8 +153,8 @@ TEST(LightTree, RepresentativesAreDrawnInProportionToWeight) {
   }
 }
 
-RenderSettings lightcutSettings(uint32_t lights) {
-  RenderSettings s = presetSettings(Method::Lightcuts);
+RenderSettings lightcutSettings(uint32_t lights, Method method = Method::Lightcuts) {
+  RenderSettings s = presetSettings(method);
   s.manyLight.lights.count = lights;
   s.manyLight.direct.samples = 4;
   return s;
@@ -223,6 +224,51 @@ TEST_F(Lightcuts, PixelsLieWithinTheirBoundAndNearBruteForce) {
   }
 }
 
+// A stochastic cut as large as the light set is every light, each drawn with probability 1: the
+// brute-force image, in every channel.
+TEST_F(Lightcuts, AStochasticCutOfEveryLightIsTheBruteForceImage) {
+  GpuScene scene = uploadScene(context(), loadGltf(scenePath("anisotropic-tableau.gltf")));
+  RenderSettings s = lightcutSettings(256, Method::StochasticLightcuts);
+  s.manyLight.stochasticCuts.cutSize = 1024;
+  RenderOutput brute = renderSettings(scene, everyLight(s), 24, 24);
+  RenderOutput cuts = renderSettings(scene, s, 24, 24);
+  expectCleanRender(cuts);
+  EXPECT_EQ(cuts.layers.count("cut_bound"), 0u);  // no bound: an estimate
+  const ImageDifference c = compareImages(cuts.image, brute.image);
+  for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(c.meanRatio[ch], 1.0, 1e-5) << "channel " << ch;
+  EXPECT_LT(c.relMse, 1e-10);
+  destroyGpuScene(context(), scene);
+}
+
+// Unbiased with respect to instant radiosity's image of the same light set: over independent draws
+// (--cut-seed; the same lights and primary hits), the mean stochastic-lightcuts image matches the
+// brute-force one in every channel of every 4x4 tile, by a t-test on each with a Bonferroni bound on
+// the family (108 tests a scene, family-wise significance 1 %), on the coloured Cornell box and the
+// glossy tableau, with cuts of 8 clusters over 1024 lights (most clusters hold many lights).
+TEST_F(Lightcuts, StochasticCutsAreUnbiasedOverTheirDraws) {
+  const uint32_t size = 24, tiles = 6, trials = 24;
+  for (const std::string& name : {"cornell-box.gltf", "anisotropic-tableau.gltf"}) {
+    SCOPED_TRACE(name);
+    GpuScene scene = uploadScene(context(), loadGltf(scenePath(name)));
+    RenderSettings s = lightcutSettings(1024, Method::StochasticLightcuts);
+    s.manyLight.stochasticCuts.cutSize = 8;
+    RenderOutput brute = renderSettings(scene, everyLight(s), size, size);
+    std::vector<Image> means;
+    for (uint32_t t = 0; t < trials; ++t) {
+      s.manyLight.lightTree.choiceSeed = 100 + t;
+      RenderOutput out = renderSettings(scene, s, size, size);
+      expectCleanRender(out);
+      ASSERT_EQ(out.methodStats["stochastic_lightcuts"]["cut_size"], 8u);
+      means.push_back(tileMeans(out.image, size / tiles));
+    }
+    const double tCritical = 4.9;  // two-sided 0.01 / 108 with 23 degrees of freedom
+    const WorstT worst = worstTileT(means, tileMeans(brute.image, size / tiles));
+    EXPECT_LT(worst.t, tCritical) << worst;
+    RecordProperty(std::string("worst_t_") + name, std::to_string(worst.t));
+    destroyGpuScene(context(), scene);
+  }
+}
+
 // What lightcuts cannot bound is refused, naming the option.
 TEST(LightcutsPlan, WhatItCannotBoundIsAUsageError) {
   const SceneFeatures features = analyseScene(loadGltf(kCornell));
@@ -241,6 +287,9 @@ TEST(LightcutsPlan, WhatItCannotBoundIsAUsageError) {
   EXPECT_TRUE(planMethod(parseRenderSettings("--method lightcuts --cut-error 0.05"), features).unused.empty());
   EXPECT_THROW(parseRenderSettings("--method lightcuts --cut-error 2"), UsageError);
   EXPECT_THROW(parseRenderSettings("--method lightcuts --max-cut 0"), UsageError);
+  EXPECT_NE(refusal("--method stochastic-lightcuts --light-model vsl").find("stochastic-lightcuts"), std::string::npos);
+  EXPECT_FALSE(planMethod(parseRenderSettings("--method stochastic-lightcuts --cut-error 0.1"), features).unused.empty());
+  EXPECT_TRUE(planMethod(parseRenderSettings("--method stochastic-lightcuts --cut-size 16 --cut-seed 3"), features).unused.empty());
 }
 
 }  // namespace

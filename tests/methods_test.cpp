@@ -35,7 +35,7 @@ TEST(Methods, NamesAndOptionsAreUnique) {
     EXPECT_TRUE(options.insert(o.name).second) << o.name;
     EXPECT_FALSE(o.group.empty()) << o.name;
   }
-  EXPECT_EQ(names, (std::set<std::string>{"auto", "pt", "vpl", "vsl", "mrcs", "lightcuts"}));
+  EXPECT_EQ(names, (std::set<std::string>{"auto", "pt", "vpl", "vsl", "mrcs", "lightcuts", "stochastic-lightcuts"}));
   EXPECT_THROW(parseRenderSettings("--method bogus"), UsageError);
   EXPECT_EQ(parseRenderSettings("").method, Method::Auto);  // the default: the automatic plan
 }

@@ -575,6 +575,10 @@ MEASUREMENTS = [
         "/usr/bin/python3 tools/auto_prediction_check.py $m {d}",
     ], embedded_table, "24×18, 256 lights, three seeds a scene, each against a reference of the unbiased estimator "
        "that converges there."),
+    Measurement("many-light-families", "The many-light families against brute force on one light set", [
+        "/usr/bin/python3 tools/family_comparison.py $m {d} --size 128 --lights 100000",
+    ], embedded_table, "Brute force, row-column sampling, lightcuts and stochastic lightcuts (docs/methods/lightcuts.md) "
+       "on the same 100k lights at 128², each against the brute-force image."),
     Measurement("farm", "A frame on a Slurm cluster: the scheduler's overhead, and what merged seeds are worth", [
         "/usr/bin/python3 tools/slurm/farm_measurement.py $m {d}",
     ], embedded_table, "A one-node cluster on this machine (tools/slurm/local-cluster.sh; root, slurm-wlm and munge), "

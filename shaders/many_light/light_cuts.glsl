@@ -11,25 +11,38 @@ layout(buffer_reference, scalar) readonly buffer LightTreeNodes { LightTreeNode 
 
 // What bounds f_x(wo, wi) cos_x over every wi, for the receiver's fixed wo (in its shading frame): the
 // diffuse lobe by (1 - metallic) baseColor / pi times cos_x (its Fresnel weights are at most 1), the
-// specular lobe by D / (4 cos_o), with F <= 1 and the Smith term's 1 / (4 cos_o cos_x (1 + ...)) <=
-// 1 / (4 cos_o cos_x), and D by ggxBound at the half vector's least angle from the normal.
+// specular lobe by F D / (4 cos_o), with the Smith term's 1 / (4 cos_o cos_x (1 + ...)) <=
+// 1 / (4 cos_o cos_x), F by fresnelBound and D by ggxBound at the half vector's least angle from the
+// normal.
 struct ReceiverBound {
-  vec3 diffuse;    // times cos_x's bound
-  float specular;  // D_max / (4 cos_o), D_max = 1 / (pi alpha_x alpha_y)
-  float tail;      // specular alpha_max^4
-  vec3 mirror;     // wo reflected about the shading normal
+  vec3 diffuse;   // times cos_x's bound
+  vec3 specular;  // F_max D_max / (4 cos_o), D_max = 1 / (pi alpha_x alpha_y)
+  vec3 tail;      // specular alpha_max^4
+  vec3 mirror;    // wo reflected about the shading normal
 };
+
+// Schlick's F (brdf.glsl: the dielectric's and the metal's, mixed by metallic) for any direction of the
+// upper hemisphere on the other side of a fixed one at cos_theta: the two are at most theta + pi / 2
+// apart, so v.h >= cos((theta + pi / 2) / 2), and F rises as v.h falls (f90 >= f0).
+vec3 fresnelBound(BrdfParams m, float cosTheta) {
+  float vh = cos(0.5 * (acos(clamp(cosTheta, 0.0, 1.0)) + 0.5 * PI));
+  float t = 1.0 - vh, t5 = t * t * t * t * t;
+  vec3 f0 = dielectricF0(m);
+  vec3 dielectric = f0 + (vec3(m.specular) - f0) * t5;
+  vec3 metal = m.baseColor + (vec3(1.0) - m.baseColor) * t5;
+  return mix(dielectric, metal, m.metallic);
+}
 
 ReceiverBound receiverBound(VplReceiver r, PrimaryHit x) {
   BrdfParams m = r.surface.brdf;
-  ReceiverBound b = ReceiverBound(vec3(0.0), 0.0, 0.0, vec3(0.0, 0.0, 1.0));
+  ReceiverBound b = ReceiverBound(vec3(0.0), vec3(0.0), vec3(0.0), vec3(0.0, 0.0, 1.0));
   if (r.woLocal.z <= 0.0) return b;
   if (!sceneHas(SCENE_FEATURE_SPECULAR_LOBE)) {
     b.diffuse = m.baseColor * INV_PI;
     return b;
   }
   b.diffuse = (1.0 - m.metallic) * m.baseColor * INV_PI;
-  b.specular = 1.0 / (4.0 * PI * m.alpha.x * m.alpha.y * r.woLocal.z);
+  b.specular = fresnelBound(m, r.woLocal.z) / (4.0 * PI * m.alpha.x * m.alpha.y * r.woLocal.z);
   float alphaMax = max(m.alpha.x, m.alpha.y);
   b.tail = b.specular * (alphaMax * alphaMax) * (alphaMax * alphaMax);
   b.mirror = reflect(-x.wo, x.surface.normal);
@@ -82,7 +95,7 @@ vec3 clusterBound(LightTreeNode node, PrimaryHit x, ReceiverBound receiver, floa
   float receiverPhi = spread >= PI ? 0.0 : acos(clamp(dot(-direction, receiver.mirror), -1.0, 1.0)) - spread;
   float mirrorSpread = acos(clamp(node.mirrorCos, -1.0, 1.0));
   float lightPhi = spread >= PI ? 0.0 : acos(clamp(dot(direction, node.mirrorAxis), -1.0, 1.0)) - spread - mirrorSpread;
-  vec3 receiverSpecular = ggxBound(vec3(receiver.specular), vec3(receiver.tail), receiverPhi);
+  vec3 receiverSpecular = ggxBound(receiver.specular, receiver.tail, receiverPhi);
   vec3 lightSpecular = ggxBound(node.specularBound, node.specularTail, lightPhi);
   vec3 numerator = receiver.diffuse * cosReceiver + receiverSpecular;
   vec3 a = boundProduct(numerator, vec3(1.0 / dist2));  // +inf inside the box

@@ -15,8 +15,9 @@ GPU_CONST LIGHT_TREE_LEAF = 0xffffffffu;
 // i of it contributes Phi_i f_i(incident -> toX) min{c, f_x G} at a receiver x, and with the BRDF's
 // bounds (light_cuts.glsl)
 //     Phi_i f_i cos_i <= diffuse_i cos_i + specular_i,
-//     diffuse_i = Phi_i (1 - metallic) baseColor / pi,  specular_i = Phi_i / (4 pi alpha_x alpha_y cos_in),
-// (cos_in: of the light's incident direction; 0 for a light that emits through its diffuse lobe only),
+//     diffuse_i = Phi_i (1 - metallic) baseColor / pi,  specular_i = Phi_i F_i / (4 pi alpha_x alpha_y cos_in),
+// (cos_in: of the light's incident direction; F_i: light_cuts.glsl's fresnelBound at cos_in; 0 for a
+// light that emits through its diffuse lobe only),
 // so the node keeps the sums of both over its lights. The specular lobe falls off away from the light's
 // mirror direction r_i (its incident direction reflected about its normal): toward a direction at angle
 // phi from r_i, GGX's D is at most D_max min{1, alpha_max^4 / sin^4(phi / 2)} (light_cuts.glsl), so the
@@ -59,13 +60,19 @@ struct CutState {
 GPU_SIZE(CutState, 32)
 
 // gather_cuts passes.
-GPU_CONST CUT_START = 0u;   // a cut of the root, its representative evaluated
-GPU_CONST CUT_REFINE = 1u;  // up to refineSteps refinements: the cluster of the largest bound, split
-GPU_CONST CUT_FINISH = 2u;  // the cut's estimate into the image, its bound into the bound layer
+GPU_CONST CUT_START = 0u;   // a cut of the root (lightcuts: its representative evaluated; stochastic
+                            // lightcuts: the whole cut chosen, by the bounds alone)
+GPU_CONST CUT_REFINE = 1u;  // lightcuts: up to CUT_REFINE_STEPS refinements of the largest bound's cluster
+GPU_CONST CUT_FINISH = 2u;  // lightcuts: the cut's estimate into the image, its bound into the bound layer
+GPU_CONST CUT_SAMPLE = 3u;  // stochastic lightcuts: CUT_SAMPLE_STEPS clusters a light drawn, into the image
 
 // Refinements per gather_cuts dispatch: each a shadow ray's traversal and two heap walks, within
 // llvmpipe's 65535 loop iterations per invocation (trace_primary's 16 shadow rays, likewise).
 GPU_CONST CUT_REFINE_STEPS = 16u;
+// Clusters per CUT_SAMPLE dispatch: each a walk down the tree and a shadow ray.
+GPU_CONST CUT_SAMPLE_STEPS = 16u;
+
+GPU_CONST SPEC_STOCHASTIC_CUTS = 6u;  // gather_cuts: stochastic lightcuts (Yuksel 2019)
 
 // gather_cuts.comp: each receiver's cut over the light tree, kept in `cuts` between dispatches.
 struct CutPush {
@@ -73,28 +80,30 @@ struct CutPush {
   DeviceAddress hits;       // PrimaryHit[], pixels [pixelOffset, pixelOffset + pixelCount)
   DeviceAddress nodes;      // LightTreeNode[]
   DeviceAddress cuts;       // CutState[pixelCount], then CutEntry[pixelCount][maxCut]: this range's cuts
-  // The cuts still refined, as lists of the range's pixels (SIMD lanes stay busy while cut sizes vary):
-  // uint counts[4], then uint lists[2][pixelCount]. Refinement pass i reads list i % 2 (its length
-  // counts[i % 3]), appends the cuts it leaves unfinished to the other (counts[(i + 1) % 3]) and zeroes
-  // counts[(i + 2) % 3], which no invocation of pass i reads and pass i + 1 appends to; CUT_START
-  // appends to list 0 (counts zeroed before it).
+  // uint counters[8], then uint lists[2][pixelCount]: the cuts still refined, as lists of the range's
+  // pixels (SIMD lanes stay busy while cut sizes vary). Refinement pass i reads list i % 2 (its length
+  // counters[i % 3]), appends the cuts it leaves unfinished to the other (counters[(i + 1) % 3]) and
+  // zeroes counters[(i + 2) % 3], which no invocation of pass i reads and pass i + 1 appends to;
+  // CUT_START appends to list 0 (counters 0-3 zeroed before it). counters[4..7], over the render: the
+  // finished cuts' clusters (low, high word), cuts, cuts that reached maxCut.
   DeviceAddress refining;
   DeviceAddress indirect;   // vec4[] per pixel: the cut's estimate (unnormalised flux, as gather_vpls')
   DeviceAddress bound;      // vec4[] per pixel: sum over the cut of max(estimate, bound), >= its error
   DeviceAddress counters;
-  DeviceAddress cutStats;   // uint[4]: the finished cuts' clusters (low, high word), cuts, cuts that reached maxCut
   DeviceAddress chunks;     // the light set's chunk table (LightSelection.chunks), for the representatives
   uint chunkShift;
   uint pixelOffset;
   uint pixelCount;
   uint mode;                // CUT_*
-  uint maxCut;
+  uint maxCut;              // stochastic lightcuts: the cut's size
   float cutError;           // relative: a cluster is refined while luminance(bound) > this * estimate
   float clampValue;         // c of min{c, f_r G}; +inf disables clamping
   uint root;                // where every cut starts
   uint rootWithoutCaustics; // ... of a primary hit that leaves caustic lights out (caustics apart)
   uint causticsApart;
-  uint refinePass;          // CUT_REFINE: i, from 0
+  uint pass;                // CUT_REFINE, CUT_SAMPLE: i, from 0
+  uint sampleIndex;         // the pixel sample whose hits these are: the stochastic draws' stream
+  uint seed;                // ... and their seed
   uint pad;
 };
 GPU_SIZE(CutPush, 128)

@@ -243,8 +243,11 @@ struct Planner {
   }
 
   AutoPlan run() {
-    if (request.selectionGiven && request.selection == LightSelection::Lightcuts)
-      throw UsageError("--light-selection lightcuts: the automatic plan does not weigh lightcuts yet; run --method lightcuts");
+    if (request.selectionGiven &&
+        (request.selection == LightSelection::Lightcuts || request.selection == LightSelection::StochasticLightcuts)) {
+      const std::string name = lightSelectionName(request.selection);
+      throw UsageError("--light-selection " + name + ": the automatic plan does not weigh lightcuts yet; run --method " + name);
+    }
     shaders();
     if (!pathTracerSuffices()) planVirtualLights();
     overrideWithTheUsersOptions();

@@ -212,6 +212,17 @@ class Builder {
   std::mt19937_64 rng_;
 };
 
+// light_cuts.glsl's fresnelBound: Schlick's F of brdf.glsl for any direction of the upper hemisphere
+// against one at cos_theta (v.h >= cos((theta + pi / 2) / 2)).
+glm::vec3 fresnelBound(glm::vec3 baseColor, float metallic, glm::vec3 specularColor, float specular, float cosTheta) {
+  const float vh = std::cos(0.5f * (std::acos(std::clamp(cosTheta, 0.0f, 1.0f)) + 0.5f * kPi));
+  const float t = 1.0f - vh, t5 = t * t * t * t * t;
+  const glm::vec3 f0 = glm::min(0.04f * specularColor, glm::vec3(1.0f)) * specular;  // brdf.glsl's dielectricF0
+  const glm::vec3 dielectric = f0 + (glm::vec3(specular) - f0) * t5;
+  const glm::vec3 metal = baseColor + (glm::vec3(1.0f) - baseColor) * t5;
+  return glm::mix(dielectric, metal, metallic);
+}
+
 }  // namespace
 
 TreeLight treeLight(const gpu::LightRecord& r, uint32_t index, bool specularLobe, bool diffuseEmission) {
@@ -223,6 +234,7 @@ TreeLight treeLight(const gpu::LightRecord& r, uint32_t index, bool specularLobe
   const glm::vec3 flux = glm::max(r.flux, glm::vec3(0.0f));
   l.weight = flux.x + flux.y + flux.z;
   const glm::vec2 baseRG = glm::unpackUnorm2x16(r.baseColorRG), baseBMetallic = glm::unpackUnorm2x16(r.baseColorBMetallic);
+  const glm::vec2 specularRG = glm::unpackHalf2x16(r.specularColorRG), specularB = glm::unpackHalf2x16(r.specularColorBSpecular);
   const glm::vec3 baseColor(baseRG, baseBMetallic.x);
   const float metallic = specularLobe ? baseBMetallic.y : 0.0f;
   // A light lit from below its shading horizon emits nothing (evalBrdf is 0 there).
@@ -231,7 +243,8 @@ TreeLight treeLight(const gpu::LightRecord& r, uint32_t index, bool specularLobe
   l.diffuseBound = flux * (1.0f - metallic) * baseColor / kPi;
   if (specularLobe && !diffuseEmission) {
     const glm::vec2 alpha = glm::unpackHalf2x16(r.alpha);
-    l.specularBound = flux / (4.0f * kPi * alpha.x * alpha.y * cosIncident);
+    const glm::vec3 fresnel = fresnelBound(baseColor, metallic, glm::vec3(specularRG, specularB.x), specularB.y, cosIncident);
+    l.specularBound = flux * fresnel / (4.0f * kPi * alpha.x * alpha.y * cosIncident);
     const float alphaMax = std::max(alpha.x, alpha.y);
     l.specularTail = l.specularBound * (alphaMax * alphaMax) * (alphaMax * alphaMax);
     const glm::vec3 incident = unpackDirection(r.incident);

@@ -79,16 +79,30 @@ std::string stageLabel(Stage stage) {
   return out;
 }
 
-// Lightcuts' error bound (light_cuts.glsl) is a point light's, and its representatives see by shadow rays.
-void refuseWhatLightcutsCannotBound(bool spheres, bool compensate, VplVisibility visibility) {
-  if (spheres)
-    throw UsageError("--light-selection lightcuts bounds point lights only: --light-model vsl has no cluster bound here");
+// The cluster bound (light_cuts.glsl) is a point light's, and the lights a cut picks see by shadow rays.
+void refuseWhatLightcutsCannotBound(LightSelection selection, bool spheres, bool compensate, VplVisibility visibility) {
+  const std::string option = std::string(LightSelectionSettings::kOption) + " " + lightSelectionName(selection);
+  if (spheres) throw UsageError(option + " bounds point lights only: --light-model vsl has no cluster bound here");
   if (compensate)
-    throw UsageError("--light-selection lightcuts with --compensate: the compensation paths' receivers would need "
-                     "cuts of their own; compensate with --light-selection all or row-column");
+    throw UsageError(option + " with --compensate: the compensation paths' receivers would need cuts of their own; "
+                     "compensate with --light-selection all or row-column");
   if (visibility != VplVisibility::Ray)
-    throw UsageError("--light-selection lightcuts sees each representative by a shadow ray: --visibility ray "
-                     "(a shadow map for every light of the set would cost more than the cuts)");
+    throw UsageError(option + " sees each light it picks by a shadow ray: --visibility ray (a shadow map for every "
+                     "light of the set would cost more than the cuts)");
+}
+
+LightCutConfig lightCutConfig(LightSelection selection, const SettingsView<ManyLightSettings>& settings) {
+  LightCutConfig c;
+  c.stochastic = selection == LightSelection::StochasticLightcuts;
+  if (c.stochastic) {
+    c.maxCut = settings.get<StochasticLightcutSettings>().cutSize;
+  } else {
+    const LightcutSettings& s = settings.get<LightcutSettings>();
+    c.cutError = s.cutError;
+    c.maxCut = s.maxCut;
+  }
+  c.choiceSeed = settings.get<LightTreeSettings>().choiceSeed;
+  return c;
 }
 
 // The settings' spp as the many-light pipeline reads it: primary hits, each gathering every light.
@@ -115,7 +129,8 @@ ManyLightPlan planManyLight(const FrameSettings& frame, const SettingsView<ManyL
   const LightModelSettings& model = settings.get<LightModelSettings>();
   const bool spheres = model.model == LightModel::Spheres;
   const bool rowColumn = selection.selection == LightSelection::RowColumn;
-  const bool lightcuts = selection.selection == LightSelection::Lightcuts;
+  const bool lightcuts =
+      selection.selection == LightSelection::Lightcuts || selection.selection == LightSelection::StochasticLightcuts;
   plan.selection = selection.selection;
   // Row-column sampling draws its rows among the image's pixels: a window draws its own, so its image is
   // not the whole frame's draw there but another unbiased estimate of the same brute-force pixels.
@@ -160,8 +175,8 @@ ManyLightPlan planManyLight(const FrameSettings& frame, const SettingsView<ManyL
     plan.compensationPathsPerHit = c.pathsPerHit;
   }
   if (lightcuts) {
-    refuseWhatLightcutsCannotBound(spheres, compensate, plan.visibility);
-    plan.lightcuts = settings.get<LightcutSettings>();
+    refuseWhatLightcutsCannotBound(selection.selection, spheres, compensate, plan.visibility);
+    plan.cuts = lightCutConfig(selection.selection, settings);
   }
   bool nearField = false;
   if (rowColumn) {
@@ -230,8 +245,11 @@ std::string describeStages(const ManyLightPlan& plan) {
       case Stage::SphereRadii: what = "each reaching its " + std::to_string(plan.sphereNeighbours) + "th nearest light"; break;
       case Stage::Rows: what = std::to_string(plan.rowColumn.rows) + " rows"; break;
       case Stage::Clustering: what = std::to_string(plan.rowColumn.columns) + " columns"; break;
-      case Stage::Cuts: what = "error bound " + option_detail::formatNumber(plan.lightcuts.cutError) + " of the estimate, at most " +
-                               std::to_string(plan.lightcuts.maxCut) + " clusters"; break;
+      case Stage::Cuts:
+        what = plan.cuts.stochastic ? std::to_string(plan.cuts.maxCut) + " clusters, a light drawn in each"
+                                    : "error bound " + option_detail::formatNumber(plan.cuts.cutError) +
+                                          " of the estimate, at most " + std::to_string(plan.cuts.maxCut) + " clusters";
+        break;
       case Stage::ShadowMaps: what = std::to_string(plan.shadowMapSize) + "^2 texels a light"; break;
       case Stage::DirectOnlySamples: what = std::to_string(plan.directOnlyPixelSamples) + " a pixel"; break;
       default: break;
@@ -300,7 +318,7 @@ class ManyLightRenderer {
       if (group_ == 0) generateResidentLights();
       if (plan_.selection == LightSelection::RowColumn) {
         gatherRowColumnSelection();
-      } else if (plan_.selection == LightSelection::Lightcuts) {
+      } else if (plan_.has(Stage::Cuts)) {
         gatherCuts();
       } else {
         const size_t chunks = frame_.lights.chunks().size();
@@ -375,10 +393,10 @@ class ManyLightRenderer {
   void gatherCuts() {
     if (group_ == 0) {
       report(0.3, Stage::LightTree);
-      cuts_.emplace(frame_, plan_.lightcuts, clamp_, plan_.causticsApart);
+      cuts_.emplace(frame_, plan_.cuts, clamp_, plan_.causticsApart);
     }
     report(0.4, Stage::Cuts);
-    for (uint32_t slot = 0; slot < groupSamples_; ++slot) cuts_->gather(slot);
+    for (uint32_t slot = 0; slot < groupSamples_; ++slot) cuts_->gather(slot, group_ * plan_.samplesPerGroup + slot);
   }
 
   void chooseRepresentatives() {

@@ -13,6 +13,7 @@
 
 #include "render/frame_settings.h"
 #include "render/many_light/gather.h"
+#include "render/many_light/light_cuts.h"
 #include "render/many_light/light_set.h"
 #include "render/many_light/settings.h"
 #include "render/passes.h"
@@ -74,7 +75,7 @@ struct ManyLightPlan : PlannedImage {
   bool causticsApart = false;      // the caustics' light is the CausticPaths stage's (or left out)
   uint32_t compensationPathsPerHit = 4;
   RowColumnSettings rowColumn;     // LightSelection::RowColumn
-  LightcutSettings lightcuts;      // LightSelection::Lightcuts
+  LightCutConfig cuts;             // LightSelection::Lightcuts, StochasticLightcuts
   LightSelection selection = LightSelection::All;
 
   bool has(Stage stage) const;
@@ -92,7 +93,7 @@ constexpr uint64_t kPrimaryHitsGroupBytes = 1ull << 30;
 uint32_t primaryHitsGroupSamples(uint32_t width, uint32_t height, uint32_t samplesPerPixel);
 
 // The plan for these settings and this scene (host only). UsageError where the settings contradict each
-// other (--direct-spp below --spp; lightcuts with spherical lights, compensation or shadow maps).
+// other (--direct-spp below --spp; either lightcuts with spherical lights, compensation or shadow maps).
 ManyLightPlan planManyLight(const FrameSettings& frame, const SettingsView<ManyLightSettings>& settings,
                             const SceneFeatures& scene, const std::optional<ProgressiveIteration>& iteration = {});
 

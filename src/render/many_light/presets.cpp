@@ -8,6 +8,7 @@ void applyPreset(ManyLightPreset preset, ManyLightSettings& settings) {
     case ManyLightPreset::Vsl: settings.model.model = LightModel::Spheres; break;
     case ManyLightPreset::RowColumn: settings.selection.selection = LightSelection::RowColumn; break;
     case ManyLightPreset::Lightcuts: settings.selection.selection = LightSelection::Lightcuts; break;
+    case ManyLightPreset::StochasticLightcuts: settings.selection.selection = LightSelection::StochasticLightcuts; break;
   }
 }
 

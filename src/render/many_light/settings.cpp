@@ -33,6 +33,7 @@ const char* lightSelectionName(LightSelection selection) {
     case LightSelection::All: return "all";
     case LightSelection::RowColumn: return "row-column";
     case LightSelection::Lightcuts: return "lightcuts";
+    case LightSelection::StochasticLightcuts: return "stochastic-lightcuts";
   }
   return "?";
 }
@@ -42,8 +43,10 @@ const OptionTable<LightSelectionSettings>& LightSelectionSettings::options() {
       choiceOption(kOption, &LightSelectionSettings::selection,
                    {{lightSelectionName(LightSelection::All), LightSelection::All},
                     {lightSelectionName(LightSelection::RowColumn), LightSelection::RowColumn},
-                    {lightSelectionName(LightSelection::Lightcuts), LightSelection::Lightcuts}},
-                   "every pixel gathers every light, clustered representatives (matrix row-column sampling), or each pixel's cut of a light tree (lightcuts)"),
+                    {lightSelectionName(LightSelection::Lightcuts), LightSelection::Lightcuts},
+                    {lightSelectionName(LightSelection::StochasticLightcuts), LightSelection::StochasticLightcuts}},
+                   "every pixel gathers every light, clustered representatives (matrix row-column sampling), each pixel's cut of "
+                   "a light tree (lightcuts), or a light drawn in each cluster of such a cut (stochastic lightcuts)"),
   };
   return table;
 }
@@ -73,7 +76,22 @@ const OptionTable<LightcutSettings>& LightcutSettings::options() {
       numberOption("--cut-error", &LightcutSettings::cutError, 0, 1, "E",
                    "a pixel's clusters are refined until each one's error bound is at most E times the pixel's estimate"),
       integerOption("--max-cut", &LightcutSettings::maxCut, 1, 4096, "N", "clusters of a pixel's cut at most"),
-      integerOption("--cut-seed", &LightcutSettings::choiceSeed, 0, UINT32_MAX, "S", "seed of the clusters' representatives"),
+  };
+  return table;
+}
+
+const OptionTable<StochasticLightcutSettings>& StochasticLightcutSettings::options() {
+  static const OptionTable<StochasticLightcutSettings> table = {
+      integerOption("--cut-size", &StochasticLightcutSettings::cutSize, 1, 1024, "N",
+                    "clusters of a pixel's stochastic cut, one light drawn in each"),
+  };
+  return table;
+}
+
+const OptionTable<LightTreeSettings>& LightTreeSettings::options() {
+  static const OptionTable<LightTreeSettings> table = {
+      integerOption("--cut-seed", &LightTreeSettings::choiceSeed, 0, UINT32_MAX, "S",
+                    "seed of the light tree's representatives and of stochastic lightcuts' draws"),
   };
   return table;
 }
@@ -188,6 +206,8 @@ const OptionTable<ManyLightSettings>& ManyLightSettings::options() {
     append(all, lift(&ManyLightSettings::selection, LightSelectionSettings::options()));
     append(all, lift(&ManyLightSettings::rowColumn, RowColumnSettings::options()));
     append(all, lift(&ManyLightSettings::lightcuts, LightcutSettings::options()));
+    append(all, lift(&ManyLightSettings::stochasticCuts, StochasticLightcutSettings::options()));
+    append(all, lift(&ManyLightSettings::lightTree, LightTreeSettings::options()));
     return all;
   }();
   return table;

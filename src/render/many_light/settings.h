@@ -37,9 +37,10 @@ struct SphericalLightSettings {
   static const OptionTable<SphericalLightSettings>& options();
 };
 
-enum class LightSelection { All, RowColumn, Lightcuts };
+enum class LightSelection { All, RowColumn, Lightcuts, StochasticLightcuts };
 
-const char* lightSelectionName(LightSelection selection);  // "all", "row-column", "lightcuts"
+// "all", "row-column", "lightcuts", "stochastic-lightcuts"
+const char* lightSelectionName(LightSelection selection);
 
 struct LightSelectionSettings {
   static constexpr const char* kGroup = "light selection";
@@ -75,8 +76,21 @@ struct LightcutSettings {
   // (Weber's law: below what the eye tells apart).
   float cutError = 0.02f;
   uint32_t maxCut = 1000;  // the paper's largest cut
-  uint32_t choiceSeed = 1; // the representatives' draws
   static const OptionTable<LightcutSettings>& options();
+};
+
+// Stochastic lightcuts (Yuksel 2019): light_cuts.h.
+struct StochasticLightcutSettings {
+  static constexpr const char* kGroup = "stochastic lightcuts";
+  uint32_t cutSize = 64;  // clusters a pixel, one light drawn in each (the paper's figures use 16-1024)
+  static const OptionTable<StochasticLightcutSettings>& options();
+};
+
+// The light tree both lightcuts build (light_tree.h).
+struct LightTreeSettings {
+  static constexpr const char* kGroup = "light tree";
+  uint32_t choiceSeed = 1;  // the clusters' representatives, and stochastic lightcuts' draws
+  static const OptionTable<LightTreeSettings>& options();
 };
 
 // ShadowMap: depth maps only; Hybrid: depth maps, with an exact shadow ray for each pair whose 2x2 map
@@ -169,6 +183,8 @@ struct ManyLightSettings {
   LightSelectionSettings selection;
   RowColumnSettings rowColumn;
   LightcutSettings lightcuts;
+  StochasticLightcutSettings stochasticCuts;
+  LightTreeSettings lightTree;
   VisibilitySettings visibility;
   ShadowMapSettings shadowMaps;
   ClampSettings clamp;
@@ -180,7 +196,7 @@ struct ManyLightSettings {
   static constexpr auto groups() {
     return std::tuple{&ManyLightSettings::lights,       &ManyLightSettings::model,      &ManyLightSettings::spheres,
                       &ManyLightSettings::selection,    &ManyLightSettings::rowColumn,  &ManyLightSettings::lightcuts,
-                      &ManyLightSettings::visibility,
+                      &ManyLightSettings::stochasticCuts, &ManyLightSettings::lightTree, &ManyLightSettings::visibility,
                       &ManyLightSettings::shadowMaps,   &ManyLightSettings::clamp,      &ManyLightSettings::compensation,
                       &ManyLightSettings::caustics,     &ManyLightSettings::nearMirrors, &ManyLightSettings::direct};
   }

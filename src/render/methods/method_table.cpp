@@ -62,12 +62,37 @@ std::vector<LadderRung> columnLadder() {  // 16k VPLs, 256 rows, more columns
   return ladder;
 }
 
+// 16k VPLs, the cut's error bound from loose to tight (the paper's 2 % among them).
+std::vector<LadderRung> cutLadder() {
+  std::vector<LadderRung> ladder;
+  for (float error : {0.2f, 0.1f, 0.05f, 0.02f, 0.01f}) {
+    RenderSettings s = presetSettings(Method::Lightcuts);
+    s.manyLight.lights.count = 16384;
+    s.manyLight.lightcuts.cutError = error;
+    ladder.push_back({"lightcuts 16k VPLs", "cut error " + option_detail::formatNumber(error), s});
+  }
+  return ladder;
+}
+
+// 16k VPLs, larger stochastic cuts: the noise falls as the cut grows.
+std::vector<LadderRung> stochasticCutLadder() {
+  std::vector<LadderRung> ladder;
+  for (uint32_t size : {4u, 16u, 64u, 256u}) {
+    RenderSettings s = presetSettings(Method::StochasticLightcuts);
+    s.manyLight.lights.count = 16384;
+    s.manyLight.stochasticCuts.cutSize = size;
+    ladder.push_back({"stochastic lightcuts 16k VPLs", std::to_string(size) + " clusters", s});
+  }
+  return ladder;
+}
+
 }  // namespace
 
 const std::vector<MethodLadder>& methodLadders() {
   static const std::vector<MethodLadder> ladders = {
       {"pt", sppLadder()},         {"vpl", clampLadder()}, {"vpl-compensated", compensatedLadder()},
-      {"vsl", sphereLadder()},     {"mrcs", columnLadder()},
+      {"vsl", sphereLadder()},     {"mrcs", columnLadder()}, {"lightcuts", cutLadder()},
+      {"stochastic-lightcuts", stochasticCutLadder()},
   };
   return ladders;
 }
@@ -80,6 +105,9 @@ const std::vector<MethodBenchCase>& methodBenchCases() {
       {"tiny", "corner-vsl", "corner-light.gltf", "--method vsl --lights 256 --visibility shadow-map --shadow-map-size 16 --width 32 --height 32"},
       {"tiny", "cornell-mrcs", "cornell-box.gltf",
        "--method mrcs --lights 1024 --rows 64 --columns 128 --visibility shadow-map --shadow-map-size 16 --width 32 --height 32"},
+      {"tiny", "cornell-lightcuts", "cornell-box.gltf", "--method lightcuts --lights 1024 --width 32 --height 32"},
+      {"tiny", "cornell-stochastic-lightcuts", "cornell-box.gltf",
+       "--method stochastic-lightcuts --lights 1024 --cut-size 32 --width 32 --height 32"},
       {"standard", "kitchen-auto-4k", "kitchen.gltf", "--method auto --lights 4096 --width 256 --height 256"},
       {"standard", "cornell-pt-64spp", "cornell-box.gltf", "--method pt --spp 64 --width 256 --height 256"},
       {"standard", "corner-pt-64spp", "corner-light.gltf", "--method pt --spp 64 --width 256 --height 256"},

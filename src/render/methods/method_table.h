@@ -17,7 +17,7 @@ struct LadderRung {
 
 // A sweep ladder, cheapest first on each of its curves, asked for by name (`sweep --methods NAME,...`).
 struct MethodLadder {
-  std::string name;  // "pt", "vpl", "vpl-compensated", "vsl", "mrcs"
+  std::string name;  // "pt", "vpl", "vpl-compensated", "vsl", "mrcs", "lightcuts", "stochastic-lightcuts"
   std::vector<LadderRung> rungs;
 };
 

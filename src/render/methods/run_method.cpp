@@ -105,7 +105,8 @@ MethodPlan planMethod(const RenderSettings& settings, const SceneFeatures& scene
     case Method::Vpl:
     case Method::Vsl:
     case Method::RowColumn:
-    case Method::Lightcuts: {
+    case Method::Lightcuts:
+    case Method::StochasticLightcuts: {
       const ManyLightPlan plan = manyLightPlan(settings, scene, p.read);
       p.settings.frame.samplesPerPixel = plan.samplesPerPixel;
       if (p.read.count(ClampSettings::kGroup)) p.settings.manyLight.clamp.clamp = plan.clamp;

@@ -17,6 +17,9 @@ const std::vector<MethodName>& methodNames() {
        "matrix row-column sampling, Hasan et al. 2007 (many-light preset: --light-selection row-column)"},
       {Method::Lightcuts, "lightcuts",
        "lightcuts, Walter et al. 2005: each pixel's cut of a light tree (many-light preset: --light-selection lightcuts)"},
+      {Method::StochasticLightcuts, "stochastic-lightcuts",
+       "stochastic lightcuts, Yuksel 2019: a light drawn in each cluster of a pixel's cut, unbiased (many-light preset: "
+       "--light-selection stochastic-lightcuts)"},
   };
   return names;
 }
@@ -28,7 +31,8 @@ const char* methodName(Method method) {
 }
 
 bool isManyLight(Method method) {
-  return method == Method::Vpl || method == Method::Vsl || method == Method::RowColumn || method == Method::Lightcuts;
+  return method == Method::Vpl || method == Method::Vsl || method == Method::RowColumn || method == Method::Lightcuts ||
+         method == Method::StochasticLightcuts;
 }
 
 const OptionTable<AutoPlanSettings>& AutoPlanSettings::options() {
@@ -50,6 +54,7 @@ void applyPreset(Method method, RenderSettings& s) {
     case Method::Vsl: applyPreset(ManyLightPreset::Vsl, s.manyLight); break;
     case Method::RowColumn: applyPreset(ManyLightPreset::RowColumn, s.manyLight); break;
     case Method::Lightcuts: applyPreset(ManyLightPreset::Lightcuts, s.manyLight); break;
+    case Method::StochasticLightcuts: applyPreset(ManyLightPreset::StochasticLightcuts, s.manyLight); break;
     case Method::Auto:
     case Method::PathTracer: break;
   }

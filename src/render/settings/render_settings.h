@@ -16,7 +16,7 @@ namespace manylight {
 
 // The methods as the command line names them. pt is the path tracer; vpl, vsl and mrcs are presets of the
 // many-light pipeline (many_light/presets.h); auto plans one of them from the scene and a pilot.
-enum class Method { Auto, PathTracer, Vpl, Vsl, RowColumn, Lightcuts };
+enum class Method { Auto, PathTracer, Vpl, Vsl, RowColumn, Lightcuts, StochasticLightcuts };
 
 struct MethodName {
   Method method;
