@@ -118,14 +118,7 @@ TEST_F(Crop, RowColumnWindowsDrawTheirOwnRowsAndAverageToTheBruteForcePixels) {
 
 TEST_F(Crop, AWindowOutsideTheFrameAndTheMethodsThatLookAtTheWholeFrameAreRefused) {
   GpuScene scene = uploadScene(context(), loadGltf(kCornell));
-  auto refusal = [&](const std::string& args) -> std::string {
-    try {
-      runArgs(scene, args, kWidth, kHeight);
-    } catch (const UsageError& e) {
-      return e.what();
-    }
-    return "(accepted)";
-  };
+  auto refusal = [&](const std::string& args) { return usageErrorOf([&] { runArgs(scene, args, kWidth, kHeight); }); };
   EXPECT_NE(refusal("--method pt --crop 0,0,25,16").find("reaches outside the 24x16 frame"), std::string::npos);
   EXPECT_NE(refusal("--method pt --crop 4,0,4,16").find("the window is empty"), std::string::npos);
   EXPECT_NE(refusal("--method pt --crop 0,0,4").find("expected four integers"), std::string::npos);

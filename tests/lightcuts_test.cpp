@@ -160,12 +160,6 @@ RenderSettings lightcutSettings(uint32_t lights, Method method = Method::Lightcu
   return s;
 }
 
-RenderSettings everyLight(RenderSettings s) {
-  s.method = Method::Vpl;
-  s.manyLight.selection.selection = LightSelection::All;
-  return s;
-}
-
 class Lightcuts : public GpuTest {};
 
 // With no error allowed and room for every light, each cut refines to the leaves: the image is the
@@ -272,13 +266,8 @@ TEST_F(Lightcuts, StochasticCutsAreUnbiasedOverTheirDraws) {
 // What lightcuts cannot bound is refused, naming the option.
 TEST(LightcutsPlan, WhatItCannotBoundIsAUsageError) {
   const SceneFeatures features = analyseScene(loadGltf(kCornell));
-  auto refusal = [&](const std::string& args) -> std::string {
-    try {
-      planMethod(parseRenderSettings(args), features);
-    } catch (const UsageError& e) {
-      return e.what();
-    }
-    return "";
+  auto refusal = [&](const std::string& args) {
+    return usageErrorOf([&] { planMethod(parseRenderSettings(args), features); });
   };
   EXPECT_NE(refusal("--method lightcuts --light-model vsl").find("--light-model vsl"), std::string::npos);
   EXPECT_NE(refusal("--method lightcuts --compensate").find("--compensate"), std::string::npos);

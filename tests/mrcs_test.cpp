@@ -96,13 +96,6 @@ TEST(RowColumnClustering, RowPixelsAreOnePerTileInsideTheImage) {
   EXPECT_EQ(tiles.size(), 128u);
 }
 
-// The brute-force image's settings: row-column sampling's, every light gathered.
-RenderSettings everyLight(RenderSettings s) {
-  s.method = Method::Vpl;
-  s.manyLight.selection.selection = LightSelection::All;
-  return s;
-}
-
 class RowColumn : public GpuTest {
  protected:
   GpuScene upload() {

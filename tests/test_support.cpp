@@ -131,6 +131,21 @@ std::ostream& operator<<(std::ostream& out, const WorstT& w) {
   return out << "t " << w.t << " at tile " << w.tile << " channel " << w.channel << ": " << w.mean << " against " << w.expected;
 }
 
+RenderSettings everyLight(RenderSettings s) {
+  s.method = Method::Vpl;
+  s.manyLight.selection.selection = LightSelection::All;
+  return s;
+}
+
+std::string usageErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 double imageMean(const Image& image, int channel) {
   double sum = 0;
   for (const auto& p : image.pixels) sum += channel < 0 ? (p.x + p.y + p.z) / 3.0 : p[channel];

@@ -3,6 +3,7 @@
 #pragma once
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -61,6 +62,13 @@ RenderOutput renderSettings(GpuScene& scene, RenderSettings settings, uint32_t w
 // height (its plan printed nowhere).
 MethodRun runArgs(GpuScene& scene, const std::string& args, uint32_t width, uint32_t height,
                   PipelineLibrary& library = pipelines());
+
+// The brute-force image's settings for a many-light light selection: the same settings (the same light
+// set), every light gathered.
+RenderSettings everyLight(RenderSettings s);
+
+// What `f` throws as a UsageError, or "" where it throws none.
+std::string usageErrorOf(const std::function<void()>& f);
 
 // Means of block x block tiles (the image's size divided by block, rounded down).
 Image tileMeans(const Image& image, uint32_t block);

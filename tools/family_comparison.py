@@ -14,6 +14,7 @@ Writes OUT_DIR/results.json (every render's stats in OUT_DIR) and OUT_DIR/result
 --quick: 16², 2048 lights (a check that the tool works, not a measurement).
 """
 import argparse
+import json
 import os
 import sys
 
@@ -44,6 +45,8 @@ def main():
     parser.add_argument("--size", type=int, default=128)
     parser.add_argument("--lights", type=int, default=100000)
     parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--reuse-brute-force", action="store_true",
+                        help="keep the brute-force renders already in OUT_DIR (they take minutes)")
     a = parser.parse_args()
     size, lights = (16, 2048) if a.quick else (a.size, a.lights)
     os.makedirs(a.out_dir, exist_ok=True)
@@ -54,7 +57,11 @@ def main():
         common = f"--width {size} --height {size} --direct-samples 4 --camera {camera} --lights {lights}"
         tag = scene.split(".")[0]
         path = lambda name: os.path.join(a.out_dir, f"{tag}-{name}")  # noqa: E731
-        brute = run_render(a.binary, scene, path("brute") + ".exr", path("brute") + ".json", f"--method vpl {common}")
+        if a.reuse_brute_force and os.path.exists(path("brute") + ".json") and os.path.exists(path("brute") + ".exr"):
+            with open(path("brute") + ".json") as f:
+                brute = json.load(f)
+        else:
+            brute = run_render(a.binary, scene, path("brute") + ".exr", path("brute") + ".json", f"--method vpl {common}")
         entry = {"scene": label, "brute_wall_ms": brute["wall_ms"], "families": []}
         table.append(f"| {label} | brute force | {brute['wall_ms'] / 1e3:.1f} s | 1× | 0 | |")
         for name, title, args in FAMILIES:
