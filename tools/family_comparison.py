@@ -5,7 +5,7 @@
 
 Per scene (the Cornell box from camera 1, the glossy corner light): brute force (`--method vpl`: every
 pixel gathers every light), row-column sampling (`mrcs`, 256 rows, 1024 columns), lightcuts (2 % and
-5 % error bounds) and stochastic lightcuts (cuts of 16, 64 and 256 clusters), all on one light set (the
+5 % error bounds) and stochastic lightcuts (cuts of 16, 32, 64 and 256 clusters), all on one light set (the
 same --lights and --seed: the same light paths) with `--direct-samples 4`. Each family's error is its
 relMSE against the brute-force image (`manylight compare`): what the selection adds to the light set's
 own error, which every family shares. Speed-up: brute force's wall time over the family's.
@@ -25,6 +25,7 @@ FAMILIES = [
     ("lightcuts-2", "lightcuts, 2 % bound", "--method lightcuts --cut-error 0.02"),
     ("lightcuts-5", "lightcuts, 5 % bound", "--method lightcuts --cut-error 0.05"),
     ("slc-16", "stochastic lightcuts, 16 clusters", "--method stochastic-lightcuts --cut-size 16"),
+    ("slc-32", "stochastic lightcuts, 32 clusters", "--method stochastic-lightcuts --cut-size 32"),
     ("slc-64", "stochastic lightcuts, 64 clusters", "--method stochastic-lightcuts --cut-size 64"),
     ("slc-256", "stochastic lightcuts, 256 clusters", "--method stochastic-lightcuts --cut-size 256"),
 ]

@@ -579,6 +579,9 @@ MEASUREMENTS = [
         "/usr/bin/python3 tools/family_comparison.py $m {d} --size 128 --lights 100000",
     ], embedded_table, "Brute force, row-column sampling, lightcuts and stochastic lightcuts (docs/methods/lightcuts.md) "
        "on the same 100k lights at 128², each against the brute-force image."),
+    Measurement("many-light-families-256", "The many-light families against brute force at 256²", [
+        "/usr/bin/python3 tools/family_comparison.py $m {d} --size 256 --lights 100000",
+    ], embedded_table, "As the table above, at 256² (the size of the 2007 and 2005 papers' comparisons)."),
     Measurement("farm", "A frame on a Slurm cluster: the scheduler's overhead, and what merged seeds are worth", [
         "/usr/bin/python3 tools/slurm/farm_measurement.py $m {d}",
     ], embedded_table, "A one-node cluster on this machine (tools/slurm/local-cluster.sh; root, slurm-wlm and munge), "

@@ -21,12 +21,13 @@ RenderOutput renderOnce(const RenderSettings& s, VulkanContext& ctx, PipelineLib
   return renderManyLight(ctx, pipelines, scene, manyLightPlan(s, scene.features, read), progress);
 }
 
-// Iteration i of a progressive render: its own seeds (the pixels', the light paths', the clusters'), and
-// the state that continues the first iteration's pixel sequence.
+// Iteration i of a progressive render: its own seeds (the pixels', the light paths', the clusters', the
+// light tree's), and the state that continues the first iteration's pixel sequence.
 RenderSettings iterationSettings(const RenderSettings& s, uint32_t i) {
   RenderSettings it = s;
   it.frame.seed = iterationSeed(s.frame.seed, i);
   it.manyLight.rowColumn.choiceSeed = iterationSeed(s.manyLight.rowColumn.choiceSeed, i);
+  it.manyLight.lightTree.choiceSeed = iterationSeed(s.manyLight.lightTree.choiceSeed, i);
   it.iteration = ProgressiveIteration{i, s.frame.seed};
   return it;
 }
