@@ -55,7 +55,7 @@ json punctualLitSet(const std::string& type) {
   return b.document();
 }
 
-enum class Variant { PathTracer, VplRays, VplShadowMaps, VplCompensated, Vsl, RowColumn };
+enum class Variant { PathTracer, VplRays, VplShadowMaps, VplCompensated, Vsl, RowColumn, Lightcuts, StochasticLightcuts };
 
 const char* variantName(Variant m) {
   switch (m) {
@@ -64,7 +64,19 @@ const char* variantName(Variant m) {
     case Variant::VplShadowMaps: return "vpl (shadow maps)";
     case Variant::Vsl: return "vsl";
     case Variant::RowColumn: return "mrcs";
+    case Variant::Lightcuts: return "lightcuts";
+    case Variant::StochasticLightcuts: return "stochastic lightcuts";
     default: return "vpl compensated";
+  }
+}
+
+Method manyLightPreset(Variant v) {
+  switch (v) {
+    case Variant::Vsl: return Method::Vsl;
+    case Variant::RowColumn: return Method::RowColumn;
+    case Variant::Lightcuts: return Method::Lightcuts;
+    case Variant::StochasticLightcuts: return Method::StochasticLightcuts;
+    default: return Method::Vpl;
   }
 }
 
@@ -80,7 +92,7 @@ RenderOutput render(const std::string& path, Variant method, uint32_t size, uint
     if (method == Variant::PathTracer) {
       s.frame.samplesPerPixel = 32;
     } else {
-      s = manyLightSettings(256, method == Variant::Vsl ? Method::Vsl : method == Variant::RowColumn ? Method::RowColumn : Method::Vpl);
+      s = manyLightSettings(256, manyLightPreset(method));
       s.frame.seed = seed;
       s.manyLight.direct.samples = 4;
       bool maps = method == Variant::VplShadowMaps || method == Variant::Vsl;
@@ -94,6 +106,15 @@ RenderOutput render(const std::string& path, Variant method, uint32_t size, uint
       // light is scaled by 1e-3, 0.05 or 1e4, with the near field or without).
       s.manyLight.rowColumn.rows = 64;
       s.manyLight.rowColumn.columns = 4096;
+      // Both lightcuts with cuts of every light, refined through bounds that depend on every distance
+      // and angle: a bound of 0 where light is, at some scale or place, would lose that light. With
+      // smaller cuts, rounding moves a light across a bin of the tree or breaks a tie between two
+      // clusters' bounds: another draw of the same estimate (the Cornell box scaled by 0.05: lightcuts'
+      // channel means 0.8 % apart at 2 %; stochastic lightcuts' images 3-5 % apart in RMSE at 16
+      // clusters, their noise).
+      s.manyLight.lightcuts.cutError = 0.0f;
+      s.manyLight.lightcuts.maxCut = 4096;
+      s.manyLight.stochasticCuts.cutSize = 1024;
     }
     RenderOutput out = renderSettings(scene, s, size, size);
     destroyGpuScene(context(), scene);
@@ -120,8 +141,9 @@ struct Placement {
 };
 const Placement kPlacements[] = {{{1e5f, -3e4f, 7e4f}, 1.0}, {{0, 0, 0}, 1e-3}, {{0, 0, 0}, 0.05}, {{-40, 10, 5}, 1e4}};
 
-const std::vector<Variant> kAllMethods = {Variant::PathTracer, Variant::VplRays, Variant::VplShadowMaps,
-                                         Variant::VplCompensated, Variant::Vsl};
+const std::vector<Variant> kAllMethods = {Variant::PathTracer, Variant::VplRays,   Variant::VplShadowMaps,
+                                         Variant::VplCompensated, Variant::Vsl,  Variant::Lightcuts,
+                                         Variant::StochasticLightcuts};
 
 void checkInvariance(const json& doc, const std::string& name, int camera, uint32_t size,
                      const std::vector<Variant>& methods = kAllMethods) {
@@ -214,7 +236,8 @@ TEST_F(Correctness, PunctualLightsGiveTheSameImageAnywhereAndAtAnyScale) {
 // which rounding sends elsewhere, and differs by more than the tolerance when scaled by 1e-3.)
 TEST_F(Correctness, LightTracedCausticsAreTheSameAnywhereAndAtAnyScale) {
   checkInvariance(readJson(kCornerLight), "corner-light", -1, 16,
-                  {Variant::VplRays, Variant::VplShadowMaps, Variant::VplCompensated, Variant::Vsl, Variant::RowColumn});
+                  {Variant::VplRays, Variant::VplShadowMaps, Variant::VplCompensated, Variant::Vsl, Variant::RowColumn,
+                   Variant::Lightcuts, Variant::StochasticLightcuts});
 }
 
 // A shadow ray's end point is offset like its origin, wherever the scene's centre is: here the room sits

@@ -28,6 +28,7 @@ TreeLight light(glm::vec3 position, glm::vec3 normal, float weight, uint32_t ind
   l.diffuseBound = glm::vec3(weight * 0.1f, weight * 0.2f, weight * 0.3f);
   l.specularBound = glm::vec3(weight * (index % 3 == 0 ? 1.0f : 0.0f));
   l.index = index;
+  l.key = index * 7 + 3;  // distinct, as light records' are
   l.caustic = caustic;
   return l;
 }

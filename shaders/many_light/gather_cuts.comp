@@ -228,7 +228,8 @@ void sampleCut(SceneData scene, uint local, uint pixel, PrimaryHit x, VplReceive
   for (uint i = first; i < min(first + CUT_SAMPLE_STEPS, state.size); ++i) {
     CutEntry e = heap.v[i];
     if (!(key(e) > 0.0) && LightTreeNodes(pc.nodes).v[e.node].left != LIGHT_TREE_LEAF) continue;  // bound 0: no light
-    Rng rng = rngCreate(pixelStreamKey(scene.camera, pixel), pc.sampleIndex * pc.maxCut + i, pc.seed);
+    // Keyed by the cluster, not its place in the heap, which rounding may reorder (the scene moved).
+    Rng rng = rngCreate(pixelStreamKey(scene.camera, pixel), pcgHash(pc.sampleIndex) ^ e.node, pc.seed);
     uint n = e.node;
     float probability = 1.0;
     LightTreeNode node = LightTreeNodes(pc.nodes).v[n];

@@ -76,7 +76,7 @@ struct Cluster {
 
 class Builder {
  public:
-  Builder(std::vector<TreeLight>& lights, uint64_t seed) : lights_(lights), rng_(seed ^ 0x11c7c075ull) {}
+  Builder(std::vector<TreeLight>& lights, uint64_t seed) : lights_(lights), seed_(seed ^ 0x11c7c075ull) {}
 
   std::vector<gpu::LightTreeNode> nodes;
   uint32_t depth = 0;
@@ -86,6 +86,7 @@ class Builder {
     depth = std::max(depth, level + 1);
     const uint32_t index = uint32_t(nodes.size());
     nodes.emplace_back();
+    representativeKeys_.emplace_back();
     Cluster all;
     for (size_t i = begin; i < end; ++i) all.add(lights_[i]);
     if (end - begin == 1) {
@@ -103,6 +104,7 @@ class Builder {
   uint32_t joinRoots(uint32_t left, uint32_t right) {
     const uint32_t index = uint32_t(nodes.size());
     nodes.emplace_back();
+    representativeKeys_.emplace_back();
     join(index, left, right);
     return index;
   }
@@ -127,6 +129,7 @@ class Builder {
     n.mirrorCos = 1.0f;
     n.weight = l.weight;
     n.representative = l.index;
+    representativeKeys_[index] = l.key;
   }
 
   void join(uint32_t index, uint32_t left, uint32_t right) {
@@ -149,7 +152,9 @@ class Builder {
     // The representative of a cluster is one of its lights with probability weight_i / weight: the
     // children's, drawn by their weights.
     const double pLeft = double(a.weight) / std::max(double(a.weight) + double(b.weight), 1e-300);
-    n.representative = std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < pLeft ? a.representative : b.representative;
+    const bool takeLeft = unitHash(representativeKeys_[left], representativeKeys_[right]) < pLeft;
+    n.representative = takeLeft ? a.representative : b.representative;
+    representativeKeys_[index] = takeLeft ? representativeKeys_[left] : representativeKeys_[right];
   }
 
   // Of the lights with a specular lobe: none, an empty cone.
@@ -208,8 +213,18 @@ class Builder {
     return std::clamp(int(float(kBins) * (l.position[axis] - lo) / extent), 0, kBins - 1);
   }
 
+  // A number in [0, 1) of the seed and two keys (splitmix64's finaliser).
+  double unitHash(uint32_t a, uint32_t b) const {
+    uint64_t z = seed_ ^ (uint64_t(a) << 32 | b);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+    return double(z >> 11) * 0x1.0p-53;
+  }
+
   std::vector<TreeLight>& lights_;
-  std::mt19937_64 rng_;
+  const uint64_t seed_;
+  std::vector<uint32_t> representativeKeys_;  // per node: its representative's key
 };
 
 // light_cuts.glsl's fresnelBound: Schlick's F of brdf.glsl for any direction of the upper hemisphere
@@ -230,6 +245,7 @@ TreeLight treeLight(const gpu::LightRecord& r, uint32_t index, bool specularLobe
   l.position = r.position;
   l.normal = r.normal;
   l.index = index;
+  l.key = r.key;
   l.caustic = (r.key & gpu::LIGHT_KEY_CAUSTIC) != 0;
   const glm::vec3 flux = glm::max(r.flux, glm::vec3(0.0f));
   l.weight = flux.x + flux.y + flux.z;

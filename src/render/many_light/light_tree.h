@@ -22,6 +22,7 @@ struct TreeLight {
   glm::vec3 mirror{0.0f, 0.0f, 1.0f};  // the incident direction reflected about the normal
   float weight = 0;                    // flux r + g + b
   uint32_t index = 0;                  // in the light set
+  uint32_t key = 0;                    // the light's own name (LightRecord.key): its representative draws
   bool caustic = false;                // on a caustic caster (LIGHT_KEY_CAUSTIC)
 };
 
@@ -39,7 +40,9 @@ struct LightTree {
 
 // The tree over `lights` (those of weight 0 are left out: they add nothing). With separateCaustics the
 // root's two children are the trees of the caustic lights and of the others, so that a cut can start
-// at the latter. `seed`: the representatives' draws.
+// at the latter. `seed`: the representatives' draws, each a hash of the seed and the two candidates'
+// keys, so that a tree that differs in one branch (rounding, when the scene moves) draws the same
+// representatives in every other.
 LightTree buildLightTree(std::vector<TreeLight> lights, bool separateCaustics, uint64_t seed);
 
 }  // namespace manylight
