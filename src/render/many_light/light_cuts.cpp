@@ -26,16 +26,13 @@ uint64_t cutBytesPerPixel(uint32_t maxCut) {
 // from run to run.
 std::vector<TreeLight> treeLights(const ManyLightFrame& frame, bool diffuseEmission) {
   const bool specularLobe = (frame.stage.scene.shaderFeatures & gpu::SCENE_FEATURE_SPECULAR_LOBE) != 0;
-  std::vector<std::pair<uint32_t, TreeLight>> keyed;
+  std::vector<TreeLight> lights;
   for (const LightChunk& chunk : frame.lights.chunks()) {
     const std::vector<gpu::LightRecord> records = frame.lights.download(chunk);
     for (uint32_t i = 0; i < chunk.count; ++i)
-      keyed.emplace_back(records[i].key, treeLight(records[i], chunk.firstLight + i, specularLobe, diffuseEmission));
+      lights.push_back(treeLight(records[i], chunk.firstLight + i, specularLobe, diffuseEmission));
   }
-  std::sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  std::vector<TreeLight> lights;
-  lights.reserve(keyed.size());
-  for (auto& k : keyed) lights.push_back(k.second);
+  std::sort(lights.begin(), lights.end(), [](const TreeLight& a, const TreeLight& b) { return a.key < b.key; });
   return lights;
 }
 
