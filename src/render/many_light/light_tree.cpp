@@ -6,6 +6,8 @@
 #include <glm/gtc/packing.hpp>
 #include <random>
 
+#include "scene/direction_cone.h"
+
 namespace manylight {
 namespace {
 
@@ -21,41 +23,15 @@ glm::vec3 unpackDirection(uint32_t packed) {
   return glm::normalize(n);
 }
 
-// A cone of directions: every one within `angle` radians of `axis`; empty before any is added.
-struct Cone {
-  glm::vec3 axis{0.0f, 0.0f, 1.0f};
-  float angle = 0;
-  bool empty = true;
-};
-
-float angleBetween(glm::vec3 a, glm::vec3 b) { return std::acos(std::clamp(glm::dot(a, b), -1.0f, 1.0f)); }
-
-// The smallest cone (of this construction: pbrt-v4's DirectionCone::Union) holding both.
-Cone unite(const Cone& a, const Cone& b) {
-  if (a.empty) return b;
-  if (b.empty) return a;
-  const float between = angleBetween(a.axis, b.axis);
-  if (std::min(between + b.angle, kPi) <= a.angle) return a;
-  if (std::min(between + a.angle, kPi) <= b.angle) return b;
-  const float half = 0.5f * (a.angle + between + b.angle);
-  if (half >= kPi) return Cone{a.axis, kPi, false};
-  // Rotate a's axis toward b's by half - a.angle, in their plane.
-  const glm::vec3 across = b.axis - a.axis * glm::dot(a.axis, b.axis);
-  const float length = glm::length(across);
-  if (length < 1e-6f) return Cone{a.axis, kPi, false};  // opposite axes
-  const float turn = half - a.angle;
-  return Cone{glm::normalize(a.axis * std::cos(turn) + (across / length) * std::sin(turn)), half, false};
-}
-
 struct Cluster {
   glm::vec3 lo{INFINITY}, hi{-INFINITY};
-  Cone cone;
+  DirectionCone cone;
   double weight = 0;
 
   void add(const TreeLight& l) {
     lo = glm::min(lo, l.position);
     hi = glm::max(hi, l.position);
-    cone = unite(cone, Cone{l.normal, 0.0f, false});
+    cone = unite(cone, DirectionCone::around(l.normal));
     weight += l.weight;
   }
   void add(const Cluster& c) {
@@ -139,13 +115,13 @@ class Builder {
     n.boundsMax = glm::max(a.boundsMax, b.boundsMax);
     n.left = left;
     n.right = right;
-    const Cone cone = unite(nodeCone(a), nodeCone(b));
+    const DirectionCone cone = unite(nodeCone(a), nodeCone(b));
     n.coneAxis = cone.axis;
     n.coneCos = cone.angle >= kPi ? -1.0f : std::cos(cone.angle);
     n.diffuseBound = a.diffuseBound + b.diffuseBound;
     n.specularBound = a.specularBound + b.specularBound;
     n.specularTail = a.specularTail + b.specularTail;
-    const Cone mirrors = unite(mirrorCone(a), mirrorCone(b));
+    const DirectionCone mirrors = unite(mirrorCone(a), mirrorCone(b));
     n.mirrorAxis = mirrors.empty ? glm::vec3(0.0f, 0.0f, 1.0f) : mirrors.axis;
     n.mirrorCos = mirrors.empty ? 1.0f : std::cos(mirrors.angle);
     n.weight = a.weight + b.weight;
@@ -158,13 +134,13 @@ class Builder {
   }
 
   // Of the lights with a specular lobe: none, an empty cone.
-  static Cone mirrorCone(const gpu::LightTreeNode& n) {
-    if (!(glm::max(n.specularBound.x, glm::max(n.specularBound.y, n.specularBound.z)) > 0.0f)) return Cone{};
-    return Cone{n.mirrorAxis, std::acos(std::clamp(n.mirrorCos, -1.0f, 1.0f)), false};
+  static DirectionCone mirrorCone(const gpu::LightTreeNode& n) {
+    if (!(glm::max(n.specularBound.x, glm::max(n.specularBound.y, n.specularBound.z)) > 0.0f)) return DirectionCone{};
+    return DirectionCone::around(n.mirrorAxis, std::acos(std::clamp(n.mirrorCos, -1.0f, 1.0f)));
   }
 
-  static Cone nodeCone(const gpu::LightTreeNode& n) {
-    return Cone{n.coneAxis, n.coneCos <= -1.0f ? kPi : std::acos(std::clamp(n.coneCos, -1.0f, 1.0f)), false};
+  static DirectionCone nodeCone(const gpu::LightTreeNode& n) {
+    return DirectionCone::around(n.coneAxis, n.coneCos <= -1.0f ? kPi : std::acos(std::clamp(n.coneCos, -1.0f, 1.0f)));
   }
 
   // Where [begin, end) splits: the cheapest bin boundary on any axis, or the middle of the longest axis
