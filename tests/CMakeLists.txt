@@ -13,7 +13,7 @@ set(TEST_ENVIRONMENT
   "VK_ICD_FILENAMES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json"
   "MANYLIGHT_CACHE_DIR=${CMAKE_BINARY_DIR}/pipeline-cache")
 
-foreach(name bvh gltf brdf path_tracer vpl compensation compare cli correctness limits methods golden shader_source stages mrcs vsl watch plan auto progressive layers environment materials encodings glass crop lightcuts)
+foreach(name bvh gltf brdf path_tracer vpl compensation compare cli correctness limits methods golden shader_source stages mrcs vsl watch plan auto progressive layers environment materials encodings glass crop lightcuts emitter_tree)
   add_executable(${name}_test ${name}_test.cpp)
   target_link_libraries(${name}_test PRIVATE manylight_test_support GTest::gtest_main)
   target_compile_options(${name}_test PRIVATE -Wall -Wextra -Wno-missing-field-initializers)

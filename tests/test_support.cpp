@@ -61,7 +61,7 @@ RenderOutput renderSettings(GpuScene& scene, RenderSettings settings, uint32_t w
   if (settings.method == Method::PathTracer) {
     settings.frame.width = width;
     settings.frame.height = height;
-    return renderPathTraced(context(), pipelines(), scene, planPathTracer(settings.frame, settings.pathTracer, settings.iteration));
+    return renderPathTraced(context(), pipelines(), scene, planPathTracer(settings.frame, settings.pathTracer, scene.features, settings.iteration));
   }
   return renderManyLight(context(), pipelines(), scene, manyLightPlan(scene, settings, width, height));
 }
@@ -112,17 +112,41 @@ Image tileMeans(const Image& image, uint32_t block) {
   return out;
 }
 
+namespace {
+struct SampleMoments {
+  double mean = 0, varianceOfMean = 0;
+};
+SampleMoments momentsOf(const std::vector<Image>& trials, uint32_t pixel, int channel) {
+  const double n = double(trials.size());
+  double sum = 0, sum2 = 0;
+  for (const Image& m : trials) sum += m.pixels[pixel][channel], sum2 += double(m.pixels[pixel][channel]) * m.pixels[pixel][channel];
+  const double mean = sum / n;
+  return {mean, std::max(0.0, (sum2 - n * mean * mean) / (n - 1)) / n};
+}
+}  // namespace
+
 WorstT worstTileT(const std::vector<Image>& trials, const Image& expected) {
   WorstT worst;
-  const double n = double(trials.size());
   for (uint32_t i = 0; i < expected.pixels.size(); ++i)
     for (int c = 0; c < 3; ++c) {
-      double sum = 0, sum2 = 0;
-      for (const Image& m : trials) sum += m.pixels[i][c], sum2 += double(m.pixels[i][c]) * m.pixels[i][c];
-      const double mean = sum / n, variance = std::max(0.0, (sum2 - n * mean * mean) / (n - 1));
-      const double standardError = std::sqrt(variance / n) + 1e-6 * std::abs(mean);
-      const double t = std::abs(mean - expected.pixels[i][c]) / standardError;
-      if (t > worst.t || (i == 0 && c == 0)) worst = {t, i, c, mean, expected.pixels[i][c]};
+      const SampleMoments m = momentsOf(trials, i, c);
+      const double standardError = std::sqrt(m.varianceOfMean) + 1e-6 * std::abs(m.mean);
+      const double difference = std::abs(m.mean - expected.pixels[i][c]);
+      const double t = difference > 0 ? difference / standardError : 0.0;  // a black tile matched exactly: 0
+      if (t > worst.t || (i == 0 && c == 0)) worst = {t, i, c, m.mean, expected.pixels[i][c]};
+    }
+  return worst;
+}
+
+WorstT worstTileT(const std::vector<Image>& a, const std::vector<Image>& b) {
+  WorstT worst;
+  for (uint32_t i = 0; i < a.front().pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      const SampleMoments ma = momentsOf(a, i, c), mb = momentsOf(b, i, c);
+      const double standardError = std::sqrt(ma.varianceOfMean + mb.varianceOfMean) + 1e-6 * std::abs(mb.mean);
+      const double difference = std::abs(ma.mean - mb.mean);
+      const double t = difference > 0 ? difference / standardError : 0.0;
+      if (t > worst.t || (i == 0 && c == 0)) worst = {t, i, c, ma.mean, mb.mean};
     }
   return worst;
 }

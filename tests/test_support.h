@@ -83,6 +83,9 @@ struct WorstT {
   double mean = 0, expected = 0;
 };
 WorstT worstTileT(const std::vector<Image>& trials, const Image& expected);
+// The same for two sets of independent estimates of one image (Welch's t of their means): `expected` is
+// b's mean.
+WorstT worstTileT(const std::vector<Image>& a, const std::vector<Image>& b);
 std::ostream& operator<<(std::ostream& out, const WorstT& w);
 
 double imageMean(const Image& image, int channel = -1);  // -1: mean of r, g, b

@@ -24,13 +24,16 @@ void cameraRay(Camera cam, uvec2 pixel, vec2 jitter, out vec3 origin, out vec3 d
   dir = normalize(cam.forward + screen.x * cam.right + screen.y * cam.up);
 }
 
+// s as a light sample's receiver: only glass lets light in from behind (its transmission).
+LightReceiver receiverOf(Surface s) { return LightReceiver(s.position, s.geometricNormal, s.isGlass); }
+
 // Direct light at s by one light sample. With misWithBrdf the sample of an area light is weighted by the
 // power heuristic against BRDF sampling (the path tracer also finds emitters by BRDF samples); without,
 // it stands alone (weight 1).
 // `u` picks the light (x) and the point on it (yz).
 vec3 estimateDirectWith(SceneData scene, Surface s, vec3 wo, bool misWithBrdf, vec3 u, inout uint rays) {
   if (scene.lightCount == 0u) return vec3(0.0);
-  LightSample ls = sampleLight(scene, s.position, u);
+  LightSample ls = sampleLight(scene, receiverOf(s), u);
   // Only glass lets light in from behind (its transmission).
   if (!(ls.pdf > 0.0) || (!s.isGlass && dot(ls.direction, s.geometricNormal) <= 0.0)) return vec3(0.0);
   vec3 wi = toLocal(s, ls.direction);
@@ -49,12 +52,14 @@ vec3 estimateDirectWith(SceneData scene, Surface s, vec3 wo, bool misWithBrdf, v
 
 // What a scattered ray that reaches an emitter adds, MIS-weighted against the light sample that could
 // have drawn it (the power heuristic, as estimateDirectWith weighs that sample) where the ray was drawn
-// from a BSDF of pdf scatterPdf (0: a camera ray, weight 1). `from` is where the ray left.
-vec3 emissionReached(Surface reached, vec3 from, float scatterPdf) {
+// from a BSDF of pdf scatterPdf (0: a camera ray, weight 1). `from` is where the ray left, the surface
+// `left` the light sample chose its light for (receiverOf).
+vec3 emissionReached(SceneData scene, Surface reached, vec3 from, LightReceiver left, float scatterPdf) {
   if (reached.lightIndex == NO_LIGHT || !(maxComponent(reached.emission) > 0.0)) return vec3(0.0);
   if (scatterPdf == 0.0) return reached.emission;
   Light light = fetchLight(reached.lightIndex);
-  return reached.emission * powerHeuristic(scatterPdf, triangleLightPdf(light, from, reached.position, reached.geometricNormal));
+  float selection = lightChoiceProbability(scene, reached.lightIndex, light, left);
+  return reached.emission * powerHeuristic(scatterPdf, triangleLightPdf(selection, light, from, reached.position, reached.geometricNormal));
 }
 
 // The same for a ray that leaves the scene: the environment it sees.

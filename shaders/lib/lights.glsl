@@ -1,8 +1,12 @@
-// Next-event estimation: pick a light in proportion to its power, then a point on it.
+// Next-event estimation: pick a light in proportion to its power, or (LIGHT_TREE) a finite light through
+// the emitter tree by its importance at the shading point, then a point on it.
 #ifndef LIGHTS_GLSL
 #define LIGHTS_GLSL
+#include "lib/emitter_tree.glsl"
 #include "lib/environment.glsl"
 #include "lib/scene.glsl"
+
+layout(constant_id = SPEC_LIGHT_TREE) const bool LIGHT_TREE = false;
 
 // Light-type tests that fold to a constant when the scene has one kind of light only (SCENE_FEATURES).
 bool isTriangleLight(Light light) {
@@ -19,6 +23,29 @@ uint selectLight(SceneData scene, float u) {
     if (fetchLightCdf(mid) > u) hi = mid; else lo = mid + 1u;
   }
   return lo;
+}
+
+struct LightChoice {
+  uint index;             // in the light list; NO_LIGHT: none can light the point
+  bool throughTree;       // else drawn by power, with probability Light.probability
+  float treeProbability;  // of drawing it through the tree
+};
+
+// The finite lights (first in the list, their cdf ending at finiteLightShare) through the tree, with
+// that share of u; the others by power, as without the tree.
+LightChoice chooseLight(SceneData scene, LightReceiver r, float u) {
+  if (LIGHT_TREE && u < scene.finiteLightShare) {
+    EmitterChoice c = sampleEmitterTree(scene, r, min(u / scene.finiteLightShare, 0.99999994));
+    return LightChoice(c.light, true, scene.finiteLightShare * c.probability);
+  }
+  return LightChoice(selectLight(scene, u), false, 0.0);
+}
+
+// The probability with which chooseLight picks light `index` (that is `light`) for r.
+float lightChoiceProbability(SceneData scene, uint index, Light light, LightReceiver r) {
+  bool finite = light.type == LIGHT_TRIANGLE || light.type == LIGHT_POINT || light.type == LIGHT_SPOT;
+  if (LIGHT_TREE && finite) return scene.finiteLightShare * emitterTreeProbability(scene, index, r);
+  return light.probability;
 }
 
 struct LightSample {
@@ -39,15 +66,16 @@ float spotAttenuation(Light light, vec3 towardLight) {
   return a * a;
 }
 
-// Solid-angle pdf with which NEE would have produced the point y on an emissive triangle from p.
-float triangleLightPdf(Light light, vec3 p, vec3 y, vec3 lightNormal) {
+// Solid-angle pdf with which NEE would have produced the point y on an emissive triangle from p, given
+// the probability `selection` of choosing the triangle.
+float triangleLightPdf(float selection, Light light, vec3 p, vec3 y, vec3 lightNormal) {
   vec3 d = y - p;
   float dist2 = dot(d, d);
   float cosLight = abs(dot(lightNormal, d)) * inversesqrt(dist2);
-  return cosLight > 0.0 ? light.probability * dist2 / (light.area * cosLight) : 0.0;
+  return cosLight > 0.0 ? selection * dist2 / (light.area * cosLight) : 0.0;
 }
 
-LightSample sampleTriangleLight(SceneData scene, Light light, vec3 p, vec2 u) {
+LightSample sampleTriangleLight(SceneData scene, Light light, float selection, vec3 p, vec2 u) {
   LightSample ls;
   ls.isDelta = false;
   ls.pdf = 0.0;
@@ -66,14 +94,14 @@ LightSample sampleTriangleLight(SceneData scene, Light light, vec3 p, vec2 u) {
   Material material = fetchMaterial(shading.materialIndex);
   ls.radiance = emittedRadiance(scene, material, interpolateTexCoords(shading.vertexIndex, bary),
                                 dot(ny, ls.direction) < 0.0);
-  ls.pdf = triangleLightPdf(light, p, y, ny);
+  ls.pdf = triangleLightPdf(selection, light, p, y, ny);
   return ls;
 }
 
-LightSample samplePunctualLight(Light light, vec3 p) {
+LightSample samplePunctualLight(Light light, float selection, vec3 p) {
   LightSample ls;
   ls.isDelta = true;
-  ls.pdf = light.probability;
+  ls.pdf = selection;
   ls.position = light.position;
   ls.normal = vec3(0.0);
   if (isLightType(light, LIGHT_DIRECTIONAL, SCENE_FEATURE_DIRECTIONAL_LIGHTS)) {
@@ -113,11 +141,20 @@ float environmentLightPdf(SceneData scene, float density) {
   return fetchLight(scene.environmentLight).probability * density;
 }
 
-LightSample sampleLight(SceneData scene, vec3 p, vec3 u) {
-  Light light = fetchLight(selectLight(scene, u.x));
-  if (isTriangleLight(light)) return sampleTriangleLight(scene, light, p, u.yz);
+// A light sample for r (whose normal only the emitter tree looks at).
+LightSample sampleLight(SceneData scene, LightReceiver r, vec3 u) {
+  vec3 p = r.position;
+  LightChoice choice = chooseLight(scene, r, u.x);
+  if (LIGHT_TREE && (choice.index == NO_LIGHT || (choice.throughTree && !(choice.treeProbability > 0.0)))) {
+    LightSample none;
+    none.pdf = 0.0;
+    return none;
+  }
+  Light light = fetchLight(choice.index);
+  float selection = LIGHT_TREE && choice.throughTree ? choice.treeProbability : light.probability;
+  if (isTriangleLight(light)) return sampleTriangleLight(scene, light, selection, p, u.yz);
   if (isLightType(light, LIGHT_ENVIRONMENT, SCENE_FEATURE_ENVIRONMENT)) return sampleEnvironmentLight(scene, light, u.yz);
-  return samplePunctualLight(light, p);
+  return samplePunctualLight(light, selection, p);
 }
 
 float powerHeuristic(float a, float b) {

@@ -221,8 +221,16 @@ struct SceneData {
   // the origin, coincidence tests) is relative to it, so an image does not change with the scene's units.
   float scale;
   uint environmentLight;  // its index in the light list, or NO_LIGHT
+  // The emitter tree over the finite lights, which come first in the light list (emitter_tree_types.h),
+  // and each light's trail in it; both 0 without finite lights.
+  DeviceAddress emitterTree;    // EmitterTreeNode[]
+  DeviceAddress emitterTrails;  // uvec2 per light
+  // The finite lights' summed selection probability, which is the cdf at the last of them: a light drawn
+  // through the tree is drawn with this probability times the walk's.
+  float finiteLightShare;
+  uint pad;
 };
-GPU_SIZE(SceneData, 24 + 96 + 32 + 8)
+GPU_SIZE(SceneData, 24 + 96 + 32 + 8 + 24)
 
 // Specialization constant ids: feature variants a scene may not call for, so the pipeline is compiled
 // without them (less JIT time on lavapipe, no dead branches).

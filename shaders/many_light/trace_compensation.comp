@@ -85,7 +85,7 @@ void main() {
         vec3 step = (1.0 - w1) * bs.weight * transmittance(medium, hit.t);
         throughput *= step;
         // Glass's smooth lobe leaves light samples all fireflies: what its sample reaches counts too (MIS).
-        if (s.isGlass) added += throughput * emissionReached(y, origin, bs.pdf);
+        if (s.isGlass) added += throughput * emissionReached(scene, y, origin, receiverOf(s), bs.pdf);
         // Russian roulette on the step's weight keeps long chains (corners) unbiased and short.
         float survive = min(maxComponent(step), 1.0);
         if (survive < 1.0) {

@@ -78,8 +78,9 @@ void main() {
         }
         dir = scattered;
         weight *= transmittance(medium, hit.t);
+        LightReceiver left = receiverOf(s);
         s = loadSurface(scene, hit, origin, dir);
-        if (misPdf > 0.0 && firstPart) L += weight * emissionReached(s, origin, misPdf);
+        if (misPdf > 0.0 && firstPart) L += weight * emissionReached(scene, s, origin, left, misPdf);
         chooseGlassOrBrdf(s, rng);
         wo = toLocal(s, -dir);
         L += weight * directLight(scene, s, wo, rng, partRng, counts.rays);

@@ -26,6 +26,7 @@ vec3 tracePath(SceneData scene, vec3 origin, vec3 dir, QmcPixel qmc, inout Rng r
   vec3 radiance = vec3(0.0);
   vec3 throughput = vec3(1.0);
   float brdfPdf = 0.0;  // solid-angle pdf of the BSDF sample that produced the current ray (0: the camera's)
+  LightReceiver left = LightReceiver(origin, vec3(0.0, 0.0, 1.0), true);  // the surface the current ray left (the camera: unused)
   vec3 medium = vec3(0.0);  // absorption of the glass the path is inside (glass.glsl), none outside
   for (uint depth = 0u;; ++depth) {
     Hit hit;
@@ -36,7 +37,7 @@ vec3 tracePath(SceneData scene, vec3 origin, vec3 dir, QmcPixel qmc, inout Rng r
     }
     throughput *= transmittance(medium, hit.t);
     Surface s = loadSurface(scene, hit, origin, dir);
-    radiance += throughput * emissionReached(s, origin, brdfPdf);
+    radiance += throughput * emissionReached(scene, s, origin, left, brdfPdf);
     if (pc.maxDepth > 0u && depth + 1u >= pc.maxDepth) break;  // maxDepth counts path segments
 
     chooseGlassOrBrdf(s, rng);
@@ -55,6 +56,7 @@ vec3 tracePath(SceneData scene, vec3 origin, vec3 dir, QmcPixel qmc, inout Rng r
       if (rngNext(rng) >= survive) break;
       throughput /= survive;
     }
+    left = receiverOf(s);
     origin = offsetRayOrigin(scene, s.position, leavingNormal(s, wiWorld));
     dir = wiWorld;
   }

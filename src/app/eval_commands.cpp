@@ -120,6 +120,7 @@ Image sweepReference(const SweepCommand& c, const std::string& path, bool reuse,
   pt.height = c.frame.height;
   pt.samplesPerPixel = c.referenceSpp;
   pt.seed = 987654321;  // apart from the seeds of the ladder's renders
+  chooseLightSampler(pt, LightSampler::Auto, scene.features);
   Image reference = renderPathTraced(ctx, pipelines, scene, pt, progressBar()).image;
   writeExr(path, reference, {{"manylight.method", "pt"}, {"manylight.spp", std::to_string(c.referenceSpp)}});
   return reference;

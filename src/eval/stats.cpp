@@ -61,7 +61,8 @@ nlohmann::json sceneJson(const std::string& name, const GpuScene& scene) {
           {"lights", {{"emissive_triangles", s.emissiveTriangles}, {"punctual", s.punctualLights},
                       {"environment", s.environment.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.environment)}}},
           {"surface_area", s.surfaceArea},
-          {"bvh", {{"nodes", s.bvhNodes}, {"depth", s.bvhDepth}, {"build_ms", s.bvhBuildMs}}}};
+          {"bvh", {{"nodes", s.bvhNodes}, {"depth", s.bvhDepth}, {"build_ms", s.bvhBuildMs}}},
+          {"emitter_tree", {{"depth", s.emitterTreeDepth}, {"build_ms", s.emitterTreeBuildMs}}}};
 }
 
 nlohmann::json renderStatsJson(const VulkanContext& ctx, const nlohmann::json& scene, const nlohmann::json& settings,

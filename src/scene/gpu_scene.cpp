@@ -27,6 +27,9 @@ HostSceneData prepareSceneData(const Scene& scene) {
   h.shading.reserve(scene.triangles.size());
   for (uint32_t t : h.bvh.triangleOrder) h.shading.push_back({scene.triangles[t], scene.triangleMaterials[t], gpu::NO_LIGHT});
   h.lights = buildLightList(scene, h.ordered, h.shading);
+  start = std::chrono::steady_clock::now();
+  h.emitterTree = buildEmitterTree(h.lights, h.ordered, h.shading, scene.materials);
+  h.emitterTreeBuildMs = millisecondsSince(start);
 
   std::vector<uint32_t> imageOffsets;
   for (const SceneTexture& t : scene.textures) {
@@ -104,6 +107,8 @@ GpuScene uploadScene(VulkanContext& ctx, const Scene& scene) {
   GpuScene g;
   HostSceneData h = prepareSceneData(scene);
   g.summary.bvhBuildMs = h.bvhBuildMs;
+  g.summary.emitterTreeBuildMs = h.emitterTreeBuildMs;
+  g.summary.emitterTreeDepth = h.emitterTree.depth;
   // A buffer that does not fit throws; those before it are released with `g`.
   g.nodes = createBufferWith<gpu::BvhNode>(ctx, h.bvh.nodes, "bvh nodes");
   g.triangles = createBufferWith<gpu::TriangleGeometry>(ctx, h.ordered, "triangles");
@@ -113,6 +118,10 @@ GpuScene uploadScene(VulkanContext& ctx, const Scene& scene) {
   g.textures = createBufferWith<gpu::TextureInfo>(ctx, h.textureInfos, "texture infos");
   g.texels = createBufferWith<uint32_t>(ctx, h.texels, "texels");
   g.lights = createBufferWith<gpu::Light>(ctx, h.lights, "lights");
+  if (!h.emitterTree.nodes.empty()) {
+    g.emitterTree = createBufferWith<gpu::EmitterTreeNode>(ctx, h.emitterTree.nodes, "emitter tree");
+    g.emitterTrails = createBufferWith<glm::uvec2>(ctx, h.emitterTree.trails, "emitter trails");
+  }
   g.sceneData = createBuffer(ctx, sizeof(gpu::SceneData), "scene data");
   g.bvh = std::move(h.bvh);
   // Set 0 of every pipeline: the buffers the shaders read the most, as texels (kSceneTexelFormats).
@@ -133,6 +142,10 @@ GpuScene uploadScene(VulkanContext& ctx, const Scene& scene) {
   g.data.environmentLight = gpu::NO_LIGHT;
   for (uint32_t i = 0; i < lights.size(); ++i)
     if (lights[i].type == gpu::LIGHT_ENVIRONMENT) g.data.environmentLight = i;
+  g.data.emitterTree = g.emitterTree.address;
+  g.data.emitterTrails = g.emitterTrails.address;
+  for (const gpu::Light& l : lights)
+    if (isFiniteLight(l)) g.data.finiteLightShare = l.cdf;  // they come first: the last one's cdf
   if (scene.environment) uploadEnvironment(ctx, *scene.environment, g);
   g.camera = scene.camera;
   setCamera(ctx, g, makeCamera(scene.camera, Film::whole(1, 1)));
@@ -176,7 +189,8 @@ void setImageSize(VulkanContext& ctx, GpuScene& g, uint32_t width, uint32_t heig
 void destroyGpuScene(VulkanContext&, GpuScene& g) {
   g.sceneTexels.reset();
   for (Buffer* b : {&g.nodes, &g.triangles, &g.shading, &g.vertices, &g.materials, &g.textures, &g.texels, &g.lights,
-                    &g.sceneData, &g.environmentTexels, &g.environmentRowCdf, &g.environmentColumnCdf, &g.environmentMap})
+                    &g.sceneData, &g.environmentTexels, &g.environmentRowCdf, &g.environmentColumnCdf, &g.environmentMap,
+                    &g.emitterTree, &g.emitterTrails})
     b->reset();
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 #include "gpu/buffers.h"
 #include "scene/bvh.h"
+#include "scene/emitter_tree.h"
 #include "gpu/texel_buffer_set.h"
 #include "gpu/programs.h"
 #include "scene/scene.h"
@@ -20,6 +21,8 @@ struct SceneSummary {
   size_t bvhNodes = 0;
   uint32_t bvhDepth = 0;
   double bvhBuildMs = 0;
+  uint32_t emitterTreeDepth = 0;  // 0 without finite lights
+  double emitterTreeBuildMs = 0;
   double surfaceArea = 0;  // one side of every triangle, world units^2
   std::string environment;  // describeEnvironment, or empty for none
 };
@@ -27,6 +30,7 @@ struct SceneSummary {
 struct GpuScene {
   Buffer nodes, triangles, shading, vertices, materials, textures, texels, lights, sceneData;
   Buffer environmentTexels, environmentRowCdf, environmentColumnCdf, environmentMap;  // empty without one
+  Buffer emitterTree, emitterTrails;  // empty without finite lights
   // nodes, triangles, shading, vertices, materials and lights again as texel buffers (kSceneTexelFormats),
   // in the descriptor set every pass that traces rays or shades binds (dispatch's sets.scene).
   TexelBufferSet sceneTexels;
@@ -49,6 +53,8 @@ struct HostSceneData {
   std::vector<gpu::TriangleGeometry> ordered;
   std::vector<gpu::TriangleShading> shading;
   std::vector<gpu::Light> lights;
+  EmitterTree emitterTree;
+  double emitterTreeBuildMs = 0;
   std::vector<gpu::TextureInfo> textureInfos;
   std::vector<uint32_t> texels;
 };

@@ -1,4 +1,5 @@
 #include "scene/scene_features.h"
+#include "scene/scene_lights.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -99,6 +100,7 @@ SceneFeatures analyseScene(const Scene& scene) {
   SceneFeatures f;
   findCausticCasters(scene, f);
   f.triangles = scene.triangles.size();
+  f.brightestLightsShare = brightestLightsShare(scene);
   f.textures = uint32_t(scene.textures.size());
   std::vector<bool> used(scene.materials.size(), false);
   for (size_t t = 0; t < scene.triangleMaterials.size(); ++t) {

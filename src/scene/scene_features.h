@@ -40,6 +40,9 @@ struct SceneFeatures {
   uint64_t causticCasterTriangles = 0;
   glm::vec3 casterBoundsMin{0}, casterBoundsMax{0};
 
+  // Of the finite lights' power, the share of the brightest 1 % of them (scene_lights.h).
+  float brightestLightsShare = 0;
+
   uint32_t lights() const {
     return uint32_t(emissiveTriangles) + pointLights + spotLights + directionalLights + (environment ? 1 : 0);
   }

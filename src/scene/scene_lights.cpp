@@ -1,6 +1,8 @@
 #include "scene/scene_lights.h"
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 
 namespace manylight {
 namespace {
@@ -23,6 +25,41 @@ float estimatedPower(const gpu::Light& light, glm::vec3 emission, bool doubleSid
 
 }  // namespace
 
+float brightestLightsShare(const Scene& scene) {
+  const float sceneRadius = 0.5f * glm::length(scene.boundsMax - scene.boundsMin);
+  std::vector<float> power;
+  for (size_t t = 0; t < scene.triangles.size(); ++t) {
+    const gpu::Material& m = scene.materials[scene.triangleMaterials[t]];
+    if (glm::all(glm::equal(m.emission, glm::vec3(0)))) continue;
+    const glm::uvec3 v = scene.triangles[t];
+    gpu::Light light{};
+    light.type = gpu::LIGHT_TRIANGLE;
+    const glm::vec3 a = scene.vertices[v.x].position;
+    light.area = 0.5f * glm::length(glm::cross(scene.vertices[v.y].position - a, scene.vertices[v.z].position - a));
+    power.push_back(estimatedPower(light, m.emission, m.flags & gpu::MATERIAL_DOUBLE_SIDED, sceneRadius));
+  }
+  for (const PunctualLight& pl : scene.punctualLights) {
+    if (pl.type == gpu::LIGHT_DIRECTIONAL) continue;
+    gpu::Light light{};
+    light.type = pl.type;
+    light.intensity = pl.intensity;
+    light.cosInner = pl.cosInner;
+    light.cosOuter = pl.cosOuter;
+    power.push_back(estimatedPower(light, glm::vec3(0), false, sceneRadius));
+  }
+  return brightestShareOf(std::move(power));
+}
+
+float brightestShareOf(std::vector<float> power) {
+  std::erase_if(power, [](float p) { return !(p > 0); });
+  if (power.empty()) return 0;
+  const size_t brightest = std::max<size_t>(1, power.size() / 100);
+  std::nth_element(power.begin(), power.begin() + std::ptrdiff_t(brightest - 1), power.end(), std::greater<float>());
+  double top = 0, rest = 0;
+  for (size_t i = 0; i < power.size(); ++i) (i < brightest ? top : rest) += power[i];
+  return float(top / (top + rest));
+}
+
 std::vector<gpu::Light> buildLightList(const Scene& scene, std::span<const gpu::TriangleGeometry> orderedTriangles,
                                        std::span<gpu::TriangleShading> shading) {
   std::vector<gpu::Light> lights;
@@ -42,7 +79,10 @@ std::vector<gpu::Light> buildLightList(const Scene& scene, std::span<const gpu::
     lights.push_back(light);
     power.push_back(p);
   }
-  for (const PunctualLight& pl : scene.punctualLights) {
+  // The finite lights (those with a position) first, the emitter tree's range; then the directional ones.
+  std::vector<PunctualLight> punctual = scene.punctualLights;
+  std::stable_partition(punctual.begin(), punctual.end(), [](const PunctualLight& pl) { return pl.type != gpu::LIGHT_DIRECTIONAL; });
+  for (const PunctualLight& pl : punctual) {
     gpu::Light light{};
     light.type = pl.type;
     light.position = pl.position;

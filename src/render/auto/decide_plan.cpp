@@ -292,7 +292,7 @@ AutoPlan decidePlan(const RenderSettings& user, VulkanContext& ctx, PipelineLibr
   const float clamp = plan.clampedPointLights ? plannedClamp(user, scene) : INFINITY;
   measureVirtualLights(ctx, pipelines, scene, lights, clamp, user.manyLight.shadowMaps.size, width, height, seed, pilot);
   if (!plan.clampedPointLights) pilot.clampRemovedShare = -1;  // not what the render would clamp
-  pilot.pathTracer = measurePathTracer(ctx, pipelines, scene, width, height, seed, pilot);
+  pilot.pathTracer = measurePathTracer(ctx, pipelines, scene, width, height, seed, user.pathTracer.lightSampler, pilot);
   // The analysis' virtual-light plan (the path tracer left out: it is a candidate beside it), then
   // the check of every candidate's error.
   PilotFacts withoutPathTracer = pilot;

@@ -104,7 +104,7 @@ LightPathFacts measureTransport(VulkanContext& ctx, PipelineLibrary& pipelines, 
 }
 
 PathTracerFacts measurePathTracer(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, uint32_t width,
-                                  uint32_t height, uint32_t seed, PilotFacts& timing) {
+                                  uint32_t height, uint32_t seed, LightSampler lightSampler, PilotFacts& timing) {
   const auto start = std::chrono::steady_clock::now();
   const glm::uvec2 size = pilotImageSize(width, height);
   PathTracerPlan settings;
@@ -112,6 +112,7 @@ PathTracerFacts measurePathTracer(VulkanContext& ctx, PipelineLibrary& pipelines
   settings.height = size.y;
   settings.samplesPerPixel = kPathTracerPilotSpp;
   settings.seed = seed;
+  chooseLightSampler(settings, lightSampler, scene.features);
   RenderOutput a = renderPathTraced(ctx, pipelines, scene, settings);
   settings.seed = iterationSeed(seed, 1);  // an independent image, as a progressive render's second
   RenderOutput b = renderPathTraced(ctx, pipelines, scene, settings);

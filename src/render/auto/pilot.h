@@ -99,8 +99,9 @@ glm::uvec2 pilotImageSize(uint32_t width, uint32_t height);
 LightPathFacts measureTransport(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, uint32_t lights,
                                 uint32_t width, uint32_t height, uint32_t seed, PilotFacts& timing);
 
+// `lightSampler`: the user's --light-sampler, as the planned path tracer would run it.
 PathTracerFacts measurePathTracer(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, uint32_t width,
-                                  uint32_t height, uint32_t seed, PilotFacts& timing);
+                                  uint32_t height, uint32_t seed, LightSampler lightSampler, PilotFacts& timing);
 
 // `settings` (a many-light method's), rendered kCandidatePilotRenders times over the pilot image of its
 // frame, render i with the seeds iterationSeed(seed, i).

@@ -7,7 +7,9 @@
 namespace manylight {
 namespace {
 
-PathTracerPlan pathTracerPlan(const RenderSettings& s) { return planPathTracer(s.frame, s.pathTracer, s.iteration); }
+PathTracerPlan pathTracerPlan(const RenderSettings& s, const SceneFeatures& scene) {
+  return planPathTracer(s.frame, s.pathTracer, scene, s.iteration);
+}
 
 ManyLightPlan manyLightPlan(const RenderSettings& s, const SceneFeatures& scene, GroupsRead& read) {
   return planManyLight(s.frame, SettingsView(s.manyLight, read), scene, s.iteration);
@@ -16,7 +18,7 @@ ManyLightPlan manyLightPlan(const RenderSettings& s, const SceneFeatures& scene,
 // One render of the settings as they are (an iteration's seeds and state included).
 RenderOutput renderOnce(const RenderSettings& s, VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene,
                         const ProgressFn& progress) {
-  if (s.method == Method::PathTracer) return renderPathTraced(ctx, pipelines, scene, pathTracerPlan(s), progress);
+  if (s.method == Method::PathTracer) return renderPathTraced(ctx, pipelines, scene, pathTracerPlan(s, scene.features), progress);
   GroupsRead read;
   return renderManyLight(ctx, pipelines, scene, manyLightPlan(s, scene.features, read), progress);
 }
@@ -97,7 +99,7 @@ MethodPlan planMethod(const RenderSettings& settings, const SceneFeatures& scene
   switch (settings.method) {
     case Method::PathTracer: {
       p.read.insert(PathTracerSettings::kGroup);
-      const PathTracerPlan plan = pathTracerPlan(settings);
+      const PathTracerPlan plan = pathTracerPlan(settings, scene);
       p.settings.frame.samplesPerPixel = plan.samplesPerPixel;
       p.stages = describePlan(plan);
       p.stageDetails = "  " + p.stages + "\n";

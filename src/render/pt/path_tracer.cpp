@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "gpu/stopwatch.h"
 #include "render/progressive.h"
 #include "render/render_common.h"
+#include "shaders/lib/emitter_tree_types.h"
 #include "shaders/pt/pt_types.h"
 
 namespace manylight {
@@ -29,11 +31,16 @@ const OptionTable<PathTracerSettings>& PathTracerSettings::options() {
                     "maximum path segments from the camera; 0 = unlimited (Russian roulette)"),
       choiceOption("--sampler", &PathTracerSettings::sampler, {{"sobol", Sampler::Sobol}, {"independent", Sampler::Independent}},
                    "the first bounces' light points and BRDF directions: Owen-scrambled Sobol' points, or independent"),
+      choiceOption("--light-sampler", &PathTracerSettings::lightSampler,
+                   {{"auto", LightSampler::Auto}, {"power", LightSampler::Power}, {"tree", LightSampler::Tree}},
+                   "how next-event estimation picks a light: by power, or the emitters (triangles, points, spots) "
+                   "through a light tree by their importance at the shading point; auto: the tree from " +
+                       std::to_string(kLightTreeMinLights) + " such lights on"),
   };
   return table;
 }
 
-PathTracerPlan planPathTracer(const FrameSettings& frame, const PathTracerSettings& settings,
+PathTracerPlan planPathTracer(const FrameSettings& frame, const PathTracerSettings& settings, const SceneFeatures& scene,
                               const std::optional<ProgressiveIteration>& iteration) {
   PathTracerPlan plan;
   plan.place(frame.film());
@@ -42,12 +49,31 @@ PathTracerPlan planPathTracer(const FrameSettings& frame, const PathTracerSettin
   plan.maxDepth = settings.maxDepth;
   if (settings.sampler == Sampler::Independent) plan.sobolBounces = 0;
   plan.iterationPixels = iterationPixelSamples(iteration, plan.samplesPerPixel);
+  chooseLightSampler(plan, settings.lightSampler, scene);
   return plan;
 }
 
+void chooseLightSampler(PathTracerPlan& plan, LightSampler sampler, const SceneFeatures& scene) {
+  const uint64_t finiteLights = scene.emissiveTriangles + scene.pointLights + scene.spotLights;
+  const std::string emitters = std::to_string(finiteLights) + (finiteLights == 1 ? " emitter" : " emitters");
+  plan.lightSamplerReason.clear();
+  if (sampler != LightSampler::Auto) {
+    plan.lightTree = finiteLights > 0 && sampler == LightSampler::Tree;
+  } else if (finiteLights < kLightTreeMinLights) {
+    plan.lightTree = false;
+    plan.lightSamplerReason = emitters + ", fewer than " + std::to_string(kLightTreeMinLights);
+  } else {
+    plan.lightTree = scene.brightestLightsShare < kLightTreeMaxBrightestShare;
+    plan.lightSamplerReason = emitters + ", the brightest 1 % carrying " +
+                              std::to_string(int(std::lround(100 * scene.brightestLightsShare))) + " % of their power";
+  }
+}
+
 std::string describePlan(const PathTracerPlan& plan) {
-  return std::string(passName(Pass::TracePaths)) + " (" + std::to_string(plan.samplesPerPixel) + " spp), " +
-         passName(Pass::ResolveImage);
+  std::string lights = plan.lightTree ? "lights through the light tree" : "lights by power";
+  if (!plan.lightSamplerReason.empty()) lights += ": " + plan.lightSamplerReason;
+  return std::string(passName(Pass::TracePaths)) + " (" + std::to_string(plan.samplesPerPixel) + " spp, " + lights +
+         "), " + passName(Pass::ResolveImage);
 }
 
 RenderOutput renderPathTraced(VulkanContext& ctx, PipelineLibrary& pipelines, GpuScene& scene, const PathTracerPlan& settings,
@@ -56,7 +82,9 @@ RenderOutput renderPathTraced(VulkanContext& ctx, PipelineLibrary& pipelines, Gp
   const uint32_t width = settings.width, height = settings.height;
   const uint32_t pixelCount = width * height;
   setFilm(ctx, scene, settings.film());
-  const Pipeline& trace = pipelines.get(passShader(Pass::TracePaths), sceneFeatureConstants(scene));
+  std::vector<SpecConstant> constants = sceneFeatureConstants(scene);
+  constants.push_back({gpu::SPEC_LIGHT_TREE, settings.lightTree ? 1u : 0u});
+  const Pipeline& trace = pipelines.get(passShader(Pass::TracePaths), constants);
 
   Buffer accumulation = createBuffer(ctx, sizeof(glm::vec4) * pixelCount, "accumulation");
   PassRunner runner(ctx);
