@@ -3,6 +3,7 @@ written as one glTF 2.0 file with an embedded (data-URI) buffer. Units: metres, 
 import base64
 import json
 import math
+import os
 import struct
 import zlib
 
@@ -250,6 +251,27 @@ def document(objects, materials, camera, lights=(), extensions_used=(), images=(
         used.add("KHR_lights_punctual")
     doc["extensionsUsed"] = sorted(used)
     return doc
+
+
+def append_external_mesh(doc, bin_path, name, material, positions, indices):
+    """Adds an indexed mesh (positions: array('f') of x y z, indices: array('I')) stored in bin_path beside
+    the document (as buffer 1 onward), with a node of its own in the scene; material: its index."""
+    with open(bin_path, "wb") as f:
+        positions.tofile(f)
+        indices.tofile(f)
+    pos_bytes = len(positions) * 4
+    doc["buffers"].append({"byteLength": pos_bytes + len(indices) * 4, "uri": os.path.basename(bin_path)})
+    buffer = len(doc["buffers"]) - 1
+    views, accessors = doc["bufferViews"], doc["accessors"]
+    views += [{"buffer": buffer, "byteOffset": 0, "byteLength": pos_bytes},
+              {"buffer": buffer, "byteOffset": pos_bytes, "byteLength": len(indices) * 4}]
+    accessors += [{"bufferView": len(views) - 2, "componentType": 5126, "count": len(positions) // 3, "type": "VEC3",
+                   "min": [min(positions[k::3]) for k in range(3)], "max": [max(positions[k::3]) for k in range(3)]},
+                  {"bufferView": len(views) - 1, "componentType": 5125, "count": len(indices), "type": "SCALAR"}]
+    doc["meshes"].append({"name": name, "primitives": [{
+        "attributes": {"POSITION": len(accessors) - 2}, "indices": len(accessors) - 1, "material": material}]})
+    doc["nodes"].append({"name": name, "mesh": len(doc["meshes"]) - 1})
+    doc["scenes"][0]["nodes"].append(len(doc["nodes"]) - 1)
 
 
 def write(doc, path):

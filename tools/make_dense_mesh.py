@@ -55,22 +55,7 @@ def main():
 
     positions, indices = heightfield(n, 0.95, 0.2, 0.1)
     bin_path = os.path.splitext(args.output)[0] + ".bin"
-    with open(bin_path, "wb") as f:
-        positions.tofile(f)
-        indices.tofile(f)
-    pos_bytes = len(positions) * 4
-    doc["buffers"].append({"byteLength": pos_bytes + len(indices) * 4, "uri": os.path.basename(bin_path)})
-    views, accessors = doc["bufferViews"], doc["accessors"]
-    views += [{"buffer": 1, "byteOffset": 0, "byteLength": pos_bytes},
-              {"buffer": 1, "byteOffset": pos_bytes, "byteLength": len(indices) * 4}]
-    accessors += [{"bufferView": len(views) - 2, "componentType": 5126, "count": len(positions) // 3, "type": "VEC3",
-                   "min": [-0.95, 0.1, -0.95], "max": [0.95, 0.3, 0.95]},
-                  {"bufferView": len(views) - 1, "componentType": 5125, "count": len(indices), "type": "SCALAR"}]
-    doc["meshes"].append({"name": "heightfield", "primitives": [{
-        "attributes": {"POSITION": len(accessors) - 2}, "indices": len(accessors) - 1,
-        "material": list(materials).index("clay")}]})
-    doc["nodes"].append({"name": "heightfield", "mesh": len(doc["meshes"]) - 1})
-    doc["scenes"][0]["nodes"].append(len(doc["nodes"]) - 1)
+    g.append_external_mesh(doc, bin_path, "heightfield", list(materials).index("clay"), positions, indices)
     g.write(doc, args.output)
     print("%s: %d heightfield triangles (%d x %d grid) + the room" % (args.output, 2 * n * n, n, n))
 

@@ -582,6 +582,10 @@ MEASUREMENTS = [
     Measurement("many-light-families-256", "The many-light families against brute force at 256²", [
         "/usr/bin/python3 tools/family_comparison.py $m {d} --size 256 --lights 100000",
     ], embedded_table, "As the table above, at 256² (the size of the 2007 and 2005 papers' comparisons)."),
+    Measurement("light-tree", "The path tracer's light choice on 100k emitters: by power, or through the light tree", [
+        "/usr/bin/python3 tools/light_tree_comparison.py $m {d} --size 128 --seconds 20 --reference-seconds 300",
+    ], embedded_table, "Two generated scenes (tools/make_lantern_field.py, tools/make_dense_mesh.py --emissive), "
+       "equal time against a reference (docs/methods/pt.md#the-light-tree)."),
     Measurement("farm", "A frame on a Slurm cluster: the scheduler's overhead, and what merged seeds are worth", [
         "/usr/bin/python3 tools/slurm/farm_measurement.py $m {d}",
     ], embedded_table, "A one-node cluster on this machine (tools/slurm/local-cluster.sh; root, slurm-wlm and munge), "
