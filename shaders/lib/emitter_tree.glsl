@@ -66,8 +66,11 @@ struct EmitterChoice {
   float probability;  // of the walk
 };
 
-// A light drawn by the walk, with u uniform in [0, 1) (reused at each step: its unused part).
-EmitterChoice sampleEmitterTree(SceneData scene, LightReceiver r, float u) {
+// The walk from the root: at each node to a child in proportion to its importance, the first where
+// u < its probability (u uniform in [0, 1), its unused part reused at each step), or, with byTrail, the
+// child `trail` names. One walk for both, so that a light's probability of being drawn and the
+// probability computed for it afterwards are the same to the bit.
+EmitterChoice walkEmitterTree(SceneData scene, LightReceiver r, float u, bool byTrail, uvec2 trail) {
   EmitterTreeNodes nodes = EmitterTreeNodes(scene.emitterTree);
   float minDistance2 = emitterMinDistance2(scene);
   uint index = 0u;
@@ -79,40 +82,22 @@ EmitterChoice sampleEmitterTree(SceneData scene, LightReceiver r, float u) {
     float a = emitterImportance(first, r, minDistance2), b = emitterImportance(second, r, minDistance2);
     if (!(a + b > 0.0)) return EmitterChoice(NO_LIGHT, 0.0);
     float pFirst = a / (a + b);
-    if (u < pFirst) {
-      u = min(u / pFirst, 0.99999994);
-      probability *= pFirst;
-      index = index + 1u;
-      node = first;
-    } else {
-      u = min((u - pFirst) / (1.0 - pFirst), 0.99999994);
-      probability *= 1.0 - pFirst;
-      index = node.child;
-      node = second;
-    }
-  }
-  return EmitterChoice(node.child, probability);
-}
-
-// The probability with which sampleEmitterTree draws the light `lightIndex` for r: its trail's walk.
-float emitterTreeProbability(SceneData scene, uint lightIndex, LightReceiver r) {
-  EmitterTreeNodes nodes = EmitterTreeNodes(scene.emitterTree);
-  uvec2 trail = EmitterTrails(scene.emitterTrails).v[lightIndex];
-  float minDistance2 = emitterMinDistance2(scene);
-  uint index = 0u;
-  EmitterTreeNode node = nodes.v[0];
-  if (isEmitterLeaf(node)) return emitterImportance(node, r, minDistance2) > 0.0 ? 1.0 : 0.0;
-  float probability = 1.0;
-  for (uint level = 0u; level < EMITTER_TREE_MAX_DEPTH && !isEmitterLeaf(node); ++level) {
-    EmitterTreeNode first = nodes.v[index + 1u], second = nodes.v[node.child];
-    float a = emitterImportance(first, r, minDistance2), b = emitterImportance(second, r, minDistance2);
-    if (!(a + b > 0.0)) return 0.0;
-    bool takeSecond = ((trail[level / 32u] >> (level % 32u)) & 1u) != 0u;
-    float pFirst = a / (a + b);  // as sampleEmitterTree computes it, to the bit
+    bool takeSecond = byTrail ? ((trail[level / 32u] >> (level % 32u)) & 1u) != 0u : !(u < pFirst);
+    u = min(takeSecond ? (u - pFirst) / (1.0 - pFirst) : u / pFirst, 0.99999994);
     probability *= takeSecond ? 1.0 - pFirst : pFirst;
     index = takeSecond ? node.child : index + 1u;
     node = takeSecond ? second : first;
   }
-  return probability;
+  return EmitterChoice(node.child, probability);
+}
+
+// A light drawn by the walk, with u uniform in [0, 1).
+EmitterChoice sampleEmitterTree(SceneData scene, LightReceiver r, float u) {
+  return walkEmitterTree(scene, r, u, false, uvec2(0u));
+}
+
+// The probability with which sampleEmitterTree draws the light `lightIndex` for r: its trail's walk.
+float emitterTreeProbability(SceneData scene, uint lightIndex, LightReceiver r) {
+  return walkEmitterTree(scene, r, 0.0, true, EmitterTrails(scene.emitterTrails).v[lightIndex]).probability;
 }
 #endif
